@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.25)
+project(mps VERSION 0.1.0 LANGUAGES CXX)
+
+option(MPS_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(MPS_BUILD_SAMPLES "Build the sample programs (the command-line runner)" ON)
+option(MPS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(MPS_NATIVE "Compile for the host CPU (-march=native)" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(TBB REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(xsimd REQUIRED)
+# Debian's xsimd 8 target names a library "xtl" that the header-only use does not need: take
+# only its include directories.
+get_target_property(MPS_XSIMD_INCLUDE_DIRS xsimd INTERFACE_INCLUDE_DIRECTORIES)
+add_library(mps_xsimd_headers INTERFACE)
+target_include_directories(mps_xsimd_headers SYSTEM INTERFACE ${MPS_XSIMD_INCLUDE_DIRS})
+
+add_subdirectory(engine)
+
+if(MPS_BUILD_SAMPLES)
+  add_subdirectory(samples)
+endif()
+if(MPS_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(MPS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

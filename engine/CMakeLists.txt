@@ -1,0 +1,27 @@
+add_library(mps
+  storage/column_registry.cpp
+  neighbors/cell_list.cpp
+  operators/lattice_constants.cpp
+  scheme/stages.cpp
+  scene/validation.cpp
+  scene/particle_builder.cpp
+  scene/builtin_scenes.cpp
+  probes/front_probes.cpp
+  io/vtk_writer.cpp
+  simulation.cpp)
+add_library(mps::mps ALIAS mps)
+target_compile_features(mps PUBLIC cxx_std_20)
+target_include_directories(mps
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mps PRIVATE TBB::tbb Eigen3::Eigen $<BUILD_INTERFACE:mps_xsimd_headers>)
+target_compile_options(mps PRIVATE -Wall -Wextra -Wpedantic)
+if(MPS_NATIVE)
+  target_compile_options(mps PRIVATE -march=native)
+endif()
+
+# The engine's internal headers, for the tests and benchmarks that exercise stages directly.
+add_library(mps_engine_internals INTERFACE)
+add_library(mps::engine_internals ALIAS mps_engine_internals)
+target_include_directories(mps_engine_internals INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mps_engine_internals INTERFACE mps TBB::tbb Eigen3::Eigen $<BUILD_INTERFACE:mps_xsimd_headers>)

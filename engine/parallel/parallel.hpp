@@ -1,0 +1,69 @@
+/// @brief The one place that names oneTBB's loops: parallel for, deterministic sums, maxima.
+/// Below a size threshold every call runs serially on the calling thread.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace mps::parallel {
+
+/// Loops shorter than this run serially: spawning tasks costs more than it saves.
+inline constexpr std::size_t serial_threshold = 2048;
+/// Fixed block length of the deterministic reductions (independent of the thread count).
+inline constexpr std::size_t reduction_block = 1024;
+/// Grain of parallel loops over particles.
+inline constexpr std::size_t loop_grain = 512;
+
+/// Calls body(i) for every i in [0, n), in parallel above the threshold.
+template <class Body>
+void for_each_index(std::size_t n, const Body& body) {
+  if (n < serial_threshold) {
+    for (std::size_t i = 0; i < n; ++i) body(i);
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, loop_grain),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t i = range.begin(); i != range.end(); ++i) body(i);
+                    });
+}
+
+/// Sum of term(i) over [0, n) with a result that does not depend on the thread count: fixed
+/// blocks are summed serially, then the block sums are added in block order (as OpenVDB's
+/// DeterministicDotProductOp).
+template <class Term>
+double deterministic_sum(std::size_t n, const Term& term) {
+  const std::size_t blocks = (n + reduction_block - 1) / reduction_block;
+  std::vector<double> partial(blocks, 0.0);
+  for_each_index(blocks, [&](std::size_t b) {
+    const std::size_t end = std::min(n, (b + 1) * reduction_block);
+    double sum = 0.0;
+    for (std::size_t i = b * reduction_block; i < end; ++i) sum += term(i);
+    partial[b] = sum;
+  });
+  double total = 0.0;
+  for (double value : partial) total += value;
+  return total;
+}
+
+/// Largest value of term(i) over [0, n) (lowest if n = 0). Order-independent, hence
+/// deterministic.
+template <class T, class Term>
+T maximum(std::size_t n, T lowest, const Term& term) {
+  const std::size_t blocks = (n + reduction_block - 1) / reduction_block;
+  std::vector<T> partial(blocks, lowest);
+  for_each_index(blocks, [&](std::size_t b) {
+    const std::size_t end = std::min(n, (b + 1) * reduction_block);
+    T best = lowest;
+    for (std::size_t i = b * reduction_block; i < end; ++i) best = std::max(best, term(i));
+    partial[b] = best;
+  });
+  T best = lowest;
+  for (const T& value : partial) best = std::max(best, value);
+  return best;
+}
+
+}  // namespace mps::parallel

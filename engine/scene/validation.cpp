@@ -1,0 +1,106 @@
+/// @brief Input validation: every number finite and in range, boxes well formed.
+#include "scene/validation.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "mps/error.hpp"
+
+namespace mps {
+namespace {
+
+std::string text(double value) {
+  std::ostringstream out;
+  out.precision(17);
+  out << value;
+  return out.str();
+}
+
+void require(bool ok, const std::string& field, double value, const char* why) {
+  if (!ok) throw InputError(field, text(value), why);
+}
+void finite(const std::string& field, double value) {
+  require(std::isfinite(value), field, value, "must be a finite number");
+}
+void positive(const std::string& field, double value) {
+  finite(field, value);
+  require(value > 0, field, value, "must be positive");
+}
+void non_negative(const std::string& field, double value) {
+  finite(field, value);
+  require(value >= 0, field, value, "must not be negative");
+}
+
+template <int Dim>
+void well_formed(const std::string& field, const Box<Dim>& box) {
+  for (int d = 0; d < Dim; ++d) {
+    const std::string axis = "[" + std::to_string(d) + "]";
+    finite(field + ".lo" + axis, box.lo[d]);
+    finite(field + ".hi" + axis, box.hi[d]);
+    require(box.hi[d] > box.lo[d], field + ".hi" + axis, box.hi[d], "must exceed lo");
+  }
+}
+
+}  // namespace
+
+template <int Dim>
+void validate(const Scene<Dim>& scene, const Options& options) {
+  positive("scene.l0", scene.l0);
+  positive("scene.fluid.density", scene.fluid.density);
+  non_negative("scene.fluid.viscosity", scene.fluid.viscosity);
+  for (int d = 0; d < Dim; ++d) finite("scene.gravity[" + std::to_string(d) + "]", scene.gravity[d]);
+  non_negative("scene.end_time", scene.end_time);
+  well_formed<Dim>("scene.tank", scene.tank);
+  for (std::size_t b = 0; b < scene.obstacles.size(); ++b) {
+    well_formed<Dim>("scene.obstacles[" + std::to_string(b) + "]", scene.obstacles[b]);
+  }
+  if (scene.fluid_blocks.empty()) {
+    throw InputError("scene.fluid_blocks", "[]", "a scene needs at least one fluid block");
+  }
+  for (std::size_t b = 0; b < scene.fluid_blocks.size(); ++b) {
+    const std::string field = "scene.fluid_blocks[" + std::to_string(b) + "]";
+    well_formed<Dim>(field, scene.fluid_blocks[b]);
+    for (int d = 0; d < Dim; ++d) {
+      const std::string axis = "[" + std::to_string(d) + "]";
+      require(scene.fluid_blocks[b].lo[d] >= scene.tank.lo[d] - 1e-9 * scene.l0, field + ".lo" + axis,
+              scene.fluid_blocks[b].lo[d], "fluid block lies outside the tank");
+      require(scene.fluid_blocks[b].hi[d] <= scene.tank.hi[d] + 1e-9 * scene.l0, field + ".hi" + axis,
+              scene.fluid_blocks[b].hi[d], "fluid block lies outside the tank");
+    }
+  }
+  require(std::isfinite(options.re_number_density) && options.re_number_density > 1,
+          "options.re_number_density", options.re_number_density,
+          "effective radius must be greater than l0 (ratio > 1)");
+  require(std::isfinite(options.re_laplacian) && options.re_laplacian > 1, "options.re_laplacian",
+          options.re_laplacian, "effective radius must be greater than l0 (ratio > 1)");
+  require(std::isfinite(options.beta) && options.beta > 0 && options.beta < 1, "options.beta",
+          options.beta, "must lie in (0, 1)");
+  require(std::isfinite(options.relaxation) && options.relaxation > 0 && options.relaxation <= 1,
+          "options.relaxation", options.relaxation, "must lie in (0, 1]");
+  non_negative("options.compressibility", options.compressibility);
+  require(std::isfinite(options.collision_distance) && options.collision_distance >= 0 &&
+              options.collision_distance < 1,
+          "options.collision_distance", options.collision_distance, "must lie in [0, 1)");
+  require(std::isfinite(options.restitution) && options.restitution >= 0 && options.restitution <= 1,
+          "options.restitution", options.restitution, "must lie in [0, 1]");
+  non_negative("options.neighbor_skin", options.neighbor_skin);
+  require(options.resort_interval >= 0, "options.resort_interval", options.resort_interval,
+          "must not be negative");
+  require(options.threads >= 0, "options.threads", options.threads, "must not be negative");
+  require(std::isfinite(options.solver.tolerance) && options.solver.tolerance > 0 &&
+              options.solver.tolerance < 1,
+          "options.solver.tolerance", options.solver.tolerance, "must lie in (0, 1)");
+  require(options.solver.max_iterations >= 1, "options.solver.max_iterations",
+          options.solver.max_iterations, "must be at least 1");
+  positive("options.time_step.dt_max", options.time_step.dt_max);
+  require(std::isfinite(options.time_step.cfl) && options.time_step.cfl >= 0 &&
+              options.time_step.cfl <= 1,
+          "options.time_step.cfl", options.time_step.cfl, "must lie in [0, 1] (0: fixed dt)");
+  positive("options.time_step.viscous_number", options.time_step.viscous_number);
+}
+
+template void validate<2>(const Scene<2>&, const Options&);
+template void validate<3>(const Scene<3>&, const Options&);
+
+}  // namespace mps

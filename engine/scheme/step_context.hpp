@@ -1,0 +1,34 @@
+/// @brief What every stage of a step reads: the particles, the cell list and the constants.
+#pragma once
+
+#include <utility>
+
+#include "mps/options.hpp"
+#include "mps/scene.hpp"
+#include "mps/simulation.hpp"
+#include "neighbors/cell_list.hpp"
+#include "storage/particle_store.hpp"
+
+namespace mps {
+
+/// Passed into each stage (never fetched from a global): a stage is a function of its inputs.
+template <int Dim>
+struct StepContext {
+  ParticleStore<Dim>& particles;
+  const CellList<Dim>& cells;
+  const Options& options;
+  const Material& fluid;
+  const Vec<Dim>& gravity;
+  const LatticeConstants& constants;
+  Real l0;
+
+  PositionColumns<Dim> positions() const {
+    PositionColumns<Dim> x;
+    for (int d = 0; d < Dim; ++d) x[d] = std::as_const(particles).position(d);
+    return x;
+  }
+  Real re_number_density() const { return options.re_number_density * l0; }
+  Real re_laplacian() const { return options.re_laplacian * l0; }
+};
+
+}  // namespace mps

@@ -1,0 +1,227 @@
+/// @brief Simulation: owns the particles, the cell list and the thread arena, and runs the
+/// stages of the semi-implicit step in order (seed section 3, Fig. 2).
+#include "mps/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <sstream>
+
+#include <tbb/task_arena.h>
+
+#include "mps/error.hpp"
+#include "neighbors/cell_list.hpp"
+#include "operators/lattice_constants.hpp"
+#include "parallel/parallel.hpp"
+#include "scene/particle_builder.hpp"
+#include "scene/validation.hpp"
+#include "scheme/stages.hpp"
+#include "storage/particle_store.hpp"
+
+namespace mps {
+
+const char* to_string(TimeStepLimit limit) noexcept {
+  switch (limit) {
+    case TimeStepLimit::fixed: return "fixed";
+    case TimeStepLimit::maximum: return "dt_max";
+    case TimeStepLimit::cfl: return "cfl";
+    case TimeStepLimit::viscous: return "viscous";
+  }
+  return "?";
+}
+
+template <int Dim>
+ParticleCounts count_by_kind(const ParticleView<Dim>& particles) {
+  ParticleCounts counts;
+  for (const ParticleKind kind : particles.kind) {
+    switch (kind) {
+      case ParticleKind::fluid: ++counts.fluid; break;
+      case ParticleKind::wall: ++counts.wall; break;
+      case ParticleKind::dummy: ++counts.dummy; break;
+    }
+  }
+  return counts;
+}
+
+template <int Dim>
+struct Simulation<Dim>::Impl {
+  Impl(const Scene<Dim>& scene_in, const Options& options_in)
+      : scene(scene_in),
+        options(options_in),
+        arena(options_in.threads > 0 ? options_in.threads : tbb::task_arena::automatic) {
+    validate(scene, options);
+    constants = lattice_constants<Dim>(scene.l0, options.re_number_density * scene.l0,
+                                       options.re_laplacian * scene.l0);
+    arena.execute([&] { build_particles(scene, options, particles); });
+    // The grid covers the tank with its wall layers and room for splash above; particles
+    // beyond it are clamped into the border cells (still exact, only slower).
+    Vec<Dim> lo, hi;
+    const Real margin = (1 + dummy_layer_count(options.re_number_density) + 1) * scene.l0;
+    for (int d = 0; d < Dim; ++d) {
+      lo[d] = scene.tank.lo[d] - margin;
+      hi[d] = scene.tank.hi[d] + margin;
+    }
+    hi[Dim - 1] += scene.tank.hi[Dim - 1] - scene.tank.lo[Dim - 1];
+    cell_size = (std::max(options.re_number_density, options.re_laplacian) + options.neighbor_skin) *
+                scene.l0;
+    grid = CellGrid<Dim>::covering(lo, hi, cell_size);
+  }
+
+  StepContext<Dim> context() {
+    return StepContext<Dim>{particles, cells,         options,   scene.fluid,
+                            scene.gravity, constants, scene.l0};
+  }
+
+  /// Builds the cell list at the current positions, re-sorting storage into Morton order
+  /// every resort_interval builds.
+  void rebuild_cells(StepReport& report) {
+    PositionColumns<Dim> x;
+    for (int d = 0; d < Dim; ++d) x[d] = std::as_const(particles).position(d);
+    cells.build(x, grid);
+    ++builds;
+    ++report.neighbor_builds;
+    displacement_since_build = 0;
+    if (options.resort_interval > 0 && (builds - 1) % options.resort_interval == 0) {
+      particles.columns().permute(cells.order());
+      cells.adopt_own_order();
+      report.resorted = true;
+    }
+  }
+
+  /// The first non-finite fluid value, described; empty if all are finite.
+  std::optional<std::string> find_non_finite() const {
+    const auto kind = particles.kind();
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+      if (kind[i] != ParticleKind::fluid) continue;
+      for (int d = 0; d < Dim; ++d) {
+        const char* what = nullptr;
+        if (!std::isfinite(particles.position(d)[i])) what = "position";
+        if (!std::isfinite(particles.velocity(d)[i])) what = "velocity";
+        if (!std::isfinite(particles.pressure()[i])) what = "pressure";
+        if (what) {
+          std::ostringstream out;
+          out << "non-finite " << what << " of fluid particle id " << particles.id()[i];
+          return out.str();
+        }
+      }
+    }
+    return std::nullopt;
+  }
+
+  StepReport step() {
+    StepReport report;
+    saved.copy_values_from(particles.columns());
+    arena.execute([&] {
+      // The list built at r* of the previous step serves eq. (9) too, unless the correction
+      // and collision moved particles by more than half the skin since.
+      if (builds == 0 || 2 * displacement_since_build > options.neighbor_skin * scene.l0) {
+        rebuild_cells(report);
+      }
+      const auto ctx = context();
+      const TimeStepChoice choice = choose_time_step(ctx);
+      report.dt = choice.dt;
+      report.dt_limit = choice.limit;
+      report.max_speed = choice.max_speed;
+      explicit_forces_and_move(ctx, choice.dt);  // eqs. (9)-(10)
+      rebuild_cells(report);                     // neighbours at r*
+      const CollisionResult collision = collide(ctx, choice.dt);
+      report.collisions = collision.pairs;
+      compute_number_density(ctx);  // n*, eq. (4)
+      report.free_surface_particles = set_pressure_conditions(ctx);
+      const PressureSolveResult pressure = solve_pressure(ctx, choice.dt);  // eq. (13)
+      report.solver = pressure.solver;
+      report.pressure_unknowns = pressure.unknowns;
+      const Real correction = correct_with_pressure_gradient(ctx, choice.dt);  // eq. (12)
+      displacement_since_build = collision.max_displacement + correction;
+    });
+    if (auto problem = find_non_finite()) {
+      particles.columns().copy_values_from(saved);
+      builds = 0;  // the cell list describes the discarded state
+      std::ostringstream out;
+      out << "step " << step_index + 1 << " at t = " << time << " s: " << *problem
+          << "; the last good state is kept";
+      throw SimulationError(out.str());
+    }
+    time += report.dt;
+    report.time = time;
+    report.step = ++step_index;
+    return report;
+  }
+
+  Scene<Dim> scene;
+  Options options;
+  tbb::task_arena arena;
+  LatticeConstants constants;
+  ParticleStore<Dim> particles;
+  ColumnRegistry saved;
+  CellGrid<Dim> grid;
+  CellList<Dim> cells;
+  Real cell_size = 0;
+  Real displacement_since_build = 0;
+  std::size_t builds = 0;
+  std::size_t step_index = 0;
+  double time = 0;
+};
+
+template <int Dim>
+Simulation<Dim>::Simulation(const Scene<Dim>& scene, const Options& options)
+    : impl_(std::make_unique<Impl>(scene, options)) {
+  impl_->saved = impl_->particles.columns();
+}
+
+template <int Dim>
+Simulation<Dim>::~Simulation() = default;
+template <int Dim>
+Simulation<Dim>::Simulation(Simulation&&) noexcept = default;
+template <int Dim>
+Simulation<Dim>& Simulation<Dim>::operator=(Simulation&&) noexcept = default;
+
+template <int Dim>
+StepReport Simulation<Dim>::step() {
+  return impl_->step();
+}
+
+template <int Dim>
+void Simulation<Dim>::advance_to(double end_time,
+                                 const std::function<void(const StepReport&)>& on_step) {
+  while (impl_->time < end_time) {
+    const StepReport report = impl_->step();
+    if (on_step) on_step(report);
+  }
+}
+
+template <int Dim>
+double Simulation<Dim>::time() const noexcept {
+  return impl_->time;
+}
+template <int Dim>
+std::size_t Simulation<Dim>::step_count() const noexcept {
+  return impl_->step_index;
+}
+template <int Dim>
+ParticleView<Dim> Simulation<Dim>::particles() const {
+  return impl_->particles.view();
+}
+template <int Dim>
+ParticleCounts Simulation<Dim>::counts() const {
+  return count_by_kind(particles());
+}
+template <int Dim>
+const Scene<Dim>& Simulation<Dim>::scene() const noexcept {
+  return impl_->scene;
+}
+template <int Dim>
+const Options& Simulation<Dim>::options() const noexcept {
+  return impl_->options;
+}
+template <int Dim>
+const LatticeConstants& Simulation<Dim>::constants() const noexcept {
+  return impl_->constants;
+}
+
+template class Simulation<2>;
+template class Simulation<3>;
+template ParticleCounts count_by_kind<2>(const ParticleView<2>&);
+template ParticleCounts count_by_kind<3>(const ParticleView<3>&);
+
+}  // namespace mps

@@ -1,0 +1,92 @@
+/// @brief One registry of per-particle columns: every column is resized and permuted together,
+/// so a Morton reorder cannot forget an array (manifold's Permute, SPlisHSPlasH's field registry).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace mps {
+
+/// Typed index of a column in a ColumnRegistry.
+template <class T>
+struct ColumnHandle {
+  std::size_t index = static_cast<std::size_t>(-1);
+};
+
+class ColumnRegistry {
+ public:
+  ColumnRegistry() = default;
+  ColumnRegistry(const ColumnRegistry& other);
+  ColumnRegistry& operator=(const ColumnRegistry& other);
+  ColumnRegistry(ColumnRegistry&&) noexcept = default;
+  ColumnRegistry& operator=(ColumnRegistry&&) noexcept = default;
+  ~ColumnRegistry() = default;
+
+  /// Registers a column of `size()` values initialised to `initial`.
+  template <class T>
+  ColumnHandle<T> add(std::string name, T initial = T{}) {
+    columns_.push_back(std::make_unique<Typed<T>>(std::move(name), size_, initial));
+    return ColumnHandle<T>{columns_.size() - 1};
+  }
+
+  template <class T>
+  std::span<T> get(ColumnHandle<T> handle) {
+    return static_cast<Typed<T>&>(*columns_[handle.index]).values;
+  }
+  template <class T>
+  std::span<const T> get(ColumnHandle<T> handle) const {
+    return static_cast<const Typed<T>&>(*columns_[handle.index]).values;
+  }
+
+  std::size_t size() const noexcept { return size_; }
+  std::size_t column_count() const noexcept { return columns_.size(); }
+  const std::string& column_name(std::size_t column) const { return columns_[column]->name; }
+  /// Bytes held per particle by all columns.
+  std::size_t bytes_per_particle() const;
+
+  /// Resizes every column; new entries take each column's initial value.
+  void resize(std::size_t size);
+  /// Reorders every column: new[k] = old[new_to_old[k]]. new_to_old must be a permutation.
+  void permute(std::span<const std::uint32_t> new_to_old);
+  /// Copies all values from a registry with the same columns (a saved state).
+  void copy_values_from(const ColumnRegistry& other);
+
+ private:
+  struct Column {
+    explicit Column(std::string column_name) : name(std::move(column_name)) {}
+    virtual ~Column() = default;
+    virtual void resize(std::size_t size) = 0;
+    virtual void permute(std::span<const std::uint32_t> new_to_old) = 0;
+    virtual std::size_t value_bytes() const = 0;
+    virtual std::unique_ptr<Column> clone() const = 0;
+    virtual void copy_values_from(const Column& other) = 0;
+    std::string name;
+  };
+  template <class T>
+  struct Typed final : Column {
+    Typed(std::string column_name, std::size_t size, T initial_value)
+        : Column(std::move(column_name)), values(size, initial_value), initial(initial_value) {}
+    void resize(std::size_t size) override { values.resize(size, initial); }
+    void permute(std::span<const std::uint32_t> new_to_old) override {
+      std::vector<T> reordered(new_to_old.size());
+      for (std::size_t k = 0; k < new_to_old.size(); ++k) reordered[k] = values[new_to_old[k]];
+      values.swap(reordered);
+    }
+    std::size_t value_bytes() const override { return sizeof(T); }
+    std::unique_ptr<Column> clone() const override { return std::make_unique<Typed>(*this); }
+    void copy_values_from(const Column& other) override {
+      values = static_cast<const Typed&>(other).values;
+    }
+    std::vector<T> values;
+    T initial;
+  };
+
+  std::vector<std::unique_ptr<Column>> columns_;
+  std::size_t size_ = 0;
+};
+
+}  // namespace mps

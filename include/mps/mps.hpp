@@ -1,0 +1,12 @@
+/// @brief Umbrella header: everything an application needs.
+#pragma once
+
+#include "mps/error.hpp"
+#include "mps/options.hpp"
+#include "mps/particles.hpp"
+#include "mps/probes.hpp"
+#include "mps/report.hpp"
+#include "mps/scene.hpp"
+#include "mps/simulation.hpp"
+#include "mps/types.hpp"
+#include "mps/vtk_writer.hpp"

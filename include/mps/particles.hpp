@@ -1,0 +1,40 @@
+/// @brief Read-only views of the particle columns (no copies).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "mps/types.hpp"
+
+namespace mps {
+
+/// Views into the simulation's structure-of-arrays storage. Valid until the next call that
+/// advances or changes the simulation (a step may reorder particles into Morton order; `id`
+/// follows each particle through reorders).
+template <int Dim>
+struct ParticleView {
+  std::array<std::span<const Real>, Dim> position;
+  std::array<std::span<const Real>, Dim> velocity;
+  std::span<const Real> pressure;
+  std::span<const Real> number_density;
+  std::span<const ParticleKind> kind;
+  std::span<const PressureCondition> condition;
+  std::span<const std::uint32_t> id;
+
+  std::size_t size() const noexcept { return pressure.size(); }
+};
+
+/// Particle counts by kind.
+struct ParticleCounts {
+  std::size_t fluid = 0;
+  std::size_t wall = 0;
+  std::size_t dummy = 0;
+  std::size_t total() const noexcept { return fluid + wall + dummy; }
+};
+
+template <int Dim>
+ParticleCounts count_by_kind(const ParticleView<Dim>& particles);
+
+}  // namespace mps

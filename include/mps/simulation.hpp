@@ -1,0 +1,57 @@
+/// @brief The simulation object: builds particles from a scene and advances them in time.
+#pragma once
+
+#include <functional>
+#include <memory>
+
+#include "mps/options.hpp"
+#include "mps/particles.hpp"
+#include "mps/report.hpp"
+#include "mps/scene.hpp"
+
+namespace mps {
+
+/// Lattice constants of the method, computed once on a full interior lattice.
+struct LatticeConstants {
+  double n0_number_density = 0.0;  ///< n0 with re = re_number_density, eq. (4)
+  double n0_laplacian = 0.0;       ///< n0 with re = re_laplacian (used in eq. (7))
+  double lambda = 0.0;             ///< eq. (8) by discrete sums, re = re_laplacian
+};
+
+/// An MPS simulation in Dim = 2 or 3 dimensions. Owns all its state: several simulations can
+/// run side by side in one process, each on its own threads.
+template <int Dim>
+class Simulation {
+ public:
+  /// Throws InputError naming the field and value of the first bad input.
+  Simulation(const Scene<Dim>& scene, const Options& options = {});
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// One semi-implicit step, eqs. (9)-(13). Throws SimulationError if the state turns
+  /// non-finite; the particles then keep the last good state.
+  StepReport step();
+
+  /// Steps until time() >= end_time, calling on_step after each step (if given).
+  void advance_to(double end_time, const std::function<void(const StepReport&)>& on_step = {});
+
+  double time() const noexcept;
+  std::size_t step_count() const noexcept;
+  ParticleView<Dim> particles() const;
+  ParticleCounts counts() const;
+  const Scene<Dim>& scene() const noexcept;
+  const Options& options() const noexcept;
+  const LatticeConstants& constants() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+extern template class Simulation<2>;
+extern template class Simulation<3>;
+
+}  // namespace mps

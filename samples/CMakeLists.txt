@@ -1,0 +1,3 @@
+add_executable(mps_run runner/main.cpp runner/run_options.cpp)
+target_link_libraries(mps_run PRIVATE mps::mps)
+target_compile_options(mps_run PRIVATE -Wall -Wextra -Wpedantic)

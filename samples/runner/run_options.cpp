@@ -1,0 +1,76 @@
+/// @brief Parsing of the runner's command line.
+#include "run_options.hpp"
+
+#include <cstdlib>
+
+#include "mps/error.hpp"
+
+namespace mps::runner {
+namespace {
+
+double number(const std::string& flag, const std::string& text) {
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size()) {
+    throw InputError(flag, text, "is not a number");
+  }
+  return value;
+}
+
+}  // namespace
+
+std::string usage() {
+  return "usage: mps_run [options]\n"
+         "  --scene NAME            dam_break_2d (default) or dam_break_3d\n"
+         "  --resolution R          column width over particle spacing, L / l0 (default 20)\n"
+         "  --l0 METRES             particle spacing (L / l0 must be a whole number)\n"
+         "  --end-time SECONDS      simulated time (default: the scene's, 1 s)\n"
+         "  --output DIR            output folder (default out)\n"
+         "  --output-interval S     simulated seconds between VTK frames (default 0.02; 0: none)\n"
+         "  --threads N             worker threads (default: all)\n"
+         "  --dt-max S              largest time step\n"
+         "  --cfl C                 Courant number (0: fixed dt = dt-max)\n"
+         "  --quiet                 no progress line\n";
+}
+
+RunOptions parse_run_options(const std::vector<std::string>& arguments) {
+  RunOptions options;
+  for (std::size_t k = 0; k < arguments.size(); ++k) {
+    const std::string& flag = arguments[k];
+    auto value = [&]() -> const std::string& {
+      if (k + 1 >= arguments.size()) throw InputError(flag, "(missing)", "needs a value");
+      return arguments[++k];
+    };
+    if (flag == "--help" || flag == "-h") {
+      options.help = true;
+    } else if (flag == "--quiet") {
+      options.quiet = true;
+    } else if (flag == "--scene") {
+      options.scene = value();
+    } else if (flag == "--resolution") {
+      options.resolution = number(flag, value());
+    } else if (flag == "--l0") {
+      options.l0 = number(flag, value());
+    } else if (flag == "--end-time") {
+      options.end_time = number(flag, value());
+    } else if (flag == "--output") {
+      options.output = value();
+    } else if (flag == "--output-interval") {
+      options.output_interval = number(flag, value());
+    } else if (flag == "--threads") {
+      options.threads = static_cast<int>(number(flag, value()));
+    } else if (flag == "--dt-max") {
+      options.dt_max = number(flag, value());
+    } else if (flag == "--cfl") {
+      options.cfl = number(flag, value());
+    } else {
+      throw InputError("command line", flag, "unknown option (see --help)");
+    }
+  }
+  if (options.output_interval < 0) {
+    throw InputError("--output-interval", std::to_string(options.output_interval), "must not be negative");
+  }
+  return options;
+}
+
+}  // namespace mps::runner

@@ -1,0 +1,28 @@
+/// @brief Command-line options of the runner, parsed with errors that name the flag and value.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace mps::runner {
+
+struct RunOptions {
+  std::string scene = "dam_break_2d";
+  double resolution = 20.0;      ///< L / l0 of the dam break
+  double l0 = 0.0;               ///< if > 0, overrides resolution (L / l0 must be whole)
+  double end_time = -1.0;        ///< < 0: the scene's own end time
+  double output_interval = 0.02; ///< simulated seconds between frames (0: no VTK frames)
+  std::string output = "out";
+  int threads = 0;
+  double dt_max = 0.0;           ///< > 0 overrides the default
+  double cfl = -1.0;             ///< >= 0 overrides the default
+  bool quiet = false;
+  bool help = false;
+};
+
+/// Throws mps::InputError naming the flag and its value.
+RunOptions parse_run_options(const std::vector<std::string>& arguments);
+
+std::string usage();
+
+}  // namespace mps::runner
