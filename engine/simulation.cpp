@@ -11,6 +11,7 @@
 
 #include "mps/error.hpp"
 #include "neighbors/cell_list.hpp"
+#include "neighbors/neighbor_list.hpp"
 #include "operators/lattice_constants.hpp"
 #include "parallel/parallel.hpp"
 #include "scene/particle_builder.hpp"
@@ -68,7 +69,7 @@ struct Simulation<Dim>::Impl {
   }
 
   StepContext<Dim> context() {
-    return StepContext<Dim>{particles, cells,         options,   scene.fluid,
+    return StepContext<Dim>{particles,     neighbors, options, scene.fluid,
                             scene.gravity, constants, scene.l0};
   }
 
@@ -84,8 +85,12 @@ struct Simulation<Dim>::Impl {
     if (options.resort_interval > 0 && (builds - 1) % options.resort_interval == 0) {
       particles.columns().permute(cells.order());
       cells.adopt_own_order();
+      for (int d = 0; d < Dim; ++d) x[d] = std::as_const(particles).position(d);
       report.resorted = true;
     }
+    const auto kind = std::as_const(particles).kind();
+    neighbors.build(cells, x, cell_size,
+                    [&](std::size_t i) { return kind[i] != ParticleKind::dummy; });
   }
 
   /// The first non-finite fluid value, described; empty if all are finite.
@@ -156,6 +161,7 @@ struct Simulation<Dim>::Impl {
   ColumnRegistry saved;
   CellGrid<Dim> grid;
   CellList<Dim> cells;
+  NeighborList<Dim> neighbors;
   Real cell_size = 0;
   Real displacement_since_build = 0;
   std::size_t builds = 0;

@@ -1,1 +1,23 @@
+find_package(Catch2 2 REQUIRED)
+include(${Catch2_DIR}/Catch.cmake)
 
+# One Catch2 program; every file below adds its test cases. Test cases tagged [validation] are
+# the slow runs against published data: CTest labels them "validation", the rest "unit".
+add_executable(mps_tests
+  test_column_registry.cpp
+  test_cell_list.cpp
+  test_operators.cpp
+  test_pcg.cpp
+  test_scene.cpp
+  test_probes.cpp
+  test_vtk.cpp
+  test_dam_break.cpp)
+target_link_libraries(mps_tests PRIVATE mps::mps mps::engine_internals Catch2::Catch2WithMain Eigen3::Eigen)
+target_compile_options(mps_tests PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(mps_tests PRIVATE
+  MPS_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+catch_discover_tests(mps_tests TEST_SPEC "~[validation]" TEST_PREFIX "unit: "
+  PROPERTIES LABELS unit)
+catch_discover_tests(mps_tests TEST_SPEC "[validation]" TEST_PREFIX "validation: "
+  PROPERTIES LABELS validation TIMEOUT 1800)

@@ -1,5 +1,6 @@
 /// @brief The particle interaction models of the seed at one particle: number density eq. (4),
-/// gradient eq. (6), Laplacian eq. (7). Each takes a predicate choosing which neighbours count.
+/// gradient eq. (6), Laplacian eq. (7). Each takes a neighbour source (CellList or NeighborList:
+/// anything with for_each_neighbor) and a predicate choosing which neighbours count.
 #pragma once
 
 #include <algorithm>
@@ -11,8 +12,8 @@
 namespace mps {
 
 /// n_i = sum_{j != i} w(|r_j - r_i|), eq. (4), over neighbours with counts(j).
-template <int Dim, class Counts>
-Real number_density_at(const CellList<Dim>& cells, const PositionColumns<Dim>& x, std::size_t i,
+template <int Dim, class Neighbors, class Counts>
+Real number_density_at(const Neighbors& cells, const PositionColumns<Dim>& x, std::size_t i,
                        Real re, const Counts& counts) {
   Real n = 0;
   cells.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
@@ -23,8 +24,8 @@ Real number_density_at(const CellList<Dim>& cells, const PositionColumns<Dim>& x
 
 /// <lap phi>_i = 2d / (lambda n0) sum (phi_j - phi_i) w, eq. (7), over neighbours with
 /// counts(j).
-template <int Dim, class Counts>
-Real laplacian_at(const CellList<Dim>& cells, const PositionColumns<Dim>& x, std::size_t i,
+template <int Dim, class Neighbors, class Counts>
+Real laplacian_at(const Neighbors& cells, const PositionColumns<Dim>& x, std::size_t i,
                   std::span<const Real> phi, Real re, Real lambda, Real n0, const Counts& counts) {
   Real sum = 0;
   cells.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
@@ -38,8 +39,8 @@ Real laplacian_at(const CellList<Dim>& cells, const PositionColumns<Dim>& x, std
 /// of phi_i is standard MPS practice (Koshizuka & Oka 1996): every pair then pushes the
 /// particles apart, which stabilises the method against clustering. On a symmetric
 /// neighbourhood both forms agree. The seed divides by n_i; we use n0 as the textbook does.
-template <int Dim, class Counts>
-Vec<Dim> gradient_at(const CellList<Dim>& cells, const PositionColumns<Dim>& x, std::size_t i,
+template <int Dim, class Neighbors, class Counts>
+Vec<Dim> gradient_at(const Neighbors& cells, const PositionColumns<Dim>& x, std::size_t i,
                      std::span<const Real> phi, Real re, Real n0, const Counts& counts) {
   Real phi_min = phi[i];
   cells.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real, const Vec<Dim>&) {

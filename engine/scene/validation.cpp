@@ -10,6 +10,15 @@
 namespace mps {
 namespace {
 
+/// "name[index]" (built by appending: GCC 12 warns falsely (-Wrestrict) on literal + string).
+std::string indexed(std::string name, std::size_t index) {
+  name += '[';
+  name += std::to_string(index);
+  name += ']';
+  return name;
+}
+
+
 std::string text(double value) {
   std::ostringstream out;
   out.precision(17);
@@ -33,12 +42,11 @@ void non_negative(const std::string& field, double value) {
 }
 
 template <int Dim>
-void well_formed(const std::string& field, const Box<Dim>& box) {
+void well_formed_box(const std::string& field, const Box<Dim>& box) {
   for (int d = 0; d < Dim; ++d) {
-    const std::string axis = "[" + std::to_string(d) + "]";
-    finite(field + ".lo" + axis, box.lo[d]);
-    finite(field + ".hi" + axis, box.hi[d]);
-    require(box.hi[d] > box.lo[d], field + ".hi" + axis, box.hi[d], "must exceed lo");
+    finite(indexed(field + ".lo", d), box.lo[d]);
+    finite(indexed(field + ".hi", d), box.hi[d]);
+    require(box.hi[d] > box.lo[d], indexed(field + ".hi", d), box.hi[d], "must exceed lo");
   }
 }
 
@@ -49,24 +57,25 @@ void validate(const Scene<Dim>& scene, const Options& options) {
   positive("scene.l0", scene.l0);
   positive("scene.fluid.density", scene.fluid.density);
   non_negative("scene.fluid.viscosity", scene.fluid.viscosity);
-  for (int d = 0; d < Dim; ++d) finite("scene.gravity[" + std::to_string(d) + "]", scene.gravity[d]);
+  for (int d = 0; d < Dim; ++d) finite(indexed("scene.gravity", d), scene.gravity[d]);
   non_negative("scene.end_time", scene.end_time);
-  well_formed<Dim>("scene.tank", scene.tank);
+  well_formed_box<Dim>("scene.tank", scene.tank);
   for (std::size_t b = 0; b < scene.obstacles.size(); ++b) {
-    well_formed<Dim>("scene.obstacles[" + std::to_string(b) + "]", scene.obstacles[b]);
+    well_formed_box<Dim>(indexed("scene.obstacles", b), scene.obstacles[b]);
   }
   if (scene.fluid_blocks.empty()) {
     throw InputError("scene.fluid_blocks", "[]", "a scene needs at least one fluid block");
   }
   for (std::size_t b = 0; b < scene.fluid_blocks.size(); ++b) {
-    const std::string field = "scene.fluid_blocks[" + std::to_string(b) + "]";
-    well_formed<Dim>(field, scene.fluid_blocks[b]);
+    const std::string field = indexed("scene.fluid_blocks", b);
+    well_formed_box<Dim>(field, scene.fluid_blocks[b]);
     for (int d = 0; d < Dim; ++d) {
-      const std::string axis = "[" + std::to_string(d) + "]";
-      require(scene.fluid_blocks[b].lo[d] >= scene.tank.lo[d] - 1e-9 * scene.l0, field + ".lo" + axis,
-              scene.fluid_blocks[b].lo[d], "fluid block lies outside the tank");
-      require(scene.fluid_blocks[b].hi[d] <= scene.tank.hi[d] + 1e-9 * scene.l0, field + ".hi" + axis,
-              scene.fluid_blocks[b].hi[d], "fluid block lies outside the tank");
+      require(scene.fluid_blocks[b].lo[d] >= scene.tank.lo[d] - 1e-9 * scene.l0,
+              indexed(field + ".lo", d), scene.fluid_blocks[b].lo[d],
+              "fluid block lies outside the tank");
+      require(scene.fluid_blocks[b].hi[d] <= scene.tank.hi[d] + 1e-9 * scene.l0,
+              indexed(field + ".hi", d), scene.fluid_blocks[b].hi[d],
+              "fluid block lies outside the tank");
     }
   }
   require(std::isfinite(options.re_number_density) && options.re_number_density > 1,

@@ -72,7 +72,7 @@ Real explicit_forces_and_move(const StepContext<Dim>& context, Real dt) {
     if (!is_fluid(kind[i])) return;
     for (int d = 0; d < Dim; ++d) {
       const Real viscous =
-          nu > 0 ? nu * laplacian_at<Dim>(context.cells, x, i, std::as_const(store).velocity(d), re,
+          nu > 0 ? nu * laplacian_at<Dim>(context.neighbors, x, i, std::as_const(store).velocity(d), re,
                                           constants.lambda, constants.n0_laplacian,
                                           [](std::uint32_t) { return true; })
                  : Real(0);
@@ -111,7 +111,7 @@ CollisionResult collide(const StepContext<Dim>& context, Real dt) {
   std::vector<std::uint32_t> pairs(n, 0);
   parallel::for_each_index(n, [&](std::size_t i) {
     if (!is_fluid(kind[i])) return;
-    context.cells.for_each_neighbor(x, i, distance, [&](std::uint32_t j, Real r2,
+    context.neighbors.for_each_neighbor(x, i, distance, [&](std::uint32_t j, Real r2,
                                                         const Vec<Dim>& delta) {
       if (is_dummy(kind[j]) || r2 <= 0) return;
       Real approach = 0;  // (v_i - v_j) . (r_j - r_i) > 0 when closing in
@@ -148,7 +148,7 @@ void compute_number_density(const StepContext<Dim>& context) {
   const Real re = context.re_number_density();
   parallel::for_each_index(store.size(), [&](std::size_t i) {
     number_density[i] = is_dummy(kind[i]) ? Real(0)
-                                          : number_density_at<Dim>(context.cells, x, i, re,
+                                          : number_density_at<Dim>(context.neighbors, x, i, re,
                                                                    [](std::uint32_t) { return true; });
   });
 }
@@ -202,7 +202,7 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
     // Diagonal: every fluid or wall neighbour, unknown or free surface (P = 0 moves nothing to
     // the right-hand side); dummies carry no pressure.
     Real weights = 0;
-    context.cells.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
+    context.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
       if (!is_dummy(kind[j])) weights += kernel_weight_squared(r2, re);
     });
     diagonal[i] = coefficient * weights + compressibility;
@@ -210,11 +210,18 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
     source[i] = context.options.relaxation * rho / (dt * dt) * (number_density[i] - n0) / n0;
     solution[i] = context.options.solver.warm_start ? pressure[i] : Real(0);
   });
-  const PressureOperator<Dim> A(context.cells, x, is_unknown, diagonal, re, coefficient);
   const JacobiPreconditioner M(diagonal);
   PressureSolveResult result;
-  result.solver = conjugate_gradient(A, M, std::span<const Real>(source), std::span<Real>(solution),
-                                     context.options.solver);
+  if (context.options.solver.cache_weights) {
+    const CachedPressureOperator<Dim> A(context.neighbors, x, is_unknown, diagonal, re, coefficient);
+    result.solver = conjugate_gradient(A, M, std::span<const Real>(source),
+                                       std::span<Real>(solution), context.options.solver);
+  } else {
+    const PressureOperator<Dim, NeighborList<Dim>> A(context.neighbors, x, is_unknown, diagonal, re,
+                                                     coefficient);
+    result.solver = conjugate_gradient(A, M, std::span<const Real>(source),
+                                       std::span<Real>(solution), context.options.solver);
+  }
   const bool clamp = context.options.clamp_negative_pressure;
   parallel::for_each_index(n, [&](std::size_t i) {
     pressure[i] = is_unknown[i] ? (clamp ? std::max(solution[i], Real(0)) : solution[i]) : Real(0);
@@ -237,7 +244,7 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
   parallel::for_each_index(n, [&](std::size_t i) {
     if (!is_fluid(kind[i])) return;
     const Vec<Dim> gradient =
-        gradient_at<Dim>(context.cells, x, i, pressure, re, context.constants.n0_number_density,
+        gradient_at<Dim>(context.neighbors, x, i, pressure, re, context.constants.n0_number_density,
                          [&](std::uint32_t j) { return !is_dummy(kind[j]); });
     for (int d = 0; d < Dim; ++d) velocity_change[d][i] = -dt / rho * gradient[d];
   });

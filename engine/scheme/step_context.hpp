@@ -6,7 +6,7 @@
 #include "mps/options.hpp"
 #include "mps/scene.hpp"
 #include "mps/simulation.hpp"
-#include "neighbors/cell_list.hpp"
+#include "neighbors/neighbor_list.hpp"
 #include "storage/particle_store.hpp"
 
 namespace mps {
@@ -15,7 +15,8 @@ namespace mps {
 template <int Dim>
 struct StepContext {
   ParticleStore<Dim>& particles;
-  const CellList<Dim>& cells;
+  /// Neighbour lists gathered at r* (radius: the largest effective radius plus the skin).
+  const NeighborList<Dim>& neighbors;
   const Options& options;
   const Material& fluid;
   const Vec<Dim>& gravity;

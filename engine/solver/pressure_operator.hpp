@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "neighbors/cell_list.hpp"
 #include "operators/kernel.hpp"
@@ -14,10 +15,10 @@ namespace mps {
 /// a = 2d / (lambda n0) (eq. (7) negated) and diag_i = a sum_{j fluid or wall} w_ij + c.
 /// Free-surface neighbours (P = 0) appear only in the diagonal: their columns are gone, so A
 /// is symmetric (w_ij = w_ji) and, with c > 0 or one free-surface neighbour, positive definite.
-template <int Dim>
+template <int Dim, class Neighbors = CellList<Dim>>
 class PressureOperator {
  public:
-  PressureOperator(const CellList<Dim>& cells, const PositionColumns<Dim>& positions,
+  PressureOperator(const Neighbors& cells, const PositionColumns<Dim>& positions,
                    std::span<const std::uint8_t> is_unknown, std::span<const Real> diagonal,
                    Real re, Real coefficient)
       : cells_(cells),
@@ -45,12 +46,71 @@ class PressureOperator {
   }
 
  private:
-  const CellList<Dim>& cells_;
+  const Neighbors& cells_;
   PositionColumns<Dim> positions_;
   std::span<const std::uint8_t> is_unknown_;
   std::span<const Real> diagonal_;
   Real re_;
   Real coefficient_;
+};
+
+/// The same operator with the off-diagonal weights a w_ij of the unknown neighbours gathered
+/// once per solve into rows aligned with the neighbour list: each product is then a gather and
+/// a multiply-add per pair instead of a distance, a square root and a division. Positions do
+/// not move during a solve, so both operators give the same products (to rounding).
+template <int Dim>
+class CachedPressureOperator {
+ public:
+  template <class Neighbors>
+  CachedPressureOperator(const Neighbors& neighbors, const PositionColumns<Dim>& positions,
+                         std::span<const std::uint8_t> is_unknown, std::span<const Real> diagonal,
+                         Real re, Real coefficient)
+      : is_unknown_(is_unknown), diagonal_(diagonal) {
+    const std::size_t n = is_unknown.size();
+    offsets_.assign(n + 1, 0);
+    parallel::for_each_index(n, [&](std::size_t i) {
+      if (!is_unknown[i]) return;
+      std::size_t count = 0;
+      neighbors.for_each_neighbor(positions, i, re, [&](std::uint32_t j, Real, const Vec<Dim>&) {
+        count += is_unknown[j];
+      });
+      offsets_[i + 1] = count;
+    });
+    for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
+    columns_.resize(offsets_[n]);
+    weights_.resize(offsets_[n]);
+    parallel::for_each_index(n, [&](std::size_t i) {
+      if (!is_unknown[i]) return;
+      std::size_t k = offsets_[i];
+      neighbors.for_each_neighbor(positions, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
+        if (!is_unknown[j]) return;
+        columns_[k] = j;
+        weights_[k] = coefficient * kernel_weight_squared(r2, re);
+        ++k;
+      });
+    });
+  }
+
+  std::size_t size() const noexcept { return is_unknown_.size(); }
+  std::span<const Real> diagonal() const noexcept { return diagonal_; }
+  std::size_t pair_count() const noexcept { return columns_.size(); }
+
+  void apply(std::span<const Real> x, std::span<Real> y) const {
+    parallel::for_each_index(size(), [&](std::size_t i) {
+      Real off_diagonal = 0;
+      for (std::size_t k = offsets_[i], end = offsets_[i + 1]; k < end; ++k) {
+        off_diagonal += weights_[k] * x[columns_[k]];
+      }
+      y[i] = is_unknown_[i] ? diagonal_[i] * x[i] - off_diagonal : Real(0);
+    });
+  }
+
+ private:
+  std::span<const std::uint8_t> is_unknown_;
+  std::span<const Real> diagonal_;
+  std::vector<std::size_t> offsets_;
+  std::vector<std::uint32_t> columns_;
+  std::vector<Real> weights_;
 };
 
 }  // namespace mps

@@ -13,6 +13,9 @@ struct SolverOptions {
   int max_iterations = 2000;
   /// Start CG from the previous step's pressure instead of zero.
   bool warm_start = true;
+  /// Gather the Laplacian weights a w_ij once per solve (true), or recompute them from the
+  /// positions in every operator product (false: the strictly matrix-free form).
+  bool cache_weights = true;
 };
 
 /// How the time step is chosen.

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Set-up on a fresh Debian machine: installs what is missing, configures, builds, then
+#   scripts/setup.sh run [runner options]   runs the default scene (2D dam break) into out/
+#   scripts/setup.sh test [ctest options]   runs the whole test suite (unit + validation)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+mode=${1:-}
+case "$mode" in
+  run | test) shift ;;
+  *) echo "usage: scripts/setup.sh run|test [options]" >&2; exit 2 ;;
+esac
+
+packages=(cmake g++ make libtbb-dev libeigen3-dev libxsimd-dev catch2 libbenchmark-dev)
+missing=()
+for package in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" ||
+    missing+=("$package")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo=sudo
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+build=${MPS_BUILD_DIR:-build}
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build" -j"$(nproc)"
+
+if [ "$mode" = run ]; then
+  exec "$build/samples/mps_run" --output out/dam_break_2d "$@"
+else
+  cd "$build"
+  exec ctest --output-on-failure "$@"
+fi
