@@ -3,6 +3,7 @@
 #include "mps/simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <optional>
 #include <sstream>
@@ -43,6 +44,20 @@ ParticleCounts count_by_kind(const ParticleView<Dim>& particles) {
   }
   return counts;
 }
+
+/// Seconds since the last lap.
+class StageTimer {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double seconds = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return seconds;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
 
 template <int Dim>
 struct Simulation<Dim>::Impl {
@@ -115,31 +130,43 @@ struct Simulation<Dim>::Impl {
 
   StepReport step() {
     StepReport report;
+    auto& seconds = report.seconds;
+    StageTimer timer;
     saved.copy_values_from(particles.columns());
+    seconds.checks += timer.lap();
     arena.execute([&] {
       // The list built at r* of the previous step serves eq. (9) too, unless the correction
       // and collision moved particles by more than half the skin since.
       if (builds == 0 || 2 * displacement_since_build > options.neighbor_skin * scene.l0) {
         rebuild_cells(report);
       }
+      seconds.neighbors += timer.lap();
       const auto ctx = context();
       const TimeStepChoice choice = choose_time_step(ctx);
       report.dt = choice.dt;
       report.dt_limit = choice.limit;
       report.max_speed = choice.max_speed;
       explicit_forces_and_move(ctx, choice.dt);  // eqs. (9)-(10)
-      rebuild_cells(report);                     // neighbours at r*
+      seconds.explicit_forces += timer.lap();
+      rebuild_cells(report);  // neighbours at r*
+      seconds.neighbors += timer.lap();
       const CollisionResult collision = collide(ctx, choice.dt);
       report.collisions = collision.pairs;
+      seconds.collision += timer.lap();
       compute_number_density(ctx);  // n*, eq. (4)
       report.free_surface_particles = set_pressure_conditions(ctx);
+      seconds.number_density += timer.lap();
       const PressureSolveResult pressure = solve_pressure(ctx, choice.dt);  // eq. (13)
       report.solver = pressure.solver;
       report.pressure_unknowns = pressure.unknowns;
+      seconds.pressure_solve += timer.lap();
       const Real correction = correct_with_pressure_gradient(ctx, choice.dt);  // eq. (12)
       displacement_since_build = collision.max_displacement + correction;
+      seconds.correction += timer.lap();
     });
-    if (auto problem = find_non_finite()) {
+    const auto problem = find_non_finite();
+    seconds.checks += timer.lap();
+    if (problem) {
       particles.columns().copy_values_from(saved);
       builds = 0;  // the cell list describes the discarded state
       std::ostringstream out;

@@ -94,6 +94,14 @@ class CachedPressureOperator {
   std::size_t size() const noexcept { return is_unknown_.size(); }
   std::span<const Real> diagonal() const noexcept { return diagonal_; }
   std::size_t pair_count() const noexcept { return columns_.size(); }
+  /// Row i of the off-diagonal part: A_ij = -weights[k] for j = columns[k] (unknown i only).
+  std::span<const std::uint32_t> row_columns(std::size_t i) const {
+    return {columns_.data() + offsets_[i], columns_.data() + offsets_[i + 1]};
+  }
+  std::span<const Real> row_weights(std::size_t i) const {
+    return {weights_.data() + offsets_[i], weights_.data() + offsets_[i + 1]};
+  }
+  std::span<const std::uint8_t> is_unknown() const noexcept { return is_unknown_; }
 
   void apply(std::span<const Real> x, std::span<Real> y) const {
     parallel::for_each_index(size(), [&](std::size_t i) {
