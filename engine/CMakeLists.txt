@@ -3,10 +3,14 @@ add_library(mps
   neighbors/cell_list.cpp
   operators/lattice_constants.cpp
   scheme/stages.cpp
+  scheme/free_surface.cpp
+  scheme/pressure_solve.cpp
+  scheme/pressure_gradient.cpp
   scene/validation.cpp
   scene/particle_builder.cpp
   scene/builtin_scenes.cpp
   probes/front_probes.cpp
+  probes/field_probes.cpp
   io/vtk_writer.cpp
   simulation.cpp)
 add_library(mps::mps ALIAS mps)

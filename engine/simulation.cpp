@@ -104,8 +104,11 @@ struct Simulation<Dim>::Impl {
       report.resorted = true;
     }
     const auto kind = std::as_const(particles).kind();
-    neighbors.build(cells, x, cell_size,
-                    [&](std::size_t i) { return kind[i] != ParticleKind::dummy; });
+    // Dummies need lists only when they take a pressure from their wall neighbours.
+    const bool dummies_need_lists = options.scheme.dummy_pressure;
+    neighbors.build(cells, x, cell_size, [&](std::size_t i) {
+      return dummies_need_lists || kind[i] != ParticleKind::dummy;
+    });
   }
 
   /// The first non-finite fluid value, described; empty if all are finite.

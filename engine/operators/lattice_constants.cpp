@@ -9,9 +9,9 @@
 namespace mps {
 namespace {
 
-/// Calls f(r) for the distance of every lattice point k != 0 with |k| l0 < re.
+/// Calls f(r, k) for the distance of every lattice point k != 0 with |k| l0 < re.
 template <int Dim, class F>
-void for_each_lattice_distance(Real l0, Real re, const F& f) {
+void for_each_lattice_point(Real l0, Real re, const F& f) {
   const int reach = static_cast<int>(std::ceil(re / l0)) + 1;
   std::array<int, Dim> k;
   k.fill(-reach);
@@ -23,7 +23,7 @@ void for_each_lattice_distance(Real l0, Real re, const F& f) {
       origin = origin && k[d] == 0;
     }
     const Real r = std::sqrt(r2) * l0;
-    if (!origin && r < re) f(r);
+    if (!origin && r < re) f(r, k);
     int d = 0;
     for (; d < Dim; ++d) {
       if (++k[d] <= reach) break;
@@ -31,6 +31,11 @@ void for_each_lattice_distance(Real l0, Real re, const F& f) {
     }
     if (d == Dim) break;
   }
+}
+
+template <int Dim, class F>
+void for_each_lattice_distance(Real l0, Real re, const F& f) {
+  for_each_lattice_point<Dim>(l0, re, [&](Real r, const std::array<int, Dim>&) { f(r); });
 }
 
 }  // namespace
@@ -60,6 +65,14 @@ LatticeConstants lattice_constants(Real l0, Real re_number_density, Real re_lapl
   constants.n0_number_density = lattice_number_density<Dim>(l0, re_number_density);
   constants.n0_laplacian = lattice_number_density<Dim>(l0, re_laplacian);
   constants.lambda = lattice_lambda<Dim>(l0, re_laplacian);
+  for_each_lattice_distance<Dim>(l0, re_number_density, [&](Real) { constants.neighbor_count += 1; });
+  // A particle on a flat free surface: neighbours only at or below its own height (the last
+  // axis points up); by symmetry the asymmetry vector points straight up.
+  Real upward = 0;
+  for_each_lattice_point<Dim>(l0, re_number_density, [&](Real r, const std::array<int, Dim>& k) {
+    if (k[Dim - 1] <= 0) upward += -Real(k[Dim - 1]) * l0 / r * kernel_weight(r, re_number_density);
+  });
+  constants.surface_asymmetry = upward / constants.n0_number_density;
   return constants;
 }
 

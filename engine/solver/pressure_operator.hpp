@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "neighbors/cell_list.hpp"
@@ -15,18 +16,32 @@ namespace mps {
 /// a = 2d / (lambda n0) (eq. (7) negated) and diag_i = a sum_{j fluid or wall} w_ij + c.
 /// Free-surface neighbours (P = 0) appear only in the diagonal: their columns are gone, so A
 /// is symmetric (w_ij = w_ji) and, with c > 0 or one free-surface neighbour, positive definite.
-template <int Dim, class Neighbors = CellList<Dim>>
+/// The weights a w_ij are those of eq. (7) by default; any symmetric pair weight c(r^2) can
+/// replace them (PairWeight, e.g. LaplacianPairWeight): then A_ij = -c(r_ij^2).
+template <int Dim, class Neighbors = CellList<Dim>, class PairWeight = void>
 class PressureOperator {
  public:
   PressureOperator(const Neighbors& cells, const PositionColumns<Dim>& positions,
                    std::span<const std::uint8_t> is_unknown, std::span<const Real> diagonal,
                    Real re, Real coefficient)
+    requires std::is_void_v<PairWeight>
       : cells_(cells),
         positions_(positions),
         is_unknown_(is_unknown),
         diagonal_(diagonal),
         re_(re),
         coefficient_(coefficient) {}
+  PressureOperator(const Neighbors& cells, const PositionColumns<Dim>& positions,
+                   std::span<const std::uint8_t> is_unknown, std::span<const Real> diagonal,
+                   Real re, const PairWeight& weight)
+    requires(!std::is_void_v<PairWeight>)
+      : cells_(cells),
+        positions_(positions),
+        is_unknown_(is_unknown),
+        diagonal_(diagonal),
+        re_(re),
+        coefficient_(1),
+        weight_(weight) {}
 
   std::size_t size() const noexcept { return is_unknown_.size(); }
   std::span<const Real> diagonal() const noexcept { return diagonal_; }
@@ -39,19 +54,28 @@ class PressureOperator {
       }
       Real off_diagonal = 0;
       cells_.for_each_neighbor(positions_, i, re_, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
-        if (is_unknown_[j]) off_diagonal += kernel_weight_squared(r2, re_) * x[j];
+        if (is_unknown_[j]) off_diagonal += pair_weight(r2) * x[j];
       });
       y[i] = diagonal_[i] * x[i] - coefficient_ * off_diagonal;
     });
   }
 
  private:
+  Real pair_weight(Real r2) const {
+    if constexpr (std::is_void_v<PairWeight>) {
+      return kernel_weight_squared(r2, re_);
+    } else {
+      return weight_(r2);
+    }
+  }
+  struct NoWeight {};
   const Neighbors& cells_;
   PositionColumns<Dim> positions_;
   std::span<const std::uint8_t> is_unknown_;
   std::span<const Real> diagonal_;
   Real re_;
   Real coefficient_;
+  [[no_unique_address]] std::conditional_t<std::is_void_v<PairWeight>, NoWeight, PairWeight> weight_{};
 };
 
 /// The same operator with the off-diagonal weights a w_ij of the unknown neighbours gathered
@@ -61,10 +85,20 @@ class PressureOperator {
 template <int Dim>
 class CachedPressureOperator {
  public:
+  /// Weights a w_ij of eq. (7), a = coefficient.
   template <class Neighbors>
   CachedPressureOperator(const Neighbors& neighbors, const PositionColumns<Dim>& positions,
                          std::span<const std::uint8_t> is_unknown, std::span<const Real> diagonal,
                          Real re, Real coefficient)
+      : CachedPressureOperator(neighbors, positions, is_unknown, diagonal, re,
+                               [=](Real r2) { return coefficient * kernel_weight_squared(r2, re); }) {}
+
+  /// Weights c(r_ij^2) of any symmetric pair weight (e.g. LaplacianPairWeight).
+  template <class Neighbors, class PairWeight>
+    requires std::is_invocable_r_v<Real, PairWeight, Real>
+  CachedPressureOperator(const Neighbors& neighbors, const PositionColumns<Dim>& positions,
+                         std::span<const std::uint8_t> is_unknown, std::span<const Real> diagonal,
+                         Real re, const PairWeight& weight)
       : is_unknown_(is_unknown), diagonal_(diagonal) {
     const std::size_t n = is_unknown.size();
     offsets_.assign(n + 1, 0);
@@ -85,7 +119,7 @@ class CachedPressureOperator {
       neighbors.for_each_neighbor(positions, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
         if (!is_unknown[j]) return;
         columns_[k] = j;
-        weights_[k] = coefficient * kernel_weight_squared(r2, re);
+        weights_[k] = weight(r2);
         ++k;
       });
     });

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "mps/error.hpp"
+#include "mps/field_probes.hpp"
 #include "mps/options.hpp"
 #include "mps/particles.hpp"
 #include "mps/probes.hpp"

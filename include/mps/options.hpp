@@ -28,6 +28,71 @@ struct TimeStepOptions {
   double viscous_number = 0.2;
 };
 
+/// Source term of the pressure Poisson equation (13).
+enum class SourceTerm {
+  /// Seed eq. (13): gamma rho / dt^2 (n0 - n*) / n0 (Koshizuka & Oka 1996).
+  number_density,
+  /// rho / dt div u* + gamma_mixed rho / dt^2 (n0 - n*) / n0 (Tanaka & Masunaga 2010;
+  /// Lee et al. 2011): the divergence keeps the pressure smooth, the small density term keeps
+  /// the volume from drifting.
+  mixed,
+  /// Higher-order source -rho / (n0 dt) Dn/Dt (Khayyer & Gotoh 2009) with the error-compensating
+  /// terms of Khayyer & Gotoh 2011 (ECS), whose coefficients follow the density error.
+  higher_order
+};
+
+/// Laplacian model of the pressure Poisson equation (the viscous term keeps eq. (7)).
+enum class LaplacianModel {
+  /// Seed eq. (7) with lambda from eq. (8).
+  standard,
+  /// Khayyer & Gotoh 2010 (2D; the 3D form of Khayyer & Gotoh 2012):
+  /// <lap phi>_i = 1/n0 sum (phi_j - phi_i) (w'' + (d - 3) w' / r) = 1/n0 sum (phi_j - phi_i) (5 - d) re / r^3.
+  higher_order
+};
+
+/// Pressure-gradient model of the correction step (12).
+enum class GradientModel {
+  /// Seed eq. (6) with the neighbourhood minimum subtracted (Koshizuka & Oka 1996).
+  minimum_pressure,
+  /// Antisymmetric, momentum-conserving CMPS form (Khayyer & Gotoh 2008):
+  /// d/n0 sum ((P_i + P_j) - (Pmin_i + Pmin_j)) r_ij / r^2 w.
+  cmps
+};
+
+/// Free-surface detection.
+enum class SurfaceDetection {
+  /// n* < beta n0 alone (seed section 4).
+  number_density,
+  /// n* < beta n0 and fewer than neighbor_count_ratio N0 neighbours within re
+  /// (the count criterion of Tanaka & Masunaga 2010, beta_N = 0.85).
+  neighbor_count,
+  /// The neighbour-count test, and also a one-sided particle distribution: the asymmetry
+  /// |sum (r_i - r_j) / r w| / n0 (Khayyer, Gotoh & Shao 2009) at least asymmetry_ratio of
+  /// its value on a flat free surface of the lattice.
+  distribution
+};
+
+/// Scheme choices; each has its formula and citation in docs/schemes.md.
+struct SchemeOptions {
+  SourceTerm source = SourceTerm::number_density;
+  /// Weight of the density-deviation part of the mixed source term (Tanaka & Masunaga 2010
+  /// recommend 0.01 to 0.05).
+  double mixed_density_weight = 0.01;
+  LaplacianModel laplacian = LaplacianModel::standard;
+  GradientModel gradient = GradientModel::minimum_pressure;
+  /// Multiply the gradient by the corrective matrix C_i = (d/n0 sum w r_ij r_ij^T / r^2)^-1
+  /// (Randles & Libersky 1996; Khayyer & Gotoh 2011), which makes it exact for linear fields
+  /// on any particle distribution.
+  bool gradient_correction = false;
+  /// Give dummy particles the pressure of their wall neighbours extrapolated hydrostatically,
+  /// P_d = mean_j (P_j + rho g . (r_d - r_j)), and let them complete the support of the
+  /// pressure gradient next to walls. Off: dummies count in number density only (seed).
+  bool dummy_pressure = false;
+  SurfaceDetection surface = SurfaceDetection::number_density;
+  double neighbor_count_ratio = 0.85;
+  double asymmetry_ratio = 0.2;
+};
+
 /// Everything numerical about the step. Ratios are in units of the particle spacing l0.
 struct Options {
   /// Effective radius of number density eq. (4) and gradient eq. (6): seed section 2.2.
@@ -60,6 +125,7 @@ struct Options {
   int threads = 0;
   SolverOptions solver;
   TimeStepOptions time_step;
+  SchemeOptions scheme;
 };
 
 }  // namespace mps

@@ -49,7 +49,21 @@ struct DamBreakParameters {
 template <int Dim>
 Scene<Dim> dam_break_scene(const DamBreakParameters& parameters = {});
 
-/// Names of the built-in scenes ("dam_break_2d", "dam_break_3d").
+/// Water at rest in a tank: depth H resolved by `resolution` particles, tank `width_ratio` H
+/// wide (and deep in 3D) and `height_ratio` H high. The hydrostatic bottom pressure is rho g H.
+struct HydrostaticParameters {
+  double depth = 0.5;          ///< H [m]
+  double resolution = 20.0;    ///< H / l0
+  double width_ratio = 2.0;    ///< tank width / H
+  double height_ratio = 1.5;   ///< tank height / H
+  double end_time = 5.0;       ///< [s]
+};
+
+template <int Dim>
+Scene<Dim> hydrostatic_scene(const HydrostaticParameters& parameters = {});
+
+/// Names of the built-in scenes ("dam_break_2d", "dam_break_3d", "hydrostatic_2d",
+/// "hydrostatic_3d").
 std::vector<std::string> builtin_scene_names();
 
 }  // namespace mps

@@ -16,6 +16,9 @@ struct LatticeConstants {
   double n0_number_density = 0.0;  ///< n0 with re = re_number_density, eq. (4)
   double n0_laplacian = 0.0;       ///< n0 with re = re_laplacian (used in eq. (7))
   double lambda = 0.0;             ///< eq. (8) by discrete sums, re = re_laplacian
+  double neighbor_count = 0.0;     ///< N0: lattice neighbours within re_number_density
+  /// |1/n0 sum (r_i - r_j) / r w| of a particle on a flat free surface of the lattice.
+  double surface_asymmetry = 0.0;
 };
 
 /// An MPS simulation in Dim = 2 or 3 dimensions. Owns all its state: several simulations can

@@ -10,43 +10,80 @@
 
 #include "mps/mps.hpp"
 #include "run_options.hpp"
+#include "scheme_flags.hpp"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
+/// What the runner measures for each kind of scene.
+enum class SceneKind { dam_break, hydrostatic };
+
 template <int Dim>
-int run(const mps::runner::RunOptions& run_options) {
-  mps::DamBreakParameters parameters;
-  parameters.resolution = run_options.l0 > 0 ? parameters.column_width / run_options.l0
-                                             : run_options.resolution;
-  if (run_options.l0 > 0) parameters.resolution = std::round(parameters.resolution * 1e6) / 1e6;
-  const auto scene = mps::dam_break_scene<Dim>(parameters);
+mps::Scene<Dim> make_scene(SceneKind kind, const mps::runner::RunOptions& run_options,
+                           double reference_length) {
+  const double resolution = run_options.l0 > 0
+                                ? std::round(reference_length / run_options.l0 * 1e6) / 1e6
+                                : run_options.resolution;
+  if (kind == SceneKind::dam_break) {
+    mps::DamBreakParameters parameters;
+    parameters.resolution = resolution;
+    return mps::dam_break_scene<Dim>(parameters);
+  }
+  mps::HydrostaticParameters parameters;
+  parameters.resolution = resolution;
+  return mps::hydrostatic_scene<Dim>(parameters);
+}
+
+template <int Dim>
+int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
+  const double L = mps::DamBreakParameters{}.column_width;
+  const double H = mps::HydrostaticParameters{}.depth;
+  const auto scene = make_scene<Dim>(scene_kind, run_options, scene_kind == SceneKind::dam_break ? L : H);
   mps::Options options;
   options.threads = run_options.threads;
   if (run_options.dt_max > 0) options.time_step.dt_max = run_options.dt_max;
   if (run_options.cfl >= 0) options.time_step.cfl = run_options.cfl;
+  mps::runner::apply_scheme_flags(run_options, options);
   mps::Simulation<Dim> simulation(scene, options);
   const double end_time = run_options.end_time >= 0 ? run_options.end_time : scene.end_time;
 
   mps::VtkSeriesWriter vtk(run_options.output, "particles");
-  std::ofstream csv(std::filesystem::path(run_options.output) / "front.csv");
-  if (!csv) throw mps::InputError("--output", run_options.output, "front.csv could not be opened");
-  const double L = parameters.column_width;
+  const auto csv_path = std::filesystem::path(run_options.output) /
+                        (scene_kind == SceneKind::dam_break ? "front.csv" : "probes.csv");
+  std::ofstream csv(csv_path);
+  if (!csv) throw mps::InputError("--output", run_options.output, csv_path.string() + " could not be opened");
   const double g = 9.81;
-  csv << "t,T,Z,tau,H,front_m,height_m,dt,cg_iterations,cg_converged,cg_residual\n";
+  csv.precision(10);
+  csv << "t,dt,cg_iterations,cg_converged,cg_residual,kinetic,potential,volume_drift";
+  if (scene_kind == SceneKind::dam_break) {
+    csv << ",T,Z,tau,H,front_m,height_m\n";
+  } else {
+    csv << ",p_bottom,p_bottom_over_rho_g_H\n";
+  }
   mps::FrontProbeOptions probe;
   probe.l0 = scene.l0;
+  mps::Vec<Dim> bottom_centre{};
+  for (int d = 0; d + 1 < Dim; ++d) bottom_centre[d] = 0.5 * (scene.tank.lo[d] + scene.tank.hi[d]);
+  bottom_centre[Dim - 1] = scene.tank.lo[Dim - 1];
   auto record = [&](const mps::StepReport* report) {
     const auto view = simulation.particles();
     const double t = simulation.time();
-    const double front = mps::surge_front(view, probe);
-    const double height = mps::column_height(view, probe);
-    csv << t << ',' << t * std::sqrt(2 * g / L) << ',' << front / L << ',' << t * std::sqrt(g / L)
-        << ',' << height / (2 * L) << ',' << front << ',' << height << ','
-        << (report ? report->dt : 0.0) << ',' << (report ? report->solver.iterations : 0) << ','
-        << (report ? report->solver.converged : 1) << ','
-        << (report ? report->solver.relative_residual : 0.0) << '\n';
+    const auto energies = mps::fluid_energies(view, scene.fluid.density, scene.l0, scene.gravity);
+    csv << t << ',' << (report ? report->dt : 0.0) << ',' << (report ? report->solver.iterations : 0)
+        << ',' << (report ? report->solver.converged : 1) << ','
+        << (report ? report->solver.relative_residual : 0.0) << ',' << energies.kinetic << ','
+        << energies.potential << ',' << mps::volume_drift(view, simulation.constants().n0_number_density);
+    if (scene_kind == SceneKind::dam_break) {
+      const double front = mps::surge_front(view, probe);
+      const double height = mps::column_height(view, probe);
+      csv << ',' << t * std::sqrt(2 * g / L) << ',' << front / L << ',' << t * std::sqrt(g / L) << ','
+          << height / (2 * L) << ',' << front << ',' << height << '\n';
+    } else {
+      // Bottom-centre sensor: the wall row below and the fluid row above the floor (radius 1.1 l0).
+      const double p = mps::pressure_at(view, bottom_centre, 1.1 * scene.l0).pressure;
+      csv << ',' << p << ',' << p / (scene.fluid.density * g * H) << '\n';
+    }
   };
 
   const auto counts = simulation.counts();
@@ -101,7 +138,7 @@ int run(const mps::runner::RunOptions& run_options) {
             << "  CG iterations  mean " << (steps ? double(iterations_total) / steps : 0.0)
             << ", max " << iterations_max << ", unconverged steps " << unconverged << "\n"
             << "  output         " << vtk.frames() << " frames in " << vtk.collection_path().string()
-            << ", probes in " << (std::filesystem::path(run_options.output) / "front.csv").string()
+            << ", probes in " << csv_path.string()
             << "\n";
   return 0;
 }
@@ -116,9 +153,12 @@ int main(int argc, char** argv) {
       std::cout << mps::runner::usage();
       return 0;
     }
-    if (options.scene == "dam_break_2d") return run<2>(options);
-    if (options.scene == "dam_break_3d") return run<3>(options);
-    throw mps::InputError("--scene", options.scene, "unknown scene (dam_break_2d, dam_break_3d)");
+    if (options.scene == "dam_break_2d") return run<2>(SceneKind::dam_break, options);
+    if (options.scene == "dam_break_3d") return run<3>(SceneKind::dam_break, options);
+    if (options.scene == "hydrostatic_2d") return run<2>(SceneKind::hydrostatic, options);
+    if (options.scene == "hydrostatic_3d") return run<3>(SceneKind::hydrostatic, options);
+    throw mps::InputError("--scene", options.scene,
+                          "unknown scene (dam_break_2d, dam_break_3d, hydrostatic_2d, hydrostatic_3d)");
   } catch (const mps::InputError& error) {
     std::cerr << "mps_run: input error: " << error.what() << "\n";
     return 2;

@@ -30,7 +30,15 @@ std::string usage() {
          "  --threads N             worker threads (default: all)\n"
          "  --dt-max S              largest time step\n"
          "  --cfl C                 Courant number (0: fixed dt = dt-max)\n"
-         "  --quiet                 no progress line\n";
+         "  --source nd|mixed|hs    pressure source term (seed eq. (13), Tanaka & Masunaga, Khayyer & Gotoh)\n"
+         "  --laplacian std|hl      Laplacian of the pressure equation (seed eq. (7), Khayyer & Gotoh)\n"
+         "  --gradient min|cmps     pressure gradient (eq. (6) with minimum, CMPS)\n"
+         "  --gradient-correction   corrective matrix on the pressure gradient\n"
+         "  --dummy-pressure        dummies take an extrapolated wall pressure into the gradient\n"
+         "  --surface nd|count|distribution   free-surface detection\n"
+         "  --quiet                 no progress line\n"
+         "scenes: dam_break_2d, dam_break_3d (resolution = L / l0), hydrostatic_2d, hydrostatic_3d\n"
+         "(resolution = H / l0)\n";
 }
 
 RunOptions parse_run_options(const std::vector<std::string>& arguments) {
@@ -45,6 +53,18 @@ RunOptions parse_run_options(const std::vector<std::string>& arguments) {
       options.help = true;
     } else if (flag == "--quiet") {
       options.quiet = true;
+    } else if (flag == "--source") {
+      options.source = value();
+    } else if (flag == "--laplacian") {
+      options.laplacian = value();
+    } else if (flag == "--gradient") {
+      options.gradient = value();
+    } else if (flag == "--gradient-correction") {
+      options.gradient_correction = true;
+    } else if (flag == "--dummy-pressure") {
+      options.dummy_pressure = true;
+    } else if (flag == "--surface") {
+      options.surface = value();
     } else if (flag == "--scene") {
       options.scene = value();
     } else if (flag == "--resolution") {

@@ -16,6 +16,12 @@ struct RunOptions {
   int threads = 0;
   double dt_max = 0.0;           ///< > 0 overrides the default
   double cfl = -1.0;             ///< >= 0 overrides the default
+  std::string source = "";        ///< scheme: nd | mixed | hs (empty: default)
+  std::string laplacian = "";     ///< standard | hl
+  std::string gradient = "";      ///< min | cmps
+  std::string surface = "";       ///< nd | count | distribution
+  bool gradient_correction = false;
+  bool dummy_pressure = false;
   bool quiet = false;
   bool help = false;
 };

@@ -1,0 +1,30 @@
+/// @brief Pair weights of the Laplacian models: the factor c_ij in <lap phi>_i = sum c_ij (phi_j - phi_i).
+#pragma once
+
+#include <cmath>
+
+#include "mps/options.hpp"
+#include "operators/kernel.hpp"
+
+namespace mps {
+
+/// c_ij as a function of r^2 for the chosen model (symmetric in i and j for both):
+///  standard, eq. (7):             c = 2d / (lambda n0) w(r)
+///  higher order (Khayyer & Gotoh 2010, 2012): c = (5 - d) re / (n0 r^3) for r < re
+struct LaplacianPairWeight {
+  LaplacianModel model = LaplacianModel::standard;
+  int dimension = 2;
+  Real re = 0;
+  Real lambda = 0;
+  Real n0 = 0;
+
+  Real operator()(Real r2) const {
+    if (model == LaplacianModel::standard) {
+      return Real(2 * dimension) / (lambda * n0) * kernel_weight_squared(r2, re);
+    }
+    const Real r = std::sqrt(r2);
+    return (r > 0 && r < re) ? Real(5 - dimension) * re / (n0 * r2 * r) : Real(0);
+  }
+};
+
+}  // namespace mps

@@ -1,0 +1,101 @@
+/// @brief The pressure-gradient correction eq. (12) with the gradient models of docs/schemes.md.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <vector>
+
+#include "operators/kernel.hpp"
+#include "parallel/parallel.hpp"
+#include "scheme/stage_helpers.hpp"
+#include "scheme/stages.hpp"
+
+namespace mps {
+namespace {
+
+/// Corrective matrix C_i = (d/n0 sum w r_ij r_ij^T / r^2)^-1 (Randles & Libersky 1996;
+/// Khayyer & Gotoh 2011); the identity where the moment matrix is near singular (too few or
+/// collinear neighbours, as on a splash).
+template <int Dim, class Counts>
+Eigen::Matrix<Real, Dim, Dim> corrective_matrix(const StepContext<Dim>& context,
+                                                const PositionColumns<Dim>& x, std::size_t i,
+                                                Real re, const Counts& counts) {
+  Eigen::Matrix<Real, Dim, Dim> moment = Eigen::Matrix<Real, Dim, Dim>::Zero();
+  context.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
+    if (!counts(j)) return;
+    const Real scale = kernel_weight_squared(r2, re) / r2;
+    for (int a = 0; a < Dim; ++a) {
+      for (int b = 0; b < Dim; ++b) moment(a, b) += scale * delta[a] * delta[b];
+    }
+  });
+  moment *= Real(Dim) / context.constants.n0_number_density;
+  // On the full lattice the moment matrix is the identity; well below that it is unreliable.
+  if (moment.determinant() < Real(0.25)) return Eigen::Matrix<Real, Dim, Dim>::Identity();
+  return moment.inverse();
+}
+
+}  // namespace
+
+template <int Dim>
+Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
+  auto& store = context.particles;
+  const auto x = context.positions();
+  const auto kind = std::as_const(store).kind();
+  const auto pressure = std::as_const(store).pressure();
+  const std::size_t n = store.size();
+  const Real re = context.re_number_density();
+  const Real rho = context.fluid.density;
+  const auto& scheme = context.options.scheme;
+  // Dummies complete the support only when they carry a pressure (SchemeOptions::dummy_pressure).
+  const bool with_dummies = scheme.dummy_pressure;
+  auto counts = [&](std::size_t j) { return with_dummies || !is_dummy(kind[j]); };
+
+  // Minimum pressure of each neighbourhood (fluid and wall particles, itself included).
+  std::vector<Real> minimum(n, 0);
+  parallel::for_each_index(n, [&](std::size_t i) {
+    // Fluid particles need their own minimum; CMPS also needs it at every counted neighbour.
+    const bool needed = is_fluid(kind[i]) || (scheme.gradient == GradientModel::cmps && counts(i));
+    if (!needed) return;
+    Real lowest = pressure[i];
+    context.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real, const Vec<Dim>&) {
+      if (counts(j)) lowest = std::min(lowest, pressure[j]);
+    });
+    minimum[i] = lowest;
+  });
+
+  std::array<std::vector<Real>, Dim> velocity_change;
+  for (auto& dv : velocity_change) dv.assign(n, 0);
+  parallel::for_each_index(n, [&](std::size_t i) {
+    if (!is_fluid(kind[i])) return;
+    Vec<Dim> gradient{};
+    context.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
+      if (!counts(j)) return;
+      // Eq. (6) with P_min subtracted, or its antisymmetric CMPS form (Khayyer & Gotoh 2008).
+      const Real difference = scheme.gradient == GradientModel::cmps
+                                  ? (pressure[i] + pressure[j]) - (minimum[i] + minimum[j])
+                                  : pressure[j] - minimum[i];
+      const Real scale = difference / r2 * kernel_weight_squared(r2, re);
+      for (int d = 0; d < Dim; ++d) gradient[d] += scale * delta[d];
+    });
+    for (int d = 0; d < Dim; ++d) gradient[d] *= Real(Dim) / context.constants.n0_number_density;
+    if (scheme.gradient_correction) {
+      const Eigen::Matrix<Real, Dim, 1> corrected =
+          corrective_matrix<Dim>(context, x, i, re, counts) * Eigen::Map<const Eigen::Matrix<Real, Dim, 1>>(gradient.data());
+      for (int d = 0; d < Dim; ++d) gradient[d] = corrected[d];
+    }
+    for (int d = 0; d < Dim; ++d) velocity_change[d][i] = -dt / rho * gradient[d];
+  });
+  return parallel::maximum(n, Real(0), [&](std::size_t i) {
+    if (!is_fluid(kind[i])) return Real(0);
+    Vec<Dim> step{};
+    for (int d = 0; d < Dim; ++d) {
+      store.velocity(d)[i] += velocity_change[d][i];
+      step[d] = dt * velocity_change[d][i];
+      store.position(d)[i] += step[d];
+    }
+    return length<Dim>(step);
+  });
+}
+
+template Real correct_with_pressure_gradient<2>(const StepContext<2>&, Real);
+template Real correct_with_pressure_gradient<3>(const StepContext<3>&, Real);
+
+}  // namespace mps

@@ -1,0 +1,144 @@
+/// @brief The pressure Poisson equation (13) and its source-term and Laplacian variants,
+/// assembled matrix-free and solved by PCG.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "operators/laplacian_weight.hpp"
+#include "parallel/parallel.hpp"
+#include "scheme/stage_helpers.hpp"
+#include "scheme/stages.hpp"
+#include "solver/pcg.hpp"
+#include "solver/pressure_operator.hpp"
+
+namespace mps {
+namespace {
+
+/// Divergence model d/n0 sum (u_j - u_i) . r_ij / r^2 w at u*, r* (fluid and wall neighbours;
+/// dummies are behind the wall and carry no flow).
+template <int Dim>
+Real velocity_divergence(const StepContext<Dim>& context, const PositionColumns<Dim>& x,
+                         std::size_t i) {
+  const auto& store = std::as_const(context.particles);
+  const auto kind = store.kind();
+  const Real re = context.re_number_density();
+  Real sum = 0;
+  context.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
+    if (is_dummy(kind[j])) return;
+    Real projection = 0;
+    for (int d = 0; d < Dim; ++d) projection += (store.velocity(d)[j] - store.velocity(d)[i]) * delta[d];
+    sum += projection / r2 * kernel_weight_squared(r2, re);
+  });
+  return Real(Dim) / context.constants.n0_number_density * sum;
+}
+
+/// Dn/Dt = sum w'(r_ij) (r_ij . u_ij) / r_ij = -sum re / r^3 (r_ij . u_ij) at u*, r*
+/// (every neighbour that counts in eq. (4), dummies included): Khayyer & Gotoh 2009.
+template <int Dim>
+Real number_density_rate(const StepContext<Dim>& context, const PositionColumns<Dim>& x,
+                         std::size_t i) {
+  const auto& store = std::as_const(context.particles);
+  const Real re = context.re_number_density();
+  Real sum = 0;
+  context.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
+    Real projection = 0;
+    for (int d = 0; d < Dim; ++d) projection += (store.velocity(d)[j] - store.velocity(d)[i]) * delta[d];
+    sum -= re / (r2 * std::sqrt(r2)) * projection;
+  });
+  return sum;
+}
+
+}  // namespace
+
+template <int Dim>
+PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
+  auto& store = context.particles;
+  const auto x = context.positions();
+  const auto kind = std::as_const(store).kind();
+  const auto condition = std::as_const(store).condition();
+  const auto number_density = std::as_const(store).number_density();
+  auto pressure = store.pressure();
+  const std::size_t n = store.size();
+  const auto& constants = context.constants;
+  const auto& scheme = context.options.scheme;
+  const Real rho = context.fluid.density;
+  const Real n0 = constants.n0_number_density;
+  const Real re = context.re_laplacian();
+  const LaplacianPairWeight weight{scheme.laplacian, Dim, re, constants.lambda, constants.n0_laplacian};
+  const Real compressibility = context.options.compressibility * rho / (dt * dt);
+
+  std::vector<std::uint8_t> is_unknown(n);
+  std::vector<Real> diagonal(n, 0), source(n, 0), solution(n, 0);
+  parallel::for_each_index(n, [&](std::size_t i) {
+    is_unknown[i] = condition[i] == PressureCondition::unknown ? 1 : 0;
+  });
+  parallel::for_each_index(n, [&](std::size_t i) {
+    if (!is_unknown[i]) return;
+    // Diagonal: every fluid or wall neighbour, unknown or free surface (P = 0 moves nothing to
+    // the right-hand side); dummies carry no pressure.
+    Real weights = 0;
+    context.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
+      if (!is_dummy(kind[j])) weights += weight(r2);
+    });
+    diagonal[i] = weights + compressibility;
+    // Right-hand side of -lap P = b (eq. (13) negated, so that A is positive definite).
+    const Real density_error = (number_density[i] - n0) / n0;
+    switch (scheme.source) {
+      case SourceTerm::number_density:
+        source[i] = context.options.relaxation * rho / (dt * dt) * density_error;
+        break;
+      case SourceTerm::mixed:
+        source[i] = -rho / dt * velocity_divergence<Dim>(context, x, i) +
+                    scheme.mixed_density_weight * rho / (dt * dt) * density_error;
+        break;
+      case SourceTerm::higher_order: {
+        const Real rate = number_density_rate<Dim>(context, x, i);
+        const Real rate_coefficient = std::abs(density_error);
+        const Real density_coefficient = std::abs(dt * rate / n0);
+        source[i] = (1 + rate_coefficient) * rho / (n0 * dt) * rate +
+                    density_coefficient * rho / (dt * dt) * density_error;
+        break;
+      }
+    }
+    solution[i] = context.options.solver.warm_start ? pressure[i] : Real(0);
+  });
+  const JacobiPreconditioner M(diagonal);
+  PressureSolveResult result;
+  if (context.options.solver.cache_weights) {
+    const CachedPressureOperator<Dim> A(context.neighbors, x, is_unknown, diagonal, re, weight);
+    result.solver = conjugate_gradient(A, M, std::span<const Real>(source),
+                                       std::span<Real>(solution), context.options.solver);
+  } else {
+    const PressureOperator<Dim, NeighborList<Dim>, LaplacianPairWeight> A(
+        context.neighbors, x, is_unknown, diagonal, re, weight);
+    result.solver = conjugate_gradient(A, M, std::span<const Real>(source),
+                                       std::span<Real>(solution), context.options.solver);
+  }
+  const bool clamp = context.options.clamp_negative_pressure;
+  parallel::for_each_index(n, [&](std::size_t i) {
+    pressure[i] = is_unknown[i] ? (clamp ? std::max(solution[i], Real(0)) : solution[i]) : Real(0);
+  });
+  if (scheme.dummy_pressure) {
+    const Real re_wall = context.re_number_density();
+    parallel::for_each_index(n, [&](std::size_t i) {
+      if (!is_dummy(kind[i])) return;
+      Real sum = 0;
+      std::size_t walls = 0;
+      context.neighbors.for_each_neighbor(x, i, re_wall, [&](std::uint32_t j, Real, const Vec<Dim>& delta) {
+        if (kind[j] != ParticleKind::wall) return;
+        Real head = 0;  // rho g . (r_i - r_j), delta = r_j - r_i
+        for (int d = 0; d < Dim; ++d) head -= rho * context.gravity[d] * delta[d];
+        sum += pressure[j] + head;
+        ++walls;
+      });
+      pressure[i] = walls > 0 ? std::max(sum / Real(walls), Real(0)) : Real(0);
+    });
+  }
+  for (auto flag : is_unknown) result.unknowns += flag;
+  return result;
+}
+
+template PressureSolveResult solve_pressure<2>(const StepContext<2>&, Real);
+template PressureSolveResult solve_pressure<3>(const StepContext<3>&, Real);
+
+}  // namespace mps
