@@ -3,6 +3,8 @@ add_library(mps
   neighbors/cell_list.cpp
   operators/lattice_constants.cpp
   scheme/stages.cpp
+  solver/incomplete_cholesky.cpp
+  solver/multicolor_ssor.cpp
   scheme/free_surface.cpp
   scheme/pressure_solve.cpp
   scheme/pressure_gradient.cpp

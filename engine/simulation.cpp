@@ -156,6 +156,10 @@ struct Simulation<Dim>::Impl {
       const CollisionResult collision = collide(ctx, choice.dt);
       report.collisions = collision.pairs;
       seconds.collision += timer.lap();
+      if (2 * collision.max_displacement > options.neighbor_skin * scene.l0) {
+        rebuild_cells(report);  // a hard collision moved particles beyond what the skin covers
+        seconds.neighbors += timer.lap();
+      }
       compute_number_density(ctx);  // n*, eq. (4)
       report.free_surface_particles = set_pressure_conditions(ctx);
       seconds.number_density += timer.lap();

@@ -8,6 +8,7 @@ add_executable(mps_tests
   test_cell_list.cpp
   test_operators.cpp
   test_pcg.cpp
+  test_preconditioners.cpp
   test_scene.cpp
   test_probes.cpp
   test_vtk.cpp

@@ -102,8 +102,9 @@ class CellList {
     }
   }
 
-  /// Calls f(j, r2, delta) for every j != i with |x_j - x_i|^2 < radius^2 (current positions;
-  /// delta = x_j - x_i).
+  /// Calls f(j, r2, delta) for every j != i with 0 < |x_j - x_i|^2 < radius^2 (current
+  /// positions; delta = x_j - x_i). A particle at exactly the same place is no neighbour: no
+  /// interaction model can give it a direction, and w(0) = 0 in eq. (4).
   template <class F>
   void for_each_neighbor(const PositionColumns<Dim>& positions, std::size_t i, Real radius,
                          const F& f) const {
@@ -117,7 +118,7 @@ class CellList {
         delta[d] = positions[d][j] - xi[d];
         r2 += delta[d] * delta[d];
       }
-      if (r2 < radius2) f(j, r2, delta);
+      if (r2 < radius2 && r2 > 0) f(j, r2, delta);
     });
   }
 

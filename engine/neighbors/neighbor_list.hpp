@@ -32,8 +32,8 @@ class NeighborList {
     return sizeof(std::uint32_t) * indices_.capacity() + sizeof(std::size_t) * offsets_.capacity();
   }
 
-  /// Same contract as CellList::for_each_neighbor: f(j, r2, x_j - x_i) for |x_j - x_i| < radius
-  /// at the current positions.
+  /// Same contract as CellList::for_each_neighbor: f(j, r2, x_j - x_i) for 0 < |x_j - x_i| <
+  /// radius at the current positions.
   template <class F>
   void for_each_neighbor(const PositionColumns<Dim>& positions, std::size_t i, Real radius,
                          const F& f) const {
@@ -47,7 +47,7 @@ class NeighborList {
         delta[d] = positions[d][j] - xi[d];
         r2 += delta[d] * delta[d];
       }
-      if (r2 < radius2) f(j, r2, delta);
+      if (r2 < radius2 && r2 > 0) f(j, r2, delta);
     }
   }
 

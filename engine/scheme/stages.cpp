@@ -98,12 +98,13 @@ CollisionResult collide(const StepContext<Dim>& context, Real dt) {
     const auto v = std::as_const(store).velocity(d);
     velocity_after[d].assign(v.begin(), v.end());
   }
-  std::vector<std::uint32_t> pairs(n, 0);
+  std::vector<std::uint32_t> pairs(n, 0);     // pairs counted once each
+  std::vector<std::uint8_t> corrected(n, 0);  // particles whose velocity changed
   parallel::for_each_index(n, [&](std::size_t i) {
     if (!is_fluid(kind[i])) return;
     context.neighbors.for_each_neighbor(x, i, distance, [&](std::uint32_t j, Real r2,
                                                         const Vec<Dim>& delta) {
-      if (is_dummy(kind[j]) || r2 <= 0) return;
+      if (is_dummy(kind[j])) return;
       Real approach = 0;  // (v_i - v_j) . (r_j - r_i) > 0 when closing in
       for (int d = 0; d < Dim; ++d) {
         approach += (store.velocity(d)[i] - store.velocity(d)[j]) * delta[d];
@@ -111,12 +112,13 @@ CollisionResult collide(const StepContext<Dim>& context, Real dt) {
       if (approach <= 0) return;
       const Real impulse = approach * (1 + restitution) * Real(0.5) / r2;
       for (int d = 0; d < Dim; ++d) velocity_after[d][i] -= impulse * delta[d];
-      ++pairs[i];
+      corrected[i] = 1;
+      if (!is_fluid(kind[j]) || i < j) ++pairs[i];  // a fluid pair is visited from both sides
     });
   });
   CollisionResult result;
   result.max_displacement = parallel::maximum(n, Real(0), [&](std::size_t i) {
-    if (!is_fluid(kind[i]) || pairs[i] == 0) return Real(0);
+    if (!is_fluid(kind[i]) || !corrected[i]) return Real(0);
     Vec<Dim> step{};
     for (int d = 0; d < Dim; ++d) {
       step[d] = (velocity_after[d][i] - store.velocity(d)[i]) * dt;

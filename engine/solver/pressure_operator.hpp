@@ -31,10 +31,11 @@ class PressureOperator {
         diagonal_(diagonal),
         re_(re),
         coefficient_(coefficient) {}
+  template <class Weight = PairWeight>
+    requires(!std::is_void_v<Weight>)
   PressureOperator(const Neighbors& cells, const PositionColumns<Dim>& positions,
                    std::span<const std::uint8_t> is_unknown, std::span<const Real> diagonal,
-                   Real re, const PairWeight& weight)
-    requires(!std::is_void_v<PairWeight>)
+                   Real re, const Weight& weight)
       : cells_(cells),
         positions_(positions),
         is_unknown_(is_unknown),

@@ -1,0 +1,158 @@
+/// @brief Incomplete Cholesky preconditioner of the pressure matrix eq. (13), through Eigen: the
+/// ICCG of the seed (section 3; Meijerink & van der Vorst, Math. Comp. 31, 1977). Serial.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include "parallel/parallel.hpp"
+#include "solver/assembled_rows.hpp"
+
+namespace mps {
+
+/// How the incomplete factor is computed.
+enum class IncompleteCholeskyMethod {
+  /// Eigen::IncompleteCholesky<double, Lower, NaturalOrdering<int>>: Lin & More's
+  /// limited-memory IC (SIAM J. Sci. Comput. 21, 1999), which keeps in every column of L the p
+  /// largest entries, p = the entries of that column of A (so fill may replace pattern
+  /// entries), after scaling A to unit column norms; shifts the diagonal if a pivot fails.
+  eigen,
+  /// IC(0) of Meijerink & van der Vorst (1977): L has exactly the pattern of the lower triangle
+  /// of A (Saad 2003, Algorithm 10.4 in its symmetric form); if a pivot is not positive, the
+  /// factorisation restarts on A + s diag(A), s = 1e-3, 2e-3, ... (Manteuffel 1980). Our own
+  /// code: setup several times cheaper than Eigen's, solves on compressed rows.
+  zero_fill
+};
+
+struct IncompleteCholeskyOptions {
+  IncompleteCholeskyMethod method = IncompleteCholeskyMethod::eigen;
+};
+
+/// M = L L^T with L an incomplete Cholesky factor of A restricted to the unknowns, in their
+/// index order (the Morton order of the particle store). A fill-reducing (AMD) order is not
+/// used: it is meant for complete factorisations and weakens incomplete ones on grid-like
+/// matrices (Duff & Meurant, BIT 29, 1989). The pressure matrix is an M-matrix (positive
+/// diagonal, non-positive off-diagonal, diagonally dominant), for which IC(0) exists without a
+/// shift (Meijerink & van der Vorst 1977). Non-unknown entries pass through (z_i = r_i).
+/// Built once per solve; serial, hence deterministic; apply() uses scratch vectors, so it is
+/// not for concurrent calls on one object.
+class IncompleteCholeskyPreconditioner {
+ public:
+  template <AssembledRows Rows>
+  explicit IncompleteCholeskyPreconditioner(const Rows& a,
+                                            const IncompleteCholeskyOptions& options = {})
+      : IncompleteCholeskyPreconditioner(
+            half_rows(a, options.method == IncompleteCholeskyMethod::zero_fill), options) {}
+  ~IncompleteCholeskyPreconditioner();
+  IncompleteCholeskyPreconditioner(IncompleteCholeskyPreconditioner&&) noexcept;
+  IncompleteCholeskyPreconditioner& operator=(IncompleteCholeskyPreconditioner&&) noexcept;
+
+  /// z = M^-1 r.
+  void apply(std::span<const Real> r, std::span<Real> z) const;
+
+  std::size_t size() const noexcept { return compact_.size(); }
+  std::size_t unknowns() const noexcept { return unknowns_.size(); }
+  IncompleteCholeskyMethod method() const noexcept { return method_; }
+  /// Entries of the factor L (diagonal included).
+  std::size_t factor_nonzeros() const noexcept;
+  /// zero_fill: the shift s of A + s diag(A) the factorisation needed (0 for an M-matrix).
+  /// eigen: always 0 (Eigen does not report its shift).
+  Real shift() const noexcept { return shift_; }
+
+ private:
+  static constexpr std::uint32_t not_unknown = std::numeric_limits<std::uint32_t>::max();
+
+  /// One triangle of A on the unknowns in compressed rows of compact indices: row k holds the
+  /// A_kc with c < k (lower) or c > k (upper), columns increasing; and the diagonal, and the
+  /// particle <-> compact index maps. The upper rows are the columns of the lower triangle.
+  struct HalfRows {
+    bool lower = true;
+    std::vector<std::uint32_t> compact;   // particle -> compact index (not_unknown if none)
+    std::vector<std::uint32_t> unknowns;  // compact index -> particle
+    std::vector<std::size_t> offsets;
+    std::vector<std::uint32_t> columns;
+    std::vector<Real> values;
+    std::vector<Real> diagonal;
+  };
+  template <AssembledRows Rows>
+  static HalfRows half_rows(const Rows& a, bool lower);
+  /// Factorises; throws std::runtime_error if no factor is found.
+  IncompleteCholeskyPreconditioner(HalfRows rows, const IncompleteCholeskyOptions& options);
+
+  struct EigenFactor;
+  IncompleteCholeskyMethod method_;
+  Real shift_ = 0;
+  std::vector<std::uint32_t> compact_;
+  std::vector<std::uint32_t> unknowns_;
+  std::unique_ptr<EigenFactor> eigen_;
+  // zero_fill: strictly lower rows of L (compact indices) and 1 / L_ii.
+  std::vector<std::size_t> lower_offsets_;
+  std::vector<std::uint32_t> lower_columns_;
+  std::vector<Real> lower_values_;
+  std::vector<Real> inverse_pivot_;
+  mutable std::vector<Real> work_;
+};
+
+template <AssembledRows Rows>
+IncompleteCholeskyPreconditioner::HalfRows IncompleteCholeskyPreconditioner::half_rows(
+    const Rows& a, bool lower) {
+  const std::size_t n = a.size();
+  const std::span<const std::uint8_t> is_unknown = a.is_unknown();
+  const std::span<const Real> diagonal = a.diagonal();
+  HalfRows rows;
+  rows.lower = lower;
+  rows.compact.assign(n, not_unknown);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!is_unknown[i])
+      continue;
+    rows.compact[i] = static_cast<std::uint32_t>(rows.unknowns.size());
+    rows.unknowns.push_back(static_cast<std::uint32_t>(i));
+  }
+  const std::size_t m = rows.unknowns.size();
+  auto keep = [&](std::uint32_t c, std::size_t k) {
+    return c != not_unknown && (lower ? c < k : c > k);
+  };
+  rows.offsets.assign(m + 1, 0);
+  rows.diagonal.resize(m);
+  parallel::for_each_index(m, [&](std::size_t k) {
+    std::size_t count = 0;
+    for (const std::uint32_t j : a.row_columns(rows.unknowns[k]))
+      count += keep(rows.compact[j], k);
+    rows.offsets[k + 1] = count;
+  });
+  for (std::size_t k = 0; k < m; ++k)
+    rows.offsets[k + 1] += rows.offsets[k];
+  rows.columns.resize(rows.offsets[m]);
+  rows.values.resize(rows.offsets[m]);
+  parallel::for_each_index(m, [&](std::size_t k) {
+    const std::size_t i = rows.unknowns[k];
+    const auto columns = a.row_columns(i);
+    const auto weights = a.row_weights(i);
+    const std::size_t begin = rows.offsets[k];
+    std::size_t end = begin;
+    for (std::size_t e = 0; e < columns.size(); ++e) {
+      const std::uint32_t c = rows.compact[columns[e]];
+      if (!keep(c, k))
+        continue;
+      // Insertion into the sorted row (rows are short: a few tens of entries).
+      std::size_t at = end++;
+      for (; at > begin && rows.columns[at - 1] > c; --at) {
+        rows.columns[at] = rows.columns[at - 1];
+        rows.values[at] = rows.values[at - 1];
+      }
+      rows.columns[at] = c;
+      rows.values[at] = -weights[e];
+    }
+    rows.diagonal[k] = diagonal[i];
+  });
+  return rows;
+}
+
+}  // namespace mps

@@ -1,0 +1,485 @@
+/// @brief CellList against brute force: the neighbour search behind eqs. (4), (6), (7) must find
+/// exactly the pairs with |r_j - r_i| < radius, for random and lattice point sets, points on
+/// cell borders, at the domain edge and outside the grid (clamped into the border cells).
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "neighbors/cell_list.hpp"
+#include "neighbors/morton.hpp"
+#include "neighbors/neighbor_list.hpp"
+#include "storage/particle_store.hpp"
+
+namespace {
+
+template <int Dim>
+using Points = std::array<std::vector<mps::Real>, Dim>;
+
+template <int Dim>
+mps::PositionColumns<Dim> columns_of(const Points<Dim>& points) {
+  mps::PositionColumns<Dim> x;
+  for (int d = 0; d < Dim; ++d) x[d] = points[d];
+  return x;
+}
+
+template <int Dim>
+void push(Points<Dim>& points, const mps::Vec<Dim>& p) {
+  for (int d = 0; d < Dim; ++d) points[d].push_back(p[d]);
+}
+
+/// Squared distance exactly as the neighbour loop computes it (delta = x_j - x_i, summed over
+/// the axes in order), so that pairs at |r| == radius are classified the same way.
+template <int Dim>
+mps::Real squared_distance(const mps::PositionColumns<Dim>& x, std::size_t i, std::size_t j) {
+  mps::Real r2 = 0;
+  for (int d = 0; d < Dim; ++d) {
+    const mps::Real delta = x[d][j] - x[d][i];
+    r2 += delta * delta;
+  }
+  return r2;
+}
+
+/// O(N^2) neighbour sets: every j != i at a distance 0 < r < radius (a particle at exactly the
+/// same place is no neighbour, by the contract of for_each_neighbor).
+template <int Dim>
+std::vector<std::vector<std::uint32_t>> brute_force(const mps::PositionColumns<Dim>& x, mps::Real radius) {
+  const std::size_t n = x[0].size();
+  std::vector<std::vector<std::uint32_t>> neighbours(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      const mps::Real r2 = squared_distance<Dim>(x, i, j);
+      if (j != i && r2 > 0 && r2 < radius * radius) {
+        neighbours[i].push_back(static_cast<std::uint32_t>(j));
+      }
+    }
+  }
+  return neighbours;
+}
+
+/// Neighbour sets from the cell list (sorted), checking the reported r2 and delta on the way
+/// and that no neighbour is reported twice.
+template <int Dim>
+std::vector<std::vector<std::uint32_t>> from_cell_list(const mps::CellList<Dim>& cells,
+                                                       const mps::PositionColumns<Dim>& x,
+                                                       mps::Real radius, std::size_t& bad_reports) {
+  const std::size_t n = x[0].size();
+  std::vector<std::vector<std::uint32_t>> neighbours(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    cells.for_each_neighbor(x, i, radius, [&](std::uint32_t j, mps::Real r2, const mps::Vec<Dim>& delta) {
+      neighbours[i].push_back(j);
+      bool ok = j != i && r2 == squared_distance<Dim>(x, i, j);
+      for (int d = 0; d < Dim; ++d) ok = ok && delta[d] == x[d][j] - x[d][i];
+      if (!ok) ++bad_reports;
+    });
+    std::sort(neighbours[i].begin(), neighbours[i].end());
+    if (std::adjacent_find(neighbours[i].begin(), neighbours[i].end()) != neighbours[i].end()) ++bad_reports;
+  }
+  return neighbours;
+}
+
+template <int Dim>
+void check_order_is_permutation(const mps::CellList<Dim>& cells, std::size_t n) {
+  const auto order = cells.order();
+  REQUIRE(order.size() == n);
+  REQUIRE(cells.size() == n);
+  std::vector<std::uint32_t> sorted(order.begin(), order.end());
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 0; k < n; ++k) REQUIRE(sorted[k] == k);
+}
+
+/// Particles along order() are grouped by cell with the cells in Morton order, ties (one
+/// cell) by index.
+template <int Dim>
+void check_morton_grouping(const mps::CellList<Dim>& cells, const mps::PositionColumns<Dim>& x) {
+  const auto order = cells.order();
+  const auto& grid = cells.grid();
+  std::size_t violations = 0;
+  std::set<std::uint64_t> finished_cells;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    mps::Vec<Dim> p;
+    for (int d = 0; d < Dim; ++d) p[d] = x[d][order[k]];
+    const std::uint64_t code = mps::morton_code<Dim>(grid.cell_of(p));
+    if (k > 0) {
+      mps::Vec<Dim> q;
+      for (int d = 0; d < Dim; ++d) q[d] = x[d][order[k - 1]];
+      const std::uint64_t previous = mps::morton_code<Dim>(grid.cell_of(q));
+      if (code < previous) ++violations;
+      if (code == previous && order[k] < order[k - 1]) ++violations;
+    }
+  }
+  CHECK(violations == 0);
+}
+
+/// Neighbour sets from a NeighborList gathered at `list_radius` and queried at `radius`.
+template <int Dim>
+std::vector<std::vector<std::uint32_t>> from_neighbor_list(const mps::NeighborList<Dim>& list,
+                                                           const mps::PositionColumns<Dim>& x,
+                                                           mps::Real radius, std::size_t& bad_reports) {
+  const std::size_t n = x[0].size();
+  std::vector<std::vector<std::uint32_t>> neighbours(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    list.for_each_neighbor(x, i, radius, [&](std::uint32_t j, mps::Real r2, const mps::Vec<Dim>& delta) {
+      neighbours[i].push_back(j);
+      bool ok = j != i && r2 == squared_distance<Dim>(x, i, j);
+      for (int d = 0; d < Dim; ++d) ok = ok && delta[d] == x[d][j] - x[d][i];
+      if (!ok) ++bad_reports;
+    });
+    std::sort(neighbours[i].begin(), neighbours[i].end());
+    if (std::adjacent_find(neighbours[i].begin(), neighbours[i].end()) != neighbours[i].end()) ++bad_reports;
+  }
+  return neighbours;
+}
+
+/// Builds the cell list and compares it with brute force for each radius; returns the number
+/// of pairs found over all radii.
+template <int Dim>
+std::size_t check_all(const Points<Dim>& points, const mps::CellGrid<Dim>& grid,
+               const std::vector<mps::Real>& radii) {
+  const auto x = columns_of<Dim>(points);
+  const std::size_t n = x[0].size();
+  mps::CellList<Dim> cells;
+  cells.build(x, grid);
+  check_order_is_permutation<Dim>(cells, n);
+  check_morton_grouping<Dim>(cells, x);
+  std::size_t pairs = 0;
+  std::vector<std::vector<std::vector<std::uint32_t>>> expected_by_radius;
+  for (const mps::Real radius : radii) {
+    INFO("radius = " << radius << ", cell size = " << grid.cell_size << ", n = " << n);
+    REQUIRE(radius <= grid.cell_size);
+    std::size_t bad_reports = 0;
+    expected_by_radius.push_back(brute_force<Dim>(x, radius));
+    const auto& expected = expected_by_radius.back();
+    const auto found = from_cell_list<Dim>(cells, x, radius, bad_reports);
+    CHECK(bad_reports == 0);
+    std::size_t mismatched = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      pairs += expected[i].size();
+      if (found[i] != expected[i]) ++mismatched;
+    }
+    CHECK(mismatched == 0);
+  }
+  // The per-particle lists gathered from the cell list (at the largest radius) give the same
+  // sets at that radius and at every smaller one.
+  mps::NeighborList<Dim> list;
+  list.build(cells, x, radii.front(), [](std::size_t) { return true; });
+  CHECK(list.size() == n);
+  CHECK(list.radius() == radii.front());
+  std::size_t listed = 0;
+  for (std::size_t i = 0; i < n; ++i) listed += list.neighbors(i).size();
+  CHECK(list.pair_count() == listed);
+  for (std::size_t r = 0; r < radii.size(); ++r) {
+    INFO("neighbour list, radius = " << radii[r]);
+    std::size_t bad_reports = 0;
+    CHECK(from_neighbor_list<Dim>(list, x, radii[r], bad_reports) == expected_by_radius[r]);
+    CHECK(bad_reports == 0);
+  }
+  return pairs;
+}
+
+/// Random points: most inside the grid box, some outside it (clamped into the border cells),
+/// plus points exactly on cell borders (multiples of the cell size) and on the domain edge.
+template <int Dim>
+Points<Dim> random_points(const mps::Vec<Dim>& lo, const mps::Vec<Dim>& hi, mps::Real h,
+                          std::size_t n, unsigned seed) {
+  std::mt19937_64 random(seed);
+  Points<Dim> points;
+  // Uniform over the box widened by 1.5 cells on each side: about a fifth lies outside.
+  for (std::size_t k = 0; k < n; ++k) {
+    mps::Vec<Dim> p;
+    for (int d = 0; d < Dim; ++d) {
+      std::uniform_real_distribution<mps::Real> u(lo[d] - 1.5 * h, hi[d] + 1.5 * h);
+      p[d] = u(random);
+    }
+    push<Dim>(points, p);
+  }
+  // Points on cell borders: every coordinate lo + m h for an integer m (some beyond the grid),
+  // and each such point's neighbours just across the border.
+  std::uniform_int_distribution<int> cell_index(-2, 12);
+  std::uniform_int_distribution<int> axis(0, Dim - 1);
+  for (std::size_t k = 0; k < n / 4; ++k) {
+    mps::Vec<Dim> p;
+    for (int d = 0; d < Dim; ++d) p[d] = lo[d] + cell_index(random) * h;
+    push<Dim>(points, p);
+    mps::Vec<Dim> q = p;
+    const int a = axis(random);
+    q[a] = p[a] + h;  // exactly one cell size away along one axis: r == h
+    push<Dim>(points, q);
+    q[a] = std::nextafter(p[a] + h, p[a]);  // just inside one cell size
+    push<Dim>(points, q);
+  }
+  // Domain edge: on lo and hi and a hair outside them.
+  for (int d = 0; d < Dim; ++d) {
+    mps::Vec<Dim> p;
+    for (int e = 0; e < Dim; ++e) p[e] = 0.5 * (lo[e] + hi[e]);
+    for (mps::Real edge : {lo[d], hi[d], std::nextafter(lo[d], lo[d] - 1), std::nextafter(hi[d], hi[d] + 1)}) {
+      p[d] = edge;
+      push<Dim>(points, p);
+    }
+  }
+  // Corners of the grid box and far outside them.
+  for (int corner = 0; corner < (1 << Dim); ++corner) {
+    mps::Vec<Dim> p, far;
+    for (int d = 0; d < Dim; ++d) {
+      p[d] = (corner >> d) & 1 ? hi[d] : lo[d];
+      far[d] = (corner >> d) & 1 ? hi[d] + 5.25 * h : lo[d] - 5.25 * h;
+    }
+    push<Dim>(points, p);
+    push<Dim>(points, far);
+    for (int d = 0; d < Dim; ++d) far[d] += (corner >> d) & 1 ? 0.5 * h : -0.5 * h;
+    push<Dim>(points, far);  // within one cell of the previous far point: must pair with it
+  }
+  return points;
+}
+
+/// Lattice points lo + k s, with k running from -2 to beyond hi: a spacing that divides the
+/// cell size puts whole planes of points exactly on cell borders.
+template <int Dim>
+Points<Dim> lattice_points(const mps::Vec<Dim>& lo, mps::Real spacing, int per_axis) {
+  Points<Dim> points;
+  std::array<int, Dim> k;
+  k.fill(-2);
+  while (true) {
+    mps::Vec<Dim> p;
+    for (int d = 0; d < Dim; ++d) p[d] = lo[d] + k[d] * spacing;
+    push<Dim>(points, p);
+    int d = 0;
+    for (; d < Dim; ++d) {
+      if (++k[d] < per_axis - 2) break;
+      k[d] = -2;
+    }
+    if (d == Dim) break;
+  }
+  return points;
+}
+
+}  // namespace
+
+TEST_CASE("morton_code: known values", "[neighbors]") {
+  using C2 = std::array<std::int32_t, 2>;
+  using C3 = std::array<std::int32_t, 3>;
+  CHECK(mps::morton_code<2>(C2{0, 0}) == 0);
+  CHECK(mps::morton_code<2>(C2{1, 0}) == 1);
+  CHECK(mps::morton_code<2>(C2{0, 1}) == 2);
+  CHECK(mps::morton_code<2>(C2{1, 1}) == 3);
+  CHECK(mps::morton_code<2>(C2{2, 0}) == 4);
+  CHECK(mps::morton_code<2>(C2{3, 3}) == 15);
+  CHECK(mps::morton_code<2>(C2{0, 4}) == 32);
+  CHECK(mps::morton_code<3>(C3{0, 0, 0}) == 0);
+  CHECK(mps::morton_code<3>(C3{1, 0, 0}) == 1);
+  CHECK(mps::morton_code<3>(C3{0, 1, 0}) == 2);
+  CHECK(mps::morton_code<3>(C3{0, 0, 1}) == 4);
+  CHECK(mps::morton_code<3>(C3{1, 1, 1}) == 7);
+  CHECK(mps::morton_code<3>(C3{2, 0, 0}) == 8);
+  CHECK(mps::morton_code<3>(C3{0, 0, 2}) == 32);
+}
+
+TEST_CASE("morton_code: bit interleaving against a bit-by-bit reference", "[neighbors]") {
+  std::mt19937 random(7);
+  std::uniform_int_distribution<std::int32_t> u2(0, (1 << 30) - 1), u3(0, (1 << 21) - 1);
+  for (int trial = 0; trial < 1000; ++trial) {
+    const std::array<std::int32_t, 2> c2{u2(random), u2(random)};
+    std::uint64_t expected2 = 0;
+    for (int bit = 0; bit < 30; ++bit) {
+      for (int d = 0; d < 2; ++d) expected2 |= std::uint64_t((c2[d] >> bit) & 1) << (2 * bit + d);
+    }
+    REQUIRE(mps::morton_code<2>(c2) == expected2);
+    const std::array<std::int32_t, 3> c3{u3(random), u3(random), u3(random)};
+    std::uint64_t expected3 = 0;
+    for (int bit = 0; bit < 21; ++bit) {
+      for (int d = 0; d < 3; ++d) expected3 |= std::uint64_t((c3[d] >> bit) & 1) << (3 * bit + d);
+    }
+    REQUIRE(mps::morton_code<3>(c3) == expected3);
+  }
+}
+
+TEST_CASE("CellGrid: covering and clamping", "[neighbors]") {
+  const auto grid = mps::CellGrid<2>::covering({0.0, -1.0}, {2.0, 0.5}, 0.5);
+  CHECK(grid.dims[0] == 5);  // [0, 2] in cells of 0.5: the point x = 2 is in cell 4
+  CHECK(grid.dims[1] == 4);
+  CHECK(grid.cell_count() == 20);
+  using C = std::array<std::int32_t, 2>;
+  CHECK(grid.cell_of({0.0, -1.0}) == C{0, 0});
+  CHECK(grid.cell_of({0.5, -0.5}) == C{1, 1});   // on a border: the upper cell
+  CHECK(grid.cell_of({2.0, 0.5}) == C{4, 3});    // the far corner
+  CHECK(grid.cell_of({-7.0, 9.0}) == C{0, 3});   // outside: clamped
+  CHECK(grid.cell_of({1e300, -1e300}) == C{4, 0});
+  for (std::size_t c = 0; c < grid.cell_count(); ++c) CHECK(grid.linear(grid.unlinear(c)) == c);
+  CHECK_THROWS(mps::CellGrid<2>::covering({0.0, 0.0}, {1.0, 1.0}, 0.0));
+  CHECK_THROWS(mps::CellGrid<3>::covering({0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}, -1.0));
+}
+
+TEMPLATE_TEST_CASE_SIG("CellList: random points match brute force", "[neighbors]", ((int Dim), Dim), 2, 3) {
+  // The grid covers [lo, hi] = 10 cells per axis; points go 1.5 cells beyond it on every side.
+  for (const mps::Real h : {0.25, 0.3}) {  // a binary-exact cell size and one that is not
+    mps::Vec<Dim> lo, hi;
+    for (int d = 0; d < Dim; ++d) {
+      lo[d] = -1.0 + 0.1 * d;
+      hi[d] = lo[d] + 10 * h;
+    }
+    const auto grid = mps::CellGrid<Dim>::covering(lo, hi, h);
+    const std::size_t n = Dim == 2 ? 1200 : 2400;
+    const auto points = random_points<Dim>(lo, hi, h, n, 1000u + Dim);
+    // Every radius finds pairs in a random set this dense (the test must exercise something).
+    for (const mps::Real radius : {h, 0.7 * h, 0.31 * h}) CHECK(check_all<Dim>(points, grid, {radius}) > 0);
+  }
+}
+
+TEMPLATE_TEST_CASE_SIG("CellList: lattice points match brute force", "[neighbors]", ((int Dim), Dim), 2, 3) {
+  // Lattice spacings that divide the cell size (points on every cell border), equal it, and do
+  // not divide it; the lattice starts two spacings outside the grid and runs past its far side.
+  const mps::Real h = 0.3;
+  mps::Vec<Dim> lo, hi;
+  for (int d = 0; d < Dim; ++d) {
+    lo[d] = 0.0;
+    hi[d] = (Dim == 2 ? 6 : 4) * h;
+  }
+  const auto grid = mps::CellGrid<Dim>::covering(lo, hi, h);
+  for (const mps::Real spacing : {h / 3, h / 2, h, 0.7 * h}) {
+    const int per_axis = static_cast<int>((Dim == 2 ? 8 : 6.5) * h / spacing) + 1;
+    const auto points = lattice_points<Dim>(lo, spacing, per_axis);
+    // Radii: the cell size (hit exactly by lattice pairs for spacings h/3, h/2 and h: pairs at
+    // |r| == radius are not neighbours), a radius equal to a lattice distance, and a smaller one.
+    INFO("lattice spacing = " << spacing);
+    const std::size_t pairs = check_all<Dim>(points, grid, {h, 2 * spacing <= h ? 2 * spacing : spacing, 0.5 * h});
+    if (spacing < h) CHECK(pairs > 0);
+  }
+}
+
+TEMPLATE_TEST_CASE_SIG("CellList: all points outside the grid are still exact", "[neighbors]",
+                       ((int Dim), Dim), 2, 3) {
+  // A grid far smaller than the point cloud: nearly every point is clamped into a border cell.
+  mps::Vec<Dim> lo, hi;
+  for (int d = 0; d < Dim; ++d) {
+    lo[d] = 0.0;
+    hi[d] = 1.0;
+  }
+  const auto grid = mps::CellGrid<Dim>::covering(lo, hi, 0.5);
+  std::mt19937_64 random(99);
+  std::uniform_real_distribution<mps::Real> u(-3.0, 4.0);
+  Points<Dim> points;
+  for (int k = 0; k < (Dim == 2 ? 600 : 1500); ++k) {
+    mps::Vec<Dim> p;
+    for (int d = 0; d < Dim; ++d) p[d] = u(random);
+    push<Dim>(points, p);
+  }
+  CHECK(check_all<Dim>(points, grid, {0.5, 0.2}) > 0);
+}
+
+TEMPLATE_TEST_CASE_SIG("CellList: permuting by order() and adopt_own_order keeps neighbours", "[neighbors]",
+                       ((int Dim), Dim), 2, 3) {
+  const mps::Real h = 0.25;
+  mps::Vec<Dim> lo, hi;
+  for (int d = 0; d < Dim; ++d) {
+    lo[d] = 0.0;
+    hi[d] = 8 * h;
+  }
+  const auto grid = mps::CellGrid<Dim>::covering(lo, hi, h);
+  const auto points = random_points<Dim>(lo, hi, h, Dim == 2 ? 800 : 1500, 4242u);
+  const std::size_t n = points[0].size();
+
+  mps::ParticleStore<Dim> store;
+  for (std::size_t i = 0; i < n; ++i) {
+    mps::Vec<Dim> p;
+    for (int d = 0; d < Dim; ++d) p[d] = points[d][i];
+    store.append(p, i % 3 == 0 ? mps::ParticleKind::wall : mps::ParticleKind::fluid);
+  }
+  auto positions = [&] {
+    mps::PositionColumns<Dim> x;
+    for (int d = 0; d < Dim; ++d) x[d] = std::as_const(store).position(d);
+    return x;
+  };
+  const mps::Real radius = 0.9 * h;
+  mps::CellList<Dim> cells;
+  cells.build(positions(), grid);
+  std::size_t bad_reports = 0;
+  const auto before = from_cell_list<Dim>(cells, positions(), radius, bad_reports);
+  const std::vector<std::uint32_t> order(cells.order().begin(), cells.order().end());
+  // The order is not the identity to begin with (the test would prove nothing otherwise).
+  std::vector<std::uint32_t> identity(n);
+  std::iota(identity.begin(), identity.end(), 0u);
+  REQUIRE(order != identity);
+
+  store.columns().permute(order);
+  cells.adopt_own_order();
+  CHECK(std::equal(cells.order().begin(), cells.order().end(), identity.begin(), identity.end()));
+  // Particle k of the new storage is particle order[k] of the old one; its neighbours, named by
+  // their ids, are the same as before.
+  const auto after = from_cell_list<Dim>(cells, positions(), radius, bad_reports);
+  CHECK(bad_reports == 0);
+  const auto id = std::as_const(store).id();
+  std::size_t mismatched = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    REQUIRE(id[k] == order[k]);
+    std::vector<std::uint32_t> ids;
+    for (const std::uint32_t j : after[k]) ids.push_back(id[j]);
+    std::sort(ids.begin(), ids.end());
+    if (ids != before[order[k]]) ++mismatched;
+  }
+  CHECK(mismatched == 0);
+  // The adopted list matches brute force on the permuted storage as well.
+  const auto expected = brute_force<Dim>(positions(), radius);
+  CHECK(after == expected);
+  check_morton_grouping<Dim>(cells, positions());
+
+  // A fresh build of storage already in cell order gives the identity order.
+  mps::CellList<Dim> fresh;
+  fresh.build(positions(), grid);
+  CHECK(std::equal(fresh.order().begin(), fresh.order().end(), identity.begin(), identity.end()));
+}
+
+TEMPLATE_TEST_CASE_SIG("NeighborList: only particles that need a list get one", "[neighbors]",
+                       ((int Dim), Dim), 2, 3) {
+  const mps::Real h = 0.25;
+  mps::Vec<Dim> lo, hi;
+  for (int d = 0; d < Dim; ++d) {
+    lo[d] = 0.0;
+    hi[d] = 6 * h;
+  }
+  const auto grid = mps::CellGrid<Dim>::covering(lo, hi, h);
+  const auto points = random_points<Dim>(lo, hi, h, Dim == 2 ? 500 : 1000, 31u);
+  const auto x = columns_of<Dim>(points);
+  const std::size_t n = x[0].size();
+  mps::CellList<Dim> cells;
+  cells.build(x, grid);
+  mps::NeighborList<Dim> list;
+  list.build(cells, x, h, [](std::size_t i) { return i % 3 != 1; });  // like dummies: no list
+  const auto expected = brute_force<Dim>(x, h);
+  std::size_t wrong = 0, pairs = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<std::uint32_t> got(list.neighbors(i).begin(), list.neighbors(i).end());
+    std::sort(got.begin(), got.end());
+    if (i % 3 == 1) {
+      if (!got.empty()) ++wrong;
+    } else {
+      // Listed particles see every neighbour, including those without a list of their own.
+      if (got != expected[i]) ++wrong;
+      pairs += got.size();
+    }
+  }
+  CHECK(wrong == 0);
+  CHECK(list.pair_count() == pairs);
+  CHECK(pairs > 0);
+}
+
+TEST_CASE("CellList: empty and single-point sets", "[neighbors]") {
+  const auto grid = mps::CellGrid<2>::covering({0.0, 0.0}, {1.0, 1.0}, 0.5);
+  mps::CellList<2> cells;
+  Points<2> none;
+  cells.build(columns_of<2>(none), grid);
+  CHECK(cells.size() == 0);
+  Points<2> one;
+  push<2>(one, {0.3, 0.3});
+  cells.build(columns_of<2>(one), grid);
+  REQUIRE(cells.size() == 1);
+  int calls = 0;
+  cells.for_each_neighbor(columns_of<2>(one), 0, 0.5, [&](std::uint32_t, mps::Real, const mps::Vec<2>&) { ++calls; });
+  CHECK(calls == 0);  // j != i
+}

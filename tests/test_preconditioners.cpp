@@ -1,0 +1,711 @@
+/// @brief Preconditioners of the pressure PCG beyond Jacobi: incomplete Cholesky (the seed's
+/// ICCG, section 3), multicolour SSOR and Chebyshev, on known small systems and on the pressure
+/// matrix eq. (13) of a dam break.
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <random>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <tbb/task_arena.h>
+#include <Eigen/Dense>
+
+#include "mps/mps.hpp"
+#include "neighbors/cell_list.hpp"
+#include "operators/kernel.hpp"
+#include "operators/lattice_constants.hpp"
+#include "solver/chebyshev.hpp"
+#include "solver/incomplete_cholesky.hpp"
+#include "solver/multicolor_ssor.hpp"
+#include "solver/pcg.hpp"
+#include "solver/pressure_operator.hpp"
+
+namespace {
+
+using Vector = std::vector<double>;
+
+/// A dense symmetric matrix seen through the row interface of CachedPressureOperator: rows and
+/// columns of the non-unknowns are dropped (A y = 0 there).
+struct DenseRows {
+  DenseRows(const Eigen::MatrixXd& a, std::vector<std::uint8_t> unknown)
+      : matrix(a), mask(std::move(unknown)) {
+    const std::size_t n = mask.size();
+    diag.assign(n, 0.0);
+    offsets.assign(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (mask[i]) {
+        diag[i] = a(i, i);
+        for (std::size_t j = 0; j < n; ++j) {
+          if (j != i && mask[j] && a(i, j) != 0) {
+            columns.push_back(static_cast<std::uint32_t>(j));
+            weights.push_back(-a(i, j));
+          }
+        }
+      }
+      offsets[i + 1] = columns.size();
+    }
+  }
+  std::size_t size() const { return mask.size(); }
+  std::span<const double> diagonal() const { return diag; }
+  std::span<const std::uint8_t> is_unknown() const { return mask; }
+  std::span<const std::uint32_t> row_columns(std::size_t i) const {
+    return {columns.data() + offsets[i], columns.data() + offsets[i + 1]};
+  }
+  std::span<const double> row_weights(std::size_t i) const {
+    return {weights.data() + offsets[i], weights.data() + offsets[i + 1]};
+  }
+  void apply(std::span<const double> x, std::span<double> y) const {
+    for (std::size_t i = 0; i < size(); ++i) {
+      double s = mask[i] ? diag[i] * x[i] : 0.0;
+      for (std::size_t k = offsets[i]; k < offsets[i + 1]; ++k)
+        s -= weights[k] * x[columns[k]];
+      y[i] = s;
+    }
+  }
+  /// A restricted to the unknowns, identity on the rest (for dense reference solves).
+  Eigen::MatrixXd masked() const {
+    const auto n = static_cast<Eigen::Index>(size());
+    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (!mask[i]) {
+        m(i, i) = 1;
+        continue;
+      }
+      for (Eigen::Index j = 0; j < n; ++j)
+        m(i, j) = mask[j] ? matrix(i, j) : 0.0;
+    }
+    return m;
+  }
+
+  Eigen::MatrixXd matrix;
+  std::vector<std::uint8_t> mask;
+  Vector diag, weights;
+  std::vector<std::size_t> offsets;
+  std::vector<std::uint32_t> columns;
+};
+static_assert(mps::AssembledRows<DenseRows>);
+static_assert(mps::AssembledRows<mps::CachedPressureOperator<2>>);
+static_assert(mps::Preconditioner<mps::IncompleteCholeskyPreconditioner>);
+static_assert(mps::Preconditioner<mps::MulticolorSsorPreconditioner>);
+static_assert(mps::Preconditioner<mps::ChebyshevPreconditioner<mps::CachedPressureOperator<3>>>);
+
+Eigen::VectorXd to_eigen(const Vector& v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+/// Random SPD matrix with off-diagonal entries of both signs: Q diag(eigenvalues) Q^T.
+Eigen::MatrixXd random_spd(int n, double condition, unsigned seed) {
+  std::mt19937_64 random(seed);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd g(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      g(i, j) = normal(random);
+  const Eigen::MatrixXd q = Eigen::HouseholderQR<Eigen::MatrixXd>(g).householderQ();
+  Eigen::VectorXd eigenvalues(n);
+  for (int i = 0; i < n; ++i)
+    eigenvalues[i] = std::pow(condition, double(i) / (n - 1));
+  const Eigen::MatrixXd a = q * eigenvalues.asDiagonal() * q.transpose();
+  return 0.5 * (a + a.transpose());
+}
+
+/// A 9-point grid operator with random positive couplings (an M-matrix like eq. (13)).
+Eigen::MatrixXd grid_matrix(int side, unsigned seed) {
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<double> u(0.5, 2.0);
+  const int n = side * side;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          const int i = y * side + x, j = yy * side + xx;
+          if ((dx == 0 && dy == 0) || xx < 0 || yy < 0 || xx >= side || yy >= side || j < i)
+            continue;
+          const double w = u(random);
+          a(i, j) = a(j, i) = -w;
+          a(i, i) += w;
+          a(j, j) += w;
+        }
+  for (int i = 0; i < side; ++i)
+    a(i, i) += 3.0;  // a Dirichlet-like bottom row: definite
+  return a;
+}
+
+std::vector<std::uint8_t> mask_every(std::size_t n, std::size_t period) {
+  std::vector<std::uint8_t> mask(n, 1);
+  for (std::size_t i = 3; i < n; i += period)
+    mask[i] = 0;
+  return mask;
+}
+
+/// b on the unknowns, 0 elsewhere.
+Vector random_rhs(const std::vector<std::uint8_t>& mask, unsigned seed) {
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Vector b(mask.size());
+  for (std::size_t i = 0; i < b.size(); ++i)
+    b[i] = mask[i] ? u(random) : 0.0;
+  return b;
+}
+
+Vector random_vector(std::size_t n, unsigned seed) {
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Vector v(n);
+  for (auto& x : v)
+    x = u(random);
+  return v;
+}
+
+/// |<M^-1 u, v> - <u, M^-1 v>| relative to |M^-1 u| |v|, and <M^-1 u, u> > 0 (u on the unknowns).
+template <class Pre>
+void check_symmetric_positive(const Pre& pre, const std::vector<std::uint8_t>& mask) {
+  const std::size_t n = mask.size();
+  for (unsigned trial = 0; trial < 3; ++trial) {
+    Vector u = random_rhs(mask, 100 + trial), v = random_rhs(mask, 200 + trial);
+    Vector mu(n), mv(n);
+    pre.apply(u, mu);
+    pre.apply(v, mv);
+    const double left = mps::dot(mu, v), right = mps::dot(u, mv);
+    const double scale = std::sqrt(mps::dot(mu, mu) * mps::dot(v, v));
+    CHECK(std::abs(left - right) <= 1e-10 * scale);
+    CHECK(mps::dot(mu, u) > 0);
+  }
+}
+
+/// Identical bits of two vectors.
+bool same_bits(const Vector& a, const Vector& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("Preconditioned CG solves small SPD systems: known answer from a dense LLT",
+          "[solver][preconditioner]") {
+  struct Case {
+    std::string name;
+    Eigen::MatrixXd matrix;
+    std::size_t mask_period;
+  };
+  const std::vector<Case> cases = {{"dense random SPD, cond 1e3", random_spd(30, 1e3, 7u), 7},
+                                   {"9-point grid M-matrix", grid_matrix(15, 3u), 11}};
+  for (const auto& c : cases) {
+    INFO(c.name);
+    const DenseRows a(c.matrix,
+                      mask_every(static_cast<std::size_t>(c.matrix.rows()), c.mask_period));
+    const std::size_t n = a.size();
+    const Vector b = random_rhs(a.mask, 9u);
+    const Eigen::VectorXd expected = a.masked().llt().solve(to_eigen(b));
+    mps::SolverOptions options;
+    options.tolerance = 1e-12;
+    options.max_iterations = 1000;
+    auto solve = [&](const auto& pre) {
+      Vector x(n, 0.0);
+      const mps::SolverReport report = mps::conjugate_gradient(a, pre, std::span<const double>(b),
+                                                               std::span<double>(x), options);
+      CHECK(report.converged);
+      CHECK((to_eigen(x) - expected).norm() <= 1e-8 * expected.norm());
+      for (std::size_t i = 0; i < n; ++i)
+        if (!a.mask[i])
+          CHECK(x[i] == 0.0);
+      return report.iterations;
+    };
+    const int jacobi = solve(mps::JacobiPreconditioner(a.diagonal()));
+    const mps::IncompleteCholeskyPreconditioner ic(a);
+    const mps::IncompleteCholeskyPreconditioner ic0(
+        a, {.method = mps::IncompleteCholeskyMethod::zero_fill});
+    const int ic_iterations = solve(ic);
+    const int ic0_iterations = solve(ic0);
+    const int ssor = solve(mps::MulticolorSsorPreconditioner(a, 1.0));
+    const int ssor_over = solve(mps::MulticolorSsorPreconditioner(a, 1.5));
+    const int chebyshev = solve(mps::ChebyshevPreconditioner<DenseRows>(a));
+    const int chebyshev_lanczos =
+        solve(mps::ChebyshevPreconditioner<DenseRows>(a, {.degree = 3, .lanczos_steps = 10}));
+    INFO("iterations: jacobi " << jacobi << ", ic " << ic_iterations << ", ic(0) " << ic0_iterations
+                               << ", ssor " << ssor << ", ssor(1.5) " << ssor_over << ", chebyshev "
+                               << chebyshev << ", chebyshev (Lanczos) " << chebyshev_lanczos);
+    CHECK(ic_iterations < jacobi);
+    CHECK(ic0_iterations < jacobi);
+    CHECK(ssor < jacobi);
+    CHECK(chebyshev < jacobi);
+    CHECK(chebyshev_lanczos < jacobi);
+    CHECK(ic0.shift() == 0.0);
+    if (c.mask_period == 7) {
+      // A dense pattern leaves incomplete Cholesky nothing to drop: it is exact.
+      const std::size_t full = (ic.unknowns() * (ic.unknowns() + 1)) / 2;
+      CHECK(ic.factor_nonzeros() == full);
+      CHECK(ic0.factor_nonzeros() == full);
+      CHECK(ic_iterations <= 2);
+      CHECK(ic0_iterations <= 2);
+    }
+  }
+}
+
+TEST_CASE("Incomplete Cholesky of a matrix without fill is the exact inverse",
+          "[solver][preconditioner]") {
+  // A tridiagonal SPD matrix: IC(0) drops nothing, so M^-1 r = A^-1 r.
+  const int n = 40;
+  Eigen::MatrixXd t = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    t(i, i) = 2.5 + 0.1 * (i % 5);
+    if (i + 1 < n)
+      t(i, i + 1) = t(i + 1, i) = -1.0 - 0.05 * (i % 3);
+  }
+  const DenseRows a(t, std::vector<std::uint8_t>(n, 1));
+  const Vector r = random_vector(n, 1u);
+  const Eigen::VectorXd expected = t.llt().solve(to_eigen(r));
+  for (const auto method :
+       {mps::IncompleteCholeskyMethod::eigen, mps::IncompleteCholeskyMethod::zero_fill}) {
+    const mps::IncompleteCholeskyPreconditioner ic(a, {.method = method});
+    Vector z(n);
+    ic.apply(r, z);
+    CHECK((to_eigen(z) - expected).norm() <= 1e-12 * expected.norm());
+    CHECK(ic.factor_nonzeros() == std::size_t(2 * n - 1));
+  }
+}
+
+TEST_CASE("IC(0) keeps the pattern of A and shifts the diagonal of a matrix without a factor",
+          "[solver][preconditioner]") {
+  // The 9-point M-matrix: L has exactly the lower pattern of A and L L^T = A on that pattern.
+  const DenseRows a(grid_matrix(8, 2u), std::vector<std::uint8_t>(64, 1));
+  const mps::IncompleteCholeskyPreconditioner ic0(
+      a, {.method = mps::IncompleteCholeskyMethod::zero_fill});
+  std::size_t lower = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (const auto j : a.row_columns(i))
+      lower += j < i;
+  CHECK(ic0.factor_nonzeros() == lower + a.size());
+  CHECK(ic0.shift() == 0.0);
+  // M = L L^T agrees with A on the pattern of A: (M e_j)_i = A_ij there (Meijerink & van der
+  // Vorst). Recover M column by column from M^-1 (dense inverse of the 64 x 64 M^-1).
+  Eigen::MatrixXd inverse(64, 64);
+  for (int j = 0; j < 64; ++j) {
+    Vector e(64, 0.0), z(64);
+    e[j] = 1;
+    ic0.apply(e, z);
+    inverse.col(j) = to_eigen(z);
+  }
+  const Eigen::MatrixXd m = inverse.inverse();
+  double worst = 0;
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j)
+      if (a.matrix(i, j) != 0)
+        worst = std::max(worst, std::abs(m(i, j) - a.matrix(i, j)));
+  CHECK(worst <= 1e-10 * a.matrix.diagonal().maxCoeff());
+  // Kershaw's SPD matrix (J. Comput. Phys. 26, 1978), on which IC(0) meets a negative pivot.
+  Eigen::MatrixXd b(4, 4);
+  b << 3, -2, 0, 2,  //
+      -2, 3, -2, 0,  //
+      0, -2, 3, -2,  //
+      2, 0, -2, 3;
+  REQUIRE(b.llt().info() == Eigen::Success);
+  const DenseRows rows(b, std::vector<std::uint8_t>(4, 1));
+  const mps::IncompleteCholeskyPreconditioner shifted(
+      rows, {.method = mps::IncompleteCholeskyMethod::zero_fill});
+  CHECK(shifted.shift() > 0.0);
+  check_symmetric_positive(shifted, rows.mask);
+}
+
+TEST_CASE("Multicolour SSOR is (D + wE) D^-1 (D + wE^T) / (w (2 - w)) in the colour order",
+          "[solver][preconditioner]") {
+  const DenseRows a(grid_matrix(9, 5u), mask_every(81, 10));
+  for (const std::size_t block_size : {std::size_t(1), std::size_t(5)})
+    for (const double omega : {1.0, 1.3, 0.7}) {
+      INFO("omega = " << omega << ", block size " << block_size);
+      const mps::MulticolorSsorPreconditioner ssor(a, {.omega = omega, .block_size = block_size});
+      const auto colour = ssor.colours();
+      // Blocks: block_size consecutive unknowns in index order.
+      std::vector<std::size_t> block(a.size(), 0);
+      for (std::size_t i = 0, rank = 0; i < a.size(); ++i)
+        if (a.mask[i])
+          block[i] = rank++ / block_size;
+      // A proper colouring of the blocks: coupled unknowns of one colour share a block.
+      std::size_t clashes = 0;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        if (!a.mask[i]) {
+          CHECK(colour[i] == mps::no_colour);
+          continue;
+        }
+        for (const auto j : a.row_columns(i))
+          clashes += colour[j] == colour[i] && block[j] != block[i];
+        if (i > 0 && a.mask[i - 1] && block[i - 1] == block[i])
+          CHECK(colour[i - 1] == colour[i]);
+      }
+      CHECK(clashes == 0);
+      if (block_size == 1) {
+        // Greedy needs at most max degree + 1 = 9 colours, and a 2 x 2 block is a clique.
+        CHECK(ssor.colour_count() >= 4);
+        CHECK(ssor.colour_count() <= 9);
+      }
+      CHECK(ssor.block_count() == (73 + block_size - 1) / block_size);  // 73 unknowns
+      // The dense M: E holds A_ij for j before i in the order (colour, then index).
+      const Eigen::MatrixXd full = a.masked();
+      const auto n = full.rows();
+      Eigen::MatrixXd d = Eigen::MatrixXd::Zero(n, n), e = Eigen::MatrixXd::Zero(n, n);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        d(i, i) = full(i, i);
+        for (Eigen::Index j = 0; j < n; ++j)
+          if (j != i && full(i, j) != 0 &&
+              (colour[j] < colour[i] || (colour[j] == colour[i] && j < i)))
+            e(i, j) = full(i, j);
+      }
+      const Eigen::MatrixXd m =
+          (d + omega * e) * d.inverse() * (d + omega * e.transpose()) / (omega * (2 - omega));
+      const Vector r = random_rhs(a.mask, 4u);
+      Vector z(a.size());
+      ssor.apply(r, z);
+      Eigen::VectorXd expected = m.llt().solve(to_eigen(r));
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (!a.mask[i])
+          expected[i] = r[i];  // identity block
+      CHECK((to_eigen(z) - expected).norm() <= 1e-12 * expected.norm());
+    }
+  // On the full 9-point grid, greedy colouring in index order finds the optimal 4 colours.
+  CHECK(mps::MulticolorSsorPreconditioner(
+            DenseRows(grid_matrix(9, 5u), std::vector<std::uint8_t>(81, 1)))
+            .colour_count() == 4);
+  // One block holding every unknown: symmetric Gauss-Seidel in the natural order, one colour.
+  CHECK(mps::MulticolorSsorPreconditioner(a, {.omega = 1.0, .block_size = 1000}).colour_count() ==
+        1);
+  CHECK_THROWS_AS(mps::MulticolorSsorPreconditioner(a, 2.0), std::invalid_argument);
+  CHECK_THROWS_AS(mps::MulticolorSsorPreconditioner(a, 0.0), std::invalid_argument);
+  CHECK_THROWS_AS(mps::MulticolorSsorPreconditioner(a, {.omega = 1.0, .block_size = 0}),
+                  std::invalid_argument);
+}
+
+TEST_CASE(
+    "Chebyshev preconditioner is p(D^-1 A) D^-1 with the Chebyshev polynomial on [lower, upper]",
+    "[solver][preconditioner]") {
+  const DenseRows a(grid_matrix(10, 8u), mask_every(100, 9));
+  for (const int degree : {0, 1, 3, 6})
+    for (const int lanczos : {0, 12}) {
+      INFO("degree = " << degree << ", Lanczos steps " << lanczos);
+      const mps::ChebyshevPreconditioner<DenseRows> cheb(
+          a, {.degree = degree, .lanczos_steps = lanczos});
+      // B = D^-1/2 A D^-1/2 on the unknowns; upper bounds its spectrum (Gershgorin), lower lies in
+      // it.
+      std::vector<Eigen::Index> unknown;
+      for (std::size_t i = 0; i < a.size(); ++i)
+        if (a.mask[i])
+          unknown.push_back(static_cast<Eigen::Index>(i));
+      const auto m = static_cast<Eigen::Index>(unknown.size());
+      Eigen::MatrixXd b(m, m);
+      for (Eigen::Index k = 0; k < m; ++k)
+        for (Eigen::Index l = 0; l < m; ++l)
+          b(k, l) = a.matrix(unknown[k], unknown[l]) /
+                    std::sqrt(a.matrix(unknown[k], unknown[k]) * a.matrix(unknown[l], unknown[l]));
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(b);
+      CHECK(cheb.upper() >= eig.eigenvalues().maxCoeff());
+      if (lanczos > 0) {
+        // A Ritz value: inside the spectrum.
+        CHECK(cheb.lower() >= eig.eigenvalues().minCoeff() * (1 - 1e-9));
+        CHECK(cheb.lower() < 2 * eig.eigenvalues().minCoeff());
+      } else {
+        CHECK(cheb.lower() == Approx(cheb.upper() / 30).epsilon(1e-14));
+      }
+      CHECK(cheb.lower() < cheb.upper());
+      // p(l) = (1 - T_k((theta - l) / delta) / T_k(theta / delta)) / l, k = degree + 1.
+      const double theta = (cheb.upper() + cheb.lower()) / 2,
+                   delta = (cheb.upper() - cheb.lower()) / 2;
+      auto chebyshev_t = [](int k, double x) {
+        double t0 = 1, t1 = x;
+        if (k == 0)
+          return t0;
+        for (int s = 1; s < k; ++s) {
+          const double t2 = 2 * x * t1 - t0;
+          t0 = t1;
+          t1 = t2;
+        }
+        return t1;
+      };
+      Eigen::VectorXd p(m);
+      for (Eigen::Index k = 0; k < m; ++k) {
+        const double l = eig.eigenvalues()[k];
+        p[k] = (1 - chebyshev_t(degree + 1, (theta - l) / delta) /
+                        chebyshev_t(degree + 1, theta / delta)) /
+               l;
+        CHECK(p[k] > 0);  // positive definite
+      }
+      Eigen::VectorXd inv_sqrt_d(m);
+      for (Eigen::Index k = 0; k < m; ++k)
+        inv_sqrt_d[k] = 1 / std::sqrt(a.matrix(unknown[k], unknown[k]));
+      const Vector r = random_rhs(a.mask, 6u);
+      Eigen::VectorXd rc(m);
+      for (Eigen::Index k = 0; k < m; ++k)
+        rc[k] = r[unknown[k]];
+      const Eigen::VectorXd expected =
+          inv_sqrt_d.asDiagonal() *
+          (eig.eigenvectors() *
+           (p.asDiagonal() * (eig.eigenvectors().transpose() * (inv_sqrt_d.asDiagonal() * rc))));
+      Vector z(a.size());
+      cheb.apply(r, z);
+      Eigen::VectorXd zc(m);
+      for (Eigen::Index k = 0; k < m; ++k)
+        zc[k] = z[unknown[k]];
+      CHECK((zc - expected).norm() <= 1e-10 * expected.norm());
+      for (std::size_t i = 0; i < a.size(); ++i)
+        if (!a.mask[i])
+          CHECK(z[i] == r[i]);
+    }
+}
+
+namespace {
+
+/// The pressure system of eq. (13) rebuilt from a simulation's particles as solve_pressure
+/// builds it: unknowns from the last step's conditions, diagonal over fluid and wall
+/// neighbours within re_lap, source gamma rho / dt^2 (n* - n0) / n0.
+template <int Dim>
+struct PressureSystem {
+  PressureSystem(const mps::Simulation<Dim>& sim, double dt) {
+    const auto view = sim.particles();
+    const std::size_t n = view.size();
+    const double l0 = sim.scene().l0;
+    const double re = sim.options().re_laplacian * l0;
+    const auto& constants = sim.constants();
+    const double rho = sim.scene().fluid.density;
+    const double coefficient = 2.0 * Dim / (constants.lambda * constants.n0_laplacian);
+    mps::Vec<Dim> lo, hi;
+    for (int d = 0; d < Dim; ++d) {
+      positions[d].assign(view.position[d].begin(), view.position[d].end());
+      columns[d] = positions[d];
+      lo[d] = *std::min_element(positions[d].begin(), positions[d].end());
+      hi[d] = *std::max_element(positions[d].begin(), positions[d].end());
+    }
+    cells.build(columns, mps::CellGrid<Dim>::covering(lo, hi, re));
+    is_unknown.assign(n, 0);
+    diagonal.assign(n, 0.0);
+    source.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (view.condition[i] != mps::PressureCondition::unknown)
+        continue;
+      is_unknown[i] = 1;
+      double weights = 0;
+      cells.for_each_neighbor(columns, i, re,
+                              [&](std::uint32_t j, double r2, const mps::Vec<Dim>&) {
+                                if (view.kind[j] != mps::ParticleKind::dummy)
+                                  weights += mps::kernel_weight_squared(r2, re);
+                              });
+      diagonal[i] = coefficient * weights + sim.options().compressibility * rho / (dt * dt);
+      source[i] = sim.options().relaxation * rho / (dt * dt) *
+                  (view.number_density[i] - constants.n0_number_density) /
+                  constants.n0_number_density;
+    }
+    op = std::make_unique<mps::CachedPressureOperator<Dim>>(cells, columns, is_unknown, diagonal,
+                                                            re, coefficient);
+  }
+  std::array<Vector, Dim> positions;
+  mps::PositionColumns<Dim> columns;
+  mps::CellList<Dim> cells;
+  std::vector<std::uint8_t> is_unknown;
+  Vector diagonal, source;
+  std::unique_ptr<mps::CachedPressureOperator<Dim>> op;
+};
+
+template <int Dim>
+std::unique_ptr<PressureSystem<Dim>> dam_break_system(double resolution, int steps) {
+  mps::DamBreakParameters parameters;
+  parameters.resolution = resolution;
+  mps::Options options;
+  options.threads = 2;
+  mps::Simulation<Dim> sim(mps::dam_break_scene<Dim>(parameters), options);
+  double dt = 0;
+  for (int s = 0; s < steps; ++s)
+    dt = sim.step().dt;
+  return std::make_unique<PressureSystem<Dim>>(sim, dt);
+}
+
+}  // namespace
+
+TEST_CASE(
+    "Preconditioners on the dam-break pressure matrix: convergence, agreement, symmetry, "
+    "determinism",
+    "[solver][preconditioner]") {
+  // The 2D dam break at L / l0 = 40 after 20 steps: free surface, walls, unknowns in Morton order.
+  const auto system = dam_break_system<2>(40, 20);
+  const auto& a = *system->op;
+  const std::size_t n = a.size();
+  std::size_t unknowns = 0;
+  for (auto u : system->is_unknown)
+    unknowns += u;
+  REQUIRE(unknowns > 3000);
+  REQUIRE(unknowns < n);  // free-surface and dummy particles are not unknowns
+  const Vector& b = system->source;
+  mps::SolverOptions options;
+  options.tolerance = 1e-8;
+  options.max_iterations = 5000;
+
+  auto solve = [&](const auto& pre, Vector& x) {
+    x.assign(n, 0.0);
+    return mps::conjugate_gradient(a, pre, std::span<const double>(b), std::span<double>(x),
+                                   options);
+  };
+  Vector reference;
+  const mps::SolverReport jacobi = solve(mps::JacobiPreconditioner(a.diagonal()), reference);
+  REQUIRE(jacobi.converged);
+  const double reference_norm = std::sqrt(mps::dot(reference, reference));
+
+  auto check = [&](const std::string& name, const auto& make) {
+    INFO(name);
+    Vector x;
+    mps::SolverReport report;
+    {
+      const auto pre = make();
+      report = solve(pre, x);
+      check_symmetric_positive(pre, system->is_unknown);
+    }
+    CHECK(report.converged);
+    CHECK(report.relative_residual <= options.tolerance);
+    // The true residual, not only the recursive one.
+    Vector ax(n);
+    a.apply(x, ax);
+    double residual = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      residual += (b[i] - ax[i]) * (b[i] - ax[i]);
+    CHECK(std::sqrt(residual) <= 10 * options.tolerance * std::sqrt(mps::dot(b, b)));
+    double difference = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      difference += (x[i] - reference[i]) * (x[i] - reference[i]);
+    CHECK(std::sqrt(difference) <= 1e-6 * reference_norm);
+    INFO(name << ": " << report.iterations << " iterations (Jacobi " << jacobi.iterations << ", "
+              << unknowns << " unknowns)");
+    CHECK(report.iterations < jacobi.iterations);
+  };
+  check("incomplete Cholesky (Eigen)", [&] { return mps::IncompleteCholeskyPreconditioner(a); });
+  check("IC(0)", [&] {
+    return mps::IncompleteCholeskyPreconditioner(
+        a, {.method = mps::IncompleteCholeskyMethod::zero_fill});
+  });
+  check("multicolour SSOR w = 1", [&] { return mps::MulticolorSsorPreconditioner(a, 1.0); });
+  check("multicolour SSOR w = 1.5", [&] { return mps::MulticolorSsorPreconditioner(a, 1.5); });
+  check("block multicolour SSOR w = 1.2, blocks of 64",
+        [&] { return mps::MulticolorSsorPreconditioner(a, {.omega = 1.2, .block_size = 64}); });
+  check("Chebyshev degree 4", [&] { return mps::ChebyshevPreconditioner(a, {.degree = 4}); });
+  check("Chebyshev degree 4, Lanczos",
+        [&] { return mps::ChebyshevPreconditioner(a, {.degree = 4, .lanczos_steps = 20}); });
+}
+
+namespace {
+
+/// A large 2D lattice of water with a free surface on top (the rows above `depth` are P = 0)
+/// and jittered positions: enough unknowns per colour that the sweeps run in parallel.
+struct LatticeSystem {
+  explicit LatticeSystem(int side) {
+    const double l0 = 0.01, re = 3.1 * l0;
+    std::mt19937_64 random(42);
+    std::uniform_real_distribution<double> jitter(-0.1 * l0, 0.1 * l0);
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x) {
+        positions[0].push_back(x * l0 + jitter(random));
+        positions[1].push_back(y * l0 + jitter(random));
+      }
+    for (int d = 0; d < 2; ++d)
+      columns[d] = positions[d];
+    const mps::Vec<2> lo{-l0, -l0}, hi{side * l0, side * l0};
+    cells.build(columns, mps::CellGrid<2>::covering(lo, hi, re));
+    // Work in the cell list's (Morton) order, as the simulation does after a re-sort.
+    const auto order = cells.order();
+    for (int d = 0; d < 2; ++d) {
+      Vector sorted(order.size());
+      for (std::size_t k = 0; k < order.size(); ++k)
+        sorted[k] = positions[d][order[k]];
+      positions[d] = std::move(sorted);
+      columns[d] = positions[d];
+    }
+    cells.build(columns, mps::CellGrid<2>::covering(lo, hi, re));
+    const std::size_t n = positions[0].size();
+    const auto constants = mps::lattice_constants<2>(l0, 2.1, 3.1);
+    const double coefficient = 4.0 / (constants.lambda * constants.n0_laplacian);
+    is_unknown.assign(n, 0);
+    diagonal.assign(n, 0.0);
+    source.assign(n, 0.0);
+    const double top = (side - 3) * l0;
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (positions[1][i] > top)
+        continue;  // free surface
+      is_unknown[i] = 1;
+      double weights = 0;
+      cells.for_each_neighbor(columns, i, re, [&](std::uint32_t, double r2, const mps::Vec<2>&) {
+        weights += mps::kernel_weight_squared(r2, re);
+      });
+      diagonal[i] = coefficient * weights + 0.45e-9 * 1000 / 1e-6;
+      source[i] = 1e4 * (1 + 0.1 * u(random));
+    }
+    op = std::make_unique<mps::CachedPressureOperator<2>>(cells, columns, is_unknown, diagonal, re,
+                                                          coefficient);
+  }
+  std::array<Vector, 2> positions;
+  mps::PositionColumns<2> columns;
+  mps::CellList<2> cells;
+  std::vector<std::uint8_t> is_unknown;
+  Vector diagonal, source;
+  std::unique_ptr<mps::CachedPressureOperator<2>> op;
+};
+
+}  // namespace
+
+TEST_CASE("Preconditioners give the same bits on 1 and 2 threads",
+          "[solver][preconditioner][parallel]") {
+  const LatticeSystem system(260);
+  const auto& a = *system.op;
+  const std::size_t n = a.size();
+  mps::SolverOptions options;
+  options.tolerance = 1e-8;
+  options.max_iterations = 5000;
+  // Built and solved inside the arena: construction (colouring, Lanczos) must be deterministic too.
+  // For SSOR: the most blocks one colour has.
+  auto run = [&](int threads, const auto& make, std::size_t& widest_colour) {
+    Vector x(n, 0.0), z(n);
+    mps::SolverReport report;
+    tbb::task_arena(threads).execute([&] {
+      const auto pre = make();
+      if constexpr (requires { pre.colour_count(); }) {
+        std::vector<std::size_t> count(pre.colour_count(), 0);
+        for (const auto c : pre.colours())
+          if (c != mps::no_colour)
+            ++count[c];
+        widest_colour = *std::max_element(count.begin(), count.end()) * pre.block_count() /
+                        (n - std::count(system.is_unknown.begin(), system.is_unknown.end(), 0));
+      }
+      report = mps::conjugate_gradient(a, pre, std::span<const double>(system.source),
+                                       std::span<double>(x), options);
+      pre.apply(system.source, z);
+    });
+    CHECK(report.converged);
+    x.insert(x.end(), z.begin(), z.end());
+    x.push_back(report.iterations);
+    return x;
+  };
+  auto check = [&](const std::string& name, const auto& make) {
+    INFO(name);
+    std::size_t widest_colour = 0;
+    const Vector one = run(1, make, widest_colour);
+    const Vector two = run(2, make, widest_colour);
+    const Vector two_again = run(2, make, widest_colour);
+    CHECK(same_bits(one, two));
+    CHECK(same_bits(two, two_again));
+    if (widest_colour > 0) {
+      // Some sweeps do run in parallel at this size.
+      CHECK(widest_colour > mps::parallel::serial_threshold);
+    }
+  };
+  check("incomplete Cholesky (Eigen)", [&] { return mps::IncompleteCholeskyPreconditioner(a); });
+  check("IC(0)", [&] {
+    return mps::IncompleteCholeskyPreconditioner(
+        a, {.method = mps::IncompleteCholeskyMethod::zero_fill});
+  });
+  check("multicolour SSOR", [&] { return mps::MulticolorSsorPreconditioner(a, 1.2); });
+  check("block multicolour SSOR",
+        [&] { return mps::MulticolorSsorPreconditioner(a, {.omega = 1.2, .block_size = 2}); });
+  check("Chebyshev", [&] { return mps::ChebyshevPreconditioner(a, {.degree = 3}); });
+  check("Chebyshev, Lanczos",
+        [&] { return mps::ChebyshevPreconditioner(a, {.degree = 3, .lanczos_steps = 10}); });
+}

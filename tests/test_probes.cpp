@@ -1,0 +1,134 @@
+/// @brief Surge front and residual column height probes (the quantities Martin & Moyce 1952
+/// measured, seed section 5.1) on hand-made particle sets with known answers.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "mps/error.hpp"
+#include "mps/probes.hpp"
+#include "storage/particle_store.hpp"
+
+namespace {
+
+constexpr double l0 = 0.01;
+constexpr double wall_x = 0.2;   // interior face of the wall behind the column
+constexpr double floor_y = 0.1;  // interior face of the floor
+
+mps::FrontProbeOptions where() {
+  mps::FrontProbeOptions options;
+  options.l0 = l0;
+  options.floor = floor_y;
+  options.wall = wall_x;
+  return options;  // band 1.5 l0, max_gap 2.5 l0
+}
+
+/// Appends a block of fluid particles on the lattice cells [0, columns) x [0, rows) counted from
+/// the wall and the floor (centres half a spacing in).
+template <int Dim>
+void fluid_block(mps::ParticleStore<Dim>& store, int columns, int rows, int depth = 1) {
+  for (int k = 0; k < depth; ++k) {
+    for (int j = 0; j < rows; ++j) {
+      for (int i = 0; i < columns; ++i) {
+        mps::Vec<Dim> p;
+        p[0] = wall_x + (i + 0.5) * l0;
+        p[Dim - 1] = floor_y + (j + 0.5) * l0;
+        if constexpr (Dim == 3) p[1] = (k + 0.5) * l0;
+        store.append(p, mps::ParticleKind::fluid);
+      }
+    }
+  }
+}
+
+template <int Dim>
+mps::Vec<Dim> at(double x, double up) {
+  mps::Vec<Dim> p{};
+  p[0] = x;
+  p[Dim - 1] = up;
+  return p;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE_SIG("surge_front: connected fluid on the floor, splash ignored", "[probes]",
+                       ((int Dim), Dim), 2, 3) {
+  mps::ParticleStore<Dim> store;
+  fluid_block<Dim>(store, 12, 5, Dim == 3 ? 3 : 1);
+  // Known answer: 12 cells from the wall, the last centre at 11.5 l0, plus half a spacing.
+  const double expected = 12 * l0;
+  CHECK(mps::surge_front(store.view(), where()) == Approx(expected).epsilon(1e-12));
+
+  // A detached splash particle on the floor far ahead (gap >> 2.5 l0) is ignored.
+  store.append(at<Dim>(wall_x + 30.5 * l0, floor_y + 0.5 * l0), mps::ParticleKind::fluid);
+  CHECK(mps::surge_front(store.view(), where()) == Approx(expected).epsilon(1e-12));
+  // A fluid particle above the band (band = 1.5 l0 above the floor) is ignored, even just ahead.
+  store.append(at<Dim>(wall_x + 13.0 * l0, floor_y + 1.6 * l0), mps::ParticleKind::fluid);
+  store.append(at<Dim>(wall_x + 14.0 * l0, floor_y + 6.0 * l0), mps::ParticleKind::fluid);
+  // Wall and dummy particles in the band are not fluid: ignored.
+  store.append(at<Dim>(wall_x + 13.0 * l0, floor_y + 0.5 * l0), mps::ParticleKind::wall);
+  store.append(at<Dim>(wall_x + 14.0 * l0, floor_y + 0.5 * l0), mps::ParticleKind::dummy);
+  // Particles below the floor face are outside the band.
+  store.append(at<Dim>(wall_x + 13.0 * l0, floor_y - 0.5 * l0), mps::ParticleKind::fluid);
+  CHECK(mps::surge_front(store.view(), where()) == Approx(expected).epsilon(1e-12));
+
+  // A particle within the allowed gap of the front extends it: centre 2 l0 past the last one
+  // (gap 2 l0 <= 2.5 l0), then another 2.4 l0 further.
+  store.append(at<Dim>(wall_x + 13.5 * l0, floor_y + 1.0 * l0), mps::ParticleKind::fluid);
+  CHECK(mps::surge_front(store.view(), where()) == Approx(14 * l0).epsilon(1e-12));
+  store.append(at<Dim>(wall_x + 15.9 * l0, floor_y + 0.2 * l0), mps::ParticleKind::fluid);
+  CHECK(mps::surge_front(store.view(), where()) == Approx(16.4 * l0).epsilon(1e-12));
+  // The splash particle at 30.5 l0 still does not count.
+}
+
+TEST_CASE("surge_front: a front that starts away from the wall is not connected", "[probes]") {
+  mps::ParticleStore<2> store;
+  // Fluid 3 cells away from the wall: the first particle is 3.5 l0 from the wall face, more than
+  // max_gap beyond the virtual particle half a spacing behind the face.
+  for (int i = 3; i < 10; ++i) store.append(at<2>(wall_x + (i + 0.5) * l0, floor_y + 0.5 * l0), mps::ParticleKind::fluid);
+  CHECK(mps::surge_front(store.view(), where()) == 0.0);
+}
+
+TEMPLATE_TEST_CASE_SIG("column_height: connected fluid by the wall, droplet ignored", "[probes]",
+                       ((int Dim), Dim), 2, 3) {
+  mps::ParticleStore<Dim> store;
+  fluid_block<Dim>(store, 4, 20);
+  const double expected = 20 * l0;
+  CHECK(mps::column_height(store.view(), where()) == Approx(expected).epsilon(1e-12));
+  // A droplet above the column (gap > 2.5 l0) is ignored; so is fluid beyond the band (1.5 l0
+  // from the wall) even if it is taller.
+  store.append(at<Dim>(wall_x + 0.5 * l0, floor_y + 40.5 * l0), mps::ParticleKind::fluid);
+  store.append(at<Dim>(wall_x + 1.6 * l0, floor_y + 20.5 * l0), mps::ParticleKind::fluid);
+  store.append(at<Dim>(wall_x + 3.5 * l0, floor_y + 21.5 * l0), mps::ParticleKind::fluid);
+  store.append(at<Dim>(wall_x + 0.5 * l0, floor_y + 21.0 * l0), mps::ParticleKind::wall);
+  CHECK(mps::column_height(store.view(), where()) == Approx(expected).epsilon(1e-12));
+  // A particle 2 l0 above the top centre, inside the band, raises the column to 22 l0.
+  store.append(at<Dim>(wall_x + 1.0 * l0, floor_y + 21.5 * l0), mps::ParticleKind::fluid);
+  CHECK(mps::column_height(store.view(), where()) == Approx(22 * l0).epsilon(1e-12));
+}
+
+TEMPLATE_TEST_CASE_SIG("probes on an empty set, or with no fluid, give 0", "[probes]", ((int Dim), Dim), 2, 3) {
+  mps::ParticleStore<Dim> store;
+  CHECK(mps::surge_front(store.view(), where()) == 0.0);
+  CHECK(mps::column_height(store.view(), where()) == 0.0);
+  store.append(at<Dim>(wall_x + 0.5 * l0, floor_y + 0.5 * l0), mps::ParticleKind::wall);
+  store.append(at<Dim>(wall_x + 1.5 * l0, floor_y + 0.5 * l0), mps::ParticleKind::dummy);
+  CHECK(mps::surge_front(store.view(), where()) == 0.0);
+  CHECK(mps::column_height(store.view(), where()) == 0.0);
+  // One fluid particle in the corner: one cell of front and of height.
+  store.append(at<Dim>(wall_x + 0.5 * l0, floor_y + 0.5 * l0), mps::ParticleKind::fluid);
+  CHECK(mps::surge_front(store.view(), where()) == Approx(l0).epsilon(1e-12));
+  CHECK(mps::column_height(store.view(), where()) == Approx(l0).epsilon(1e-12));
+}
+
+TEST_CASE("probes reject bad options with InputError", "[probes]") {
+  mps::ParticleStore<2> store;
+  fluid_block<2>(store, 2, 2);
+  auto options = where();
+  options.l0 = 0;
+  CHECK_THROWS_AS(mps::surge_front(store.view(), options), mps::InputError);
+  options = where();
+  options.band = -1;
+  CHECK_THROWS_AS(mps::column_height(store.view(), options), mps::InputError);
+  options = where();
+  options.max_gap = 0;
+  CHECK_THROWS_AS(mps::surge_front(store.view(), options), mps::InputError);
+}
