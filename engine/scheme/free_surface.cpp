@@ -24,8 +24,9 @@ std::size_t set_pressure_conditions(const StepContext<Dim>& context) {
   const Real asymmetry_threshold = scheme.asymmetry_ratio * constants.surface_asymmetry;
 
   // The refined criteria only clear particles that the density test flagged: a particle stays
-  // on the surface if it also has few neighbours (and, for `distribution`, a one-sided
-  // neighbourhood as well). A particle with fewer than Dim + 1 neighbours always stays on it.
+  // on the surface if it also has few neighbours (`neighbor_count`), or few neighbours or a
+  // one-sided neighbourhood (`distribution`: it puts back surface particles with many but
+  // one-sided neighbours). A particle with fewer than Dim + 1 neighbours always stays on it.
   auto refined_surface = [&](std::size_t i) {
     if (number_density[i] >= density_threshold) return false;  // n* < beta n0 flags it
     if (scheme.surface == SurfaceDetection::number_density) return true;
@@ -41,7 +42,7 @@ std::size_t set_pressure_conditions(const StepContext<Dim>& context) {
     const bool few_neighbours = Real(count) < count_threshold;
     if (scheme.surface == SurfaceDetection::neighbor_count) return few_neighbours;
     const Real one_sided = length<Dim>(asymmetry) / constants.n0_number_density;
-    return few_neighbours && one_sided >= asymmetry_threshold;
+    return few_neighbours || one_sided >= asymmetry_threshold;
   };
 
   std::vector<std::uint8_t> surface(store.size(), 0);

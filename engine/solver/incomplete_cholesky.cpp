@@ -31,24 +31,23 @@ bool factor_zero_fill(const std::vector<std::size_t>& offsets,
                       const std::vector<Real>& diagonal, Real shift, std::vector<Real>& l,
                       std::vector<Real>& inverse_pivot) {
   const std::size_t m = diagonal.size();
-  std::vector<Real> row(m, 0);                          // L_ij of the current row i
-  std::vector<std::size_t> in_row(m, std::size_t(-1));  // in_row[j] == i: L_ij is set
+  // L_ij of the current row i, scattered; zero off its pattern and where not yet computed, so
+  // the sum over j needs no pattern test. Reset after each row.
+  std::vector<Real> row(m, 0);
   for (std::size_t i = 0; i < m; ++i) {
     Real pivot = diagonal[i] * (1 + shift);
     for (std::size_t e = offsets[i]; e < offsets[i + 1]; ++e) {
       const std::uint32_t k = columns[e];
       Real sum = a[e];
-      for (std::size_t f = offsets[k]; f < offsets[k + 1]; ++f) {
-        const std::uint32_t j = columns[f];
-        if (in_row[j] == i)
-          sum -= row[j] * l[f];
-      }
+      for (std::size_t f = offsets[k]; f < offsets[k + 1]; ++f)
+        sum -= row[columns[f]] * l[f];
       const Real lik = sum * inverse_pivot[k];
       l[e] = lik;
       row[k] = lik;
-      in_row[k] = i;
       pivot -= lik * lik;
     }
+    for (std::size_t e = offsets[i]; e < offsets[i + 1]; ++e)
+      row[columns[e]] = 0;
     if (!(pivot > 0))
       return false;
     inverse_pivot[i] = 1 / std::sqrt(pivot);

@@ -73,7 +73,6 @@ class IncompleteCholeskyPreconditioner {
   /// A_kc with c < k (lower) or c > k (upper), columns increasing; and the diagonal, and the
   /// particle <-> compact index maps. The upper rows are the columns of the lower triangle.
   struct HalfRows {
-    bool lower = true;
     std::vector<std::uint32_t> compact;   // particle -> compact index (not_unknown if none)
     std::vector<std::uint32_t> unknowns;  // compact index -> particle
     std::vector<std::size_t> offsets;
@@ -107,7 +106,6 @@ IncompleteCholeskyPreconditioner::HalfRows IncompleteCholeskyPreconditioner::hal
   const std::span<const std::uint8_t> is_unknown = a.is_unknown();
   const std::span<const Real> diagonal = a.diagonal();
   HalfRows rows;
-  rows.lower = lower;
   rows.compact.assign(n, not_unknown);
   for (std::size_t i = 0; i < n; ++i) {
     if (!is_unknown[i])

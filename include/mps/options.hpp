@@ -66,31 +66,45 @@ enum class SurfaceDetection {
   /// n* < beta n0 and fewer than neighbor_count_ratio N0 neighbours within re
   /// (the count criterion of Tanaka & Masunaga 2010, beta_N = 0.85).
   neighbor_count,
-  /// The neighbour-count test, and also a one-sided particle distribution: the asymmetry
+  /// n* < beta n0, and either few neighbours or a one-sided particle distribution: the asymmetry
   /// |sum (r_i - r_j) / r w| / n0 (Khayyer, Gotoh & Shao 2009) at least asymmetry_ratio of
   /// its value on a flat free surface of the lattice.
   distribution
 };
 
-/// Scheme choices; each has its formula and citation in docs/schemes.md.
+/// Scheme choices; each has its formula and citation in docs/schemes.md. The defaults are the
+/// best-measured combination of docs/validation.md (hydrostatic pressure noise and residual
+/// column height); `seed()` is the original scheme of the seed, the baseline of every chart.
 struct SchemeOptions {
-  SourceTerm source = SourceTerm::number_density;
+  SourceTerm source = SourceTerm::mixed;
   /// Weight of the density-deviation part of the mixed source term (Tanaka & Masunaga 2010
   /// recommend 0.01 to 0.05).
   double mixed_density_weight = 0.01;
-  LaplacianModel laplacian = LaplacianModel::standard;
+  LaplacianModel laplacian = LaplacianModel::higher_order;
   GradientModel gradient = GradientModel::minimum_pressure;
   /// Multiply the gradient by the corrective matrix C_i = (d/n0 sum w r_ij r_ij^T / r^2)^-1
   /// (Randles & Libersky 1996; Khayyer & Gotoh 2011), which makes it exact for linear fields
-  /// on any particle distribution.
-  bool gradient_correction = false;
+  /// on any particle distribution with enough neighbours.
+  bool gradient_correction = true;
   /// Give dummy particles the pressure of their wall neighbours extrapolated hydrostatically,
   /// P_d = mean_j (P_j + rho g . (r_d - r_j)), and let them complete the support of the
   /// pressure gradient next to walls. Off: dummies count in number density only (seed).
-  bool dummy_pressure = false;
-  SurfaceDetection surface = SurfaceDetection::number_density;
+  bool dummy_pressure = true;
+  SurfaceDetection surface = SurfaceDetection::distribution;
   double neighbor_count_ratio = 0.85;
   double asymmetry_ratio = 0.2;
+
+  /// The seed's scheme: number-density source, eq. (7), eq. (6) with the minimum, n* < beta n0.
+  static SchemeOptions seed() {
+    SchemeOptions scheme;
+    scheme.source = SourceTerm::number_density;
+    scheme.laplacian = LaplacianModel::standard;
+    scheme.gradient = GradientModel::minimum_pressure;
+    scheme.gradient_correction = false;
+    scheme.dummy_pressure = false;
+    scheme.surface = SurfaceDetection::number_density;
+    return scheme;
+  }
 };
 
 /// Everything numerical about the step. Ratios are in units of the particle spacing l0.

@@ -33,8 +33,9 @@ std::string usage() {
          "  --source nd|mixed|hs    pressure source term (seed eq. (13), Tanaka & Masunaga, Khayyer & Gotoh)\n"
          "  --laplacian std|hl      Laplacian of the pressure equation (seed eq. (7), Khayyer & Gotoh)\n"
          "  --gradient min|cmps     pressure gradient (eq. (6) with minimum, CMPS)\n"
-         "  --gradient-correction   corrective matrix on the pressure gradient\n"
-         "  --dummy-pressure        dummies take an extrapolated wall pressure into the gradient\n"
+         "  --scheme seed|default   start from the seed's scheme or the default one, then apply:\n"
+         "  --gradient-correction on|off   corrective matrix on the pressure gradient\n"
+         "  --dummy-pressure on|off        dummies take an extrapolated wall pressure into the gradient\n"
          "  --surface nd|count|distribution   free-surface detection\n"
          "  --quiet                 no progress line\n"
          "scenes: dam_break_2d, dam_break_3d (resolution = L / l0), hydrostatic_2d, hydrostatic_3d\n"
@@ -59,10 +60,12 @@ RunOptions parse_run_options(const std::vector<std::string>& arguments) {
       options.laplacian = value();
     } else if (flag == "--gradient") {
       options.gradient = value();
+    } else if (flag == "--scheme") {
+      options.scheme = value();
     } else if (flag == "--gradient-correction") {
-      options.gradient_correction = true;
+      options.gradient_correction = value();
     } else if (flag == "--dummy-pressure") {
-      options.dummy_pressure = true;
+      options.dummy_pressure = value();
     } else if (flag == "--surface") {
       options.surface = value();
     } else if (flag == "--scene") {

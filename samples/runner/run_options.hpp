@@ -20,8 +20,9 @@ struct RunOptions {
   std::string laplacian = "";     ///< standard | hl
   std::string gradient = "";      ///< min | cmps
   std::string surface = "";       ///< nd | count | distribution
-  bool gradient_correction = false;
-  bool dummy_pressure = false;
+  std::string scheme = "";        ///< seed | default (empty: default): the base the flags modify
+  std::string gradient_correction = "";  ///< on | off
+  std::string dummy_pressure = "";       ///< on | off
   bool quiet = false;
   bool help = false;
 };

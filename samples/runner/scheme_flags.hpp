@@ -7,8 +7,24 @@
 
 namespace mps::runner {
 
+/// "on" / "off" / "" (keep) for a boolean flag.
+inline void apply_switch(const char* flag, const std::string& value, bool& target) {
+  if (value == "on") {
+    target = true;
+  } else if (value == "off") {
+    target = false;
+  } else if (!value.empty()) {
+    throw InputError(flag, value, "expected on or off");
+  }
+}
+
 inline void apply_scheme_flags(const RunOptions& run, Options& options) {
   auto& scheme = options.scheme;
+  if (run.scheme == "seed") {
+    scheme = SchemeOptions::seed();
+  } else if (!run.scheme.empty() && run.scheme != "default") {
+    throw InputError("--scheme", run.scheme, "expected seed or default");
+  }
   if (run.source == "nd") {
     scheme.source = SourceTerm::number_density;
   } else if (run.source == "mixed") {
@@ -32,8 +48,8 @@ inline void apply_scheme_flags(const RunOptions& run, Options& options) {
   } else if (!run.gradient.empty()) {
     throw InputError("--gradient", run.gradient, "expected min or cmps");
   }
-  if (run.gradient_correction) scheme.gradient_correction = true;
-  if (run.dummy_pressure) scheme.dummy_pressure = true;
+  apply_switch("--gradient-correction", run.gradient_correction, scheme.gradient_correction);
+  apply_switch("--dummy-pressure", run.dummy_pressure, scheme.dummy_pressure);
   if (run.surface == "nd") {
     scheme.surface = SurfaceDetection::number_density;
   } else if (run.surface == "count") {
