@@ -1,3 +1,7 @@
 add_executable(mps_run runner/main.cpp runner/run_options.cpp)
 target_link_libraries(mps_run PRIVATE mps::mps)
 target_compile_options(mps_run PRIVATE -Wall -Wextra -Wpedantic)
+
+add_executable(mps_embedding_minimal embedding/minimal.cpp)
+target_link_libraries(mps_embedding_minimal PRIVATE mps::mps)
+target_compile_options(mps_embedding_minimal PRIVATE -Wall -Wextra -Wpedantic)

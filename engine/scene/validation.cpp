@@ -102,6 +102,9 @@ void validate(const Scene<Dim>& scene, const Options& options) {
           "options.solver.tolerance", options.solver.tolerance, "must lie in (0, 1)");
   require(options.solver.max_iterations >= 1, "options.solver.max_iterations",
           options.solver.max_iterations, "must be at least 1");
+  require(std::isfinite(options.solver.ssor_omega) && options.solver.ssor_omega > 0 &&
+              options.solver.ssor_omega < 2,
+          "options.solver.ssor_omega", options.solver.ssor_omega, "must lie in (0, 2)");
   positive("options.time_step.dt_max", options.time_step.dt_max);
   require(std::isfinite(options.time_step.cfl) && options.time_step.cfl >= 0 &&
               options.time_step.cfl <= 1,

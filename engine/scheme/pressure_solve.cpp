@@ -9,6 +9,9 @@
 #include "scheme/stage_helpers.hpp"
 #include "scheme/stages.hpp"
 #include "solver/pcg.hpp"
+#include "solver/chebyshev.hpp"
+#include "solver/incomplete_cholesky.hpp"
+#include "solver/multicolor_ssor.hpp"
 #include "solver/pressure_operator.hpp"
 
 namespace mps {
@@ -102,13 +105,38 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
     }
     solution[i] = context.options.solver.warm_start ? pressure[i] : Real(0);
   });
-  const JacobiPreconditioner M(diagonal);
   PressureSolveResult result;
-  if (context.options.solver.cache_weights) {
+  const auto& solver = context.options.solver;
+  const std::span<const Real> b(source);
+  const std::span<Real> p(solution);
+  PreconditionerKind choice = solver.preconditioner;
+  if (choice == PreconditionerKind::automatic) {
+    choice = Dim == 2 ? PreconditionerKind::incomplete_cholesky : PreconditionerKind::jacobi;
+  }
+  if (!solver.cache_weights) choice = PreconditionerKind::jacobi;  // the others need assembled rows
+  if (solver.cache_weights) {
     const CachedPressureOperator<Dim> A(context.neighbors, x, is_unknown, diagonal, re, weight);
-    result.solver = conjugate_gradient(A, M, std::span<const Real>(source),
-                                       std::span<Real>(solution), context.options.solver);
+    switch (choice) {
+      case PreconditionerKind::incomplete_cholesky:
+      case PreconditionerKind::eigen_incomplete_cholesky: {
+        IncompleteCholeskyOptions ic;
+        ic.method = choice == PreconditionerKind::incomplete_cholesky ? IncompleteCholeskyMethod::zero_fill
+                                                                  : IncompleteCholeskyMethod::eigen;
+        result.solver = conjugate_gradient(A, IncompleteCholeskyPreconditioner(A, ic), b, p, solver);
+        break;
+      }
+      case PreconditionerKind::multicolor_ssor:
+        result.solver = conjugate_gradient(A, MulticolorSsorPreconditioner(A, solver.ssor_omega), b, p, solver);
+        break;
+      case PreconditionerKind::chebyshev:
+        result.solver = conjugate_gradient(A, ChebyshevPreconditioner(A), b, p, solver);
+        break;
+      default:
+        result.solver = conjugate_gradient(A, JacobiPreconditioner(diagonal), b, p, solver);
+        break;
+    }
   } else {
+    const JacobiPreconditioner M(diagonal);
     const PressureOperator<Dim, NeighborList<Dim>, LaplacianPairWeight> A(
         context.neighbors, x, is_unknown, diagonal, re, weight);
     result.solver = conjugate_gradient(A, M, std::span<const Real>(source),

@@ -5,8 +5,22 @@
 
 namespace mps {
 
+/// Preconditioner of the pressure PCG (docs/performance.md has the measured table).
+enum class PreconditionerKind {
+  /// IC(0) in 2D, Jacobi in 3D: the fastest of each at equal tolerance in our measurements.
+  automatic,
+  jacobi,                 ///< M = diag(A)
+  incomplete_cholesky,    ///< IC(0) on the pattern of A (Meijerink & van der Vorst 1977), serial
+  eigen_incomplete_cholesky,  ///< Eigen's IncompleteCholesky (Lin & More 1999): the reference ICCG
+  multicolor_ssor,        ///< symmetric Gauss-Seidel, multicolour ordering, parallel per colour
+  chebyshev               ///< degree-4 Chebyshev polynomial in D^-1 A (Gershgorin bounds)
+};
+
 /// Options of the pressure solver (matrix-free preconditioned conjugate gradient).
 struct SolverOptions {
+  PreconditionerKind preconditioner = PreconditionerKind::automatic;
+  /// Relaxation factor of the SSOR preconditioner, in (0, 2) (1.2 measured best).
+  double ssor_omega = 1.2;
   /// Stop when ||b - A x|| <= tolerance * ||b|| (relative residual).
   double tolerance = 1e-8;
   /// Iteration cap; a solve that reaches it reports converged = false.

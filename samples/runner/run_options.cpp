@@ -37,6 +37,7 @@ std::string usage() {
          "  --gradient-correction on|off   corrective matrix on the pressure gradient\n"
          "  --dummy-pressure on|off        dummies take an extrapolated wall pressure into the gradient\n"
          "  --surface nd|count|distribution   free-surface detection\n"
+         "  --preconditioner auto|jacobi|ic|eigen-ic|ssor|chebyshev   pressure PCG preconditioner\n"
          "  --quiet                 no progress line\n"
          "scenes: dam_break_2d, dam_break_3d (resolution = L / l0), hydrostatic_2d, hydrostatic_3d\n"
          "(resolution = H / l0)\n";
@@ -60,6 +61,8 @@ RunOptions parse_run_options(const std::vector<std::string>& arguments) {
       options.laplacian = value();
     } else if (flag == "--gradient") {
       options.gradient = value();
+    } else if (flag == "--preconditioner") {
+      options.preconditioner = value();
     } else if (flag == "--scheme") {
       options.scheme = value();
     } else if (flag == "--gradient-correction") {

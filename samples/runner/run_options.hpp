@@ -23,6 +23,7 @@ struct RunOptions {
   std::string scheme = "";        ///< seed | default (empty: default): the base the flags modify
   std::string gradient_correction = "";  ///< on | off
   std::string dummy_pressure = "";       ///< on | off
+  std::string preconditioner = "";  ///< auto | jacobi | ic | eigen-ic | ssor | chebyshev
   bool quiet = false;
   bool help = false;
 };

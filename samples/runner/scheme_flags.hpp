@@ -48,6 +48,23 @@ inline void apply_scheme_flags(const RunOptions& run, Options& options) {
   } else if (!run.gradient.empty()) {
     throw InputError("--gradient", run.gradient, "expected min or cmps");
   }
+  auto& kind = options.solver.preconditioner;
+  if (run.preconditioner == "auto") {
+    kind = PreconditionerKind::automatic;
+  } else if (run.preconditioner == "jacobi") {
+    kind = PreconditionerKind::jacobi;
+  } else if (run.preconditioner == "ic") {
+    kind = PreconditionerKind::incomplete_cholesky;
+  } else if (run.preconditioner == "eigen-ic") {
+    kind = PreconditionerKind::eigen_incomplete_cholesky;
+  } else if (run.preconditioner == "ssor") {
+    kind = PreconditionerKind::multicolor_ssor;
+  } else if (run.preconditioner == "chebyshev") {
+    kind = PreconditionerKind::chebyshev;
+  } else if (!run.preconditioner.empty()) {
+    throw InputError("--preconditioner", run.preconditioner,
+                     "expected auto, jacobi, ic, eigen-ic, ssor or chebyshev");
+  }
   apply_switch("--gradient-correction", run.gradient_correction, scheme.gradient_correction);
   apply_switch("--dummy-pressure", run.dummy_pressure, scheme.dummy_pressure);
   if (run.surface == "nd") {
