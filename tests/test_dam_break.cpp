@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "mps/mps.hpp"
+#include "support/reference_data.hpp"
 #include "neighbors/cell_list.hpp"
 #include "neighbors/neighbor_list.hpp"
 #include "operators/lattice_constants.hpp"
@@ -71,36 +72,6 @@ bool same_bits(const mps::ParticleView<Dim>& a, const mps::ParticleView<Dim>& b)
             same(a.kind, b.kind) && same(a.condition, b.condition) && same(a.id, b.id);
   for (int d = 0; d < Dim; ++d) ok = ok && same(a.position[d], b.position[d]) && same(a.velocity[d], b.velocity[d]);
   return ok;
-}
-
-/// Linear interpolation in a table of (x, y) sorted by x; clamps outside.
-double interpolate(const std::vector<std::pair<double, double>>& table, double x) {
-  if (x <= table.front().first) return table.front().second;
-  if (x >= table.back().first) return table.back().second;
-  const auto upper = std::lower_bound(table.begin(), table.end(), x,
-                                      [](const std::pair<double, double>& p, double v) { return p.first < v; });
-  const auto lower = upper - 1;
-  const double s = (x - lower->first) / (upper->first - lower->first);
-  return lower->second + s * (upper->second - lower->second);
-}
-
-/// Rows of the given kind from the reference csv (kind,T,Z; '#' lines are comments).
-std::vector<std::pair<double, double>> read_reference(const std::string& file, const std::string& kind) {
-  std::ifstream in(file);
-  REQUIRE(in);
-  std::vector<std::pair<double, double>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#' || line.rfind("kind,", 0) == 0) continue;
-    std::istringstream fields(line);
-    std::string name, t, z;
-    std::getline(fields, name, ',');
-    std::getline(fields, t, ',');
-    std::getline(fields, z, ',');
-    if (name == kind) rows.emplace_back(std::stod(t), std::stod(z));
-  }
-  std::sort(rows.begin(), rows.end());
-  return rows;
 }
 
 }  // namespace
@@ -335,7 +306,7 @@ TEST_CASE("a step that turns the state non-finite throws and keeps the last good
 TEST_CASE("2D dam break surge front against Martin & Moyce (1952), L/20", "[validation][dam_break]") {
   // Martin & Moyce's column of width a = L and height 2L (n^2 = 2): front Z = x / L against
   // T = t sqrt(2 g / L). L = 0.146 m as in Koshizuka & Oka (1996).
-  const auto reference = read_reference(std::string(MPS_REFERENCE_DIR) + "/martin_moyce_1952_n2_2.csv", "front");
+  const auto reference = mps::testing::read_reference(std::string(MPS_REFERENCE_DIR) + "/martin_moyce_1952_n2_2.csv", "front");
   REQUIRE(reference.size() >= 10);
   const auto scene = dam_break<2>(20);
   const double L = scene.fluid_blocks.at(0).hi[0] - scene.fluid_blocks.at(0).lo[0];
@@ -356,9 +327,9 @@ TEST_CASE("2D dam break surge front against Martin & Moyce (1952), L/20", "[vali
   // csv header). The simulated curve is therefore read at T_sim = T - 0.175.
   constexpr double gate_shift = 0.175;
   for (const double T : {1.0, 1.5, 2.0, 2.5}) {
-    const double measured = interpolate(reference, T);
-    const double shifted = interpolate(simulated, T - gate_shift);
-    const double unshifted = interpolate(simulated, T);
+    const double measured = mps::testing::interpolate(reference, T);
+    const double shifted = mps::testing::interpolate(simulated, T - gate_shift);
+    const double unshifted = mps::testing::interpolate(simulated, T);
     const double error = std::abs(shifted - measured) / measured;
     const double unshifted_error = std::abs(unshifted - measured) / measured;
     // Logged, not asserted: the figure without the gate shift.

@@ -3,6 +3,7 @@
 /// anything with for_each_neighbor) and a predicate choosing which neighbours count.
 #pragma once
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <span>
 
@@ -38,14 +39,20 @@ Real laplacian_at(const Neighbors& cells, const PositionColumns<Dim>& x, std::si
 /// phi_min the minimum of phi_i and its counted neighbours. Subtracting the minimum instead
 /// of phi_i is standard MPS practice (Koshizuka & Oka 1996): every pair then pushes the
 /// particles apart, which stabilises the method against clustering. On a symmetric
-/// neighbourhood both forms agree. The seed divides by n_i; we use n0 as the textbook does.
+/// neighbourhood both forms agree; on a disordered one the minimum form adds
+/// (phi_i - phi_min) d/n0 sum r_ij / r^2 w, which no corrective matrix removes.
+/// subtract_minimum = false gives the plain difference form (phi_j - phi_i). The seed divides
+/// by n_i; we use n0 as the textbook does.
 template <int Dim, class Neighbors, class Counts>
 Vec<Dim> gradient_at(const Neighbors& cells, const PositionColumns<Dim>& x, std::size_t i,
-                     std::span<const Real> phi, Real re, Real n0, const Counts& counts) {
+                     std::span<const Real> phi, Real re, Real n0, const Counts& counts,
+                     bool subtract_minimum = true) {
   Real phi_min = phi[i];
-  cells.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real, const Vec<Dim>&) {
-    if (counts(j)) phi_min = std::min(phi_min, phi[j]);
-  });
+  if (subtract_minimum) {
+    cells.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real, const Vec<Dim>&) {
+      if (counts(j)) phi_min = std::min(phi_min, phi[j]);
+    });
+  }
   Vec<Dim> gradient{};
   cells.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
     if (!counts(j)) return;
@@ -54,6 +61,27 @@ Vec<Dim> gradient_at(const Neighbors& cells, const PositionColumns<Dim>& x, std:
   });
   for (int d = 0; d < Dim; ++d) gradient[d] *= Real(Dim) / n0;
   return gradient;
+}
+
+/// Corrective matrix C_i = (d/n0 sum w r_ij r_ij^T / r^2)^-1 over counted neighbours
+/// (Randles & Libersky 1996; Khayyer & Gotoh 2011): C_i <grad phi>_i is exact for linear
+/// fields on any distribution. The identity where the moment matrix is near singular
+/// (det < 0.25; it is 1 on the full lattice): too few or collinear neighbours, as on a splash.
+template <int Dim, class Neighbors, class Counts>
+Eigen::Matrix<Real, Dim, Dim> corrective_matrix_at(const Neighbors& cells,
+                                                   const PositionColumns<Dim>& x, std::size_t i,
+                                                   Real re, Real n0, const Counts& counts) {
+  Eigen::Matrix<Real, Dim, Dim> moment = Eigen::Matrix<Real, Dim, Dim>::Zero();
+  cells.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
+    if (!counts(j)) return;
+    const Real scale = kernel_weight_squared(r2, re) / r2;
+    for (int a = 0; a < Dim; ++a) {
+      for (int b = 0; b < Dim; ++b) moment(a, b) += scale * delta[a] * delta[b];
+    }
+  });
+  moment *= Real(Dim) / n0;
+  if (moment.determinant() < Real(0.25)) return Eigen::Matrix<Real, Dim, Dim>::Identity();
+  return moment.inverse();
 }
 
 }  // namespace mps

@@ -1,39 +1,14 @@
 /// @brief The pressure-gradient correction eq. (12) with the gradient models of docs/schemes.md.
-#include <Eigen/Dense>
 #include <algorithm>
 #include <vector>
 
 #include "operators/kernel.hpp"
+#include "operators/particle_operators.hpp"
 #include "parallel/parallel.hpp"
 #include "scheme/stage_helpers.hpp"
 #include "scheme/stages.hpp"
 
 namespace mps {
-namespace {
-
-/// Corrective matrix C_i = (d/n0 sum w r_ij r_ij^T / r^2)^-1 (Randles & Libersky 1996;
-/// Khayyer & Gotoh 2011); the identity where the moment matrix is near singular (too few or
-/// collinear neighbours, as on a splash).
-template <int Dim, class Counts>
-Eigen::Matrix<Real, Dim, Dim> corrective_matrix(const StepContext<Dim>& context,
-                                                const PositionColumns<Dim>& x, std::size_t i,
-                                                Real re, const Counts& counts) {
-  Eigen::Matrix<Real, Dim, Dim> moment = Eigen::Matrix<Real, Dim, Dim>::Zero();
-  context.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
-    if (!counts(j)) return;
-    const Real scale = kernel_weight_squared(r2, re) / r2;
-    for (int a = 0; a < Dim; ++a) {
-      for (int b = 0; b < Dim; ++b) moment(a, b) += scale * delta[a] * delta[b];
-    }
-  });
-  moment *= Real(Dim) / context.constants.n0_number_density;
-  // On the full lattice the moment matrix is the identity; well below that it is unreliable.
-  if (moment.determinant() < Real(0.25)) return Eigen::Matrix<Real, Dim, Dim>::Identity();
-  return moment.inverse();
-}
-
-}  // namespace
-
 template <int Dim>
 Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
   auto& store = context.particles;
@@ -78,7 +53,7 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
     for (int d = 0; d < Dim; ++d) gradient[d] *= Real(Dim) / context.constants.n0_number_density;
     if (scheme.gradient_correction) {
       const Eigen::Matrix<Real, Dim, 1> corrected =
-          corrective_matrix<Dim>(context, x, i, re, counts) * Eigen::Map<const Eigen::Matrix<Real, Dim, 1>>(gradient.data());
+          corrective_matrix_at<Dim>(context.neighbors, x, i, re, context.constants.n0_number_density, counts) * Eigen::Map<const Eigen::Matrix<Real, Dim, 1>>(gradient.data());
       for (int d = 0; d < Dim; ++d) gradient[d] = corrected[d];
     }
     for (int d = 0; d < Dim; ++d) velocity_change[d][i] = -dt / rho * gradient[d];
