@@ -24,10 +24,14 @@ namespace mps {
 
 const char* to_string(TimeStepLimit limit) noexcept {
   switch (limit) {
-    case TimeStepLimit::fixed: return "fixed";
-    case TimeStepLimit::maximum: return "dt_max";
-    case TimeStepLimit::cfl: return "cfl";
-    case TimeStepLimit::viscous: return "viscous";
+    case TimeStepLimit::fixed:
+      return "fixed";
+    case TimeStepLimit::maximum:
+      return "dt_max";
+    case TimeStepLimit::cfl:
+      return "cfl";
+    case TimeStepLimit::viscous:
+      return "viscous";
   }
   return "?";
 }
@@ -37,9 +41,15 @@ ParticleCounts count_by_kind(const ParticleView<Dim>& particles) {
   ParticleCounts counts;
   for (const ParticleKind kind : particles.kind) {
     switch (kind) {
-      case ParticleKind::fluid: ++counts.fluid; break;
-      case ParticleKind::wall: ++counts.wall; break;
-      case ParticleKind::dummy: ++counts.dummy; break;
+      case ParticleKind::fluid:
+        ++counts.fluid;
+        break;
+      case ParticleKind::wall:
+        ++counts.wall;
+        break;
+      case ParticleKind::dummy:
+        ++counts.dummy;
+        break;
     }
   }
   return counts;
@@ -78,8 +88,9 @@ struct Simulation<Dim>::Impl {
       hi[d] = scene.tank.hi[d] + margin;
     }
     hi[Dim - 1] += scene.tank.hi[Dim - 1] - scene.tank.lo[Dim - 1];
-    cell_size = (std::max(options.re_number_density, options.re_laplacian) + options.neighbor_skin) *
-                scene.l0;
+    cell_size =
+        (std::max(options.re_number_density, options.re_laplacian) + options.neighbor_skin) *
+        scene.l0;
     grid = CellGrid<Dim>::covering(lo, hi, cell_size);
   }
 
@@ -92,7 +103,8 @@ struct Simulation<Dim>::Impl {
   /// every resort_interval builds.
   void rebuild_cells(StepReport& report) {
     PositionColumns<Dim> x;
-    for (int d = 0; d < Dim; ++d) x[d] = std::as_const(particles).position(d);
+    for (int d = 0; d < Dim; ++d)
+      x[d] = std::as_const(particles).position(d);
     cells.build(x, grid);
     ++builds;
     ++report.neighbor_builds;
@@ -100,7 +112,8 @@ struct Simulation<Dim>::Impl {
     if (options.resort_interval > 0 && (builds - 1) % options.resort_interval == 0) {
       particles.columns().permute(cells.order());
       cells.adopt_own_order();
-      for (int d = 0; d < Dim; ++d) x[d] = std::as_const(particles).position(d);
+      for (int d = 0; d < Dim; ++d)
+        x[d] = std::as_const(particles).position(d);
       report.resorted = true;
     }
     const auto kind = std::as_const(particles).kind();
@@ -115,12 +128,16 @@ struct Simulation<Dim>::Impl {
   std::optional<std::string> find_non_finite() const {
     const auto kind = particles.kind();
     for (std::size_t i = 0; i < particles.size(); ++i) {
-      if (kind[i] != ParticleKind::fluid) continue;
+      if (kind[i] != ParticleKind::fluid)
+        continue;
       for (int d = 0; d < Dim; ++d) {
         const char* what = nullptr;
-        if (!std::isfinite(particles.position(d)[i])) what = "position";
-        if (!std::isfinite(particles.velocity(d)[i])) what = "velocity";
-        if (!std::isfinite(particles.pressure()[i])) what = "pressure";
+        if (!std::isfinite(particles.position(d)[i]))
+          what = "position";
+        if (!std::isfinite(particles.velocity(d)[i]))
+          what = "velocity";
+        if (!std::isfinite(particles.pressure()[i]))
+          what = "pressure";
         if (what) {
           std::ostringstream out;
           out << "non-finite " << what << " of fluid particle id " << particles.id()[i];
@@ -226,7 +243,8 @@ void Simulation<Dim>::advance_to(double end_time,
                                  const std::function<void(const StepReport&)>& on_step) {
   while (impl_->time < end_time) {
     const StepReport report = impl_->step();
-    if (on_step) on_step(report);
+    if (on_step)
+      on_step(report);
   }
 }
 

@@ -26,13 +26,15 @@ using Points = std::array<std::vector<mps::Real>, Dim>;
 template <int Dim>
 mps::PositionColumns<Dim> columns_of(const Points<Dim>& points) {
   mps::PositionColumns<Dim> x;
-  for (int d = 0; d < Dim; ++d) x[d] = points[d];
+  for (int d = 0; d < Dim; ++d)
+    x[d] = points[d];
   return x;
 }
 
 template <int Dim>
 void push(Points<Dim>& points, const mps::Vec<Dim>& p) {
-  for (int d = 0; d < Dim; ++d) points[d].push_back(p[d]);
+  for (int d = 0; d < Dim; ++d)
+    points[d].push_back(p[d]);
 }
 
 /// Squared distance exactly as the neighbour loop computes it (delta = x_j - x_i, summed over
@@ -50,7 +52,8 @@ mps::Real squared_distance(const mps::PositionColumns<Dim>& x, std::size_t i, st
 /// O(N^2) neighbour sets: every j != i at a distance 0 < r < radius (a particle at exactly the
 /// same place is no neighbour, by the contract of for_each_neighbor).
 template <int Dim>
-std::vector<std::vector<std::uint32_t>> brute_force(const mps::PositionColumns<Dim>& x, mps::Real radius) {
+std::vector<std::vector<std::uint32_t>> brute_force(const mps::PositionColumns<Dim>& x,
+                                                    mps::Real radius) {
   const std::size_t n = x[0].size();
   std::vector<std::vector<std::uint32_t>> neighbours(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -73,14 +76,18 @@ std::vector<std::vector<std::uint32_t>> from_cell_list(const mps::CellList<Dim>&
   const std::size_t n = x[0].size();
   std::vector<std::vector<std::uint32_t>> neighbours(n);
   for (std::size_t i = 0; i < n; ++i) {
-    cells.for_each_neighbor(x, i, radius, [&](std::uint32_t j, mps::Real r2, const mps::Vec<Dim>& delta) {
-      neighbours[i].push_back(j);
-      bool ok = j != i && r2 == squared_distance<Dim>(x, i, j);
-      for (int d = 0; d < Dim; ++d) ok = ok && delta[d] == x[d][j] - x[d][i];
-      if (!ok) ++bad_reports;
-    });
+    cells.for_each_neighbor(x, i, radius,
+                            [&](std::uint32_t j, mps::Real r2, const mps::Vec<Dim>& delta) {
+                              neighbours[i].push_back(j);
+                              bool ok = j != i && r2 == squared_distance<Dim>(x, i, j);
+                              for (int d = 0; d < Dim; ++d)
+                                ok = ok && delta[d] == x[d][j] - x[d][i];
+                              if (!ok)
+                                ++bad_reports;
+                            });
     std::sort(neighbours[i].begin(), neighbours[i].end());
-    if (std::adjacent_find(neighbours[i].begin(), neighbours[i].end()) != neighbours[i].end()) ++bad_reports;
+    if (std::adjacent_find(neighbours[i].begin(), neighbours[i].end()) != neighbours[i].end())
+      ++bad_reports;
   }
   return neighbours;
 }
@@ -92,7 +99,8 @@ void check_order_is_permutation(const mps::CellList<Dim>& cells, std::size_t n) 
   REQUIRE(cells.size() == n);
   std::vector<std::uint32_t> sorted(order.begin(), order.end());
   std::sort(sorted.begin(), sorted.end());
-  for (std::size_t k = 0; k < n; ++k) REQUIRE(sorted[k] == k);
+  for (std::size_t k = 0; k < n; ++k)
+    REQUIRE(sorted[k] == k);
 }
 
 /// Particles along order() are grouped by cell with the cells in Morton order, ties (one
@@ -105,14 +113,18 @@ void check_morton_grouping(const mps::CellList<Dim>& cells, const mps::PositionC
   std::set<std::uint64_t> finished_cells;
   for (std::size_t k = 0; k < order.size(); ++k) {
     mps::Vec<Dim> p;
-    for (int d = 0; d < Dim; ++d) p[d] = x[d][order[k]];
+    for (int d = 0; d < Dim; ++d)
+      p[d] = x[d][order[k]];
     const std::uint64_t code = mps::morton_code<Dim>(grid.cell_of(p));
     if (k > 0) {
       mps::Vec<Dim> q;
-      for (int d = 0; d < Dim; ++d) q[d] = x[d][order[k - 1]];
+      for (int d = 0; d < Dim; ++d)
+        q[d] = x[d][order[k - 1]];
       const std::uint64_t previous = mps::morton_code<Dim>(grid.cell_of(q));
-      if (code < previous) ++violations;
-      if (code == previous && order[k] < order[k - 1]) ++violations;
+      if (code < previous)
+        ++violations;
+      if (code == previous && order[k] < order[k - 1])
+        ++violations;
     }
   }
   CHECK(violations == 0);
@@ -122,18 +134,23 @@ void check_morton_grouping(const mps::CellList<Dim>& cells, const mps::PositionC
 template <int Dim>
 std::vector<std::vector<std::uint32_t>> from_neighbor_list(const mps::NeighborList<Dim>& list,
                                                            const mps::PositionColumns<Dim>& x,
-                                                           mps::Real radius, std::size_t& bad_reports) {
+                                                           mps::Real radius,
+                                                           std::size_t& bad_reports) {
   const std::size_t n = x[0].size();
   std::vector<std::vector<std::uint32_t>> neighbours(n);
   for (std::size_t i = 0; i < n; ++i) {
-    list.for_each_neighbor(x, i, radius, [&](std::uint32_t j, mps::Real r2, const mps::Vec<Dim>& delta) {
-      neighbours[i].push_back(j);
-      bool ok = j != i && r2 == squared_distance<Dim>(x, i, j);
-      for (int d = 0; d < Dim; ++d) ok = ok && delta[d] == x[d][j] - x[d][i];
-      if (!ok) ++bad_reports;
-    });
+    list.for_each_neighbor(x, i, radius,
+                           [&](std::uint32_t j, mps::Real r2, const mps::Vec<Dim>& delta) {
+                             neighbours[i].push_back(j);
+                             bool ok = j != i && r2 == squared_distance<Dim>(x, i, j);
+                             for (int d = 0; d < Dim; ++d)
+                               ok = ok && delta[d] == x[d][j] - x[d][i];
+                             if (!ok)
+                               ++bad_reports;
+                           });
     std::sort(neighbours[i].begin(), neighbours[i].end());
-    if (std::adjacent_find(neighbours[i].begin(), neighbours[i].end()) != neighbours[i].end()) ++bad_reports;
+    if (std::adjacent_find(neighbours[i].begin(), neighbours[i].end()) != neighbours[i].end())
+      ++bad_reports;
   }
   return neighbours;
 }
@@ -142,7 +159,7 @@ std::vector<std::vector<std::uint32_t>> from_neighbor_list(const mps::NeighborLi
 /// of pairs found over all radii.
 template <int Dim>
 std::size_t check_all(const Points<Dim>& points, const mps::CellGrid<Dim>& grid,
-               const std::vector<mps::Real>& radii) {
+                      const std::vector<mps::Real>& radii) {
   const auto x = columns_of<Dim>(points);
   const std::size_t n = x[0].size();
   mps::CellList<Dim> cells;
@@ -162,7 +179,8 @@ std::size_t check_all(const Points<Dim>& points, const mps::CellGrid<Dim>& grid,
     std::size_t mismatched = 0;
     for (std::size_t i = 0; i < n; ++i) {
       pairs += expected[i].size();
-      if (found[i] != expected[i]) ++mismatched;
+      if (found[i] != expected[i])
+        ++mismatched;
     }
     CHECK(mismatched == 0);
   }
@@ -173,7 +191,8 @@ std::size_t check_all(const Points<Dim>& points, const mps::CellGrid<Dim>& grid,
   CHECK(list.size() == n);
   CHECK(list.radius() == radii.front());
   std::size_t listed = 0;
-  for (std::size_t i = 0; i < n; ++i) listed += list.neighbors(i).size();
+  for (std::size_t i = 0; i < n; ++i)
+    listed += list.neighbors(i).size();
   CHECK(list.pair_count() == listed);
   for (std::size_t r = 0; r < radii.size(); ++r) {
     INFO("neighbour list, radius = " << radii[r]);
@@ -206,7 +225,8 @@ Points<Dim> random_points(const mps::Vec<Dim>& lo, const mps::Vec<Dim>& hi, mps:
   std::uniform_int_distribution<int> axis(0, Dim - 1);
   for (std::size_t k = 0; k < n / 4; ++k) {
     mps::Vec<Dim> p;
-    for (int d = 0; d < Dim; ++d) p[d] = lo[d] + cell_index(random) * h;
+    for (int d = 0; d < Dim; ++d)
+      p[d] = lo[d] + cell_index(random) * h;
     push<Dim>(points, p);
     mps::Vec<Dim> q = p;
     const int a = axis(random);
@@ -218,8 +238,10 @@ Points<Dim> random_points(const mps::Vec<Dim>& lo, const mps::Vec<Dim>& hi, mps:
   // Domain edge: on lo and hi and a hair outside them.
   for (int d = 0; d < Dim; ++d) {
     mps::Vec<Dim> p;
-    for (int e = 0; e < Dim; ++e) p[e] = 0.5 * (lo[e] + hi[e]);
-    for (mps::Real edge : {lo[d], hi[d], std::nextafter(lo[d], lo[d] - 1), std::nextafter(hi[d], hi[d] + 1)}) {
+    for (int e = 0; e < Dim; ++e)
+      p[e] = 0.5 * (lo[e] + hi[e]);
+    for (mps::Real edge :
+         {lo[d], hi[d], std::nextafter(lo[d], lo[d] - 1), std::nextafter(hi[d], hi[d] + 1)}) {
       p[d] = edge;
       push<Dim>(points, p);
     }
@@ -233,7 +255,8 @@ Points<Dim> random_points(const mps::Vec<Dim>& lo, const mps::Vec<Dim>& hi, mps:
     }
     push<Dim>(points, p);
     push<Dim>(points, far);
-    for (int d = 0; d < Dim; ++d) far[d] += (corner >> d) & 1 ? 0.5 * h : -0.5 * h;
+    for (int d = 0; d < Dim; ++d)
+      far[d] += (corner >> d) & 1 ? 0.5 * h : -0.5 * h;
     push<Dim>(points, far);  // within one cell of the previous far point: must pair with it
   }
   return points;
@@ -248,14 +271,17 @@ Points<Dim> lattice_points(const mps::Vec<Dim>& lo, mps::Real spacing, int per_a
   k.fill(-2);
   while (true) {
     mps::Vec<Dim> p;
-    for (int d = 0; d < Dim; ++d) p[d] = lo[d] + k[d] * spacing;
+    for (int d = 0; d < Dim; ++d)
+      p[d] = lo[d] + k[d] * spacing;
     push<Dim>(points, p);
     int d = 0;
     for (; d < Dim; ++d) {
-      if (++k[d] < per_axis - 2) break;
+      if (++k[d] < per_axis - 2)
+        break;
       k[d] = -2;
     }
-    if (d == Dim) break;
+    if (d == Dim)
+      break;
   }
   return points;
 }
@@ -288,13 +314,15 @@ TEST_CASE("morton_code: bit interleaving against a bit-by-bit reference", "[neig
     const std::array<std::int32_t, 2> c2{u2(random), u2(random)};
     std::uint64_t expected2 = 0;
     for (int bit = 0; bit < 30; ++bit) {
-      for (int d = 0; d < 2; ++d) expected2 |= std::uint64_t((c2[d] >> bit) & 1) << (2 * bit + d);
+      for (int d = 0; d < 2; ++d)
+        expected2 |= std::uint64_t((c2[d] >> bit) & 1) << (2 * bit + d);
     }
     REQUIRE(mps::morton_code<2>(c2) == expected2);
     const std::array<std::int32_t, 3> c3{u3(random), u3(random), u3(random)};
     std::uint64_t expected3 = 0;
     for (int bit = 0; bit < 21; ++bit) {
-      for (int d = 0; d < 3; ++d) expected3 |= std::uint64_t((c3[d] >> bit) & 1) << (3 * bit + d);
+      for (int d = 0; d < 3; ++d)
+        expected3 |= std::uint64_t((c3[d] >> bit) & 1) << (3 * bit + d);
     }
     REQUIRE(mps::morton_code<3>(c3) == expected3);
   }
@@ -307,16 +335,18 @@ TEST_CASE("CellGrid: covering and clamping", "[neighbors]") {
   CHECK(grid.cell_count() == 20);
   using C = std::array<std::int32_t, 2>;
   CHECK(grid.cell_of({0.0, -1.0}) == C{0, 0});
-  CHECK(grid.cell_of({0.5, -0.5}) == C{1, 1});   // on a border: the upper cell
-  CHECK(grid.cell_of({2.0, 0.5}) == C{4, 3});    // the far corner
-  CHECK(grid.cell_of({-7.0, 9.0}) == C{0, 3});   // outside: clamped
+  CHECK(grid.cell_of({0.5, -0.5}) == C{1, 1});  // on a border: the upper cell
+  CHECK(grid.cell_of({2.0, 0.5}) == C{4, 3});   // the far corner
+  CHECK(grid.cell_of({-7.0, 9.0}) == C{0, 3});  // outside: clamped
   CHECK(grid.cell_of({1e300, -1e300}) == C{4, 0});
-  for (std::size_t c = 0; c < grid.cell_count(); ++c) CHECK(grid.linear(grid.unlinear(c)) == c);
+  for (std::size_t c = 0; c < grid.cell_count(); ++c)
+    CHECK(grid.linear(grid.unlinear(c)) == c);
   CHECK_THROWS(mps::CellGrid<2>::covering({0.0, 0.0}, {1.0, 1.0}, 0.0));
   CHECK_THROWS(mps::CellGrid<3>::covering({0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}, -1.0));
 }
 
-TEMPLATE_TEST_CASE_SIG("CellList: random points match brute force", "[neighbors]", ((int Dim), Dim), 2, 3) {
+TEMPLATE_TEST_CASE_SIG("CellList: random points match brute force", "[neighbors]", ((int Dim), Dim),
+                       2, 3) {
   // The grid covers [lo, hi] = 10 cells per axis; points go 1.5 cells beyond it on every side.
   for (const mps::Real h : {0.25, 0.3}) {  // a binary-exact cell size and one that is not
     mps::Vec<Dim> lo, hi;
@@ -328,11 +358,13 @@ TEMPLATE_TEST_CASE_SIG("CellList: random points match brute force", "[neighbors]
     const std::size_t n = Dim == 2 ? 1200 : 2400;
     const auto points = random_points<Dim>(lo, hi, h, n, 1000u + Dim);
     // Every radius finds pairs in a random set this dense (the test must exercise something).
-    for (const mps::Real radius : {h, 0.7 * h, 0.31 * h}) CHECK(check_all<Dim>(points, grid, {radius}) > 0);
+    for (const mps::Real radius : {h, 0.7 * h, 0.31 * h})
+      CHECK(check_all<Dim>(points, grid, {radius}) > 0);
   }
 }
 
-TEMPLATE_TEST_CASE_SIG("CellList: lattice points match brute force", "[neighbors]", ((int Dim), Dim), 2, 3) {
+TEMPLATE_TEST_CASE_SIG("CellList: lattice points match brute force", "[neighbors]",
+                       ((int Dim), Dim), 2, 3) {
   // Lattice spacings that divide the cell size (points on every cell border), equal it, and do
   // not divide it; the lattice starts two spacings outside the grid and runs past its far side.
   const mps::Real h = 0.3;
@@ -348,8 +380,10 @@ TEMPLATE_TEST_CASE_SIG("CellList: lattice points match brute force", "[neighbors
     // Radii: the cell size (hit exactly by lattice pairs for spacings h/3, h/2 and h: pairs at
     // |r| == radius are not neighbours), a radius equal to a lattice distance, and a smaller one.
     INFO("lattice spacing = " << spacing);
-    const std::size_t pairs = check_all<Dim>(points, grid, {h, 2 * spacing <= h ? 2 * spacing : spacing, 0.5 * h});
-    if (spacing < h) CHECK(pairs > 0);
+    const std::size_t pairs =
+        check_all<Dim>(points, grid, {h, 2 * spacing <= h ? 2 * spacing : spacing, 0.5 * h});
+    if (spacing < h)
+      CHECK(pairs > 0);
   }
 }
 
@@ -367,14 +401,15 @@ TEMPLATE_TEST_CASE_SIG("CellList: all points outside the grid are still exact", 
   Points<Dim> points;
   for (int k = 0; k < (Dim == 2 ? 600 : 1500); ++k) {
     mps::Vec<Dim> p;
-    for (int d = 0; d < Dim; ++d) p[d] = u(random);
+    for (int d = 0; d < Dim; ++d)
+      p[d] = u(random);
     push<Dim>(points, p);
   }
   CHECK(check_all<Dim>(points, grid, {0.5, 0.2}) > 0);
 }
 
-TEMPLATE_TEST_CASE_SIG("CellList: permuting by order() and adopt_own_order keeps neighbours", "[neighbors]",
-                       ((int Dim), Dim), 2, 3) {
+TEMPLATE_TEST_CASE_SIG("CellList: permuting by order() and adopt_own_order keeps neighbours",
+                       "[neighbors]", ((int Dim), Dim), 2, 3) {
   const mps::Real h = 0.25;
   mps::Vec<Dim> lo, hi;
   for (int d = 0; d < Dim; ++d) {
@@ -388,12 +423,14 @@ TEMPLATE_TEST_CASE_SIG("CellList: permuting by order() and adopt_own_order keeps
   mps::ParticleStore<Dim> store;
   for (std::size_t i = 0; i < n; ++i) {
     mps::Vec<Dim> p;
-    for (int d = 0; d < Dim; ++d) p[d] = points[d][i];
+    for (int d = 0; d < Dim; ++d)
+      p[d] = points[d][i];
     store.append(p, i % 3 == 0 ? mps::ParticleKind::wall : mps::ParticleKind::fluid);
   }
   auto positions = [&] {
     mps::PositionColumns<Dim> x;
-    for (int d = 0; d < Dim; ++d) x[d] = std::as_const(store).position(d);
+    for (int d = 0; d < Dim; ++d)
+      x[d] = std::as_const(store).position(d);
     return x;
   };
   const mps::Real radius = 0.9 * h;
@@ -419,9 +456,11 @@ TEMPLATE_TEST_CASE_SIG("CellList: permuting by order() and adopt_own_order keeps
   for (std::size_t k = 0; k < n; ++k) {
     REQUIRE(id[k] == order[k]);
     std::vector<std::uint32_t> ids;
-    for (const std::uint32_t j : after[k]) ids.push_back(id[j]);
+    for (const std::uint32_t j : after[k])
+      ids.push_back(id[j]);
     std::sort(ids.begin(), ids.end());
-    if (ids != before[order[k]]) ++mismatched;
+    if (ids != before[order[k]])
+      ++mismatched;
   }
   CHECK(mismatched == 0);
   // The adopted list matches brute force on the permuted storage as well.
@@ -457,10 +496,12 @@ TEMPLATE_TEST_CASE_SIG("NeighborList: only particles that need a list get one", 
     std::vector<std::uint32_t> got(list.neighbors(i).begin(), list.neighbors(i).end());
     std::sort(got.begin(), got.end());
     if (i % 3 == 1) {
-      if (!got.empty()) ++wrong;
+      if (!got.empty())
+        ++wrong;
     } else {
       // Listed particles see every neighbour, including those without a list of their own.
-      if (got != expected[i]) ++wrong;
+      if (got != expected[i])
+        ++wrong;
       pairs += got.size();
     }
   }
@@ -480,6 +521,7 @@ TEST_CASE("CellList: empty and single-point sets", "[neighbors]") {
   cells.build(columns_of<2>(one), grid);
   REQUIRE(cells.size() == 1);
   int calls = 0;
-  cells.for_each_neighbor(columns_of<2>(one), 0, 0.5, [&](std::uint32_t, mps::Real, const mps::Vec<2>&) { ++calls; });
+  cells.for_each_neighbor(columns_of<2>(one), 0, 0.5,
+                          [&](std::uint32_t, mps::Real, const mps::Vec<2>&) { ++calls; });
   CHECK(calls == 0);  // j != i
 }

@@ -36,14 +36,16 @@ struct Filled {
     flag = registry.add<std::uint8_t>("flag", std::uint8_t{3});
     tag = registry.add<Tag>("tag");
     registry.resize(n);
-    for (std::size_t i = 0; i < n; ++i) set(i, static_cast<std::uint32_t>(i));
+    for (std::size_t i = 0; i < n; ++i)
+      set(i, static_cast<std::uint32_t>(i));
   }
   void set(std::size_t row, std::uint32_t k) {
     registry.get(id)[row] = k;
     registry.get(value)[row] = 0.25 * k + 1.0;
     registry.get(half)[row] = static_cast<float>(k) * 0.5f;
     registry.get(flag)[row] = static_cast<std::uint8_t>(k % 251);
-    registry.get(tag)[row] = Tag{static_cast<std::uint16_t>(3 * k), static_cast<std::int8_t>(k % 100)};
+    registry.get(tag)[row] =
+        Tag{static_cast<std::uint16_t>(3 * k), static_cast<std::int8_t>(k % 100)};
   }
   /// Checks that row `row` holds the values of tracking id k in every column.
   void check_row(std::size_t row, std::uint32_t k) const {
@@ -82,7 +84,8 @@ TEST_CASE("ColumnRegistry: add, names, sizes and initial values", "[storage]") {
     CHECK(registry.get(b)[i] == -7);
     CHECK(registry.get(c)[i] == 0);
   }
-  CHECK(registry.bytes_per_particle() == sizeof(double) + sizeof(std::int32_t) + sizeof(std::uint8_t));
+  CHECK(registry.bytes_per_particle() ==
+        sizeof(double) + sizeof(std::int32_t) + sizeof(std::uint8_t));
 
   // Growing keeps the old values and fills new rows with each column's initial value;
   // shrinking keeps the prefix.
@@ -104,8 +107,9 @@ TEST_CASE("ColumnRegistry: add, names, sizes and initial values", "[storage]") {
 
 TEST_CASE("ColumnRegistry: bytes_per_particle sums every column", "[storage]") {
   const Filled filled(3);
-  CHECK(filled.registry.bytes_per_particle() ==
-        sizeof(std::uint32_t) + sizeof(double) + sizeof(float) + sizeof(std::uint8_t) + sizeof(Tag));
+  CHECK(filled.registry.bytes_per_particle() == sizeof(std::uint32_t) + sizeof(double) +
+                                                    sizeof(float) + sizeof(std::uint8_t) +
+                                                    sizeof(Tag));
 }
 
 TEST_CASE("ColumnRegistry: permute moves every column together", "[storage]") {
@@ -119,21 +123,26 @@ TEST_CASE("ColumnRegistry: permute moves every column together", "[storage]") {
   filled.registry.permute(new_to_old);
   REQUIRE(filled.registry.size() == n);
   // new[k] = old[new_to_old[k]], and old row i held tracking id i.
-  for (std::size_t k = 0; k < n; ++k) filled.check_row(k, new_to_old[k]);
+  for (std::size_t k = 0; k < n; ++k)
+    filled.check_row(k, new_to_old[k]);
 
   // Applying the inverse permutation restores the original order.
   std::vector<std::uint32_t> inverse(n);
-  for (std::size_t k = 0; k < n; ++k) inverse[new_to_old[k]] = static_cast<std::uint32_t>(k);
+  for (std::size_t k = 0; k < n; ++k)
+    inverse[new_to_old[k]] = static_cast<std::uint32_t>(k);
   filled.registry.permute(inverse);
-  for (std::size_t k = 0; k < n; ++k) filled.check_row(k, static_cast<std::uint32_t>(k));
+  for (std::size_t k = 0; k < n; ++k)
+    filled.check_row(k, static_cast<std::uint32_t>(k));
 
   // A permutation of the wrong length is refused and changes nothing.
   const std::vector<std::uint32_t> short_permutation(n - 1, 0);
   CHECK_THROWS_AS(filled.registry.permute(short_permutation), std::logic_error);
-  for (std::size_t k = 0; k < n; ++k) filled.check_row(k, static_cast<std::uint32_t>(k));
+  for (std::size_t k = 0; k < n; ++k)
+    filled.check_row(k, static_cast<std::uint32_t>(k));
 }
 
-TEST_CASE("ColumnRegistry: copies are deep and copy_values_from restores a saved state", "[storage]") {
+TEST_CASE("ColumnRegistry: copies are deep and copy_values_from restores a saved state",
+          "[storage]") {
   constexpr std::size_t n = 40;
   Filled filled(n);
   const mps::ColumnRegistry copy(filled.registry);  // copy constructor
@@ -146,7 +155,8 @@ TEST_CASE("ColumnRegistry: copies are deep and copy_values_from restores a saved
 
   // Changing the original does not change the copy.
   std::vector<std::uint32_t> reverse(n);
-  for (std::size_t k = 0; k < n; ++k) reverse[k] = static_cast<std::uint32_t>(n - 1 - k);
+  for (std::size_t k = 0; k < n; ++k)
+    reverse[k] = static_cast<std::uint32_t>(n - 1 - k);
   filled.registry.permute(reverse);
   filled.registry.get(filled.value)[0] = 1e300;
   for (std::size_t k = 0; k < n; ++k) {
@@ -173,7 +183,8 @@ TEST_CASE("ColumnRegistry: copies are deep and copy_values_from restores a saved
   CHECK(filled.registry.get(filled.flag).size() == n);
   CHECK(filled.registry.get(filled.tag).size() == n);
   CHECK(filled.registry.get(filled.half).size() == n);
-  for (std::size_t k = 0; k < n; ++k) filled.check_row(k, static_cast<std::uint32_t>(k));
+  for (std::size_t k = 0; k < n; ++k)
+    filled.check_row(k, static_cast<std::uint32_t>(k));
 
   // A registry with different columns is refused.
   mps::ColumnRegistry other;
@@ -195,7 +206,8 @@ TEMPLATE_TEST_CASE_SIG("ParticleStore: append and view", "[storage]", ((int Dim)
   constexpr std::size_t n = sizeof(kinds) / sizeof(kinds[0]);
   auto position_of_index = [](std::size_t i) {
     mps::Vec<Dim> p;
-    for (int d = 0; d < Dim; ++d) p[d] = 0.1 * static_cast<double>(i) + static_cast<double>(d) - 0.5;
+    for (int d = 0; d < Dim; ++d)
+      p[d] = 0.1 * static_cast<double>(i) + static_cast<double>(d) - 0.5;
     return p;
   };
   for (std::size_t i = 0; i < n; ++i) {

@@ -14,13 +14,13 @@
 #include <vector>
 
 #include "mps/mps.hpp"
-#include "support/reference_data.hpp"
 #include "neighbors/cell_list.hpp"
 #include "neighbors/neighbor_list.hpp"
 #include "operators/lattice_constants.hpp"
 #include "scheme/stages.hpp"
 #include "scheme/step_context.hpp"
 #include "storage/particle_store.hpp"
+#include "support/reference_data.hpp"
 
 namespace {
 
@@ -45,18 +45,23 @@ mps::FrontProbeOptions probe_options(const mps::Scene<Dim>& scene) {
 /// Number of fluid particles that are non-finite or outside the tank interior box (widened by
 /// half a spacing; the top is open: no upper bound on the last axis).
 template <int Dim>
-std::size_t escaped_or_non_finite(const mps::ParticleView<Dim>& view, const mps::Scene<Dim>& scene) {
+std::size_t escaped_or_non_finite(const mps::ParticleView<Dim>& view,
+                                  const mps::Scene<Dim>& scene) {
   const double slack = 0.5 * scene.l0;
   std::size_t bad = 0;
   for (std::size_t i = 0; i < view.size(); ++i) {
-    if (view.kind[i] != mps::ParticleKind::fluid) continue;
+    if (view.kind[i] != mps::ParticleKind::fluid)
+      continue;
     bool ok = std::isfinite(view.pressure[i]);
     for (int d = 0; d < Dim; ++d) {
       const double p = view.position[d][i];
-      ok = ok && std::isfinite(p) && std::isfinite(view.velocity[d][i]) && p >= scene.tank.lo[d] - slack;
-      if (d != Dim - 1) ok = ok && p <= scene.tank.hi[d] + slack;
+      ok = ok && std::isfinite(p) && std::isfinite(view.velocity[d][i]) &&
+           p >= scene.tank.lo[d] - slack;
+      if (d != Dim - 1)
+        ok = ok && p <= scene.tank.hi[d] + slack;
     }
-    if (!ok) ++bad;
+    if (!ok)
+      ++bad;
   }
   return bad;
 }
@@ -64,19 +69,23 @@ std::size_t escaped_or_non_finite(const mps::ParticleView<Dim>& view, const mps:
 /// Every column of two particle views, compared bit for bit (same storage order expected).
 template <int Dim>
 bool same_bits(const mps::ParticleView<Dim>& a, const mps::ParticleView<Dim>& b) {
-  if (a.size() != b.size()) return false;
+  if (a.size() != b.size())
+    return false;
   auto same = [](auto x, auto y) {
-    return x.size() == y.size() && (x.empty() || std::memcmp(x.data(), y.data(), x.size_bytes()) == 0);
+    return x.size() == y.size() &&
+           (x.empty() || std::memcmp(x.data(), y.data(), x.size_bytes()) == 0);
   };
   bool ok = same(a.pressure, b.pressure) && same(a.number_density, b.number_density) &&
             same(a.kind, b.kind) && same(a.condition, b.condition) && same(a.id, b.id);
-  for (int d = 0; d < Dim; ++d) ok = ok && same(a.position[d], b.position[d]) && same(a.velocity[d], b.velocity[d]);
+  for (int d = 0; d < Dim; ++d)
+    ok = ok && same(a.position[d], b.position[d]) && same(a.velocity[d], b.velocity[d]);
   return ok;
 }
 
 }  // namespace
 
-TEST_CASE("2D dam break, L/10, 0.5 s: stable, contained, mass conserved, front advancing", "[unit][dam_break]") {
+TEST_CASE("2D dam break, L/10, 0.5 s: stable, contained, mass conserved, front advancing",
+          "[unit][dam_break]") {
   const auto scene = dam_break<2>(10);
   mps::Simulation<2> simulation(scene);
   const mps::ParticleCounts initial = simulation.counts();
@@ -93,7 +102,8 @@ TEST_CASE("2D dam break, L/10, 0.5 s: stable, contained, mass conserved, front a
   double worst_residual = 0;
   simulation.advance_to(0.5, [&](const mps::StepReport& report) {
     ++steps;
-    if (!report.solver.converged) ++unconverged;
+    if (!report.solver.converged)
+      ++unconverged;
     worst_residual = std::max(worst_residual, report.solver.relative_residual);
     const auto view = simulation.particles();
     escaped += escaped_or_non_finite(view, scene);
@@ -107,7 +117,8 @@ TEST_CASE("2D dam break, L/10, 0.5 s: stable, contained, mass conserved, front a
         UNSCOPED_INFO("front retreated at t = " << report.time << ": " << front << " -> " << now);
       }
       front = std::max(front, now);
-      if (front >= far_wall - 1.5 * scene.l0) reached_far_wall = true;
+      if (front >= far_wall - 1.5 * scene.l0)
+        reached_far_wall = true;
     }
   });
   INFO(steps << " steps, worst relative residual " << worst_residual);
@@ -136,7 +147,8 @@ TEST_CASE("3D dam break, L/6, a few steps: finite, counts conserved", "[unit][da
     CHECK(report.step == static_cast<std::size_t>(step + 1));
     CHECK(report.dt > 0);
     CHECK(report.pressure_unknowns > 0);
-    if (!report.solver.converged) ++unconverged;
+    if (!report.solver.converged)
+      ++unconverged;
   }
   CHECK(unconverged == 0);
   CHECK(escaped_or_non_finite(simulation.particles(), scene) == 0);
@@ -148,7 +160,8 @@ TEST_CASE("3D dam break, L/6, a few steps: finite, counts conserved", "[unit][da
   double mean_vertical_velocity = 0;
   const auto view = simulation.particles();
   for (std::size_t i = 0; i < view.size(); ++i) {
-    if (view.kind[i] == mps::ParticleKind::fluid) mean_vertical_velocity += view.velocity[2][i];
+    if (view.kind[i] == mps::ParticleKind::fluid)
+      mean_vertical_velocity += view.velocity[2][i];
   }
   CHECK(mean_vertical_velocity / static_cast<double>(initial.fluid) < 0);
 }
@@ -167,7 +180,8 @@ TEST_CASE("dam break gives the same bits on 1 and 2 threads", "[unit][dam_break]
     for (int step = 0; step < 50; ++step) {
       const mps::StepReport ra = a.step(), rb = b.step();
       identical = identical && ra.dt == rb.dt && ra.solver.iterations == rb.solver.iterations &&
-                  ra.solver.relative_residual == rb.solver.relative_residual && ra.collisions == rb.collisions;
+                  ra.solver.relative_residual == rb.solver.relative_residual &&
+                  ra.collisions == rb.collisions;
     }
     CHECK(identical);
     CHECK(a.time() == b.time());
@@ -175,7 +189,8 @@ TEST_CASE("dam break gives the same bits on 1 and 2 threads", "[unit][dam_break]
   }
 }
 
-TEST_CASE("collision step: approaching pairs keep momentum, rebound with e, counted once", "[unit][scheme]") {
+TEST_CASE("collision step: approaching pairs keep momentum, rebound with e, counted once",
+          "[unit][scheme]") {
   // Two fluid particles 0.3 l0 apart (closer than collision_distance = 0.5 l0) closing in, a
   // third far away and a fourth (wall) 0.4 l0 from a fifth fluid particle moving towards it.
   const double l0 = 0.01, dt = 1e-4;
@@ -191,7 +206,8 @@ TEST_CASE("collision step: approaching pairs keep momentum, rebound with e, coun
   store.velocity(0)[4] = 2.0;   // towards the wall at x = 0.2
   const auto before = [&] {
     std::vector<double> v;
-    for (std::size_t i = 0; i < store.size(); ++i) v.push_back(store.velocity(0)[i]);
+    for (std::size_t i = 0; i < store.size(); ++i)
+      v.push_back(store.velocity(0)[i]);
     return v;
   }();
   mps::Options options;
@@ -218,25 +234,29 @@ TEST_CASE("collision step: approaching pairs keep momentum, rebound with e, coun
   CHECK(store.velocity(0)[3] == 0.0);
   CHECK(store.velocity(0)[4] == Approx(2.0 - (1 + e) * 0.5 * 2.0));
   // Positions follow the velocity change over dt.
-  CHECK(store.position(0)[0] == Approx(0.0 + (store.velocity(0)[0] - before[0]) * dt).margin(1e-18));
+  CHECK(store.position(0)[0] ==
+        Approx(0.0 + (store.velocity(0)[0] - before[0]) * dt).margin(1e-18));
   CHECK(result.max_displacement == Approx((1 + e) * 0.5 * 2.0 * dt));
   // Two colliding pairs: (0, 1) and (4, wall). StepReport::collisions documents "particle pairs
   // corrected by the collision step".
   CHECK(result.pairs == 2);
 }
 
-TEST_CASE("pressure correction eq. (12) stays finite with two coincident particles", "[unit][scheme]") {
+TEST_CASE("pressure correction eq. (12) stays finite with two coincident particles",
+          "[unit][scheme]") {
   // A 9 x 9 block of fluid on the lattice with a linear pressure field, plus one extra fluid
   // particle placed exactly on the centre one. w(0) = 0 (eq. (3)) makes the coincident particle
   // invisible to eqs. (4) and (7); the gradient eq. (6) must not turn it into 0/0 either.
   const double l0 = 0.01, dt = 1e-4;
   mps::ParticleStore<2> store;
   for (int j = 0; j < 9; ++j) {
-    for (int i = 0; i < 9; ++i) store.append({i * l0, j * l0}, mps::ParticleKind::fluid);
+    for (int i = 0; i < 9; ++i)
+      store.append({i * l0, j * l0}, mps::ParticleKind::fluid);
   }
   const std::size_t centre = 4 * 9 + 4;
   store.append(store.position_of(centre), mps::ParticleKind::fluid);
-  for (std::size_t i = 0; i < store.size(); ++i) store.pressure()[i] = 1000.0 + 5e4 * store.position(0)[i];
+  for (std::size_t i = 0; i < store.size(); ++i)
+    store.pressure()[i] = 1000.0 + 5e4 * store.position(0)[i];
   mps::Options options;
   const mps::Material water;
   const mps::Vec<2> gravity{0, -9.81};
@@ -251,7 +271,8 @@ TEST_CASE("pressure correction eq. (12) stays finite with two coincident particl
   std::size_t non_finite = 0;
   for (std::size_t i = 0; i < store.size(); ++i) {
     for (int d = 0; d < 2; ++d) {
-      if (!std::isfinite(store.velocity(d)[i]) || !std::isfinite(store.position(d)[i])) ++non_finite;
+      if (!std::isfinite(store.velocity(d)[i]) || !std::isfinite(store.position(d)[i]))
+        ++non_finite;
     }
   }
   CHECK(non_finite == 0);
@@ -261,7 +282,8 @@ TEST_CASE("pressure correction eq. (12) stays finite with two coincident particl
   CHECK(store.velocity(1)[centre] == Approx(0.0).margin(1e-12));
 }
 
-TEST_CASE("a step that turns the state non-finite throws and keeps the last good state", "[unit][dam_break]") {
+TEST_CASE("a step that turns the state non-finite throws and keeps the last good state",
+          "[unit][dam_break]") {
   // Simulation::step: "Throws SimulationError if the state turns non-finite; the particles then
   // keep the last good state." A fixed 1 s step under a gravity of -1.7e308 m/s^2 overflows the
   // velocities within two steps.
@@ -291,8 +313,10 @@ TEST_CASE("a step that turns the state non-finite throws and keeps the last good
       const auto after = simulation.particles();
       bool same = std::equal(saved_id.begin(), saved_id.end(), after.id.begin(), after.id.end());
       for (int d = 0; d < 2; ++d) {
-        same = same && std::equal(saved[2 * d].begin(), saved[2 * d].end(), after.position[d].begin(), after.position[d].end());
-        same = same && std::equal(saved[2 * d + 1].begin(), saved[2 * d + 1].end(), after.velocity[d].begin(), after.velocity[d].end());
+        same = same && std::equal(saved[2 * d].begin(), saved[2 * d].end(),
+                                  after.position[d].begin(), after.position[d].end());
+        same = same && std::equal(saved[2 * d + 1].begin(), saved[2 * d + 1].end(),
+                                  after.velocity[d].begin(), after.velocity[d].end());
       }
       CHECK(same);
       CHECK(simulation.time() == time_before);
@@ -303,10 +327,12 @@ TEST_CASE("a step that turns the state non-finite throws and keeps the last good
   CHECK(thrown);
 }
 
-TEST_CASE("2D dam break surge front against Martin & Moyce (1952), L/20", "[validation][dam_break]") {
+TEST_CASE("2D dam break surge front against Martin & Moyce (1952), L/20",
+          "[validation][dam_break]") {
   // Martin & Moyce's column of width a = L and height 2L (n^2 = 2): front Z = x / L against
   // T = t sqrt(2 g / L). L = 0.146 m as in Koshizuka & Oka (1996).
-  const auto reference = mps::testing::read_reference(std::string(MPS_REFERENCE_DIR) + "/martin_moyce_1952_n2_2.csv", "front");
+  const auto reference = mps::testing::read_reference(
+      std::string(MPS_REFERENCE_DIR) + "/martin_moyce_1952_n2_2.csv", "front");
   REQUIRE(reference.size() >= 10);
   const auto scene = dam_break<2>(20);
   const double L = scene.fluid_blocks.at(0).hi[0] - scene.fluid_blocks.at(0).lo[0];
@@ -314,11 +340,14 @@ TEST_CASE("2D dam break surge front against Martin & Moyce (1952), L/20", "[vali
   const double time_scale = std::sqrt(2 * gravity / L);  // T = t * time_scale
   const auto where = probe_options(scene);
   mps::Simulation<2> simulation(scene);
-  std::vector<std::pair<double, double>> simulated = {{0.0, mps::surge_front(simulation.particles(), where) / L}};
+  std::vector<std::pair<double, double>> simulated = {
+      {0.0, mps::surge_front(simulation.particles(), where) / L}};
   std::size_t unconverged = 0;
   simulation.advance_to(2.6 / time_scale, [&](const mps::StepReport& report) {
-    if (!report.solver.converged) ++unconverged;
-    simulated.emplace_back(report.time * time_scale, mps::surge_front(simulation.particles(), where) / L);
+    if (!report.solver.converged)
+      ++unconverged;
+    simulated.emplace_back(report.time * time_scale,
+                           mps::surge_front(simulation.particles(), where) / L);
   });
   CHECK(unconverged == 0);
 
@@ -334,10 +363,12 @@ TEST_CASE("2D dam break surge front against Martin & Moyce (1952), L/20", "[vali
     const double unshifted_error = std::abs(unshifted - measured) / measured;
     // Logged, not asserted: the figure without the gate shift.
     std::cout << "Martin & Moyce front at T = " << T << ": measured Z = " << measured
-              << ", simulated Z(T - " << gate_shift << ") = " << shifted << " (error " << 100 * error
-              << " %), unshifted Z(T) = " << unshifted << " (error " << 100 * unshifted_error << " %)\n";
+              << ", simulated Z(T - " << gate_shift << ") = " << shifted << " (error "
+              << 100 * error << " %), unshifted Z(T) = " << unshifted << " (error "
+              << 100 * unshifted_error << " %)\n";
     INFO("T = " << T << ": measured " << measured << ", simulated (shifted) " << shifted
-                << ", unshifted " << unshifted << " (unshifted error " << 100 * unshifted_error << " %)");
+                << ", unshifted " << unshifted << " (unshifted error " << 100 * unshifted_error
+                << " %)");
     CHECK(error <= 0.15);
   }
 }

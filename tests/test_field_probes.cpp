@@ -16,8 +16,9 @@ struct HandMade {
   std::vector<mps::PressureCondition> condition;
   std::vector<std::uint32_t> id;
 
-  void add(double px, double py, mps::ParticleKind k, double p = 0.0, double vx = 0.0, double vy = 0.0,
-           double n = 0.0, mps::PressureCondition c = mps::PressureCondition::unknown) {
+  void add(double px, double py, mps::ParticleKind k, double p = 0.0, double vx = 0.0,
+           double vy = 0.0, double n = 0.0,
+           mps::PressureCondition c = mps::PressureCondition::unknown) {
     x.push_back(px);
     y.push_back(py);
     u.push_back(vx);
@@ -47,16 +48,19 @@ constexpr double l0 = 0.01;
 
 TEST_CASE("water_level: connected column at the gauge, splash above ignored", "[unit][probes]") {
   HandMade set;
-  for (int k = 0; k < 12; ++k) set.add(0.105, (k + 0.5) * l0, mps::ParticleKind::fluid);  // at the gauge
-  for (int k = 0; k < 30; ++k) set.add(0.205, (k + 0.5) * l0, mps::ParticleKind::fluid);  // elsewhere
-  set.add(0.105, 0.5, mps::ParticleKind::fluid);                                          // a drop far above
-  set.add(0.105, -0.5 * l0, mps::ParticleKind::wall);                                     // the floor
+  for (int k = 0; k < 12; ++k)
+    set.add(0.105, (k + 0.5) * l0, mps::ParticleKind::fluid);  // at the gauge
+  for (int k = 0; k < 30; ++k)
+    set.add(0.205, (k + 0.5) * l0, mps::ParticleKind::fluid);  // elsewhere
+  set.add(0.105, 0.5, mps::ParticleKind::fluid);               // a drop far above
+  set.add(0.105, -0.5 * l0, mps::ParticleKind::wall);          // the floor
   CHECK(mps::water_level(set.view(), 0.105, 0.0, l0) == Approx(12 * l0));
   CHECK(mps::water_level(set.view(), 0.205, 0.0, l0) == Approx(30 * l0));
   CHECK(mps::water_level(set.view(), 0.305, 0.0, l0) == 0.0);  // dry gauge
 }
 
-TEST_CASE("pressure_at averages fluid and wall particles in range, never dummies", "[unit][probes]") {
+TEST_CASE("pressure_at averages fluid and wall particles in range, never dummies",
+          "[unit][probes]") {
   HandMade set;
   set.add(0.0, 0.0, mps::ParticleKind::fluid, 100.0);
   set.add(0.005, 0.0, mps::ParticleKind::wall, 300.0);
@@ -95,8 +99,8 @@ TEST_CASE("wall_force sums P l0^(d-1) over the wall particles in the region", "[
 TEST_CASE("fluid_energies: kinetic and potential energy of fluid particles", "[unit][probes]") {
   HandMade set;
   set.add(0.0, 2.0, mps::ParticleKind::fluid, 0.0, 3.0, 4.0);  // speed 5 m/s, 2 m high
-  set.add(1.0, 0.0, mps::ParticleKind::fluid);                  // at rest on the datum
-  set.add(0.0, 9.0, mps::ParticleKind::wall, 0.0, 7.0, 0.0);    // walls carry no energy here
+  set.add(1.0, 0.0, mps::ParticleKind::fluid);                 // at rest on the datum
+  set.add(0.0, 9.0, mps::ParticleKind::wall, 0.0, 7.0, 0.0);   // walls carry no energy here
   const double mass = 1000.0 * l0 * l0;
   const auto energies = mps::fluid_energies(set.view(), 1000.0, l0, {0.0, -9.81});
   CHECK(energies.kinetic == Approx(0.5 * mass * 25.0));
@@ -108,7 +112,8 @@ TEST_CASE("volume_drift: mean n/n0 - 1 over interior fluid particles", "[unit][p
   const double n0 = 6.0;
   set.add(0, 0, mps::ParticleKind::fluid, 0, 0, 0, 6.6);  // +10 %
   set.add(0, 0, mps::ParticleKind::fluid, 0, 0, 0, 5.7);  // -5 %
-  set.add(0, 0, mps::ParticleKind::fluid, 0, 0, 0, 1.0, mps::PressureCondition::free_surface);  // ignored
+  set.add(0, 0, mps::ParticleKind::fluid, 0, 0, 0, 1.0,
+          mps::PressureCondition::free_surface);          // ignored
   set.add(0, 0, mps::ParticleKind::wall, 0, 0, 0, 12.0);  // ignored
   CHECK(mps::volume_drift(set.view(), n0) == Approx(0.025));
   CHECK(mps::volume_drift(HandMade{}.view(), n0) == 0.0);

@@ -18,10 +18,10 @@
 namespace {
 
 struct Errors {
-  double gradient = 0;            ///< max |<grad phi> - G| / |G|, phi linear, eq. (6) with the minimum
-  double difference_gradient = 0; ///< the plain difference form (phi_j - phi_i)
-  double corrected_gradient = 0;  ///< the difference form with the corrective matrix
-  double laplacian = 0;           ///< max |<lap phi> - 4| / 4, phi = x^2 + y^2
+  double gradient = 0;  ///< max |<grad phi> - G| / |G|, phi linear, eq. (6) with the minimum
+  double difference_gradient = 0;  ///< the plain difference form (phi_j - phi_i)
+  double corrected_gradient = 0;   ///< the difference form with the corrective matrix
+  double laplacian = 0;            ///< max |<lap phi> - 4| / 4, phi = x^2 + y^2
 };
 
 /// A unit square of particles at spacing l0, each moved by a uniform random offset in
@@ -53,19 +53,23 @@ Errors perturbed_lattice_errors(double l0, double perturbation, unsigned seed) {
   const double g_norm = std::hypot(gx, gy);
   for (std::size_t i = 0; i < x.size(); ++i) {
     const double margin = re_laplacian + l0;
-    if (x[i] < margin || x[i] > 1 - margin || y[i] < margin || y[i] > 1 - margin) continue;
-    const auto g = mps::gradient_at<2>(cells_list, positions, i, linear, re_gradient, constants.n0_number_density, all);
+    if (x[i] < margin || x[i] > 1 - margin || y[i] < margin || y[i] > 1 - margin)
+      continue;
+    const auto g = mps::gradient_at<2>(cells_list, positions, i, linear, re_gradient,
+                                       constants.n0_number_density, all);
     errors.gradient = std::max(errors.gradient, std::hypot(g[0] - gx, g[1] - gy) / g_norm);
-    const auto plain =
-        mps::gradient_at<2>(cells_list, positions, i, linear, re_gradient, constants.n0_number_density, all, false);
-    errors.difference_gradient = std::max(errors.difference_gradient, std::hypot(plain[0] - gx, plain[1] - gy) / g_norm);
+    const auto plain = mps::gradient_at<2>(cells_list, positions, i, linear, re_gradient,
+                                           constants.n0_number_density, all, false);
+    errors.difference_gradient =
+        std::max(errors.difference_gradient, std::hypot(plain[0] - gx, plain[1] - gy) / g_norm);
     const Eigen::Vector2d corrected =
-        mps::corrective_matrix_at<2>(cells_list, positions, i, re_gradient, constants.n0_number_density, all) *
+        mps::corrective_matrix_at<2>(cells_list, positions, i, re_gradient,
+                                     constants.n0_number_density, all) *
         Eigen::Vector2d(plain[0], plain[1]);
-    errors.corrected_gradient =
-        std::max(errors.corrected_gradient, std::hypot(corrected[0] - gx, corrected[1] - gy) / g_norm);
-    const double lap = mps::laplacian_at<2>(cells_list, positions, i, quadratic, re_laplacian, constants.lambda,
-                                            constants.n0_laplacian, all);
+    errors.corrected_gradient = std::max(errors.corrected_gradient,
+                                         std::hypot(corrected[0] - gx, corrected[1] - gy) / g_norm);
+    const double lap = mps::laplacian_at<2>(cells_list, positions, i, quadratic, re_laplacian,
+                                            constants.lambda, constants.n0_laplacian, all);
     errors.laplacian = std::max(errors.laplacian, std::abs(lap - 4.0) / 4.0);
   }
   return errors;
@@ -73,21 +77,23 @@ Errors perturbed_lattice_errors(double l0, double perturbation, unsigned seed) {
 
 }  // namespace
 
-TEST_CASE("operators on a perturbed lattice: error against l0 and perturbation size", "[unit][operators][convergence]") {
+TEST_CASE("operators on a perturbed lattice: error against l0 and perturbation size",
+          "[unit][operators][convergence]") {
   const std::vector<double> spacings = {1.0 / 20, 1.0 / 40, 1.0 / 80};
   const std::vector<double> perturbations = {0.0, 0.05, 0.1, 0.2};
   std::vector<std::vector<Errors>> table;
   for (const double l0 : spacings) {
     table.emplace_back();
-    for (const double eps : perturbations) table.back().push_back(perturbed_lattice_errors(l0, eps, 7));
+    for (const double eps : perturbations)
+      table.back().push_back(perturbed_lattice_errors(l0, eps, 7));
   }
   for (std::size_t a = 0; a < spacings.size(); ++a) {
     for (std::size_t b = 0; b < perturbations.size(); ++b) {
       const auto& e = table[a][b];
-      std::cout << "l0 = 1/" << std::lround(1 / spacings[a]) << ", perturbation " << perturbations[b]
-                << " l0: gradient error (minimum form) " << e.gradient << ", difference form "
-                << e.difference_gradient << ", corrected " << e.corrected_gradient
-                << ", Laplacian error " << e.laplacian << "\n";
+      std::cout << "l0 = 1/" << std::lround(1 / spacings[a]) << ", perturbation "
+                << perturbations[b] << " l0: gradient error (minimum form) " << e.gradient
+                << ", difference form " << e.difference_gradient << ", corrected "
+                << e.corrected_gradient << ", Laplacian error " << e.laplacian << "\n";
     }
   }
   for (std::size_t a = 0; a < spacings.size(); ++a) {
@@ -104,7 +110,8 @@ TEST_CASE("operators on a perturbed lattice: error against l0 and perturbation s
     }
     // ... and the corrective matrix makes the difference form exact for linear fields at every
     // perturbation (the minimum form keeps its offset term: see particle_operators.hpp).
-    for (const auto& e : row) CHECK(e.corrected_gradient < 1e-10);
+    for (const auto& e : row)
+      CHECK(e.corrected_gradient < 1e-10);
   }
   // Zeroth-order consistency: refining l0 at a fixed relative perturbation does not reduce the
   // error (it stays above half the coarsest value), unlike a consistent scheme.

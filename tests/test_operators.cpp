@@ -24,9 +24,11 @@ std::array<double, 2> lattice_sums(double l0, double re) {
   for (int a = -m; a <= m; ++a) {
     for (int b = -m; b <= m; ++b) {
       for (int c = (Dim == 3 ? -m : 0); c <= (Dim == 3 ? m : 0); ++c) {
-        if (a == 0 && b == 0 && c == 0) continue;
+        if (a == 0 && b == 0 && c == 0)
+          continue;
         const double r = l0 * std::hypot(double(a), double(b), double(c));
-        if (r >= re) continue;
+        if (r >= re)
+          continue;
         const double w = re / r - 1;  // eq. (3)
         weights += w;
         weighted += w * r * r;
@@ -48,26 +50,31 @@ struct LatticeBlock {
     std::array<int, Dim> k;
     k.fill(-half);
     while (true) {
-      for (int d = 0; d < Dim; ++d) x[d].push_back(origin[d] + k[d] * l0);
+      for (int d = 0; d < Dim; ++d)
+        x[d].push_back(origin[d] + k[d] * l0);
       index.push_back(k);
       int d = 0;
       for (; d < Dim; ++d) {
-        if (++k[d] <= half) break;
+        if (++k[d] <= half)
+          break;
         k[d] = -half;
       }
-      if (d == Dim) break;
+      if (d == Dim)
+        break;
     }
   }
   std::size_t size() const { return x[0].size(); }
   mps::PositionColumns<Dim> columns() const {
     mps::PositionColumns<Dim> c;
-    for (int d = 0; d < Dim; ++d) c[d] = x[d];
+    for (int d = 0; d < Dim; ++d)
+      c[d] = x[d];
     return c;
   }
   /// Whether the point's kernel support (radius re) lies wholly inside the block.
   bool fully_supported(std::size_t i, double l0, double re) const {
     for (int d = 0; d < Dim; ++d) {
-      if ((half - std::abs(index[i][d])) * l0 <= re) return false;
+      if ((half - std::abs(index[i][d])) * l0 <= re)
+        return false;
     }
     return true;
   }
@@ -115,8 +122,8 @@ TEST_CASE("n0 on a lattice, eq. (4): closed forms for re = 2.1 l0", "[operators]
   const double n0_2d = 4 * (2.1 - 1) + 4 * (2.1 / std::sqrt(2.0) - 1) + 4 * (2.1 / 2 - 1);
   CHECK(mps::lattice_number_density<2>(l0, re) == Approx(n0_2d).epsilon(1e-12));
   // 3D: 6 at l0, 12 at sqrt(2) l0, 8 at sqrt(3) l0, 6 at 2 l0.
-  const double n0_3d = 6 * (2.1 - 1) + 12 * (2.1 / std::sqrt(2.0) - 1) + 8 * (2.1 / std::sqrt(3.0) - 1) +
-                       6 * (2.1 / 2 - 1);
+  const double n0_3d = 6 * (2.1 - 1) + 12 * (2.1 / std::sqrt(2.0) - 1) +
+                       8 * (2.1 / std::sqrt(3.0) - 1) + 6 * (2.1 / 2 - 1);
   CHECK(mps::lattice_number_density<3>(l0, re) == Approx(n0_3d).epsilon(1e-12));
 }
 
@@ -149,7 +156,8 @@ TEMPLATE_TEST_CASE_SIG("lambda by lattice sums approaches the integral of eq. (8
   // integral by about 1.1 (l0/re)^(d-1); the bound below allows twice that.
   const double l0 = 1.0;
   const double continuous_factor = Dim == 2 ? 1.0 / 6.0 : 3.0 / 10.0;
-  const std::vector<double> ratios = Dim == 2 ? std::vector<double>{10, 20, 40} : std::vector<double>{8, 16};
+  const std::vector<double> ratios =
+      Dim == 2 ? std::vector<double>{10, 20, 40} : std::vector<double>{8, 16};
   double previous_error = 1e300;
   for (const double ratio : ratios) {
     const double re = ratio * l0;
@@ -164,11 +172,12 @@ TEMPLATE_TEST_CASE_SIG("lambda by lattice sums approaches the integral of eq. (8
   }
 }
 
-TEMPLATE_TEST_CASE_SIG("number density eq. (4) at a fully supported lattice point equals n0", "[operators]",
-                       ((int Dim), Dim), 2, 3) {
+TEMPLATE_TEST_CASE_SIG("number density eq. (4) at a fully supported lattice point equals n0",
+                       "[operators]", ((int Dim), Dim), 2, 3) {
   const double l0 = 0.01;
   mps::Vec<Dim> origin;
-  for (int d = 0; d < Dim; ++d) origin[d] = 0.3 + 0.4 * d;
+  for (int d = 0; d < Dim; ++d)
+    origin[d] = 0.3 + 0.4 * d;
   for (const double ratio : {2.1, 3.1}) {
     const double re = ratio * l0;
     const LatticeBlock<Dim> block(l0, origin, static_cast<int>(std::ceil(ratio)) + 1);
@@ -177,14 +186,17 @@ TEMPLATE_TEST_CASE_SIG("number density eq. (4) at a fully supported lattice poin
     const double n0 = mps::lattice_number_density<Dim>(l0, re);
     std::size_t checked = 0;
     for (std::size_t i = 0; i < block.size(); ++i) {
-      if (!block.fully_supported(i, l0, re)) continue;
-      CHECK(mps::number_density_at<Dim>(cells, block.columns(), i, re, every) == Approx(n0).epsilon(1e-12));
+      if (!block.fully_supported(i, l0, re))
+        continue;
+      CHECK(mps::number_density_at<Dim>(cells, block.columns(), i, re, every) ==
+            Approx(n0).epsilon(1e-12));
       ++checked;
     }
     CHECK(checked > 0);
     // Excluding every neighbour leaves nothing.
     const std::size_t centre = block.size() / 2;
-    CHECK(mps::number_density_at<Dim>(cells, block.columns(), centre, re, [](std::uint32_t) { return false; }) == 0.0);
+    CHECK(mps::number_density_at<Dim>(cells, block.columns(), centre, re,
+                                      [](std::uint32_t) { return false; }) == 0.0);
   }
 }
 
@@ -195,17 +207,20 @@ TEMPLATE_TEST_CASE_SIG("Laplacian eq. (7) is exact for quadratics on a full latt
   // phi_j - phi_i cancels by symmetry, and sum w x_d^2 = sum w r^2 / d.
   const double l0 = 0.01;
   mps::Vec<Dim> origin;
-  for (int d = 0; d < Dim; ++d) origin[d] = 0.3 - 0.2 * d;
+  for (int d = 0; d < Dim; ++d)
+    origin[d] = 0.3 - 0.2 * d;
   const double coefficients[3] = {1.0, 3.0, 1.0};
   double expected = 0;
-  for (int d = 0; d < Dim; ++d) expected += 2 * coefficients[d];
+  for (int d = 0; d < Dim; ++d)
+    expected += 2 * coefficients[d];
   for (const double ratio : {3.1, 4.0}) {
     const double re = ratio * l0;
     const LatticeBlock<Dim> block(l0, origin, static_cast<int>(std::ceil(ratio)) + 1);
     std::vector<double> phi(block.size());
     for (std::size_t i = 0; i < block.size(); ++i) {
       phi[i] = 0;
-      for (int d = 0; d < Dim; ++d) phi[i] += coefficients[d] * block.x[d][i] * block.x[d][i];
+      for (int d = 0; d < Dim; ++d)
+        phi[i] += coefficients[d] * block.x[d][i] * block.x[d][i];
     }
     mps::CellList<Dim> cells;
     cells.build(block.columns(), block.grid(re));
@@ -213,25 +228,29 @@ TEMPLATE_TEST_CASE_SIG("Laplacian eq. (7) is exact for quadratics on a full latt
     const double n0 = mps::lattice_number_density<Dim>(l0, re);
     std::size_t checked = 0;
     for (std::size_t i = 0; i < block.size(); ++i) {
-      if (!block.fully_supported(i, l0, re)) continue;
+      if (!block.fully_supported(i, l0, re))
+        continue;
       INFO("re = " << ratio << " l0, particle " << i);
-      const double laplacian = mps::laplacian_at<Dim>(cells, block.columns(), i, phi, re, lambda, n0, every);
+      const double laplacian =
+          mps::laplacian_at<Dim>(cells, block.columns(), i, phi, re, lambda, n0, every);
       CHECK(laplacian == Approx(expected).epsilon(1e-10));
       ++checked;
     }
     CHECK(checked > 0);
     // A linear field has zero Laplacian there (to rounding of the field's magnitude).
     std::vector<double> linear(block.size());
-    for (std::size_t i = 0; i < block.size(); ++i) linear[i] = 2.0 + 5.0 * block.x[0][i] - 1.5 * block.x[Dim - 1][i];
+    for (std::size_t i = 0; i < block.size(); ++i)
+      linear[i] = 2.0 + 5.0 * block.x[0][i] - 1.5 * block.x[Dim - 1][i];
     const std::size_t centre = block.size() / 2;
     REQUIRE(block.fully_supported(centre, l0, re));
     // Bound: rounding of phi (~1e-15 * |phi| ~ 1e-14) over ~100 terms, times 2d/(lambda n0) ~ 1e3.
-    CHECK(std::abs(mps::laplacian_at<Dim>(cells, block.columns(), centre, linear, re, lambda, n0, every)) < 1e-8);
+    CHECK(std::abs(mps::laplacian_at<Dim>(cells, block.columns(), centre, linear, re, lambda, n0,
+                                          every)) < 1e-8);
   }
 }
 
-TEMPLATE_TEST_CASE_SIG("gradient eq. (6) with minimum subtraction is exact for linear fields", "[operators]",
-                       ((int Dim), Dim), 2, 3) {
+TEMPLATE_TEST_CASE_SIG("gradient eq. (6) with minimum subtraction is exact for linear fields",
+                       "[operators]", ((int Dim), Dim), 2, 3) {
   // phi = c + a . x: on a symmetric neighbourhood (phi_j - phi_min) = a . (x_j - x_i) + const;
   // the constant cancels (sum of (x_j - x_i)/r^2 w vanishes) and sum w (r r^T)/r^2 = (n0/d) I,
   // so d/n0 times the sum is a.
@@ -246,22 +265,27 @@ TEMPLATE_TEST_CASE_SIG("gradient eq. (6) with minimum subtraction is exact for l
   std::vector<double> phi(block.size()), constant(block.size(), 4.25);
   for (std::size_t i = 0; i < block.size(); ++i) {
     phi[i] = 7.0;
-    for (int d = 0; d < Dim; ++d) phi[i] += a[d] * block.x[d][i];
+    for (int d = 0; d < Dim; ++d)
+      phi[i] += a[d] * block.x[d][i];
   }
   mps::CellList<Dim> cells;
   cells.build(block.columns(), block.grid(re));
   const double n0 = mps::lattice_number_density<Dim>(l0, re);
   std::size_t checked = 0;
   for (std::size_t i = 0; i < block.size(); ++i) {
-    if (!block.fully_supported(i, l0, re)) continue;
-    const mps::Vec<Dim> gradient = mps::gradient_at<Dim>(cells, block.columns(), i, phi, re, n0, every);
+    if (!block.fully_supported(i, l0, re))
+      continue;
+    const mps::Vec<Dim> gradient =
+        mps::gradient_at<Dim>(cells, block.columns(), i, phi, re, n0, every);
     for (int d = 0; d < Dim; ++d) {
       INFO("particle " << i << ", axis " << d);
       CHECK(gradient[d] == Approx(a[d]).epsilon(1e-10));
     }
     // A constant field has no gradient.
-    const mps::Vec<Dim> zero = mps::gradient_at<Dim>(cells, block.columns(), i, constant, re, n0, every);
-    for (int d = 0; d < Dim; ++d) CHECK(zero[d] == 0.0);
+    const mps::Vec<Dim> zero =
+        mps::gradient_at<Dim>(cells, block.columns(), i, constant, re, n0, every);
+    for (int d = 0; d < Dim; ++d)
+      CHECK(zero[d] == 0.0);
     ++checked;
   }
   CHECK(checked > 0);
@@ -289,7 +313,8 @@ TEST_CASE("gradient eq. (6): minimum subtraction makes every pair repulsive", "[
   CHECK(left[0] == Approx(2.0 * (3.0 - 1.0) / 1.0 * (re / 1.0 - 1)).epsilon(1e-14));
   CHECK(left[1] == 0.0);
   // Excluding the middle particle through the predicate leaves no gradient.
-  const auto excluded = mps::gradient_at<2>(cells, columns, 0, p, re, n0, [](std::uint32_t j) { return j != 1; });
+  const auto excluded =
+      mps::gradient_at<2>(cells, columns, 0, p, re, n0, [](std::uint32_t j) { return j != 1; });
   CHECK(excluded[0] == 0.0);
 }
 
@@ -308,7 +333,8 @@ TEST_CASE("gradient eq. (6) ignores a coincident particle, as w(0) = 0 does", "[
   cells.build(columns, mps::CellGrid<2>::covering({-1.0, -1.0}, {1.0, 1.0}, re));
   const std::vector<double> p = {2.0, 3.0, 1.0, 5.0, 2.0, 2.0};  // phi_5 = phi_0 = phi_min + 1
   const double n0 = 1.0;
-  const auto without = mps::gradient_at<2>(cells, columns, 0, p, re, n0, [](std::uint32_t j) { return j != 5; });
+  const auto without =
+      mps::gradient_at<2>(cells, columns, 0, p, re, n0, [](std::uint32_t j) { return j != 5; });
   const auto with = mps::gradient_at<2>(cells, columns, 0, p, re, n0, every);
   CHECK(std::isfinite(without[0]));
   CHECK(std::isfinite(with[0]));
@@ -317,5 +343,6 @@ TEST_CASE("gradient eq. (6) ignores a coincident particle, as w(0) = 0 does", "[
   CHECK(with[1] == Approx(without[1]));
   // The other operators already treat it as absent.
   CHECK(mps::number_density_at<2>(cells, columns, 0, re, every) ==
-        Approx(mps::number_density_at<2>(cells, columns, 0, re, [](std::uint32_t j) { return j != 5; })));
+        Approx(mps::number_density_at<2>(cells, columns, 0, re,
+                                         [](std::uint32_t j) { return j != 5; })));
 }

@@ -10,8 +10,8 @@
 #include <span>
 #include <vector>
 
-#include <Eigen/Dense>
 #include <tbb/task_arena.h>
+#include <Eigen/Dense>
 
 #include "neighbors/cell_list.hpp"
 #include "neighbors/neighbor_list.hpp"
@@ -42,11 +42,13 @@ Eigen::MatrixXd random_spd(int n, double condition, unsigned seed) {
   std::normal_distribution<double> normal;
   Eigen::MatrixXd g(n, n);
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) g(i, j) = normal(random);
+    for (int j = 0; j < n; ++j)
+      g(i, j) = normal(random);
   const Eigen::HouseholderQR<Eigen::MatrixXd> qr(g);
   const Eigen::MatrixXd q = qr.householderQ();
   Eigen::VectorXd eigenvalues(n);
-  for (int i = 0; i < n; ++i) eigenvalues[i] = std::pow(condition, double(i) / (n - 1));
+  for (int i = 0; i < n; ++i)
+    eigenvalues[i] = std::pow(condition, double(i) / (n - 1));
   Eigen::MatrixXd a = q * eigenvalues.asDiagonal() * q.transpose();
   return 0.5 * (a + a.transpose());  // exactly symmetric
 }
@@ -55,12 +57,17 @@ Eigen::VectorXd random_vector(int n, unsigned seed) {
   std::mt19937_64 random(seed);
   std::uniform_real_distribution<double> u(-1, 1);
   Eigen::VectorXd v(n);
-  for (int i = 0; i < n; ++i) v[i] = u(random);
+  for (int i = 0; i < n; ++i)
+    v[i] = u(random);
   return v;
 }
 
-std::span<const mps::Real> view(const Eigen::VectorXd& v) { return {v.data(), static_cast<std::size_t>(v.size())}; }
-std::span<mps::Real> view(Eigen::VectorXd& v) { return {v.data(), static_cast<std::size_t>(v.size())}; }
+std::span<const mps::Real> view(const Eigen::VectorXd& v) {
+  return {v.data(), static_cast<std::size_t>(v.size())};
+}
+std::span<mps::Real> view(Eigen::VectorXd& v) {
+  return {v.data(), static_cast<std::size_t>(v.size())};
+}
 
 }  // namespace
 
@@ -70,7 +77,8 @@ TEST_CASE("conjugate_gradient with Jacobi matches a dense Cholesky solve", "[sol
     Eigen::MatrixXd a = random_spd(n, 1e3, 17u + n);
     // Unequal row scales give the Jacobi preconditioner something to do.
     Eigen::VectorXd scale(n);
-    for (int i = 0; i < n; ++i) scale[i] = 1.0 + 9.0 * (i % 7) / 6.0;
+    for (int i = 0; i < n; ++i)
+      scale[i] = 1.0 + 9.0 * (i % 7) / 6.0;
     a = scale.asDiagonal() * a * scale.asDiagonal();
     const Eigen::VectorXd b = random_vector(n, 5u + n);
     const Eigen::VectorXd expected = a.llt().solve(b);
@@ -81,7 +89,8 @@ TEST_CASE("conjugate_gradient with Jacobi matches a dense Cholesky solve", "[sol
     options.tolerance = 1e-10;
     options.max_iterations = 10 * n;
     Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
-    const mps::SolverReport report = mps::conjugate_gradient(DenseOperator{a}, jacobi, view(b), view(x), options);
+    const mps::SolverReport report =
+        mps::conjugate_gradient(DenseOperator{a}, jacobi, view(b), view(x), options);
     CHECK(report.converged);
     CHECK(report.iterations > 0);
     CHECK(report.iterations <= options.max_iterations);
@@ -96,7 +105,8 @@ TEST_CASE("conjugate_gradient with Jacobi matches a dense Cholesky solve", "[sol
 
     // A warm start at the solution needs no iteration.
     Eigen::VectorXd warm = expected;
-    const mps::SolverReport again = mps::conjugate_gradient(DenseOperator{a}, jacobi, view(b), view(warm), options);
+    const mps::SolverReport again =
+        mps::conjugate_gradient(DenseOperator{a}, jacobi, view(b), view(warm), options);
     CHECK(again.converged);
     CHECK(again.iterations == 0);
   }
@@ -108,11 +118,12 @@ TEST_CASE("conjugate_gradient: b = 0 gives x = 0", "[solver]") {
   const Eigen::VectorXd diagonal = a.diagonal();
   const Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
   Eigen::VectorXd x = random_vector(n, 4u);  // a non-zero initial guess must be overwritten
-  const mps::SolverReport report =
-      mps::conjugate_gradient(DenseOperator{a}, mps::JacobiPreconditioner(view(diagonal)), view(b), view(x), {});
+  const mps::SolverReport report = mps::conjugate_gradient(
+      DenseOperator{a}, mps::JacobiPreconditioner(view(diagonal)), view(b), view(x), {});
   CHECK(report.converged);
   CHECK(report.relative_residual == 0.0);
-  for (int i = 0; i < n; ++i) CHECK(x[i] == 0.0);
+  for (int i = 0; i < n; ++i)
+    CHECK(x[i] == 0.0);
 }
 
 TEST_CASE("conjugate_gradient: the iteration cap reports converged = false", "[solver]") {
@@ -124,8 +135,8 @@ TEST_CASE("conjugate_gradient: the iteration cap reports converged = false", "[s
   mps::SolverOptions options;
   options.tolerance = 1e-10;
   options.max_iterations = 1;
-  const mps::SolverReport report =
-      mps::conjugate_gradient(DenseOperator{a}, mps::JacobiPreconditioner(view(diagonal)), view(b), view(x), options);
+  const mps::SolverReport report = mps::conjugate_gradient(
+      DenseOperator{a}, mps::JacobiPreconditioner(view(diagonal)), view(b), view(x), options);
   CHECK_FALSE(report.converged);
   CHECK(report.iterations == 1);
   CHECK(report.relative_residual > options.tolerance);
@@ -147,7 +158,8 @@ TEST_CASE("JacobiPreconditioner divides by the diagonal, zero entries pass throu
 TEST_CASE("dot() gives the same bits on 1 and 2 threads", "[solver][parallel]") {
   // Sizes below and above the length at which the block sums themselves run in parallel
   // (serial_threshold blocks of reduction_block values).
-  const std::size_t parallel_length = mps::parallel::serial_threshold * mps::parallel::reduction_block;
+  const std::size_t parallel_length =
+      mps::parallel::serial_threshold * mps::parallel::reduction_block;
   for (const std::size_t n : {std::size_t(1000000), parallel_length + 12345}) {
     INFO("n = " << n);
     std::mt19937_64 random(2024);
@@ -169,7 +181,8 @@ TEST_CASE("dot() gives the same bits on 1 and 2 threads", "[solver][parallel]") 
     for (std::size_t begin = 0; begin < n; begin += mps::parallel::reduction_block) {
       double partial = 0;
       const std::size_t end = std::min(n, begin + mps::parallel::reduction_block);
-      for (std::size_t i = begin; i < end; ++i) partial += a[i] * b[i];
+      for (std::size_t i = begin; i < end; ++i)
+        partial += a[i] * b[i];
       blocked += partial;
     }
     CHECK(std::memcmp(&one, &blocked, sizeof(double)) == 0);
@@ -182,8 +195,8 @@ namespace {
 /// operator couples neighbours, and that it is positive definite on the unknowns.
 template <int Dim, class Op>
 void check_symmetric_operator(const Op& op, const std::array<std::vector<double>, Dim>& x,
-                              const std::vector<std::uint8_t>& is_unknown, const std::vector<double>& diagonal,
-                              double re, double coefficient) {
+                              const std::vector<std::uint8_t>& is_unknown,
+                              const std::vector<double>& diagonal, double re, double coefficient) {
   const std::size_t n = op.size();
   std::mt19937_64 random(5);
   // Columns A e_j.
@@ -197,8 +210,10 @@ void check_symmetric_operator(const Op& op, const std::array<std::vector<double>
   std::size_t asymmetric = 0, off_diagonal = 0, wrong = 0;
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < n; ++j) {
-      if (column[j][i] != column[i][j]) ++asymmetric;  // <A e_j, e_i> vs <A e_i, e_j>
-      if (i != j && column[j][i] != 0) ++off_diagonal;
+      if (column[j][i] != column[i][j])
+        ++asymmetric;  // <A e_j, e_i> vs <A e_i, e_j>
+      if (i != j && column[j][i] != 0)
+        ++off_diagonal;
       // The entry assembled by hand: rows and columns of non-unknowns are empty.
       double expected = 0;
       if (is_unknown[i] && is_unknown[j]) {
@@ -206,11 +221,13 @@ void check_symmetric_operator(const Op& op, const std::array<std::vector<double>
           expected = diagonal[i];
         } else {
           double r2 = 0;
-          for (int d = 0; d < Dim; ++d) r2 += (x[d][j] - x[d][i]) * (x[d][j] - x[d][i]);
+          for (int d = 0; d < Dim; ++d)
+            r2 += (x[d][j] - x[d][i]) * (x[d][j] - x[d][i]);
           expected = r2 < re * re ? -coefficient * mps::kernel_weight_squared(r2, re) : 0.0;
         }
       }
-      if (std::abs(column[j][i] - expected) > 1e-12 * std::abs(diagonal[i] + 1)) ++wrong;
+      if (std::abs(column[j][i] - expected) > 1e-12 * std::abs(diagonal[i] + 1))
+        ++wrong;
     }
   }
   CHECK(asymmetric == 0);
@@ -222,7 +239,8 @@ void check_symmetric_operator(const Op& op, const std::array<std::vector<double>
   for (unsigned trial = 0; trial < 5; ++trial) {
     std::vector<double> v(n), av(n);
     std::uniform_real_distribution<double> u(-1, 1);
-    for (std::size_t i = 0; i < n; ++i) v[i] = is_unknown[i] ? u(random) : 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      v[i] = is_unknown[i] ? u(random) : 0.0;
     op.apply(v, av);
     CHECK(mps::dot(v, av) > 0);
   }
@@ -230,7 +248,8 @@ void check_symmetric_operator(const Op& op, const std::array<std::vector<double>
 
 }  // namespace
 
-TEMPLATE_TEST_CASE_SIG("PressureOperator of eq. (13) is symmetric", "[solver]", ((int Dim), Dim), 2, 3) {
+TEMPLATE_TEST_CASE_SIG("PressureOperator of eq. (13) is symmetric", "[solver]", ((int Dim), Dim), 2,
+                       3) {
   // A jittered lattice of particles; some are unknowns, others free surface / dummies (not
   // unknowns). A_ij = -a w_ij for unknown i, j and w_ij = w_ji, so <A e_i, e_j> = <A e_j, e_i>.
   const double l0 = 0.01, re = 3.1 * l0;
@@ -240,13 +259,16 @@ TEMPLATE_TEST_CASE_SIG("PressureOperator of eq. (13) is symmetric", "[solver]", 
   std::array<std::vector<double>, Dim> x;
   std::array<int, Dim> cell{};
   while (true) {
-    for (int d = 0; d < Dim; ++d) x[d].push_back(cell[d] * l0 + jitter(random));
+    for (int d = 0; d < Dim; ++d)
+      x[d].push_back(cell[d] * l0 + jitter(random));
     int d = 0;
     for (; d < Dim; ++d) {
-      if (++cell[d] < per_axis) break;
+      if (++cell[d] < per_axis)
+        break;
       cell[d] = 0;
     }
-    if (d == Dim) break;
+    if (d == Dim)
+      break;
   }
   const std::size_t n = x[0].size();
   mps::PositionColumns<Dim> columns;
@@ -261,11 +283,13 @@ TEMPLATE_TEST_CASE_SIG("PressureOperator of eq. (13) is symmetric", "[solver]", 
 
   std::vector<std::uint8_t> is_unknown(n);
   std::uniform_int_distribution<int> pick(0, 3);
-  for (auto& u : is_unknown) u = pick(random) != 0 ? 1 : 0;  // about 3 in 4
+  for (auto& u : is_unknown)
+    u = pick(random) != 0 ? 1 : 0;  // about 3 in 4
   const double coefficient = 2.0 * Dim / (1.7 * l0 * l0 * 20.0);
   std::vector<double> diagonal(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    if (!is_unknown[i]) continue;
+    if (!is_unknown[i])
+      continue;
     double weights = 0;
     cells.for_each_neighbor(columns, i, re, [&](std::uint32_t, double r2, const mps::Vec<Dim>&) {
       weights += mps::kernel_weight_squared(r2, re);
@@ -282,14 +306,17 @@ TEMPLATE_TEST_CASE_SIG("PressureOperator of eq. (13) is symmetric", "[solver]", 
   weight.re = re;
   weight.lambda = 1.7 * l0 * l0;
   weight.n0 = 20.0;
-  REQUIRE(weight(0.25 * re * re) == Approx(coefficient * mps::kernel_weight_squared(0.25 * re * re, re)));
+  REQUIRE(weight(0.25 * re * re) ==
+          Approx(coefficient * mps::kernel_weight_squared(0.25 * re * re, re)));
   const mps::PressureOperator<Dim, mps::CellList<Dim>, mps::LaplacianPairWeight> matrix_free(
       cells, columns, is_unknown, diagonal, re, weight);
   // The cached form gathers the same weights once, from a neighbour list.
   mps::NeighborList<Dim> neighbors;
   neighbors.build(cells, columns, re, [](std::size_t) { return true; });
-  const mps::CachedPressureOperator<Dim> cached(neighbors, columns, is_unknown, diagonal, re, coefficient);
-  const mps::CachedPressureOperator<Dim> cached_weight(neighbors, columns, is_unknown, diagonal, re, weight);
+  const mps::CachedPressureOperator<Dim> cached(neighbors, columns, is_unknown, diagonal, re,
+                                                coefficient);
+  const mps::CachedPressureOperator<Dim> cached_weight(neighbors, columns, is_unknown, diagonal, re,
+                                                       weight);
   REQUIRE(matrix_free.size() == n);
   REQUIRE(cached.size() == n);
   check_symmetric_operator<Dim>(matrix_free, x, is_unknown, diagonal, re, coefficient);
@@ -298,24 +325,31 @@ TEMPLATE_TEST_CASE_SIG("PressureOperator of eq. (13) is symmetric", "[solver]", 
   // Same products (up to the summation order of the neighbours).
   std::uniform_real_distribution<double> u(-1, 1);
   std::vector<double> v(n), a1(n), a2(n);
-  for (auto& value : v) value = u(random);
+  for (auto& value : v)
+    value = u(random);
   matrix_free.apply(v, a1);
   cached.apply(v, a2);
-  for (std::size_t i = 0; i < n; ++i) CHECK(a2[i] == Approx(a1[i]).margin(1e-12 * (std::abs(diagonal[i]) + 1)));
+  for (std::size_t i = 0; i < n; ++i)
+    CHECK(a2[i] == Approx(a1[i]).margin(1e-12 * (std::abs(diagonal[i]) + 1)));
   // The cached rows list the unknown neighbours with weights a w_ij.
   std::size_t rows_wrong = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const auto columns_i = cached.row_columns(i);
     const auto weights_i = cached.row_weights(i);
-    if (columns_i.size() != weights_i.size()) ++rows_wrong;
-    if (!is_unknown[i] && !columns_i.empty()) ++rows_wrong;
+    if (columns_i.size() != weights_i.size())
+      ++rows_wrong;
+    if (!is_unknown[i] && !columns_i.empty())
+      ++rows_wrong;
     for (std::size_t k = 0; k < columns_i.size(); ++k) {
       const std::uint32_t j = columns_i[k];
       double r2 = 0;
-      for (int d = 0; d < Dim; ++d) r2 += (x[d][j] - x[d][i]) * (x[d][j] - x[d][i]);
-      if (!is_unknown[j] || std::abs(weights_i[k] - coefficient * mps::kernel_weight_squared(r2, re)) > 1e-12 * coefficient) ++rows_wrong;
+      for (int d = 0; d < Dim; ++d)
+        r2 += (x[d][j] - x[d][i]) * (x[d][j] - x[d][i]);
+      if (!is_unknown[j] ||
+          std::abs(weights_i[k] - coefficient * mps::kernel_weight_squared(r2, re)) >
+              1e-12 * coefficient)
+        ++rows_wrong;
     }
   }
   CHECK(rows_wrong == 0);
 }
-

@@ -32,7 +32,8 @@ void fluid_block(mps::ParticleStore<Dim>& store, int columns, int rows, int dept
         mps::Vec<Dim> p;
         p[0] = wall_x + (i + 0.5) * l0;
         p[Dim - 1] = floor_y + (j + 0.5) * l0;
-        if constexpr (Dim == 3) p[1] = (k + 0.5) * l0;
+        if constexpr (Dim == 3)
+          p[1] = (k + 0.5) * l0;
         store.append(p, mps::ParticleKind::fluid);
       }
     }
@@ -83,7 +84,8 @@ TEST_CASE("surge_front: a front that starts away from the wall is not connected"
   mps::ParticleStore<2> store;
   // Fluid 3 cells away from the wall: the first particle is 3.5 l0 from the wall face, more than
   // max_gap beyond the virtual particle half a spacing behind the face.
-  for (int i = 3; i < 10; ++i) store.append(at<2>(wall_x + (i + 0.5) * l0, floor_y + 0.5 * l0), mps::ParticleKind::fluid);
+  for (int i = 3; i < 10; ++i)
+    store.append(at<2>(wall_x + (i + 0.5) * l0, floor_y + 0.5 * l0), mps::ParticleKind::fluid);
   CHECK(mps::surge_front(store.view(), where()) == 0.0);
 }
 
@@ -105,7 +107,8 @@ TEMPLATE_TEST_CASE_SIG("column_height: connected fluid by the wall, droplet igno
   CHECK(mps::column_height(store.view(), where()) == Approx(22 * l0).epsilon(1e-12));
 }
 
-TEMPLATE_TEST_CASE_SIG("probes on an empty set, or with no fluid, give 0", "[probes]", ((int Dim), Dim), 2, 3) {
+TEMPLATE_TEST_CASE_SIG("probes on an empty set, or with no fluid, give 0", "[probes]",
+                       ((int Dim), Dim), 2, 3) {
   mps::ParticleStore<Dim> store;
   CHECK(mps::surge_front(store.view(), where()) == 0.0);
   CHECK(mps::column_height(store.view(), where()) == 0.0);

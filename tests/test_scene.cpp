@@ -13,8 +13,8 @@
 #include "mps/mps.hpp"
 #include "neighbors/cell_list.hpp"
 #include "neighbors/neighbor_list.hpp"
-#include "operators/particle_operators.hpp"
 #include "operators/lattice_constants.hpp"
+#include "operators/particle_operators.hpp"
 #include "scene/particle_builder.hpp"
 #include "scheme/stages.hpp"
 #include "scheme/step_context.hpp"
@@ -26,7 +26,8 @@ namespace {
 /// has cells[d] lattice cells per axis; walls and dummies fill `layers` cells around it on
 /// every side but the open top, of which the innermost one is the wall layer.
 template <int Dim>
-mps::ParticleCounts expected_tank_counts(const std::array<long, Dim>& cells, long layers, std::size_t fluid) {
+mps::ParticleCounts expected_tank_counts(const std::array<long, Dim>& cells, long layers,
+                                         std::size_t fluid) {
   auto block = [&](long depth) {
     long outer = 1, inner = 1;
     for (int d = 0; d < Dim; ++d) {
@@ -45,7 +46,8 @@ mps::ParticleCounts expected_tank_counts(const std::array<long, Dim>& cells, lon
 template <int Dim>
 std::array<long, Dim> tank_cells(const mps::Scene<Dim>& scene) {
   std::array<long, Dim> cells;
-  for (int d = 0; d < Dim; ++d) cells[d] = std::lround((scene.tank.hi[d] - scene.tank.lo[d]) / scene.l0);
+  for (int d = 0; d < Dim; ++d)
+    cells[d] = std::lround((scene.tank.hi[d] - scene.tank.lo[d]) / scene.l0);
   return cells;
 }
 
@@ -66,14 +68,15 @@ std::string rejected_field(const mps::Scene<Dim>& scene, const mps::Options& opt
 template <int Dim>
 mps::PositionColumns<Dim> positions_of(const mps::ParticleStore<Dim>& store) {
   mps::PositionColumns<Dim> x;
-  for (int d = 0; d < Dim; ++d) x[d] = store.position(d);
+  for (int d = 0; d < Dim; ++d)
+    x[d] = store.position(d);
   return x;
 }
 
 }  // namespace
 
-TEMPLATE_TEST_CASE_SIG("dam_break_scene: particle counts of fluid, wall and dummy layers", "[scene]",
-                       ((int Dim), Dim), 2, 3) {
+TEMPLATE_TEST_CASE_SIG("dam_break_scene: particle counts of fluid, wall and dummy layers",
+                       "[scene]", ((int Dim), Dim), 2, 3) {
   const double resolution = Dim == 2 ? 10 : 6;
   mps::DamBreakParameters parameters;
   parameters.resolution = resolution;
@@ -89,7 +92,8 @@ TEMPLATE_TEST_CASE_SIG("dam_break_scene: particle counts of fluid, wall and dumm
 
   // Fluid: (L/l0) x (2L/l0) (x depth cells in 3D).
   std::size_t fluid = static_cast<std::size_t>(resolution * 2 * resolution);
-  if constexpr (Dim == 3) fluid *= static_cast<std::size_t>(std::lround(parameters.depth / scene.l0));
+  if constexpr (Dim == 3)
+    fluid *= static_cast<std::size_t>(std::lround(parameters.depth / scene.l0));
 
   for (const auto& [re, dummy_layers] : {std::pair{2.1, 2}, std::pair{3.1, 3}}) {
     INFO("re_number_density = " << re);
@@ -113,14 +117,16 @@ TEMPLATE_TEST_CASE_SIG("dam_break_scene: particle counts of fluid, wall and dumm
     CHECK(simulation.particles().size() == expected.total());
 
     // Ids are 0 .. n-1, each once.
-    std::vector<std::uint32_t> ids(simulation.particles().id.begin(), simulation.particles().id.end());
+    std::vector<std::uint32_t> ids(simulation.particles().id.begin(),
+                                   simulation.particles().id.end());
     std::sort(ids.begin(), ids.end());
-    for (std::size_t k = 0; k < ids.size(); ++k) REQUIRE(ids[k] == k);
+    for (std::size_t k = 0; k < ids.size(); ++k)
+      REQUIRE(ids[k] == k);
   }
 }
 
-TEMPLATE_TEST_CASE_SIG("dam_break_scene: fluid inside the tank and the column, walls outside", "[scene]",
-                       ((int Dim), Dim), 2, 3) {
+TEMPLATE_TEST_CASE_SIG("dam_break_scene: fluid inside the tank and the column, walls outside",
+                       "[scene]", ((int Dim), Dim), 2, 3) {
   mps::DamBreakParameters parameters;
   parameters.resolution = Dim == 2 ? 12 : 5;
   const mps::Scene<Dim> scene = mps::dam_break_scene<Dim>(parameters);
@@ -142,17 +148,21 @@ TEMPLATE_TEST_CASE_SIG("dam_break_scene: fluid inside the tank and the column, w
     }
     switch (view.kind[i]) {
       case mps::ParticleKind::fluid:
-        if (!in_tank || !in_column) ++misplaced;
+        if (!in_tank || !in_column)
+          ++misplaced;
         break;
       case mps::ParticleKind::wall:  // the first layer: half a spacing outside
-        if (in_tank || std::abs(depth - 0.5) > 1e-9) ++misplaced;
+        if (in_tank || std::abs(depth - 0.5) > 1e-9)
+          ++misplaced;
         break;
       case mps::ParticleKind::dummy:
-        if (in_tank || depth < 1.5 - 1e-9 || depth > layers - 0.5 + 1e-9) ++misplaced;
+        if (in_tank || depth < 1.5 - 1e-9 || depth > layers - 0.5 + 1e-9)
+          ++misplaced;
         break;
     }
     // Nothing above the open top of the tank.
-    if (view.position[Dim - 1][i] > tank.hi[Dim - 1]) ++misplaced;
+    if (view.position[Dim - 1][i] > tank.hi[Dim - 1])
+      ++misplaced;
   }
   CHECK(misplaced == 0);
 }
@@ -175,7 +185,8 @@ TEMPLATE_TEST_CASE_SIG("wall particles with full support have number density n0"
     const double re = ratio * l0;
     mps::ParticleStore<Dim> store;
     mps::build_particles(scene, options, store);
-    const mps::LatticeConstants constants = mps::lattice_constants<Dim>(l0, re, options.re_laplacian * l0);
+    const mps::LatticeConstants constants =
+        mps::lattice_constants<Dim>(l0, re, options.re_laplacian * l0);
     // The engine's own number-density stage, on a cell list built here.
     mps::Vec<Dim> lo = scene.tank.lo, hi = scene.tank.hi;
     for (int d = 0; d < Dim; ++d) {
@@ -186,7 +197,8 @@ TEMPLATE_TEST_CASE_SIG("wall particles with full support have number density n0"
     cells.build(positions_of(store), mps::CellGrid<Dim>::covering(lo, hi, re));
     mps::NeighborList<Dim> neighbors;
     neighbors.build(cells, positions_of(store), re, [](std::size_t) { return true; });
-    const mps::StepContext<Dim> context{store, neighbors, options, scene.fluid, scene.gravity, constants, l0};
+    const mps::StepContext<Dim> context{store,         neighbors, options, scene.fluid,
+                                        scene.gravity, constants, l0};
     mps::compute_number_density(context);
 
     const auto x = positions_of(store);
@@ -194,7 +206,8 @@ TEMPLATE_TEST_CASE_SIG("wall particles with full support have number density n0"
     const auto n = std::as_const(store).number_density();
     std::size_t checked = 0, wrong = 0;
     for (std::size_t i = 0; i < store.size(); ++i) {
-      if (kind[i] != mps::ParticleKind::wall) continue;
+      if (kind[i] != mps::ParticleKind::wall)
+        continue;
       // Support fully inside the column (axes other than the wall's normal) and the wall.
       auto inside_column = [&](int axis) {
         return x[axis][i] - re > column.lo[axis] && x[axis][i] + re < column.hi[axis];
@@ -202,14 +215,19 @@ TEMPLATE_TEST_CASE_SIG("wall particles with full support have number density n0"
       bool floor = std::abs(x[Dim - 1][i] - (scene.tank.lo[Dim - 1] - 0.5 * l0)) < 1e-9;
       bool back_wall = std::abs(x[0][i] - (scene.tank.lo[0] - 0.5 * l0)) < 1e-9;
       for (int d = 0; d < Dim; ++d) {
-        if (d != Dim - 1) floor = floor && inside_column(d);
-        if (d != 0) back_wall = back_wall && inside_column(d);
+        if (d != Dim - 1)
+          floor = floor && inside_column(d);
+        if (d != 0)
+          back_wall = back_wall && inside_column(d);
       }
-      if (!floor && !back_wall) continue;
+      if (!floor && !back_wall)
+        continue;
       ++checked;
-      if (std::abs(n[i] - constants.n0_number_density) > 1e-12 * constants.n0_number_density) ++wrong;
+      if (std::abs(n[i] - constants.n0_number_density) > 1e-12 * constants.n0_number_density)
+        ++wrong;
       // The same with the operator called directly.
-      const double direct = mps::number_density_at<Dim>(cells, x, i, re, [](std::uint32_t) { return true; });
+      const double direct =
+          mps::number_density_at<Dim>(cells, x, i, re, [](std::uint32_t) { return true; });
       CHECK(direct == Approx(constants.n0_number_density).epsilon(1e-12));
     }
     CHECK(wrong == 0);
@@ -218,9 +236,13 @@ TEMPLATE_TEST_CASE_SIG("wall particles with full support have number density n0"
     // misses the upper half of its neighbours.
     std::size_t dry = 0;
     for (std::size_t i = 0; i < store.size(); ++i) {
-      if (kind[i] != mps::ParticleKind::wall) continue;
-      if (std::abs(x[Dim - 1][i] + 0.5 * l0) > 1e-9 || std::abs(x[0][i] - 2 * column.hi[0]) > 0.5 * l0) continue;
-      if (Dim == 3 && (x[1][i] < re || x[1][i] > scene.tank.hi[1] - re)) continue;  // away from side walls
+      if (kind[i] != mps::ParticleKind::wall)
+        continue;
+      if (std::abs(x[Dim - 1][i] + 0.5 * l0) > 1e-9 ||
+          std::abs(x[0][i] - 2 * column.hi[0]) > 0.5 * l0)
+        continue;
+      if (Dim == 3 && (x[1][i] < re || x[1][i] > scene.tank.hi[1] - re))
+        continue;  // away from side walls
       ++dry;
       CHECK(n[i] < 0.8 * constants.n0_number_density);
     }
@@ -250,9 +272,12 @@ TEST_CASE("a floor particle under a filled 3D tank has number density n0", "[sce
     const double n0 = mps::lattice_number_density<3>(scene.l0, re);
     std::size_t checked = 0;
     for (std::size_t i = 0; i < store.size(); ++i) {
-      if (store.kind()[i] != mps::ParticleKind::wall) continue;
-      if (std::abs(x[2][i] + 0.5 * scene.l0) > 1e-9) continue;  // floor layer only
-      if (x[0][i] < re || x[0][i] > 0.1 - re || x[1][i] < re || x[1][i] > 0.1 - re) continue;
+      if (store.kind()[i] != mps::ParticleKind::wall)
+        continue;
+      if (std::abs(x[2][i] + 0.5 * scene.l0) > 1e-9)
+        continue;  // floor layer only
+      if (x[0][i] < re || x[0][i] > 0.1 - re || x[1][i] < re || x[1][i] > 0.1 - re)
+        continue;
       ++checked;
       CHECK(mps::number_density_at<3>(cells, x, i, re, [](std::uint32_t) { return true; }) ==
             Approx(n0).epsilon(1e-12));
@@ -261,7 +286,8 @@ TEST_CASE("a floor particle under a filled 3D tank has number density n0", "[sce
   }
 }
 
-TEMPLATE_TEST_CASE_SIG("Simulation::constants() are the lattice constants", "[scene]", ((int Dim), Dim), 2, 3) {
+TEMPLATE_TEST_CASE_SIG("Simulation::constants() are the lattice constants", "[scene]",
+                       ((int Dim), Dim), 2, 3) {
   mps::DamBreakParameters parameters;
   parameters.resolution = 6;
   const auto scene = mps::dam_break_scene<Dim>(parameters);
@@ -270,7 +296,8 @@ TEMPLATE_TEST_CASE_SIG("Simulation::constants() are the lattice constants", "[sc
   options.re_laplacian = 4.0;
   const mps::Simulation<Dim> simulation(scene, options);
   const auto expected = mps::lattice_constants<Dim>(scene.l0, 2.1 * scene.l0, 4.0 * scene.l0);
-  CHECK(simulation.constants().n0_number_density == Approx(expected.n0_number_density).epsilon(1e-14));
+  CHECK(simulation.constants().n0_number_density ==
+        Approx(expected.n0_number_density).epsilon(1e-14));
   CHECK(simulation.constants().n0_laplacian == Approx(expected.n0_laplacian).epsilon(1e-14));
   CHECK(simulation.constants().lambda == Approx(expected.lambda).epsilon(1e-14));
   CHECK(simulation.constants().n0_number_density < simulation.constants().n0_laplacian);

@@ -18,8 +18,9 @@ struct HydrostaticResult {
   double mean_ratio = 0;   ///< mean bottom-centre pressure / (rho g H) over t in [1, 5] s
   double noise = 0;        ///< its standard deviation over its mean
   double max_kinetic = 0;  ///< largest fluid kinetic energy over the run [J/m]
-  double potential_scale = 0;  ///< rho g W H^2 / 2 [J/m], the fluid's potential energy over the floor
-  std::size_t lost = 0;    ///< fluid particles non-finite or outside the tank
+  double potential_scale =
+      0;                 ///< rho g W H^2 / 2 [J/m], the fluid's potential energy over the floor
+  std::size_t lost = 0;  ///< fluid particles non-finite or outside the tank
   std::size_t unconverged = 0;
 };
 
@@ -38,28 +39,36 @@ HydrostaticResult run_hydrostatic(double resolution, const mps::SchemeOptions& s
   HydrostaticResult result;
   result.potential_scale = scene.fluid.density * gravity * W * H * H / 2;
   simulation.advance_to(parameters.end_time, [&](const mps::StepReport& report) {
-    if (!report.solver.converged) ++result.unconverged;
+    if (!report.solver.converged)
+      ++result.unconverged;
     const auto view = simulation.particles();
     const auto energies = mps::fluid_energies(view, scene.fluid.density, scene.l0, scene.gravity);
     result.max_kinetic = std::max(result.max_kinetic, energies.kinetic);
-    if (report.time >= 1.0) ratios.push_back(mps::pressure_at(view, sensor, 1.1 * scene.l0).pressure / rho_g_H);
+    if (report.time >= 1.0)
+      ratios.push_back(mps::pressure_at(view, sensor, 1.1 * scene.l0).pressure / rho_g_H);
   });
   double sum = 0, square = 0;
-  for (double r : ratios) sum += r;
+  for (double r : ratios)
+    sum += r;
   result.mean_ratio = sum / double(ratios.size());
-  for (double r : ratios) square += (r - result.mean_ratio) * (r - result.mean_ratio);
+  for (double r : ratios)
+    square += (r - result.mean_ratio) * (r - result.mean_ratio);
   result.noise = std::sqrt(square / double(ratios.size())) / result.mean_ratio;
   const auto view = simulation.particles();
   for (std::size_t i = 0; i < view.size(); ++i) {
-    if (view.kind[i] != mps::ParticleKind::fluid) continue;
+    if (view.kind[i] != mps::ParticleKind::fluid)
+      continue;
     const double x = view.position[0][i], y = view.position[1][i];
-    const bool inside = std::isfinite(x) && std::isfinite(y) && x > scene.tank.lo[0] - 0.5 * scene.l0 &&
-                        x < scene.tank.hi[0] + 0.5 * scene.l0 && y > scene.tank.lo[1] - 0.5 * scene.l0 &&
-                        y < scene.tank.hi[1];
-    if (!inside) ++result.lost;
+    const bool inside = std::isfinite(x) && std::isfinite(y) &&
+                        x > scene.tank.lo[0] - 0.5 * scene.l0 &&
+                        x < scene.tank.hi[0] + 0.5 * scene.l0 &&
+                        y > scene.tank.lo[1] - 0.5 * scene.l0 && y < scene.tank.hi[1];
+    if (!inside)
+      ++result.lost;
   }
-  std::cout << "hydrostatic H/l0 = " << resolution << ": mean p_bottom / (rho g H) = " << result.mean_ratio
-            << ", noise " << 100 * result.noise << " %, max kinetic energy " << result.max_kinetic << " J/m ("
+  std::cout << "hydrostatic H/l0 = " << resolution
+            << ": mean p_bottom / (rho g H) = " << result.mean_ratio << ", noise "
+            << 100 * result.noise << " %, max kinetic energy " << result.max_kinetic << " J/m ("
             << 100 * result.max_kinetic / result.potential_scale << " % of rho g W H^2 / 2)\n";
   return result;
 }
@@ -85,11 +94,13 @@ DamBreakCurves run_dam_break(double resolution, double T_end) {
     const auto view = simulation.particles();
     const double t = simulation.time();
     curves.front.emplace_back(t * std::sqrt(2 * gravity / L), mps::surge_front(view, where) / L);
-    curves.height.emplace_back(t * std::sqrt(gravity / L), mps::column_height(view, where) / (2 * L));
+    curves.height.emplace_back(t * std::sqrt(gravity / L),
+                               mps::column_height(view, where) / (2 * L));
   };
   record();
   simulation.advance_to(T_end / std::sqrt(2 * gravity / L), [&](const mps::StepReport& report) {
-    if (!report.solver.converged) ++curves.unconverged;
+    if (!report.solver.converged)
+      ++curves.unconverged;
     record();
   });
   return curves;
@@ -98,11 +109,13 @@ DamBreakCurves run_dam_break(double resolution, double T_end) {
 /// RMS of simulated minus measured over the reference points with x <= x_max, the simulation
 /// read at x - shift.
 double rms_error(const std::vector<std::pair<double, double>>& reference,
-                 const std::vector<std::pair<double, double>>& simulated, double x_max, double shift) {
+                 const std::vector<std::pair<double, double>>& simulated, double x_max,
+                 double shift) {
   double sum = 0;
   int count = 0;
   for (const auto& [x, measured] : reference) {
-    if (x > x_max) continue;
+    if (x > x_max)
+      continue;
     const double error = mps::testing::interpolate(simulated, x - shift) - measured;
     sum += error * error;
     ++count;
@@ -114,7 +127,8 @@ constexpr double gate_shift = 0.175;  // see the csv header and docs/validation.
 
 }  // namespace
 
-TEST_CASE("hydrostatic tank, H/l0 = 20, 5 s: stable, nothing lost, energy bounded", "[validation][hydrostatic]") {
+TEST_CASE("hydrostatic tank, H/l0 = 20, 5 s: stable, nothing lost, energy bounded",
+          "[validation][hydrostatic]") {
   const auto result = run_hydrostatic(20, mps::SchemeOptions{});
   CHECK(result.lost == 0);
   CHECK(result.unconverged == 0);
@@ -124,7 +138,8 @@ TEST_CASE("hydrostatic tank, H/l0 = 20, 5 s: stable, nothing lost, energy bounde
   CHECK(std::isfinite(result.mean_ratio));
 }
 
-TEST_CASE("hydrostatic tank, H/l0 = 40, 5 s: bottom pressure within 2 % of rho g H, noise <= 5 %", "[validation][hydrostatic]") {
+TEST_CASE("hydrostatic tank, H/l0 = 40, 5 s: bottom pressure within 2 % of rho g H, noise <= 5 %",
+          "[validation][hydrostatic]") {
   const auto result = run_hydrostatic(40, mps::SchemeOptions{});
   CHECK(result.lost == 0);
   CHECK(result.unconverged == 0);
@@ -133,7 +148,8 @@ TEST_CASE("hydrostatic tank, H/l0 = 40, 5 s: bottom pressure within 2 % of rho g
   CHECK(result.noise <= 0.05);
 }
 
-TEST_CASE("2D dam break, L/40, default scheme, against Martin & Moyce (1952)", "[validation][dam_break]") {
+TEST_CASE("2D dam break, L/40, default scheme, against Martin & Moyce (1952)",
+          "[validation][dam_break]") {
   const auto front = mps::testing::read_reference(mps::testing::martin_moyce_file(), "front");
   const auto height = mps::testing::read_reference(mps::testing::martin_moyce_file(), "height");
   const auto curves = run_dam_break<2>(40, 3.2);
@@ -142,8 +158,10 @@ TEST_CASE("2D dam break, L/40, default scheme, against Martin & Moyce (1952)", "
   const double front_raw = rms_error(front, curves.front, 3.0, 0.0);
   const double front_shifted = rms_error(front, curves.front, 3.0, gate_shift);
   const double height_rms = rms_error(height, curves.height, 3.0 / std::sqrt(2.0), 0.0);
-  std::cout << "dam break L/40: front RMS error raw " << front_raw << ", with the gate shift " << front_shifted
-            << " (targets 0.25 and 0.10: see docs/validation.md), residual height RMS " << height_rms << "\n";
+  std::cout << "dam break L/40: front RMS error raw " << front_raw << ", with the gate shift "
+            << front_shifted
+            << " (targets 0.25 and 0.10: see docs/validation.md), residual height RMS "
+            << height_rms << "\n";
   CHECK(height_rms <= 0.05);
   // The front, with the gate-release shift, within 15 % at the core issue's points.
   for (const double T : {1.0, 1.5, 2.0, 2.5}) {
@@ -154,7 +172,8 @@ TEST_CASE("2D dam break, L/40, default scheme, against Martin & Moyce (1952)", "
   }
 }
 
-TEST_CASE("3D dam break, L/10, default scheme: front against Martin & Moyce (1952)", "[validation][dam_break][3d]") {
+TEST_CASE("3D dam break, L/10, default scheme: front against Martin & Moyce (1952)",
+          "[validation][dam_break][3d]") {
   const auto front = mps::testing::read_reference(mps::testing::martin_moyce_file(), "front");
   const auto curves = run_dam_break<3>(10, 2.6);
   CHECK(curves.unconverged == 0);

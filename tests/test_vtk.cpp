@@ -72,19 +72,23 @@ struct Vtu {
     REQUIRE(start != std::string::npos);
     const std::string xml = text.substr(0, start);  // header only: binary may contain anything
     std::smatch m;
-    REQUIRE(std::regex_search(xml, m, std::regex("<Piece NumberOfPoints=\"(\\d+)\" NumberOfCells=\"(\\d+)\">")));
+    REQUIRE(std::regex_search(
+        xml, m, std::regex("<Piece NumberOfPoints=\"(\\d+)\" NumberOfCells=\"(\\d+)\">")));
     points = std::stoul(m[1]);
     cells = std::stoul(m[2]);
     const std::regex array_regex(
-        "<DataArray type=\"(\\w+)\" Name=\"(\\w+)\" NumberOfComponents=\"(\\d+)\" format=\"appended\" "
+        "<DataArray type=\"(\\w+)\" Name=\"(\\w+)\" NumberOfComponents=\"(\\d+)\" "
+        "format=\"appended\" "
         "offset=\"(\\d+)\"/>");
-    for (auto it = std::sregex_iterator(xml.begin(), xml.end(), array_regex); it != std::sregex_iterator(); ++it) {
+    for (auto it = std::sregex_iterator(xml.begin(), xml.end(), array_regex);
+         it != std::sregex_iterator(); ++it) {
       arrays[(*it)[2]] = ArrayInfo{(*it)[1], std::stoi((*it)[3]), std::stoul((*it)[4])};
     }
     const std::size_t underscore = text.find('_', start + start_tag.size());
     REQUIRE(underscore != std::string::npos);
     // Only whitespace between the tag and the '_' marker.
-    for (std::size_t k = start + start_tag.size(); k < underscore; ++k) REQUIRE(std::isspace(static_cast<unsigned char>(text[k])));
+    for (std::size_t k = start + start_tag.size(); k < underscore; ++k)
+      REQUIRE(std::isspace(static_cast<unsigned char>(text[k])));
     const std::string end_tag = "\n  </AppendedData>\n</VTKFile>\n";
     REQUIRE(text.size() >= end_tag.size());
     REQUIRE(text.compare(text.size() - end_tag.size(), end_tag.size(), end_tag) == 0);
@@ -103,7 +107,8 @@ struct Vtu {
     REQUIRE(bytes == expected_count * sizeof(T));
     REQUIRE(offset + sizeof bytes + bytes <= appended.size());
     std::vector<T> out(expected_count);
-    if (bytes > 0) std::memcpy(out.data(), appended.data() + offset + sizeof bytes, bytes);
+    if (bytes > 0)
+      std::memcpy(out.data(), appended.data() + offset + sizeof bytes, bytes);
     return out;
   }
 };
@@ -115,15 +120,18 @@ mps::ParticleStore<Dim> sample_particles(std::size_t n, unsigned seed) {
   mps::ParticleStore<Dim> store;
   for (std::size_t i = 0; i < n; ++i) {
     mps::Vec<Dim> p;
-    for (int d = 0; d < Dim; ++d) p[d] = u(random) * std::pow(10.0, d);
+    for (int d = 0; d < Dim; ++d)
+      p[d] = u(random) * std::pow(10.0, d);
     store.append(p, static_cast<mps::ParticleKind>(i % 3));
-    for (int d = 0; d < Dim; ++d) store.velocity(d)[i] = u(random);
+    for (int d = 0; d < Dim; ++d)
+      store.velocity(d)[i] = u(random);
     store.pressure()[i] = 1000 * u(random);
     store.number_density()[i] = 6 + u(random);
   }
   // Reverse the storage so that ids differ from indices.
   std::vector<std::uint32_t> reverse(n);
-  for (std::size_t k = 0; k < n; ++k) reverse[k] = static_cast<std::uint32_t>(n - 1 - k);
+  for (std::size_t k = 0; k < n; ++k)
+    reverse[k] = static_cast<std::uint32_t>(n - 1 - k);
   store.columns().permute(reverse);
   return store;
 }
@@ -156,14 +164,22 @@ void check_vtu(const fs::path& file, const mps::ParticleView<Dim>& view) {
       // Positions are padded with 0 to three components in 2D; the bits are the input's.
       const double p = d < Dim ? view.position[d][i] : 0.0;
       const double v = d < Dim ? view.velocity[d][i] : 0.0;
-      if (std::memcmp(&position[3 * i + d], &p, sizeof p) != 0) ++wrong;
-      if (velocity[3 * i + d] != v) ++wrong;
+      if (std::memcmp(&position[3 * i + d], &p, sizeof p) != 0)
+        ++wrong;
+      if (velocity[3 * i + d] != v)
+        ++wrong;
     }
-    if (pressure[i] != view.pressure[i] || number_density[i] != view.number_density[i]) ++wrong;
-    if (id[i] != static_cast<std::int32_t>(view.id[i])) ++wrong;
-    if (kind[i] != static_cast<std::int32_t>(view.kind[i])) ++wrong;
-    if (connectivity[i] != static_cast<std::int64_t>(i) || offsets[i] != static_cast<std::int64_t>(i + 1)) ++wrong;
-    if (types[i] != 1) ++wrong;  // VTK_VERTEX
+    if (pressure[i] != view.pressure[i] || number_density[i] != view.number_density[i])
+      ++wrong;
+    if (id[i] != static_cast<std::int32_t>(view.id[i]))
+      ++wrong;
+    if (kind[i] != static_cast<std::int32_t>(view.kind[i]))
+      ++wrong;
+    if (connectivity[i] != static_cast<std::int64_t>(i) ||
+        offsets[i] != static_cast<std::int64_t>(i + 1))
+      ++wrong;
+    if (types[i] != 1)
+      ++wrong;  // VTK_VERTEX
   }
   CHECK(wrong == 0);
   // The blocks tile the appended data: every array's offset is unique and the last one ends it.
@@ -178,7 +194,8 @@ void check_vtu(const fs::path& file, const mps::ParticleView<Dim>& view) {
 
 }  // namespace
 
-TEMPLATE_TEST_CASE_SIG("write_vtu writes a parsable file with the particles' bits", "[io]", ((int Dim), Dim), 2, 3) {
+TEMPLATE_TEST_CASE_SIG("write_vtu writes a parsable file with the particles' bits", "[io]",
+                       ((int Dim), Dim), 2, 3) {
   TempDir dir;
   for (const std::size_t n : {std::size_t(0), std::size_t(1), std::size_t(257)}) {
     INFO("n = " << n);
@@ -189,7 +206,8 @@ TEMPLATE_TEST_CASE_SIG("write_vtu writes a parsable file with the particles' bit
   }
 }
 
-TEMPLATE_TEST_CASE_SIG("VtkSeriesWriter writes frames and a .pvd that lists them", "[io]", ((int Dim), Dim), 2, 3) {
+TEMPLATE_TEST_CASE_SIG("VtkSeriesWriter writes frames and a .pvd that lists them", "[io]",
+                       ((int Dim), Dim), 2, 3) {
   TempDir dir;
   const fs::path out = dir.path / "nested" / "output";  // created on demand
   mps::VtkSeriesWriter writer(out, "run");
@@ -207,7 +225,8 @@ TEMPLATE_TEST_CASE_SIG("VtkSeriesWriter writes frames and a .pvd that lists them
     CHECK(pvd.find("</Collection>") != std::string::npos);
     const std::regex dataset("<DataSet timestep=\"([^\"]+)\" part=\"0\" file=\"([^\"]+)\"/>");
     std::vector<std::pair<double, std::string>> listed;
-    for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), dataset); it != std::sregex_iterator(); ++it) {
+    for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), dataset);
+         it != std::sregex_iterator(); ++it) {
       listed.emplace_back(std::stod((*it)[1]), (*it)[2]);
     }
     REQUIRE(listed.size() == static_cast<std::size_t>(frame + 1));
@@ -229,7 +248,8 @@ TEST_CASE("an unwritable output folder throws InputError", "[io]") {
   CHECK_THROWS_AS(mps::VtkSeriesWriter(regular, "run"), mps::InputError);  // exists, not a folder
   const auto store = sample_particles<2>(5, 1u);
   CHECK_THROWS_AS(mps::write_vtu(regular / "frame.vtu", store.view()), mps::InputError);
-  CHECK_THROWS_AS(mps::write_vtu(dir.path / "missing" / "frame.vtu", store.view()), mps::InputError);
+  CHECK_THROWS_AS(mps::write_vtu(dir.path / "missing" / "frame.vtu", store.view()),
+                  mps::InputError);
   try {
     mps::VtkSeriesWriter writer(regular / "sub", "run");
     FAIL("no InputError");

@@ -38,7 +38,8 @@ void write_file(const std::filesystem::path& file, const std::string& header,
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   out << header << payload << footer;
   out.close();
-  if (!out) throw InputError("output file", file.string(), "could not be written");
+  if (!out)
+    throw InputError("output file", file.string(), "could not be written");
 }
 
 }  // namespace
@@ -54,7 +55,8 @@ void write_vtu(const std::filesystem::path& file, const ParticleView<Dim>& parti
     }
   }
   std::vector<double> pressure(particles.pressure.begin(), particles.pressure.end());
-  std::vector<double> number_density(particles.number_density.begin(), particles.number_density.end());
+  std::vector<double> number_density(particles.number_density.begin(),
+                                     particles.number_density.end());
   std::vector<std::int32_t> kind(n), id(n), condition(n);
   std::vector<std::int64_t> connectivity(n), offsets(n);
   std::vector<std::uint8_t> types(n, 1);  // VTK_VERTEX

@@ -40,7 +40,8 @@ void CellList<Dim>::build(const PositionColumns<Dim>& positions, const CellGrid<
   particle_cell_.resize(n);
   parallel::for_each_index(n, [&](std::size_t i) {
     Vec<Dim> point;
-    for (int d = 0; d < Dim; ++d) point[d] = positions[d][i];
+    for (int d = 0; d < Dim; ++d)
+      point[d] = positions[d][i];
     const auto cell = grid_.cell_of(point);
     particle_cell_[i] = static_cast<std::uint32_t>(grid_.linear(cell));
     keys[i] = {morton_code<Dim>(cell), static_cast<std::uint32_t>(i)};
@@ -54,7 +55,8 @@ void CellList<Dim>::build(const PositionColumns<Dim>& positions, const CellGrid<
     const std::uint32_t i = keys[k].second;
     order_[k] = i;
     const std::uint32_t cell = particle_cell_[i];
-    if (k == 0 || keys[k - 1].first != keys[k].first) cell_begin_[cell] = static_cast<std::uint32_t>(k);
+    if (k == 0 || keys[k - 1].first != keys[k].first)
+      cell_begin_[cell] = static_cast<std::uint32_t>(k);
     cell_end_[cell] = static_cast<std::uint32_t>(k + 1);
   }
 }
@@ -62,16 +64,16 @@ void CellList<Dim>::build(const PositionColumns<Dim>& positions, const CellGrid<
 template <int Dim>
 void CellList<Dim>::adopt_own_order() {
   std::vector<std::uint32_t> reordered(order_.size());
-  for (std::size_t k = 0; k < order_.size(); ++k) reordered[k] = particle_cell_[order_[k]];
+  for (std::size_t k = 0; k < order_.size(); ++k)
+    reordered[k] = particle_cell_[order_[k]];
   particle_cell_.swap(reordered);
   std::iota(order_.begin(), order_.end(), 0u);
 }
 
 template <int Dim>
 std::size_t CellList<Dim>::bytes() const {
-  return sizeof(std::uint32_t) *
-         (order_.capacity() + particle_cell_.capacity() + cell_begin_.capacity() +
-          cell_end_.capacity());
+  return sizeof(std::uint32_t) * (order_.capacity() + particle_cell_.capacity() +
+                                  cell_begin_.capacity() + cell_end_.capacity());
 }
 
 template class CellList<2>;

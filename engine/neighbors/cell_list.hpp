@@ -40,12 +40,14 @@ struct CellGrid {
   }
   std::size_t cell_count() const {
     std::size_t count = 1;
-    for (int d = 0; d < Dim; ++d) count *= static_cast<std::size_t>(dims[d]);
+    for (int d = 0; d < Dim; ++d)
+      count *= static_cast<std::size_t>(dims[d]);
     return count;
   }
   std::size_t linear(const std::array<std::int32_t, Dim>& cell) const {
     std::size_t index = 0;
-    for (int d = Dim - 1; d >= 0; --d) index = index * dims[d] + cell[d];
+    for (int d = Dim - 1; d >= 0; --d)
+      index = index * dims[d] + cell[d];
     return index;
   }
   std::array<std::int32_t, Dim> unlinear(std::size_t index) const {
@@ -91,14 +93,17 @@ class CellList {
       const std::size_t c = grid_.linear(cell);
       for (std::uint32_t k = cell_begin_[c], end = cell_end_[c]; k < end; ++k) {
         const std::uint32_t j = order_[k];
-        if (j != i) f(j);
+        if (j != i)
+          f(j);
       }
       int d = 0;
       for (; d < Dim; ++d) {
-        if (++cell[d] <= hi[d]) break;
+        if (++cell[d] <= hi[d])
+          break;
         cell[d] = lo[d];
       }
-      if (d == Dim) break;
+      if (d == Dim)
+        break;
     }
   }
 
@@ -110,7 +115,8 @@ class CellList {
                          const F& f) const {
     const Real radius2 = radius * radius;
     Vec<Dim> xi;
-    for (int d = 0; d < Dim; ++d) xi[d] = positions[d][i];
+    for (int d = 0; d < Dim; ++d)
+      xi[d] = positions[d][i];
     for_each_candidate(i, [&](std::uint32_t j) {
       Vec<Dim> delta;
       Real r2 = 0;
@@ -118,7 +124,8 @@ class CellList {
         delta[d] = positions[d][j] - xi[d];
         r2 += delta[d] * delta[d];
       }
-      if (r2 < radius2 && r2 > 0) f(j, r2, delta);
+      if (r2 < radius2 && r2 > 0)
+        f(j, r2, delta);
     });
   }
 

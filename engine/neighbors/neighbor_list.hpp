@@ -39,7 +39,8 @@ class NeighborList {
                          const F& f) const {
     const Real radius2 = radius * radius;
     Vec<Dim> xi;
-    for (int d = 0; d < Dim; ++d) xi[d] = positions[d][i];
+    for (int d = 0; d < Dim; ++d)
+      xi[d] = positions[d][i];
     for (const std::uint32_t j : neighbors(i)) {
       Vec<Dim> delta;
       Real r2 = 0;
@@ -47,7 +48,8 @@ class NeighborList {
         delta[d] = positions[d][j] - xi[d];
         r2 += delta[d] * delta[d];
       }
-      if (r2 < radius2 && r2 > 0) f(j, r2, delta);
+      if (r2 < radius2 && r2 > 0)
+        f(j, r2, delta);
     }
   }
 
@@ -65,15 +67,19 @@ void NeighborList<Dim>::build(const CellList<Dim>& cells, const PositionColumns<
   const std::size_t n = positions[0].size();
   offsets_.assign(n + 1, 0);
   parallel::for_each_index(n, [&](std::size_t i) {
-    if (!needs_list(i)) return;
+    if (!needs_list(i))
+      return;
     std::size_t count = 0;
-    cells.for_each_neighbor(positions, i, radius, [&](std::uint32_t, Real, const Vec<Dim>&) { ++count; });
+    cells.for_each_neighbor(positions, i, radius,
+                            [&](std::uint32_t, Real, const Vec<Dim>&) { ++count; });
     offsets_[i + 1] = count;
   });
-  for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
+  for (std::size_t i = 0; i < n; ++i)
+    offsets_[i + 1] += offsets_[i];
   indices_.resize(offsets_[n]);
   parallel::for_each_index(n, [&](std::size_t i) {
-    if (!needs_list(i)) return;
+    if (!needs_list(i))
+      return;
     std::size_t k = offsets_[i];
     cells.for_each_neighbor(positions, i, radius,
                             [&](std::uint32_t j, Real, const Vec<Dim>&) { indices_[k++] = j; });

@@ -1,4 +1,5 @@
-/// @brief Pair weights of the Laplacian models: the factor c_ij in <lap phi>_i = sum c_ij (phi_j - phi_i).
+/// @brief Pair weights of the Laplacian models: the factor c_ij in <lap phi>_i = sum c_ij (phi_j -
+/// phi_i).
 #pragma once
 
 #include <cmath>

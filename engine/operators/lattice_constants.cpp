@@ -23,13 +23,16 @@ void for_each_lattice_point(Real l0, Real re, const F& f) {
       origin = origin && k[d] == 0;
     }
     const Real r = std::sqrt(r2) * l0;
-    if (!origin && r < re) f(r, k);
+    if (!origin && r < re)
+      f(r, k);
     int d = 0;
     for (; d < Dim; ++d) {
-      if (++k[d] <= reach) break;
+      if (++k[d] <= reach)
+        break;
       k[d] = -reach;
     }
-    if (d == Dim) break;
+    if (d == Dim)
+      break;
   }
 }
 
@@ -65,12 +68,14 @@ LatticeConstants lattice_constants(Real l0, Real re_number_density, Real re_lapl
   constants.n0_number_density = lattice_number_density<Dim>(l0, re_number_density);
   constants.n0_laplacian = lattice_number_density<Dim>(l0, re_laplacian);
   constants.lambda = lattice_lambda<Dim>(l0, re_laplacian);
-  for_each_lattice_distance<Dim>(l0, re_number_density, [&](Real) { constants.neighbor_count += 1; });
+  for_each_lattice_distance<Dim>(l0, re_number_density,
+                                 [&](Real) { constants.neighbor_count += 1; });
   // A particle on a flat free surface: neighbours only at or below its own height (the last
   // axis points up); by symmetry the asymmetry vector points straight up.
   Real upward = 0;
   for_each_lattice_point<Dim>(l0, re_number_density, [&](Real r, const std::array<int, Dim>& k) {
-    if (k[Dim - 1] <= 0) upward += -Real(k[Dim - 1]) * l0 / r * kernel_weight(r, re_number_density);
+    if (k[Dim - 1] <= 0)
+      upward += -Real(k[Dim - 1]) * l0 / r * kernel_weight(r, re_number_density);
   });
   constants.surface_asymmetry = upward / constants.n0_number_density;
   return constants;

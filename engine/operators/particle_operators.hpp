@@ -18,7 +18,8 @@ Real number_density_at(const Neighbors& cells, const PositionColumns<Dim>& x, st
                        Real re, const Counts& counts) {
   Real n = 0;
   cells.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
-    if (counts(j)) n += kernel_weight_squared(r2, re);
+    if (counts(j))
+      n += kernel_weight_squared(r2, re);
   });
   return n;
 }
@@ -30,7 +31,8 @@ Real laplacian_at(const Neighbors& cells, const PositionColumns<Dim>& x, std::si
                   std::span<const Real> phi, Real re, Real lambda, Real n0, const Counts& counts) {
   Real sum = 0;
   cells.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
-    if (counts(j)) sum += (phi[j] - phi[i]) * kernel_weight_squared(r2, re);
+    if (counts(j))
+      sum += (phi[j] - phi[i]) * kernel_weight_squared(r2, re);
   });
   return Real(2 * Dim) / (lambda * n0) * sum;
 }
@@ -50,16 +52,20 @@ Vec<Dim> gradient_at(const Neighbors& cells, const PositionColumns<Dim>& x, std:
   Real phi_min = phi[i];
   if (subtract_minimum) {
     cells.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real, const Vec<Dim>&) {
-      if (counts(j)) phi_min = std::min(phi_min, phi[j]);
+      if (counts(j))
+        phi_min = std::min(phi_min, phi[j]);
     });
   }
   Vec<Dim> gradient{};
   cells.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
-    if (!counts(j)) return;
+    if (!counts(j))
+      return;
     const Real scale = (phi[j] - phi_min) / r2 * kernel_weight_squared(r2, re);
-    for (int d = 0; d < Dim; ++d) gradient[d] += scale * delta[d];
+    for (int d = 0; d < Dim; ++d)
+      gradient[d] += scale * delta[d];
   });
-  for (int d = 0; d < Dim; ++d) gradient[d] *= Real(Dim) / n0;
+  for (int d = 0; d < Dim; ++d)
+    gradient[d] *= Real(Dim) / n0;
   return gradient;
 }
 
@@ -73,14 +79,17 @@ Eigen::Matrix<Real, Dim, Dim> corrective_matrix_at(const Neighbors& cells,
                                                    Real re, Real n0, const Counts& counts) {
   Eigen::Matrix<Real, Dim, Dim> moment = Eigen::Matrix<Real, Dim, Dim>::Zero();
   cells.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
-    if (!counts(j)) return;
+    if (!counts(j))
+      return;
     const Real scale = kernel_weight_squared(r2, re) / r2;
     for (int a = 0; a < Dim; ++a) {
-      for (int b = 0; b < Dim; ++b) moment(a, b) += scale * delta[a] * delta[b];
+      for (int b = 0; b < Dim; ++b)
+        moment(a, b) += scale * delta[a] * delta[b];
     }
   });
   moment *= Real(Dim) / n0;
-  if (moment.determinant() < Real(0.25)) return Eigen::Matrix<Real, Dim, Dim>::Identity();
+  if (moment.determinant() < Real(0.25))
+    return Eigen::Matrix<Real, Dim, Dim>::Identity();
   return moment.inverse();
 }
 

@@ -22,12 +22,14 @@ inline constexpr std::size_t loop_grain = 512;
 template <class Body>
 void for_each_index(std::size_t n, const Body& body) {
   if (n < serial_threshold) {
-    for (std::size_t i = 0; i < n; ++i) body(i);
+    for (std::size_t i = 0; i < n; ++i)
+      body(i);
     return;
   }
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, loop_grain),
                     [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t i = range.begin(); i != range.end(); ++i) body(i);
+                      for (std::size_t i = range.begin(); i != range.end(); ++i)
+                        body(i);
                     });
 }
 
@@ -41,11 +43,13 @@ double deterministic_sum(std::size_t n, const Term& term) {
   for_each_index(blocks, [&](std::size_t b) {
     const std::size_t end = std::min(n, (b + 1) * reduction_block);
     double sum = 0.0;
-    for (std::size_t i = b * reduction_block; i < end; ++i) sum += term(i);
+    for (std::size_t i = b * reduction_block; i < end; ++i)
+      sum += term(i);
     partial[b] = sum;
   });
   double total = 0.0;
-  for (double value : partial) total += value;
+  for (double value : partial)
+    total += value;
   return total;
 }
 
@@ -58,11 +62,13 @@ T maximum(std::size_t n, T lowest, const Term& term) {
   for_each_index(blocks, [&](std::size_t b) {
     const std::size_t end = std::min(n, (b + 1) * reduction_block);
     T best = lowest;
-    for (std::size_t i = b * reduction_block; i < end; ++i) best = std::max(best, term(i));
+    for (std::size_t i = b * reduction_block; i < end; ++i)
+      best = std::max(best, term(i));
     partial[b] = best;
   });
   T best = lowest;
-  for (const T& value : partial) best = std::max(best, value);
+  for (const T& value : partial)
+    best = std::max(best, value);
   return best;
 }
 

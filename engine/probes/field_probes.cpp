@@ -23,17 +23,20 @@ PressureSample average_pressure(const ParticleView<Dim>& particles, const Vec<Di
   double sum = 0;
   for (std::size_t i = 0; i < particles.size(); ++i) {
     const ParticleKind kind = particles.kind[i];
-    if (kind == ParticleKind::dummy || (walls_only && kind != ParticleKind::wall)) continue;
+    if (kind == ParticleKind::dummy || (walls_only && kind != ParticleKind::wall))
+      continue;
     double r2 = 0;
     for (int d = 0; d < Dim; ++d) {
       const double delta = particles.position[d][i] - point[d];
       r2 += delta * delta;
     }
-    if (r2 >= radius * radius) continue;
+    if (r2 >= radius * radius)
+      continue;
     sum += particles.pressure[i];
     ++sample.particles;
   }
-  if (sample.particles > 0) sample.pressure = sum / double(sample.particles);
+  if (sample.particles > 0)
+    sample.pressure = sum / double(sample.particles);
   return sample;
 }
 
@@ -52,32 +55,38 @@ double water_level(const ParticleView<Dim>& particles, double gauge, double floo
 }
 
 template <int Dim>
-PressureSample pressure_at(const ParticleView<Dim>& particles, const std::type_identity_t<Vec<Dim>>& point, double radius) {
+PressureSample pressure_at(const ParticleView<Dim>& particles,
+                           const std::type_identity_t<Vec<Dim>>& point, double radius) {
   return average_pressure<Dim>(particles, point, radius, false);
 }
 
 template <int Dim>
-PressureSample wall_pressure_at(const ParticleView<Dim>& particles, const std::type_identity_t<Vec<Dim>>& point,
-                                double radius) {
+PressureSample wall_pressure_at(const ParticleView<Dim>& particles,
+                                const std::type_identity_t<Vec<Dim>>& point, double radius) {
   return average_pressure<Dim>(particles, point, radius, true);
 }
 
 template <int Dim>
-Vec<Dim> wall_force(const ParticleView<Dim>& particles, const std::type_identity_t<Box<Dim>>& region,
+Vec<Dim> wall_force(const ParticleView<Dim>& particles,
+                    const std::type_identity_t<Box<Dim>>& region,
                     const std::type_identity_t<Vec<Dim>>& normal, double l0) {
   require_positive("l0", l0);
   const double area = std::pow(l0, Dim - 1);
   double total = 0;
   for (std::size_t i = 0; i < particles.size(); ++i) {
-    if (particles.kind[i] != ParticleKind::wall) continue;
+    if (particles.kind[i] != ParticleKind::wall)
+      continue;
     bool inside = true;
     for (int d = 0; d < Dim; ++d) {
-      inside = inside && particles.position[d][i] >= region.lo[d] && particles.position[d][i] <= region.hi[d];
+      inside = inside && particles.position[d][i] >= region.lo[d] &&
+               particles.position[d][i] <= region.hi[d];
     }
-    if (inside) total += particles.pressure[i] * area;
+    if (inside)
+      total += particles.pressure[i] * area;
   }
   Vec<Dim> force;
-  for (int d = 0; d < Dim; ++d) force[d] = total * normal[d];
+  for (int d = 0; d < Dim; ++d)
+    force[d] = total * normal[d];
   return force;
 }
 
@@ -89,7 +98,8 @@ Energies fluid_energies(const ParticleView<Dim>& particles, double density, doub
   const double mass = density * std::pow(l0, Dim);
   Energies energies;
   for (std::size_t i = 0; i < particles.size(); ++i) {
-    if (particles.kind[i] != ParticleKind::fluid) continue;
+    if (particles.kind[i] != ParticleKind::fluid)
+      continue;
     double speed2 = 0, height_work = 0;
     for (int d = 0; d < Dim; ++d) {
       speed2 += particles.velocity[d][i] * particles.velocity[d][i];
@@ -107,7 +117,8 @@ double volume_drift(const ParticleView<Dim>& particles, double n0) {
   double sum = 0;
   std::size_t count = 0;
   for (std::size_t i = 0; i < particles.size(); ++i) {
-    if (particles.kind[i] != ParticleKind::fluid || particles.condition[i] != PressureCondition::unknown) {
+    if (particles.kind[i] != ParticleKind::fluid ||
+        particles.condition[i] != PressureCondition::unknown) {
       continue;
     }
     sum += particles.number_density[i] / n0 - 1;

@@ -15,9 +15,11 @@ std::vector<Real> band_coordinates(const ParticleView<Dim>& particles, int along
                                    Real across_origin, Real band) {
   std::vector<Real> values;
   for (std::size_t i = 0; i < particles.size(); ++i) {
-    if (particles.kind[i] != ParticleKind::fluid) continue;
+    if (particles.kind[i] != ParticleKind::fluid)
+      continue;
     const Real offset = particles.position[across][i] - across_origin;
-    if (offset >= 0 && offset < band) values.push_back(particles.position[along][i]);
+    if (offset >= 0 && offset < band)
+      values.push_back(particles.position[along][i]);
   }
   std::sort(values.begin(), values.end());
   return values;
@@ -29,7 +31,8 @@ Real connected_extent(const std::vector<Real>& sorted, Real origin, Real l0, Rea
   Real last = origin - Real(0.5) * l0;  // a particle at the wall sits half a spacing out
   bool any = false;
   for (Real value : sorted) {
-    if (value - last > max_gap) break;
+    if (value - last > max_gap)
+      break;
     last = value;
     any = true;
   }
@@ -37,10 +40,13 @@ Real connected_extent(const std::vector<Real>& sorted, Real origin, Real l0, Rea
 }
 
 void check(const FrontProbeOptions& where) {
-  if (!(where.l0 > 0)) throw InputError("FrontProbeOptions.l0", std::to_string(where.l0), "must be positive");
-  if (!(where.band > 0)) throw InputError("FrontProbeOptions.band", std::to_string(where.band), "must be positive");
+  if (!(where.l0 > 0))
+    throw InputError("FrontProbeOptions.l0", std::to_string(where.l0), "must be positive");
+  if (!(where.band > 0))
+    throw InputError("FrontProbeOptions.band", std::to_string(where.band), "must be positive");
   if (!(where.max_gap > 0)) {
-    throw InputError("FrontProbeOptions.max_gap", std::to_string(where.max_gap), "must be positive");
+    throw InputError("FrontProbeOptions.max_gap", std::to_string(where.max_gap),
+                     "must be positive");
   }
 }
 

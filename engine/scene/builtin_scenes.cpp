@@ -54,7 +54,9 @@ Scene<Dim> hydrostatic_scene(const HydrostaticParameters& parameters) {
   scene.gravity[Dim - 1] = -9.81;
   scene.end_time = parameters.end_time;
   // Whole multiples of l0 for every extent.
-  auto cells = [&](double ratio) { return std::max(1.0, std::round(ratio * parameters.resolution)) * scene.l0; };
+  auto cells = [&](double ratio) {
+    return std::max(1.0, std::round(ratio * parameters.resolution)) * scene.l0;
+  };
   Box<Dim> water;
   for (int d = 0; d + 1 < Dim; ++d) {
     scene.tank.hi[d] = cells(parameters.width_ratio);

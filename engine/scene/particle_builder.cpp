@@ -16,14 +16,16 @@ using Index = std::array<long, 3>;
 template <int Dim>
 Vec<Dim> centre_of(const Scene<Dim>& scene, const Index& k) {
   Vec<Dim> p;
-  for (int d = 0; d < Dim; ++d) p[d] = scene.tank.lo[d] + (Real(k[d]) + Real(0.5)) * scene.l0;
+  for (int d = 0; d < Dim; ++d)
+    p[d] = scene.tank.lo[d] + (Real(k[d]) + Real(0.5)) * scene.l0;
   return p;
 }
 
 template <int Dim>
 bool inside(const Box<Dim>& box, const Vec<Dim>& p) {
   for (int d = 0; d < Dim; ++d) {
-    if (p[d] < box.lo[d] || p[d] > box.hi[d]) return false;
+    if (p[d] < box.lo[d] || p[d] > box.hi[d])
+      return false;
   }
   return true;
 }
@@ -36,10 +38,12 @@ void for_each_index(const Index& lo, const Index& hi, const F& f) {
     f(k);
     int d = 0;
     for (; d < Dim; ++d) {
-      if (++k[d] <= hi[d]) break;
+      if (++k[d] <= hi[d])
+        break;
       k[d] = lo[d];
     }
-    if (d == Dim) return;
+    if (d == Dim)
+      return;
   }
 }
 
@@ -75,28 +79,34 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
   for_each_index<Dim>(lo, hi, [&](const Index& k) {
     long depth = 0;
     for (int d = 0; d < Dim; ++d) {
-      if (k[d] < 0) depth = std::max(depth, -k[d]);
-      if (k[d] >= cells[d]) depth = std::max(depth, k[d] - cells[d] + 1);
+      if (k[d] < 0)
+        depth = std::max(depth, -k[d]);
+      if (k[d] >= cells[d])
+        depth = std::max(depth, k[d] - cells[d] + 1);
     }
-    if (depth == 0) return;
+    if (depth == 0)
+      return;
     particles.append(centre_of(scene, k), depth == 1 ? ParticleKind::wall : ParticleKind::dummy);
   });
 
   // Obstacles: interior lattice points inside the box; depth below its surface decides the
   // kind, points deeper than `layers` are left out (they would change nothing).
   Index interior_lo{0, 0, 0}, interior_hi{0, 0, 0};
-  for (int d = 0; d < Dim; ++d) interior_hi[d] = cells[d] - 1;
+  for (int d = 0; d < Dim; ++d)
+    interior_hi[d] = cells[d] - 1;
   for (const auto& obstacle : scene.obstacles) {
     for_each_index<Dim>(interior_lo, interior_hi, [&](const Index& k) {
       const Vec<Dim> p = centre_of(scene, k);
-      if (!inside<Dim>(obstacle, p)) return;
+      if (!inside<Dim>(obstacle, p))
+        return;
       long depth = layers + 1;
       for (int d = 0; d < Dim; ++d) {
         const long from_lo = static_cast<long>(std::floor((p[d] - obstacle.lo[d]) / l0)) + 1;
         const long from_hi = static_cast<long>(std::floor((obstacle.hi[d] - p[d]) / l0)) + 1;
         depth = std::min({depth, from_lo, from_hi});
       }
-      if (depth > layers) return;
+      if (depth > layers)
+        return;
       particles.append(p, depth == 1 ? ParticleKind::wall : ParticleKind::dummy);
     });
   }
@@ -107,7 +117,8 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
     const Vec<Dim> p = centre_of(scene, k);
     const bool in_block = std::any_of(scene.fluid_blocks.begin(), scene.fluid_blocks.end(),
                                       [&](const Box<Dim>& block) { return inside<Dim>(block, p); });
-    if (!in_block) return;
+    if (!in_block)
+      return;
     for (std::size_t b = 0; b < scene.obstacles.size(); ++b) {
       if (inside<Dim>(scene.obstacles[b], p)) {
         throw InputError("scene.obstacles[" + std::to_string(b) + "]", "overlaps a fluid block",

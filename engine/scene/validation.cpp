@@ -18,7 +18,6 @@ std::string indexed(std::string name, std::size_t index) {
   return name;
 }
 
-
 std::string text(double value) {
   std::ostringstream out;
   out.precision(17);
@@ -27,7 +26,8 @@ std::string text(double value) {
 }
 
 void require(bool ok, const std::string& field, double value, const char* why) {
-  if (!ok) throw InputError(field, text(value), why);
+  if (!ok)
+    throw InputError(field, text(value), why);
 }
 void finite(const std::string& field, double value) {
   require(std::isfinite(value), field, value, "must be a finite number");
@@ -57,7 +57,8 @@ void validate(const Scene<Dim>& scene, const Options& options) {
   positive("scene.l0", scene.l0);
   positive("scene.fluid.density", scene.fluid.density);
   non_negative("scene.fluid.viscosity", scene.fluid.viscosity);
-  for (int d = 0; d < Dim; ++d) finite(indexed("scene.gravity", d), scene.gravity[d]);
+  for (int d = 0; d < Dim; ++d)
+    finite(indexed("scene.gravity", d), scene.gravity[d]);
   non_negative("scene.end_time", scene.end_time);
   well_formed_box<Dim>("scene.tank", scene.tank);
   for (std::size_t b = 0; b < scene.obstacles.size(); ++b) {
@@ -91,8 +92,9 @@ void validate(const Scene<Dim>& scene, const Options& options) {
   require(std::isfinite(options.collision_distance) && options.collision_distance >= 0 &&
               options.collision_distance < 1,
           "options.collision_distance", options.collision_distance, "must lie in [0, 1)");
-  require(std::isfinite(options.restitution) && options.restitution >= 0 && options.restitution <= 1,
-          "options.restitution", options.restitution, "must lie in [0, 1]");
+  require(
+      std::isfinite(options.restitution) && options.restitution >= 0 && options.restitution <= 1,
+      "options.restitution", options.restitution, "must lie in [0, 1]");
   non_negative("options.neighbor_skin", options.neighbor_skin);
   require(options.resort_interval >= 0, "options.resort_interval", options.resort_interval,
           "must not be negative");

@@ -2,8 +2,8 @@
 #include <cmath>
 #include <vector>
 
-#include "parallel/parallel.hpp"
 #include "operators/kernel.hpp"
+#include "parallel/parallel.hpp"
 #include "scheme/stage_helpers.hpp"
 #include "scheme/stages.hpp"
 
@@ -28,19 +28,25 @@ std::size_t set_pressure_conditions(const StepContext<Dim>& context) {
   // one-sided neighbourhood (`distribution`: it puts back surface particles with many but
   // one-sided neighbours). A particle with fewer than Dim + 1 neighbours always stays on it.
   auto refined_surface = [&](std::size_t i) {
-    if (number_density[i] >= density_threshold) return false;  // n* < beta n0 flags it
-    if (scheme.surface == SurfaceDetection::number_density) return true;
+    if (number_density[i] >= density_threshold)
+      return false;  // n* < beta n0 flags it
+    if (scheme.surface == SurfaceDetection::number_density)
+      return true;
     std::size_t count = 0;
     Vec<Dim> asymmetry{};
-    context.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t, Real r2, const Vec<Dim>& delta) {
-      ++count;
-      const Real r = std::sqrt(r2);
-      const Real w = kernel_weight(r, re);
-      for (int d = 0; d < Dim; ++d) asymmetry[d] -= delta[d] / r * w;
-    });
-    if (count < static_cast<std::size_t>(Dim + 1)) return true;
+    context.neighbors.for_each_neighbor(x, i, re,
+                                        [&](std::uint32_t, Real r2, const Vec<Dim>& delta) {
+                                          ++count;
+                                          const Real r = std::sqrt(r2);
+                                          const Real w = kernel_weight(r, re);
+                                          for (int d = 0; d < Dim; ++d)
+                                            asymmetry[d] -= delta[d] / r * w;
+                                        });
+    if (count < static_cast<std::size_t>(Dim + 1))
+      return true;
     const bool few_neighbours = Real(count) < count_threshold;
-    if (scheme.surface == SurfaceDetection::neighbor_count) return few_neighbours;
+    if (scheme.surface == SurfaceDetection::neighbor_count)
+      return few_neighbours;
     const Real one_sided = length<Dim>(asymmetry) / constants.n0_number_density;
     return few_neighbours || one_sided >= asymmetry_threshold;
   };
@@ -57,7 +63,8 @@ std::size_t set_pressure_conditions(const StepContext<Dim>& context) {
     }
   });
   std::size_t count = 0;
-  for (auto flag : surface) count += flag;
+  for (auto flag : surface)
+    count += flag;
   return count;
 }
 

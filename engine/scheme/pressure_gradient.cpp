@@ -28,38 +28,51 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
   parallel::for_each_index(n, [&](std::size_t i) {
     // Fluid particles need their own minimum; CMPS also needs it at every counted neighbour.
     const bool needed = is_fluid(kind[i]) || (scheme.gradient == GradientModel::cmps && counts(i));
-    if (!needed) return;
+    if (!needed)
+      return;
     Real lowest = pressure[i];
     context.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real, const Vec<Dim>&) {
-      if (counts(j)) lowest = std::min(lowest, pressure[j]);
+      if (counts(j))
+        lowest = std::min(lowest, pressure[j]);
     });
     minimum[i] = lowest;
   });
 
   std::array<std::vector<Real>, Dim> velocity_change;
-  for (auto& dv : velocity_change) dv.assign(n, 0);
+  for (auto& dv : velocity_change)
+    dv.assign(n, 0);
   parallel::for_each_index(n, [&](std::size_t i) {
-    if (!is_fluid(kind[i])) return;
+    if (!is_fluid(kind[i]))
+      return;
     Vec<Dim> gradient{};
-    context.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
-      if (!counts(j)) return;
-      // Eq. (6) with P_min subtracted, or its antisymmetric CMPS form (Khayyer & Gotoh 2008).
-      const Real difference = scheme.gradient == GradientModel::cmps
-                                  ? (pressure[i] + pressure[j]) - (minimum[i] + minimum[j])
-                                  : pressure[j] - minimum[i];
-      const Real scale = difference / r2 * kernel_weight_squared(r2, re);
-      for (int d = 0; d < Dim; ++d) gradient[d] += scale * delta[d];
-    });
-    for (int d = 0; d < Dim; ++d) gradient[d] *= Real(Dim) / context.constants.n0_number_density;
+    context.neighbors.for_each_neighbor(
+        x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
+          if (!counts(j))
+            return;
+          // Eq. (6) with P_min subtracted, or its antisymmetric CMPS form (Khayyer & Gotoh 2008).
+          const Real difference = scheme.gradient == GradientModel::cmps
+                                      ? (pressure[i] + pressure[j]) - (minimum[i] + minimum[j])
+                                      : pressure[j] - minimum[i];
+          const Real scale = difference / r2 * kernel_weight_squared(r2, re);
+          for (int d = 0; d < Dim; ++d)
+            gradient[d] += scale * delta[d];
+        });
+    for (int d = 0; d < Dim; ++d)
+      gradient[d] *= Real(Dim) / context.constants.n0_number_density;
     if (scheme.gradient_correction) {
       const Eigen::Matrix<Real, Dim, 1> corrected =
-          corrective_matrix_at<Dim>(context.neighbors, x, i, re, context.constants.n0_number_density, counts) * Eigen::Map<const Eigen::Matrix<Real, Dim, 1>>(gradient.data());
-      for (int d = 0; d < Dim; ++d) gradient[d] = corrected[d];
+          corrective_matrix_at<Dim>(context.neighbors, x, i, re,
+                                    context.constants.n0_number_density, counts) *
+          Eigen::Map<const Eigen::Matrix<Real, Dim, 1>>(gradient.data());
+      for (int d = 0; d < Dim; ++d)
+        gradient[d] = corrected[d];
     }
-    for (int d = 0; d < Dim; ++d) velocity_change[d][i] = -dt / rho * gradient[d];
+    for (int d = 0; d < Dim; ++d)
+      velocity_change[d][i] = -dt / rho * gradient[d];
   });
   return parallel::maximum(n, Real(0), [&](std::size_t i) {
-    if (!is_fluid(kind[i])) return Real(0);
+    if (!is_fluid(kind[i]))
+      return Real(0);
     Vec<Dim> step{};
     for (int d = 0; d < Dim; ++d) {
       store.velocity(d)[i] += velocity_change[d][i];

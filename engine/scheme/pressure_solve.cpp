@@ -8,10 +8,10 @@
 #include "parallel/parallel.hpp"
 #include "scheme/stage_helpers.hpp"
 #include "scheme/stages.hpp"
-#include "solver/pcg.hpp"
 #include "solver/chebyshev.hpp"
 #include "solver/incomplete_cholesky.hpp"
 #include "solver/multicolor_ssor.hpp"
+#include "solver/pcg.hpp"
 #include "solver/pressure_operator.hpp"
 
 namespace mps {
@@ -26,12 +26,15 @@ Real velocity_divergence(const StepContext<Dim>& context, const PositionColumns<
   const auto kind = store.kind();
   const Real re = context.re_number_density();
   Real sum = 0;
-  context.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
-    if (is_dummy(kind[j])) return;
-    Real projection = 0;
-    for (int d = 0; d < Dim; ++d) projection += (store.velocity(d)[j] - store.velocity(d)[i]) * delta[d];
-    sum += projection / r2 * kernel_weight_squared(r2, re);
-  });
+  context.neighbors.for_each_neighbor(
+      x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
+        if (is_dummy(kind[j]))
+          return;
+        Real projection = 0;
+        for (int d = 0; d < Dim; ++d)
+          projection += (store.velocity(d)[j] - store.velocity(d)[i]) * delta[d];
+        sum += projection / r2 * kernel_weight_squared(r2, re);
+      });
   return Real(Dim) / context.constants.n0_number_density * sum;
 }
 
@@ -43,11 +46,13 @@ Real number_density_rate(const StepContext<Dim>& context, const PositionColumns<
   const auto& store = std::as_const(context.particles);
   const Real re = context.re_number_density();
   Real sum = 0;
-  context.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
-    Real projection = 0;
-    for (int d = 0; d < Dim; ++d) projection += (store.velocity(d)[j] - store.velocity(d)[i]) * delta[d];
-    sum -= re / (r2 * std::sqrt(r2)) * projection;
-  });
+  context.neighbors.for_each_neighbor(
+      x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
+        Real projection = 0;
+        for (int d = 0; d < Dim; ++d)
+          projection += (store.velocity(d)[j] - store.velocity(d)[i]) * delta[d];
+        sum -= re / (r2 * std::sqrt(r2)) * projection;
+      });
   return sum;
 }
 
@@ -67,7 +72,8 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
   const Real rho = context.fluid.density;
   const Real n0 = constants.n0_number_density;
   const Real re = context.re_laplacian();
-  const LaplacianPairWeight weight{scheme.laplacian, Dim, re, constants.lambda, constants.n0_laplacian};
+  const LaplacianPairWeight weight{scheme.laplacian, Dim, re, constants.lambda,
+                                   constants.n0_laplacian};
   const Real compressibility = context.options.compressibility * rho / (dt * dt);
 
   std::vector<std::uint8_t> is_unknown(n);
@@ -76,12 +82,14 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
     is_unknown[i] = condition[i] == PressureCondition::unknown ? 1 : 0;
   });
   parallel::for_each_index(n, [&](std::size_t i) {
-    if (!is_unknown[i]) return;
+    if (!is_unknown[i])
+      return;
     // Diagonal: every fluid or wall neighbour, unknown or free surface (P = 0 moves nothing to
     // the right-hand side); dummies carry no pressure.
     Real weights = 0;
     context.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
-      if (!is_dummy(kind[j])) weights += weight(r2);
+      if (!is_dummy(kind[j]))
+        weights += weight(r2);
     });
     diagonal[i] = weights + compressibility;
     // Right-hand side of -lap P = b (eq. (13) negated, so that A is positive definite).
@@ -113,20 +121,24 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
   if (choice == PreconditionerKind::automatic) {
     choice = Dim == 2 ? PreconditionerKind::incomplete_cholesky : PreconditionerKind::jacobi;
   }
-  if (!solver.cache_weights) choice = PreconditionerKind::jacobi;  // the others need assembled rows
+  if (!solver.cache_weights)
+    choice = PreconditionerKind::jacobi;  // the others need assembled rows
   if (solver.cache_weights) {
     const CachedPressureOperator<Dim> A(context.neighbors, x, is_unknown, diagonal, re, weight);
     switch (choice) {
       case PreconditionerKind::incomplete_cholesky:
       case PreconditionerKind::eigen_incomplete_cholesky: {
         IncompleteCholeskyOptions ic;
-        ic.method = choice == PreconditionerKind::incomplete_cholesky ? IncompleteCholeskyMethod::zero_fill
-                                                                  : IncompleteCholeskyMethod::eigen;
-        result.solver = conjugate_gradient(A, IncompleteCholeskyPreconditioner(A, ic), b, p, solver);
+        ic.method = choice == PreconditionerKind::incomplete_cholesky
+                        ? IncompleteCholeskyMethod::zero_fill
+                        : IncompleteCholeskyMethod::eigen;
+        result.solver =
+            conjugate_gradient(A, IncompleteCholeskyPreconditioner(A, ic), b, p, solver);
         break;
       }
       case PreconditionerKind::multicolor_ssor:
-        result.solver = conjugate_gradient(A, MulticolorSsorPreconditioner(A, solver.ssor_omega), b, p, solver);
+        result.solver =
+            conjugate_gradient(A, MulticolorSsorPreconditioner(A, solver.ssor_omega), b, p, solver);
         break;
       case PreconditionerKind::chebyshev:
         result.solver = conjugate_gradient(A, ChebyshevPreconditioner(A), b, p, solver);
@@ -149,20 +161,25 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
   if (scheme.dummy_pressure) {
     const Real re_wall = context.re_number_density();
     parallel::for_each_index(n, [&](std::size_t i) {
-      if (!is_dummy(kind[i])) return;
+      if (!is_dummy(kind[i]))
+        return;
       Real sum = 0;
       std::size_t walls = 0;
-      context.neighbors.for_each_neighbor(x, i, re_wall, [&](std::uint32_t j, Real, const Vec<Dim>& delta) {
-        if (kind[j] != ParticleKind::wall) return;
-        Real head = 0;  // rho g . (r_i - r_j), delta = r_j - r_i
-        for (int d = 0; d < Dim; ++d) head -= rho * context.gravity[d] * delta[d];
-        sum += pressure[j] + head;
-        ++walls;
-      });
+      context.neighbors.for_each_neighbor(
+          x, i, re_wall, [&](std::uint32_t j, Real, const Vec<Dim>& delta) {
+            if (kind[j] != ParticleKind::wall)
+              return;
+            Real head = 0;  // rho g . (r_i - r_j), delta = r_j - r_i
+            for (int d = 0; d < Dim; ++d)
+              head -= rho * context.gravity[d] * delta[d];
+            sum += pressure[j] + head;
+            ++walls;
+          });
       pressure[i] = walls > 0 ? std::max(sum / Real(walls), Real(0)) : Real(0);
     });
   }
-  for (auto flag : is_unknown) result.unknowns += flag;
+  for (auto flag : is_unknown)
+    result.unknowns += flag;
   return result;
 }
 

@@ -10,9 +10,7 @@
 #include "parallel/parallel.hpp"
 
 namespace mps {
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 template <int Dim>
 TimeStepChoice choose_time_step(const StepContext<Dim>& context) {
@@ -20,9 +18,11 @@ TimeStepChoice choose_time_step(const StepContext<Dim>& context) {
   const auto kind = store.kind();
   TimeStepChoice choice;
   choice.max_speed = parallel::maximum(store.size(), Real(0), [&](std::size_t i) {
-    if (!is_fluid(kind[i])) return Real(0);
+    if (!is_fluid(kind[i]))
+      return Real(0);
     Real s = 0;
-    for (int d = 0; d < Dim; ++d) s += store.velocity(d)[i] * store.velocity(d)[i];
+    for (int d = 0; d < Dim; ++d)
+      s += store.velocity(d)[i] * store.velocity(d)[i];
     return std::sqrt(s);
   });
   const auto& step = context.options.time_step;
@@ -57,13 +57,15 @@ Real explicit_forces_and_move(const StepContext<Dim>& context, Real dt) {
   // Eq. (9): viscosity from the Laplacian eq. (7) of each velocity component (walls and
   // dummies take part with their own velocity), then gravity.
   std::array<std::vector<Real>, Dim> acceleration;
-  for (auto& a : acceleration) a.assign(n, 0);
+  for (auto& a : acceleration)
+    a.assign(n, 0);
   parallel::for_each_index(n, [&](std::size_t i) {
-    if (!is_fluid(kind[i])) return;
+    if (!is_fluid(kind[i]))
+      return;
     for (int d = 0; d < Dim; ++d) {
       const Real viscous =
-          nu > 0 ? nu * laplacian_at<Dim>(context.neighbors, x, i, std::as_const(store).velocity(d), re,
-                                          constants.lambda, constants.n0_laplacian,
+          nu > 0 ? nu * laplacian_at<Dim>(context.neighbors, x, i, std::as_const(store).velocity(d),
+                                          re, constants.lambda, constants.n0_laplacian,
                                           [](std::uint32_t) { return true; })
                  : Real(0);
       acceleration[d][i] = viscous + context.gravity[d];
@@ -71,7 +73,8 @@ Real explicit_forces_and_move(const StepContext<Dim>& context, Real dt) {
   });
   // Eq. (10): move with the temporary velocity.
   return parallel::maximum(n, Real(0), [&](std::size_t i) {
-    if (!is_fluid(kind[i])) return Real(0);
+    if (!is_fluid(kind[i]))
+      return Real(0);
     Vec<Dim> step{};
     for (int d = 0; d < Dim; ++d) {
       store.velocity(d)[i] += dt * acceleration[d][i];
@@ -101,24 +104,30 @@ CollisionResult collide(const StepContext<Dim>& context, Real dt) {
   std::vector<std::uint32_t> pairs(n, 0);     // pairs counted once each
   std::vector<std::uint8_t> corrected(n, 0);  // particles whose velocity changed
   parallel::for_each_index(n, [&](std::size_t i) {
-    if (!is_fluid(kind[i])) return;
-    context.neighbors.for_each_neighbor(x, i, distance, [&](std::uint32_t j, Real r2,
-                                                        const Vec<Dim>& delta) {
-      if (is_dummy(kind[j])) return;
-      Real approach = 0;  // (v_i - v_j) . (r_j - r_i) > 0 when closing in
-      for (int d = 0; d < Dim; ++d) {
-        approach += (store.velocity(d)[i] - store.velocity(d)[j]) * delta[d];
-      }
-      if (approach <= 0) return;
-      const Real impulse = approach * (1 + restitution) * Real(0.5) / r2;
-      for (int d = 0; d < Dim; ++d) velocity_after[d][i] -= impulse * delta[d];
-      corrected[i] = 1;
-      if (!is_fluid(kind[j]) || i < j) ++pairs[i];  // a fluid pair is visited from both sides
-    });
+    if (!is_fluid(kind[i]))
+      return;
+    context.neighbors.for_each_neighbor(
+        x, i, distance, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
+          if (is_dummy(kind[j]))
+            return;
+          Real approach = 0;  // (v_i - v_j) . (r_j - r_i) > 0 when closing in
+          for (int d = 0; d < Dim; ++d) {
+            approach += (store.velocity(d)[i] - store.velocity(d)[j]) * delta[d];
+          }
+          if (approach <= 0)
+            return;
+          const Real impulse = approach * (1 + restitution) * Real(0.5) / r2;
+          for (int d = 0; d < Dim; ++d)
+            velocity_after[d][i] -= impulse * delta[d];
+          corrected[i] = 1;
+          if (!is_fluid(kind[j]) || i < j)
+            ++pairs[i];  // a fluid pair is visited from both sides
+        });
   });
   CollisionResult result;
   result.max_displacement = parallel::maximum(n, Real(0), [&](std::size_t i) {
-    if (!is_fluid(kind[i]) || !corrected[i]) return Real(0);
+    if (!is_fluid(kind[i]) || !corrected[i])
+      return Real(0);
     Vec<Dim> step{};
     for (int d = 0; d < Dim; ++d) {
       step[d] = (velocity_after[d][i] - store.velocity(d)[i]) * dt;
@@ -127,7 +136,8 @@ CollisionResult collide(const StepContext<Dim>& context, Real dt) {
     }
     return length<Dim>(step);
   });
-  for (auto count : pairs) result.pairs += count;
+  for (auto count : pairs)
+    result.pairs += count;
   return result;
 }
 
@@ -139,9 +149,10 @@ void compute_number_density(const StepContext<Dim>& context) {
   auto number_density = store.number_density();
   const Real re = context.re_number_density();
   parallel::for_each_index(store.size(), [&](std::size_t i) {
-    number_density[i] = is_dummy(kind[i]) ? Real(0)
-                                          : number_density_at<Dim>(context.neighbors, x, i, re,
-                                                                   [](std::uint32_t) { return true; });
+    number_density[i] = is_dummy(kind[i])
+                            ? Real(0)
+                            : number_density_at<Dim>(context.neighbors, x, i, re,
+                                                     [](std::uint32_t) { return true; });
   });
 }
 

@@ -25,7 +25,8 @@ struct StepContext {
 
   PositionColumns<Dim> positions() const {
     PositionColumns<Dim> x;
-    for (int d = 0; d < Dim; ++d) x[d] = std::as_const(particles).position(d);
+    for (int d = 0; d < Dim; ++d)
+      x[d] = std::as_const(particles).position(d);
     return x;
   }
   Real re_number_density() const { return options.re_number_density * l0; }

@@ -30,9 +30,8 @@ class JacobiPreconditioner {
  public:
   explicit JacobiPreconditioner(std::span<const Real> diagonal) : diagonal_(diagonal) {}
   void apply(std::span<const Real> r, std::span<Real> z) const {
-    parallel::for_each_index(r.size(), [&](std::size_t i) {
-      z[i] = diagonal_[i] != 0 ? r[i] / diagonal_[i] : r[i];
-    });
+    parallel::for_each_index(
+        r.size(), [&](std::size_t i) { z[i] = diagonal_[i] != 0 ? r[i] / diagonal_[i] : r[i]; });
   }
 
  private:
@@ -73,7 +72,8 @@ SolverReport conjugate_gradient(const Op& A, const Pre& M, std::span<const Real>
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     A.apply(p, q);
     const Real pq = dot(p, q);
-    if (!(pq > 0)) break;  // not positive definite along p (or NaN): give up, report
+    if (!(pq > 0))
+      break;  // not positive definite along p (or NaN): give up, report
     const Real alpha = rz / pq;
     parallel::for_each_index(n, [&](std::size_t i) {
       x[i] += alpha * p[i];

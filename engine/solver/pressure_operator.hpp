@@ -23,8 +23,7 @@ class PressureOperator {
  public:
   PressureOperator(const Neighbors& cells, const PositionColumns<Dim>& positions,
                    std::span<const std::uint8_t> is_unknown, std::span<const Real> diagonal,
-                   Real re, Real coefficient)
-    requires std::is_void_v<PairWeight>
+                   Real re, Real coefficient) requires std::is_void_v<PairWeight>
       : cells_(cells),
         positions_(positions),
         is_unknown_(is_unknown),
@@ -32,10 +31,10 @@ class PressureOperator {
         re_(re),
         coefficient_(coefficient) {}
   template <class Weight = PairWeight>
-    requires(!std::is_void_v<Weight>)
-  PressureOperator(const Neighbors& cells, const PositionColumns<Dim>& positions,
-                   std::span<const std::uint8_t> is_unknown, std::span<const Real> diagonal,
-                   Real re, const Weight& weight)
+  requires(!std::is_void_v<Weight>)
+      PressureOperator(const Neighbors& cells, const PositionColumns<Dim>& positions,
+                       std::span<const std::uint8_t> is_unknown, std::span<const Real> diagonal,
+                       Real re, const Weight& weight)
       : cells_(cells),
         positions_(positions),
         is_unknown_(is_unknown),
@@ -55,7 +54,8 @@ class PressureOperator {
       }
       Real off_diagonal = 0;
       cells_.for_each_neighbor(positions_, i, re_, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
-        if (is_unknown_[j]) off_diagonal += pair_weight(r2) * x[j];
+        if (is_unknown_[j])
+          off_diagonal += pair_weight(r2) * x[j];
       });
       y[i] = diagonal_[i] * x[i] - coefficient_ * off_diagonal;
     });
@@ -76,7 +76,8 @@ class PressureOperator {
   std::span<const Real> diagonal_;
   Real re_;
   Real coefficient_;
-  [[no_unique_address]] std::conditional_t<std::is_void_v<PairWeight>, NoWeight, PairWeight> weight_{};
+  [[no_unique_address]] std::conditional_t<std::is_void_v<PairWeight>, NoWeight, PairWeight>
+      weight_{};
 };
 
 /// The same operator with the off-diagonal weights a w_ij of the unknown neighbours gathered
@@ -91,34 +92,39 @@ class CachedPressureOperator {
   CachedPressureOperator(const Neighbors& neighbors, const PositionColumns<Dim>& positions,
                          std::span<const std::uint8_t> is_unknown, std::span<const Real> diagonal,
                          Real re, Real coefficient)
-      : CachedPressureOperator(neighbors, positions, is_unknown, diagonal, re,
-                               [=](Real r2) { return coefficient * kernel_weight_squared(r2, re); }) {}
+      : CachedPressureOperator(neighbors, positions, is_unknown, diagonal, re, [=](Real r2) {
+          return coefficient * kernel_weight_squared(r2, re);
+        }) {}
 
   /// Weights c(r_ij^2) of any symmetric pair weight (e.g. LaplacianPairWeight).
   template <class Neighbors, class PairWeight>
-    requires std::is_invocable_r_v<Real, PairWeight, Real>
-  CachedPressureOperator(const Neighbors& neighbors, const PositionColumns<Dim>& positions,
-                         std::span<const std::uint8_t> is_unknown, std::span<const Real> diagonal,
-                         Real re, const PairWeight& weight)
+  requires std::is_invocable_r_v<Real, PairWeight, Real> CachedPressureOperator(
+      const Neighbors& neighbors, const PositionColumns<Dim>& positions,
+      std::span<const std::uint8_t> is_unknown, std::span<const Real> diagonal, Real re,
+      const PairWeight& weight)
       : is_unknown_(is_unknown), diagonal_(diagonal) {
     const std::size_t n = is_unknown.size();
     offsets_.assign(n + 1, 0);
     parallel::for_each_index(n, [&](std::size_t i) {
-      if (!is_unknown[i]) return;
+      if (!is_unknown[i])
+        return;
       std::size_t count = 0;
       neighbors.for_each_neighbor(positions, i, re, [&](std::uint32_t j, Real, const Vec<Dim>&) {
         count += is_unknown[j];
       });
       offsets_[i + 1] = count;
     });
-    for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
+    for (std::size_t i = 0; i < n; ++i)
+      offsets_[i + 1] += offsets_[i];
     columns_.resize(offsets_[n]);
     weights_.resize(offsets_[n]);
     parallel::for_each_index(n, [&](std::size_t i) {
-      if (!is_unknown[i]) return;
+      if (!is_unknown[i])
+        return;
       std::size_t k = offsets_[i];
       neighbors.for_each_neighbor(positions, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
-        if (!is_unknown[j]) return;
+        if (!is_unknown[j])
+          return;
         columns_[k] = j;
         weights_[k] = weight(r2);
         ++k;

@@ -73,7 +73,8 @@ class ColumnRegistry {
     void resize(std::size_t size) override { values.resize(size, initial); }
     void permute(std::span<const std::uint32_t> new_to_old) override {
       std::vector<T> reordered(new_to_old.size());
-      for (std::size_t k = 0; k < new_to_old.size(); ++k) reordered[k] = values[new_to_old[k]];
+      for (std::size_t k = 0; k < new_to_old.size(); ++k)
+        reordered[k] = values[new_to_old[k]];
       values.swap(reordered);
     }
     std::size_t value_bytes() const override { return sizeof(T); }

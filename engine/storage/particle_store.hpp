@@ -49,7 +49,8 @@ class ParticleStore {
 
   Vec<Dim> position_of(std::size_t i) const {
     Vec<Dim> p;
-    for (int d = 0; d < Dim; ++d) p[d] = columns_.get(position_[d])[i];
+    for (int d = 0; d < Dim; ++d)
+      p[d] = columns_.get(position_[d])[i];
     return p;
   }
 
@@ -57,7 +58,8 @@ class ParticleStore {
   std::size_t append(const Vec<Dim>& position, ParticleKind kind) {
     const std::size_t index = size();
     columns_.resize(index + 1);
-    for (int d = 0; d < Dim; ++d) columns_.get(position_[d])[index] = position[d];
+    for (int d = 0; d < Dim; ++d)
+      columns_.get(position_[d])[index] = position[d];
     columns_.get(kind_)[index] = kind;
     columns_.get(id_)[index] = static_cast<std::uint32_t>(index);
     columns_.get(condition_)[index] =

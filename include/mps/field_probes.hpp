@@ -20,22 +20,24 @@ double water_level(const ParticleView<Dim>& particles, double gauge, double floo
 
 /// Mean pressure of the fluid and wall particles within `radius` of `point`.
 struct PressureSample {
-  double pressure = 0.0;     ///< [Pa]; 0 when no particle is in range
-  std::size_t particles = 0; ///< how many were averaged
+  double pressure = 0.0;      ///< [Pa]; 0 when no particle is in range
+  std::size_t particles = 0;  ///< how many were averaged
 };
 template <int Dim>
-PressureSample pressure_at(const ParticleView<Dim>& particles, const std::type_identity_t<Vec<Dim>>& point, double radius);
+PressureSample pressure_at(const ParticleView<Dim>& particles,
+                           const std::type_identity_t<Vec<Dim>>& point, double radius);
 
 /// Same, wall particles only: a pressure sensor mounted in a wall.
 template <int Dim>
-PressureSample wall_pressure_at(const ParticleView<Dim>& particles, const std::type_identity_t<Vec<Dim>>& point,
-                                double radius);
+PressureSample wall_pressure_at(const ParticleView<Dim>& particles,
+                                const std::type_identity_t<Vec<Dim>>& point, double radius);
 
 /// Force of the fluid on the wall particles inside `region`: sum of P_i l0^(d-1) over them,
 /// along the wall's outward normal `normal` (unit, pointing from the fluid into the wall),
 /// per unit depth in 2D [N/m], in newtons in 3D.
 template <int Dim>
-Vec<Dim> wall_force(const ParticleView<Dim>& particles, const std::type_identity_t<Box<Dim>>& region,
+Vec<Dim> wall_force(const ParticleView<Dim>& particles,
+                    const std::type_identity_t<Box<Dim>>& region,
                     const std::type_identity_t<Vec<Dim>>& normal, double l0);
 
 /// Kinetic and potential energy of the fluid particles, each of mass rho l0^d (per unit depth

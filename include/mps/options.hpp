@@ -9,11 +9,11 @@ namespace mps {
 enum class PreconditionerKind {
   /// IC(0) in 2D, Jacobi in 3D: the fastest of each at equal tolerance in our measurements.
   automatic,
-  jacobi,                 ///< M = diag(A)
-  incomplete_cholesky,    ///< IC(0) on the pattern of A (Meijerink & van der Vorst 1977), serial
+  jacobi,               ///< M = diag(A)
+  incomplete_cholesky,  ///< IC(0) on the pattern of A (Meijerink & van der Vorst 1977), serial
   eigen_incomplete_cholesky,  ///< Eigen's IncompleteCholesky (Lin & More 1999): the reference ICCG
-  multicolor_ssor,        ///< symmetric Gauss-Seidel, multicolour ordering, parallel per colour
-  chebyshev               ///< degree-4 Chebyshev polynomial in D^-1 A (Gershgorin bounds)
+  multicolor_ssor,            ///< symmetric Gauss-Seidel, multicolour ordering, parallel per colour
+  chebyshev                   ///< degree-4 Chebyshev polynomial in D^-1 A (Gershgorin bounds)
 };
 
 /// Options of the pressure solver (matrix-free preconditioned conjugate gradient).
@@ -60,7 +60,8 @@ enum class LaplacianModel {
   /// Seed eq. (7) with lambda from eq. (8).
   standard,
   /// Khayyer & Gotoh 2010 (2D; the 3D form of Khayyer & Gotoh 2012):
-  /// <lap phi>_i = 1/n0 sum (phi_j - phi_i) (w'' + (d - 3) w' / r) = 1/n0 sum (phi_j - phi_i) (5 - d) re / r^3.
+  /// <lap phi>_i = 1/n0 sum (phi_j - phi_i) (w'' + (d - 3) w' / r) = 1/n0 sum (phi_j - phi_i) (5 -
+  /// d) re / r^3.
   higher_order
 };
 

@@ -7,9 +7,9 @@ namespace mps {
 
 /// Where the probes look and what counts as splash.
 struct FrontProbeOptions {
-  double l0 = 0.0;        ///< particle spacing [m]
-  double floor = 0.0;     ///< height of the tank floor (interior) [m]
-  double wall = 0.0;      ///< position of the wall behind the column (interior) [m]
+  double l0 = 0.0;     ///< particle spacing [m]
+  double floor = 0.0;  ///< height of the tank floor (interior) [m]
+  double wall = 0.0;   ///< position of the wall behind the column (interior) [m]
   /// Band above the floor (or beside the wall) that counts as "on" it, in l0.
   double band = 1.5;
   /// A gap between consecutive particles in the band wider than this (in l0) ends the

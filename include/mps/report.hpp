@@ -19,32 +19,32 @@ const char* to_string(TimeStepLimit limit) noexcept;
 
 /// Wall-clock seconds spent in each stage of one step.
 struct StageTimes {
-  double neighbors = 0;         ///< cell list, Morton re-sort, neighbour lists
-  double explicit_forces = 0;   ///< time step choice, eqs. (9)-(10)
-  double collision = 0;         ///< collision step
-  double number_density = 0;    ///< eq. (4) and the free-surface test
-  double pressure_solve = 0;    ///< eq. (13): assembly of the source, PCG
-  double correction = 0;        ///< eq. (12)
-  double checks = 0;            ///< saving the last good state, the finiteness check
+  double neighbors = 0;        ///< cell list, Morton re-sort, neighbour lists
+  double explicit_forces = 0;  ///< time step choice, eqs. (9)-(10)
+  double collision = 0;        ///< collision step
+  double number_density = 0;   ///< eq. (4) and the free-surface test
+  double pressure_solve = 0;   ///< eq. (13): assembly of the source, PCG
+  double correction = 0;       ///< eq. (12)
+  double checks = 0;           ///< saving the last good state, the finiteness check
   double total() const noexcept {
-    return neighbors + explicit_forces + collision + number_density + pressure_solve +
-           correction + checks;
+    return neighbors + explicit_forces + collision + number_density + pressure_solve + correction +
+           checks;
   }
 };
 
 struct StepReport {
-  std::size_t step = 0;      ///< index of the step just taken (1 for the first)
-  double time = 0.0;         ///< simulated time after the step [s]
-  double dt = 0.0;           ///< the step taken [s]
+  std::size_t step = 0;  ///< index of the step just taken (1 for the first)
+  double time = 0.0;     ///< simulated time after the step [s]
+  double dt = 0.0;       ///< the step taken [s]
   TimeStepLimit dt_limit = TimeStepLimit::fixed;
-  double max_speed = 0.0;    ///< largest fluid speed before the step [m/s]
+  double max_speed = 0.0;  ///< largest fluid speed before the step [m/s]
   SolverReport solver;
   std::size_t pressure_unknowns = 0;
   std::size_t free_surface_particles = 0;
-  std::size_t collisions = 0;        ///< particle pairs corrected by the collision step
-  std::size_t neighbor_builds = 0;   ///< cell-list builds in this step
-  bool resorted = false;             ///< storage re-sorted into Morton order in this step
-  StageTimes seconds;                ///< where the step's wall time went
+  std::size_t collisions = 0;       ///< particle pairs corrected by the collision step
+  std::size_t neighbor_builds = 0;  ///< cell-list builds in this step
+  bool resorted = false;            ///< storage re-sorted into Morton order in this step
+  StageTimes seconds;               ///< where the step's wall time went
 };
 
 }  // namespace mps

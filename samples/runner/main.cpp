@@ -39,11 +39,14 @@ template <int Dim>
 int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
   const double L = mps::DamBreakParameters{}.column_width;
   const double H = mps::HydrostaticParameters{}.depth;
-  const auto scene = make_scene<Dim>(scene_kind, run_options, scene_kind == SceneKind::dam_break ? L : H);
+  const auto scene =
+      make_scene<Dim>(scene_kind, run_options, scene_kind == SceneKind::dam_break ? L : H);
   mps::Options options;
   options.threads = run_options.threads;
-  if (run_options.dt_max > 0) options.time_step.dt_max = run_options.dt_max;
-  if (run_options.cfl >= 0) options.time_step.cfl = run_options.cfl;
+  if (run_options.dt_max > 0)
+    options.time_step.dt_max = run_options.dt_max;
+  if (run_options.cfl >= 0)
+    options.time_step.cfl = run_options.cfl;
   mps::runner::apply_scheme_flags(run_options, options);
   mps::Simulation<Dim> simulation(scene, options);
   const double end_time = run_options.end_time >= 0 ? run_options.end_time : scene.end_time;
@@ -52,7 +55,9 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
   const auto csv_path = std::filesystem::path(run_options.output) /
                         (scene_kind == SceneKind::dam_break ? "front.csv" : "probes.csv");
   std::ofstream csv(csv_path);
-  if (!csv) throw mps::InputError("--output", run_options.output, csv_path.string() + " could not be opened");
+  if (!csv)
+    throw mps::InputError("--output", run_options.output,
+                          csv_path.string() + " could not be opened");
   const double g = 9.81;
   csv.precision(10);
   csv << "t,dt,cg_iterations,cg_converged,cg_residual,kinetic,potential,volume_drift";
@@ -64,21 +69,24 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
   mps::FrontProbeOptions probe;
   probe.l0 = scene.l0;
   mps::Vec<Dim> bottom_centre{};
-  for (int d = 0; d + 1 < Dim; ++d) bottom_centre[d] = 0.5 * (scene.tank.lo[d] + scene.tank.hi[d]);
+  for (int d = 0; d + 1 < Dim; ++d)
+    bottom_centre[d] = 0.5 * (scene.tank.lo[d] + scene.tank.hi[d]);
   bottom_centre[Dim - 1] = scene.tank.lo[Dim - 1];
   auto record = [&](const mps::StepReport* report) {
     const auto view = simulation.particles();
     const double t = simulation.time();
     const auto energies = mps::fluid_energies(view, scene.fluid.density, scene.l0, scene.gravity);
-    csv << t << ',' << (report ? report->dt : 0.0) << ',' << (report ? report->solver.iterations : 0)
-        << ',' << (report ? report->solver.converged : 1) << ','
+    csv << t << ',' << (report ? report->dt : 0.0) << ','
+        << (report ? report->solver.iterations : 0) << ','
+        << (report ? report->solver.converged : 1) << ','
         << (report ? report->solver.relative_residual : 0.0) << ',' << energies.kinetic << ','
-        << energies.potential << ',' << mps::volume_drift(view, simulation.constants().n0_number_density);
+        << energies.potential << ','
+        << mps::volume_drift(view, simulation.constants().n0_number_density);
     if (scene_kind == SceneKind::dam_break) {
       const double front = mps::surge_front(view, probe);
       const double height = mps::column_height(view, probe);
-      csv << ',' << t * std::sqrt(2 * g / L) << ',' << front / L << ',' << t * std::sqrt(g / L) << ','
-          << height / (2 * L) << ',' << front << ',' << height << '\n';
+      csv << ',' << t * std::sqrt(2 * g / L) << ',' << front / L << ',' << t * std::sqrt(g / L)
+          << ',' << height / (2 * L) << ',' << front << ',' << height << '\n';
     } else {
       // Bottom-centre sensor: the wall row below and the fluid row above the floor (radius 1.1 l0).
       const double p = mps::pressure_at(view, bottom_centre, 1.1 * scene.l0).pressure;
@@ -109,17 +117,19 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
     record(&report);
     if (run_options.output_interval > 0 && report.time >= next_frame - 1e-12) {
       vtk.write_frame(report.time, simulation.particles());
-      while (next_frame <= report.time + 1e-12) next_frame += run_options.output_interval;
+      while (next_frame <= report.time + 1e-12)
+        next_frame += run_options.output_interval;
     }
     const int percent = static_cast<int>(100 * std::min(1.0, report.time / end_time));
-    if (run_options.quiet || percent == last_percent) return;
+    if (run_options.quiet || percent == last_percent)
+      return;
     last_percent = percent;
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
     const double steps_per_second = report.step / std::max(wall, 1e-9);
     const double eta = report.time > 0 ? wall * (end_time - report.time) / report.time : 0;
     char line[200];
-    std::snprintf(line, sizeof line, "t = %.4f s  %3d%%  %.1f steps/s  ETA %.0f s  CG %d", report.time,
-                  percent, steps_per_second, eta, report.solver.iterations);
+    std::snprintf(line, sizeof line, "t = %.4f s  %3d%%  %.1f steps/s  ETA %.0f s  CG %d",
+                  report.time, percent, steps_per_second, eta, report.solver.iterations);
     if (interactive) {
       std::cerr << '\r' << line << std::flush;
     } else if (percent % 10 == 0) {
@@ -127,7 +137,8 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
     }
   });
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
-  if (interactive) std::cerr << '\n';
+  if (interactive)
+    std::cerr << '\n';
   const std::size_t steps = simulation.step_count();
   std::cout << "summary: " << scene.name << "\n"
             << "  particles      " << counts.fluid << " fluid, " << counts.wall << " wall, "
@@ -137,9 +148,8 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
             << "  particle-steps " << (steps * counts.total()) / std::max(wall, 1e-9) << " per s\n"
             << "  CG iterations  mean " << (steps ? double(iterations_total) / steps : 0.0)
             << ", max " << iterations_max << ", unconverged steps " << unconverged << "\n"
-            << "  output         " << vtk.frames() << " frames in " << vtk.collection_path().string()
-            << ", probes in " << csv_path.string()
-            << "\n";
+            << "  output         " << vtk.frames() << " frames in "
+            << vtk.collection_path().string() << ", probes in " << csv_path.string() << "\n";
   return 0;
 }
 
@@ -153,12 +163,17 @@ int main(int argc, char** argv) {
       std::cout << mps::runner::usage();
       return 0;
     }
-    if (options.scene == "dam_break_2d") return run<2>(SceneKind::dam_break, options);
-    if (options.scene == "dam_break_3d") return run<3>(SceneKind::dam_break, options);
-    if (options.scene == "hydrostatic_2d") return run<2>(SceneKind::hydrostatic, options);
-    if (options.scene == "hydrostatic_3d") return run<3>(SceneKind::hydrostatic, options);
-    throw mps::InputError("--scene", options.scene,
-                          "unknown scene (dam_break_2d, dam_break_3d, hydrostatic_2d, hydrostatic_3d)");
+    if (options.scene == "dam_break_2d")
+      return run<2>(SceneKind::dam_break, options);
+    if (options.scene == "dam_break_3d")
+      return run<3>(SceneKind::dam_break, options);
+    if (options.scene == "hydrostatic_2d")
+      return run<2>(SceneKind::hydrostatic, options);
+    if (options.scene == "hydrostatic_3d")
+      return run<3>(SceneKind::hydrostatic, options);
+    throw mps::InputError(
+        "--scene", options.scene,
+        "unknown scene (dam_break_2d, dam_break_3d, hydrostatic_2d, hydrostatic_3d)");
   } catch (const mps::InputError& error) {
     std::cerr << "mps_run: input error: " << error.what() << "\n";
     return 2;

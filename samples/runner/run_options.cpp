@@ -30,16 +30,20 @@ std::string usage() {
          "  --threads N             worker threads (default: all)\n"
          "  --dt-max S              largest time step\n"
          "  --cfl C                 Courant number (0: fixed dt = dt-max)\n"
-         "  --source nd|mixed|hs    pressure source term (seed eq. (13), Tanaka & Masunaga, Khayyer & Gotoh)\n"
-         "  --laplacian std|hl      Laplacian of the pressure equation (seed eq. (7), Khayyer & Gotoh)\n"
+         "  --source nd|mixed|hs    pressure source term (seed eq. (13), Tanaka & Masunaga, "
+         "Khayyer & Gotoh)\n"
+         "  --laplacian std|hl      Laplacian of the pressure equation (seed eq. (7), Khayyer & "
+         "Gotoh)\n"
          "  --gradient min|cmps     pressure gradient (eq. (6) with minimum, CMPS)\n"
          "  --scheme seed|default   start from the seed's scheme or the default one, then apply:\n"
          "  --gradient-correction on|off   corrective matrix on the pressure gradient\n"
-         "  --dummy-pressure on|off        dummies take an extrapolated wall pressure into the gradient\n"
+         "  --dummy-pressure on|off        dummies take an extrapolated wall pressure into the "
+         "gradient\n"
          "  --surface nd|count|distribution   free-surface detection\n"
          "  --preconditioner auto|jacobi|ic|eigen-ic|ssor|chebyshev   pressure PCG preconditioner\n"
          "  --quiet                 no progress line\n"
-         "scenes: dam_break_2d, dam_break_3d (resolution = L / l0), hydrostatic_2d, hydrostatic_3d\n"
+         "scenes: dam_break_2d, dam_break_3d (resolution = L / l0), hydrostatic_2d, "
+         "hydrostatic_3d\n"
          "(resolution = H / l0)\n";
 }
 
@@ -48,7 +52,8 @@ RunOptions parse_run_options(const std::vector<std::string>& arguments) {
   for (std::size_t k = 0; k < arguments.size(); ++k) {
     const std::string& flag = arguments[k];
     auto value = [&]() -> const std::string& {
-      if (k + 1 >= arguments.size()) throw InputError(flag, "(missing)", "needs a value");
+      if (k + 1 >= arguments.size())
+        throw InputError(flag, "(missing)", "needs a value");
       return arguments[++k];
     };
     if (flag == "--help" || flag == "-h") {
@@ -94,7 +99,8 @@ RunOptions parse_run_options(const std::vector<std::string>& arguments) {
     }
   }
   if (options.output_interval < 0) {
-    throw InputError("--output-interval", std::to_string(options.output_interval), "must not be negative");
+    throw InputError("--output-interval", std::to_string(options.output_interval),
+                     "must not be negative");
   }
   return options;
 }

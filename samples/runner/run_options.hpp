@@ -8,22 +8,22 @@ namespace mps::runner {
 
 struct RunOptions {
   std::string scene = "dam_break_2d";
-  double resolution = 20.0;      ///< L / l0 of the dam break
-  double l0 = 0.0;               ///< if > 0, overrides resolution (L / l0 must be whole)
-  double end_time = -1.0;        ///< < 0: the scene's own end time
-  double output_interval = 0.02; ///< simulated seconds between frames (0: no VTK frames)
+  double resolution = 20.0;       ///< L / l0 of the dam break
+  double l0 = 0.0;                ///< if > 0, overrides resolution (L / l0 must be whole)
+  double end_time = -1.0;         ///< < 0: the scene's own end time
+  double output_interval = 0.02;  ///< simulated seconds between frames (0: no VTK frames)
   std::string output = "out";
   int threads = 0;
-  double dt_max = 0.0;           ///< > 0 overrides the default
-  double cfl = -1.0;             ///< >= 0 overrides the default
-  std::string source = "";        ///< scheme: nd | mixed | hs (empty: default)
-  std::string laplacian = "";     ///< standard | hl
-  std::string gradient = "";      ///< min | cmps
-  std::string surface = "";       ///< nd | count | distribution
-  std::string scheme = "";        ///< seed | default (empty: default): the base the flags modify
+  double dt_max = 0.0;         ///< > 0 overrides the default
+  double cfl = -1.0;           ///< >= 0 overrides the default
+  std::string source = "";     ///< scheme: nd | mixed | hs (empty: default)
+  std::string laplacian = "";  ///< standard | hl
+  std::string gradient = "";   ///< min | cmps
+  std::string surface = "";    ///< nd | count | distribution
+  std::string scheme = "";     ///< seed | default (empty: default): the base the flags modify
   std::string gradient_correction = "";  ///< on | off
   std::string dummy_pressure = "";       ///< on | off
-  std::string preconditioner = "";  ///< auto | jacobi | ic | eigen-ic | ssor | chebyshev
+  std::string preconditioner = "";       ///< auto | jacobi | ic | eigen-ic | ssor | chebyshev
   bool quiet = false;
   bool help = false;
 };
