@@ -1,0 +1,10 @@
+# bench_preconditioners: iterations and time to tolerance 1e-8 of the pressure PCG per
+# preconditioner (Jacobi, incomplete Cholesky, multicolour SSOR, Chebyshev) on dam-break
+# pressure systems (engine internals).
+find_package(benchmark REQUIRED)
+add_executable(bench_preconditioners bench_preconditioners.cpp)
+target_link_libraries(bench_preconditioners PRIVATE mps::mps mps::engine_internals benchmark::benchmark)
+target_compile_options(bench_preconditioners PRIVATE -Wall -Wextra -Wpedantic)
+if(MPS_NATIVE)
+  target_compile_options(bench_preconditioners PRIVATE -march=native)
+endif()

@@ -1,0 +1,204 @@
+/// @brief Pressure PCG (eq. (13)) to a relative residual of 1e-8 per preconditioner: Jacobi,
+/// incomplete Cholesky (the seed's ICCG), multicolour SSOR and Chebyshev, on the pressure
+/// systems of the dam break after a few steps (2D at L / l0 = 20, 40, 80; 3D at 20).
+///
+/// Every benchmark iteration builds the preconditioner (as solve_pressure would, once per solve)
+/// and solves from x = 0. Counters: cg_iterations, setup_ms (building the preconditioner),
+/// solve_ms (the CG iterations), unknowns, colours (SSOR). The reported time is setup + solve.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mps/mps.hpp"
+#include "neighbors/cell_list.hpp"
+#include "operators/kernel.hpp"
+#include "solver/chebyshev.hpp"
+#include "solver/incomplete_cholesky.hpp"
+#include "solver/multicolor_ssor.hpp"
+#include "solver/pcg.hpp"
+#include "solver/pressure_operator.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// The pressure system of eq. (13) rebuilt from a simulation's particles as solve_pressure
+/// builds it (unknowns from the last step's conditions, source from n*).
+template <int Dim>
+struct PressureSystem {
+  PressureSystem(const mps::Simulation<Dim>& sim, double dt) {
+    const auto view = sim.particles();
+    const std::size_t n = view.size();
+    const double l0 = sim.scene().l0;
+    const double re = sim.options().re_laplacian * l0;
+    const auto& constants = sim.constants();
+    const double rho = sim.scene().fluid.density;
+    const double coefficient = 2.0 * Dim / (constants.lambda * constants.n0_laplacian);
+    mps::Vec<Dim> lo, hi;
+    for (int d = 0; d < Dim; ++d) {
+      positions[d].assign(view.position[d].begin(), view.position[d].end());
+      columns[d] = positions[d];
+      lo[d] = *std::min_element(positions[d].begin(), positions[d].end());
+      hi[d] = *std::max_element(positions[d].begin(), positions[d].end());
+    }
+    cells.build(columns, mps::CellGrid<Dim>::covering(lo, hi, re));
+    is_unknown.assign(n, 0);
+    diagonal.assign(n, 0.0);
+    source.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (view.condition[i] != mps::PressureCondition::unknown)
+        continue;
+      is_unknown[i] = 1;
+      double weights = 0;
+      cells.for_each_neighbor(columns, i, re,
+                              [&](std::uint32_t j, double r2, const mps::Vec<Dim>&) {
+                                if (view.kind[j] != mps::ParticleKind::dummy)
+                                  weights += mps::kernel_weight_squared(r2, re);
+                              });
+      diagonal[i] = coefficient * weights + sim.options().compressibility * rho / (dt * dt);
+      source[i] = sim.options().relaxation * rho / (dt * dt) *
+                  (view.number_density[i] - constants.n0_number_density) /
+                  constants.n0_number_density;
+      ++unknowns;
+    }
+    op = std::make_unique<mps::CachedPressureOperator<Dim>>(cells, columns, is_unknown, diagonal,
+                                                            re, coefficient);
+  }
+  std::array<std::vector<double>, Dim> positions;
+  mps::PositionColumns<Dim> columns;
+  mps::CellList<Dim> cells;
+  std::vector<std::uint8_t> is_unknown;
+  std::vector<double> diagonal, source;
+  std::size_t unknowns = 0;
+  std::unique_ptr<mps::CachedPressureOperator<Dim>> op;
+};
+
+constexpr int steps_before = 20;
+
+template <int Dim>
+const PressureSystem<Dim>& dam_break_system(double resolution) {
+  static std::map<double, std::unique_ptr<PressureSystem<Dim>>> cache;
+  auto& slot = cache[resolution];
+  if (!slot) {
+    mps::DamBreakParameters parameters;
+    parameters.resolution = resolution;
+    mps::Simulation<Dim> sim(mps::dam_break_scene<Dim>(parameters));
+    double dt = 0;
+    for (int s = 0; s < steps_before; ++s)
+      dt = sim.step().dt;
+    slot = std::make_unique<PressureSystem<Dim>>(sim, dt);
+  }
+  return *slot;
+}
+
+enum class Kind { jacobi, incomplete_cholesky, ssor, chebyshev };
+
+struct Variant {
+  std::string name;
+  Kind kind;
+  mps::IncompleteCholeskyOptions ic;
+  mps::MulticolorSsorOptions ssor;
+  mps::ChebyshevOptions chebyshev;
+};
+
+template <int Dim>
+void solve_benchmark(benchmark::State& state, double resolution, const Variant& variant) {
+  const auto& system = dam_break_system<Dim>(resolution);
+  const auto& a = *system.op;
+  mps::SolverOptions options;
+  options.tolerance = 1e-8;
+  options.max_iterations = 20000;
+  std::vector<double> x(a.size());
+  double setup_seconds = 0, solve_seconds = 0;
+  int iterations = 0;
+  std::size_t colours = 0;
+  bool converged = true;
+  for (auto _ : state) {
+    std::fill(x.begin(), x.end(), 0.0);
+    auto solve = [&](const auto& make) {
+      const auto start = Clock::now();
+      const auto pre = make();
+      const auto built = Clock::now();
+      const mps::SolverReport report = mps::conjugate_gradient(
+          a, pre, std::span<const double>(system.source), std::span<double>(x), options);
+      setup_seconds += std::chrono::duration<double>(built - start).count();
+      solve_seconds += std::chrono::duration<double>(Clock::now() - built).count();
+      iterations = report.iterations;
+      converged = converged && report.converged;
+      if constexpr (requires { pre.colour_count(); })
+        colours = pre.colour_count();
+    };
+    switch (variant.kind) {
+      case Kind::jacobi:
+        solve([&] { return mps::JacobiPreconditioner(a.diagonal()); });
+        break;
+      case Kind::incomplete_cholesky:
+        solve([&] { return mps::IncompleteCholeskyPreconditioner(a, variant.ic); });
+        break;
+      case Kind::ssor:
+        solve([&] { return mps::MulticolorSsorPreconditioner(a, variant.ssor); });
+        break;
+      case Kind::chebyshev:
+        solve([&] { return mps::ChebyshevPreconditioner(a, variant.chebyshev); });
+        break;
+    }
+    benchmark::DoNotOptimize(x.data());
+  }
+  if (!converged)
+    state.SkipWithError("PCG did not converge");
+  const double runs = static_cast<double>(state.iterations());
+  state.counters["cg_iterations"] = iterations;
+  state.counters["setup_ms"] = 1e3 * setup_seconds / runs;
+  state.counters["solve_ms"] = 1e3 * solve_seconds / runs;
+  state.counters["unknowns"] = static_cast<double>(system.unknowns);
+  if (colours > 0)
+    state.counters["colours"] = static_cast<double>(colours);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using mps::IncompleteCholeskyMethod;
+  Variant jacobi{"jacobi", Kind::jacobi, {}, {}, {}};
+  Variant ic_eigen{"ic_eigen", Kind::incomplete_cholesky, {}, {}, {}};
+  Variant ic0{
+      "ic0", Kind::incomplete_cholesky, {.method = IncompleteCholeskyMethod::zero_fill}, {}, {}};
+  Variant ssor{"ssor_w1.0", Kind::ssor, {}, {.omega = 1.0, .block_size = 1}, {}};
+  Variant ssor_over{"ssor_w1.2", Kind::ssor, {}, {.omega = 1.2, .block_size = 1}, {}};
+  Variant ssor_block{"ssor_w1.2_block64", Kind::ssor, {}, {.omega = 1.2, .block_size = 64}, {}};
+  Variant chebyshev2{"chebyshev_k2", Kind::chebyshev, {}, {}, {.degree = 2}};
+  Variant chebyshev4{"chebyshev_k4", Kind::chebyshev, {}, {}, {.degree = 4}};
+  const std::vector<Variant> variants = {jacobi,    ic_eigen,   ic0,        ssor,
+                                         ssor_over, ssor_block, chebyshev2, chebyshev4};
+  for (const double resolution : {20.0, 40.0, 80.0}) {
+    for (const auto& v : variants) {
+      benchmark::RegisterBenchmark(
+          ("pcg/2D/L_l0:" + std::to_string(int(resolution)) + "/" + v.name).c_str(),
+          [resolution, v](benchmark::State& s) { solve_benchmark<2>(s, resolution, v); })
+          ->Unit(benchmark::kMillisecond);
+    }
+  }
+  for (const double resolution : {20.0}) {
+    for (const auto& v : variants) {
+      benchmark::RegisterBenchmark(
+          ("pcg/3D/L_l0:" + std::to_string(int(resolution)) + "/" + v.name).c_str(),
+          [resolution, v](benchmark::State& s) { solve_benchmark<3>(s, resolution, v); })
+          ->Unit(benchmark::kMillisecond);
+    }
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv))
+    return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

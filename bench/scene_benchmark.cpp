@@ -1,0 +1,360 @@
+/// @brief mps_scene_bench: runs the reference cases end to end through the public API and
+/// prints one table row per case and thread count: particles by kind, steps, simulated and
+/// wall time, throughput, CG iterations, the share of wall time per stage and peak memory.
+///
+///   mps_scene_bench [--case 2d|3d|all] [--threads N[,M...]] [--repeat K] [--end-time T]
+///                   [--output-interval T [--output DIR]] [--csv FILE]
+///
+/// Reference cases (docs/performance.md):
+///   2d  tank 1.0 x 0.6 m, water column 0.25 x 0.5 m at the left wall, l0 = 0.005 m, fixed
+///       dt = 2e-4 s, 0.2 s simulated, re = 2.1 l0 (number density, gradient), 3.1 l0
+///       (Laplacian), PCG to a relative residual of 1e-8.
+///   3d  tank 4 (x) x 3 (y) x 1.5 (z, up) m, a 1 x 1 x 1 m column at the left wall (x = 0),
+///       centred across the width, l0 = 0.025 m (64,000 fluid particles), CFL-driven dt
+///       (default options), 0.5 s simulated.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "mps/mps.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Arguments {
+  std::string which = "all";
+  std::vector<int> threads{0};
+  int repeat = 1;
+  double end_time = -1;         // < 0: the case's own
+  double output_interval = 0;   // 0: no output
+  std::string output = "scene_bench_out";
+  std::string csv;
+};
+
+/// One run's measurements.
+struct Result {
+  std::string name;
+  int threads = 0;
+  mps::ParticleCounts counts;
+  std::size_t steps = 0;
+  double simulated = 0;
+  double wall = 0;
+  double cg_mean = 0;
+  int cg_max = 0;
+  std::size_t unconverged = 0;
+  mps::StageTimes stages;
+  double output = 0;
+  std::size_t frames = 0;
+  double cpu = 0;  // user + system CPU seconds of the process during the run
+  double peak_mib = 0;
+};
+
+const char* usage() {
+  return "usage: mps_scene_bench [--case 2d|3d|all] [--threads N[,M...]] [--repeat K]\n"
+         "                       [--end-time T] [--output-interval T [--output DIR]] [--csv FILE]\n"
+         "  --case             reference case(s) to run (default all)\n"
+         "  --threads          worker threads, a comma list runs each (default 0 = all cores)\n"
+         "  --repeat           runs per case and thread count; the row is the median wall time\n"
+         "  --end-time         simulated time [s] instead of the case's (2d 0.2 s, 3d 0.5 s)\n"
+         "  --output-interval  write VTK frames every T simulated seconds (timed as output)\n"
+         "  --output           folder of the VTK frames (default scene_bench_out)\n"
+         "  --csv              also write the table as CSV to FILE\n";
+}
+
+[[noreturn]] void fail(const std::string& message) {
+  std::cerr << "mps_scene_bench: " << message << "\n" << usage();
+  std::exit(2);
+}
+
+double parse_number(const std::string& flag, const std::string& text) {
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0') fail(flag + ": not a number: " + text);
+  return value;
+}
+
+Arguments parse(int argc, char** argv) {
+  Arguments args;
+  for (int k = 1; k < argc; ++k) {
+    const std::string flag = argv[k];
+    if (flag == "--help" || flag == "-h") {
+      std::cout << usage();
+      std::exit(0);
+    }
+    if (k + 1 >= argc) fail(flag + ": missing value");
+    const std::string value = argv[++k];
+    if (flag == "--case") {
+      if (value != "2d" && value != "3d" && value != "all") fail("--case: 2d, 3d or all");
+      args.which = value;
+    } else if (flag == "--threads") {
+      args.threads.clear();
+      std::stringstream list(value);
+      std::string item;
+      while (std::getline(list, item, ',')) {
+        const double t = parse_number(flag, item);
+        if (t < 0 || t != static_cast<int>(t)) fail("--threads: whole numbers >= 0");
+        args.threads.push_back(static_cast<int>(t));
+      }
+      if (args.threads.empty()) fail("--threads: empty list");
+    } else if (flag == "--repeat") {
+      const double r = parse_number(flag, value);
+      if (r < 1 || r != static_cast<int>(r)) fail("--repeat: a whole number >= 1");
+      args.repeat = static_cast<int>(r);
+    } else if (flag == "--end-time") {
+      args.end_time = parse_number(flag, value);
+      if (!(args.end_time > 0)) fail("--end-time: must be positive");
+    } else if (flag == "--output-interval") {
+      args.output_interval = parse_number(flag, value);
+      if (!(args.output_interval > 0)) fail("--output-interval: must be positive");
+    } else if (flag == "--output") {
+      args.output = value;
+    } else if (flag == "--csv") {
+      args.csv = value;
+    } else {
+      fail("unknown option " + flag);
+    }
+  }
+  return args;
+}
+
+/// 2D: Koshizuka & Oka's collapse at the sizes.
+mps::Scene<2> scene_2d() {
+  mps::Scene<2> scene;
+  scene.name = "2d";
+  scene.l0 = 0.005;
+  scene.gravity = {0.0, -9.81};
+  scene.tank.hi = {1.0, 0.6};
+  scene.fluid_blocks.push_back(mps::Box<2>{{0.0, 0.0}, {0.25, 0.5}});
+  scene.end_time = 0.2;
+  return scene;
+}
+
+mps::Options options_2d() {
+  mps::Options options;
+  options.re_number_density = 2.1;
+  options.re_laplacian = 3.1;
+  options.solver.tolerance = 1e-8;
+  options.time_step.cfl = 0;  // fixed dt = dt_max
+  options.time_step.dt_max = 2e-4;
+  return options;
+}
+
+/// 3D: a 1 m cube of water at the left wall of a 4 x 3 x 1.5 m tank (z up).
+mps::Scene<3> scene_3d() {
+  mps::Scene<3> scene;
+  scene.name = "3d";
+  scene.l0 = 0.025;
+  scene.gravity = {0.0, 0.0, -9.81};
+  scene.tank.hi = {4.0, 3.0, 1.5};
+  scene.fluid_blocks.push_back(mps::Box<3>{{0.0, 1.0, 0.0}, {1.0, 2.0, 1.0}});
+  scene.end_time = 0.5;
+  return scene;
+}
+
+mps::Options options_3d() { return mps::Options{}; }
+
+double cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+double peak_mib() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_maxrss) / 1024.0;  // Linux: kilobytes
+}
+
+template <int Dim>
+Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Arguments& args,
+                int threads) {
+  options.threads = threads;
+  mps::Simulation<Dim> simulation(scene, options);
+  Result result;
+  result.name = scene.name;
+  result.threads = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
+  result.counts = simulation.counts();
+  const double end_time = args.end_time > 0 ? args.end_time : scene.end_time;
+
+  std::optional<mps::VtkSeriesWriter> vtk;
+  double next_frame = 0;
+  std::size_t cg_total = 0;
+  const double cpu_start = cpu_seconds();
+  const auto start = Clock::now();
+  auto write_frame = [&](double t) {
+    const auto before = Clock::now();
+    vtk->write_frame(t, simulation.particles());
+    result.output += std::chrono::duration<double>(Clock::now() - before).count();
+  };
+  if (args.output_interval > 0) {
+    vtk.emplace(std::filesystem::path(args.output) / (scene.name + "_t" + std::to_string(result.threads)),
+                "particles");
+    write_frame(0.0);
+    next_frame = args.output_interval;
+  }
+  simulation.advance_to(end_time, [&](const mps::StepReport& report) {
+    cg_total += static_cast<std::size_t>(report.solver.iterations);
+    result.cg_max = std::max(result.cg_max, report.solver.iterations);
+    result.unconverged += report.solver.converged ? 0 : 1;
+    const auto& s = report.seconds;
+    result.stages.neighbors += s.neighbors;
+    result.stages.explicit_forces += s.explicit_forces;
+    result.stages.collision += s.collision;
+    result.stages.number_density += s.number_density;
+    result.stages.pressure_solve += s.pressure_solve;
+    result.stages.correction += s.correction;
+    result.stages.checks += s.checks;
+    if (vtk && report.time >= next_frame - 1e-12) {
+      write_frame(report.time);
+      while (next_frame <= report.time + 1e-12) next_frame += args.output_interval;
+    }
+  });
+  result.wall = std::chrono::duration<double>(Clock::now() - start).count();
+  result.cpu = cpu_seconds() - cpu_start;
+  result.steps = simulation.step_count();
+  result.simulated = simulation.time();
+  result.cg_mean = result.steps ? double(cg_total) / double(result.steps) : 0.0;
+  result.frames = vtk ? vtk->frames() : 0;
+  result.peak_mib = peak_mib();
+  return result;
+}
+
+/// K runs; the one with the median wall time (lower median for even K).
+template <int Dim>
+Result run_median(const mps::Scene<Dim>& scene, const mps::Options& options, const Arguments& args,
+                  int threads) {
+  std::vector<Result> runs;
+  for (int k = 0; k < args.repeat; ++k) {
+    runs.push_back(run_once<Dim>(scene, options, args, threads));
+    std::cerr << "mps_scene_bench: " << scene.name << ", threads " << runs.back().threads << ", run "
+              << k + 1 << "/" << args.repeat << ": " << runs.back().wall << " s wall, "
+              << runs.back().steps << " steps\n";
+  }
+  std::sort(runs.begin(), runs.end(), [](const Result& a, const Result& b) { return a.wall < b.wall; });
+  Result median = runs[(runs.size() - 1) / 2];
+  median.peak_mib = peak_mib();
+  return median;
+}
+
+struct Column {
+  const char* header;
+  int width;
+};
+
+const Column columns[] = {
+    {"case", 4},     {"thr", 3},     {"fluid", 7},   {"wall", 6},     {"dummy", 7},   {"total", 7},
+    {"steps", 6},    {"sim_s", 6},   {"wall_s", 8},  {"cpu_s", 8},    {"pstep/s", 9}, {"wall/sim", 8},
+    {"cg_mean", 7},  {"cg_max", 6},  {"neigh%", 6},  {"expl%", 5},    {"coll%", 5},   {"ndens%", 6},
+    {"press%", 6},   {"corr%", 5},   {"check%", 6},  {"out%", 5},     {"other%", 6},  {"peak_MiB", 8},
+};
+
+std::vector<std::string> cells_of(const Result& r) {
+  auto fixed = [](double v, int digits) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.*f", digits, v);
+    return std::string(text);
+  };
+  auto sci = [](double v) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.3g", v);
+    return std::string(text);
+  };
+  const double wall = std::max(r.wall, 1e-300);
+  auto share = [&](double seconds) { return fixed(100.0 * seconds / wall, 1); };
+  const double other = r.wall - r.stages.total() - r.output;
+  return {r.name,
+          std::to_string(r.threads),
+          std::to_string(r.counts.fluid),
+          std::to_string(r.counts.wall),
+          std::to_string(r.counts.dummy),
+          std::to_string(r.counts.total()),
+          std::to_string(r.steps),
+          fixed(r.simulated, 3),
+          fixed(r.wall, 2),
+          fixed(r.cpu, 2),
+          sci(double(r.steps) * double(r.counts.total()) / wall),
+          fixed(r.wall / std::max(r.simulated, 1e-300), 1),
+          fixed(r.cg_mean, 1),
+          std::to_string(r.cg_max),
+          share(r.stages.neighbors),
+          share(r.stages.explicit_forces),
+          share(r.stages.collision),
+          share(r.stages.number_density),
+          share(r.stages.pressure_solve),
+          share(r.stages.correction),
+          share(r.stages.checks),
+          share(r.output),
+          share(other),
+          fixed(r.peak_mib, 0)};
+}
+
+/// One line of right-aligned cells, each padded to its column's width.
+void print_row(const std::vector<std::string>& cells, std::ostream& out) {
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    const int pad = std::max(0, columns[k].width - static_cast<int>(cells[k].size()));
+    out << (k == 0 ? "" : " ") << std::string(static_cast<std::size_t>(pad), ' ') << cells[k];
+  }
+  out << "\n";
+}
+
+void print_table(const std::vector<Result>& results, std::ostream& out) {
+  std::vector<std::string> headers;
+  for (const auto& c : columns) headers.emplace_back(c.header);
+  print_row(headers, out);
+  for (const auto& r : results) print_row(cells_of(r), out);
+}
+
+void write_csv(const std::vector<Result>& results, const std::string& file) {
+  std::ofstream out(file);
+  if (!out) fail("--csv: cannot write " + file);
+  out << "case,threads,fluid,wall,dummy,total,steps,simulated_s,wall_s,cpu_s,particle_steps_per_s,"
+         "wall_s_per_simulated_s,cg_mean,cg_max,cg_unconverged_steps,neighbors_s,explicit_forces_s,"
+         "collision_s,number_density_s,pressure_solve_s,correction_s,checks_s,output_s,other_s,"
+         "frames,peak_rss_mib\n";
+  out.precision(9);
+  for (const auto& r : results) {
+    const double other = r.wall - r.stages.total() - r.output;
+    out << r.name << ',' << r.threads << ',' << r.counts.fluid << ',' << r.counts.wall << ','
+        << r.counts.dummy << ',' << r.counts.total() << ',' << r.steps << ',' << r.simulated << ','
+        << r.wall << ',' << r.cpu << ',' << double(r.steps) * double(r.counts.total()) / std::max(r.wall, 1e-300)
+        << ',' << r.wall / std::max(r.simulated, 1e-300) << ',' << r.cg_mean << ',' << r.cg_max << ','
+        << r.unconverged << ',' << r.stages.neighbors << ',' << r.stages.explicit_forces << ','
+        << r.stages.collision << ',' << r.stages.number_density << ',' << r.stages.pressure_solve
+        << ',' << r.stages.correction << ',' << r.stages.checks << ',' << r.output << ',' << other
+        << ',' << r.frames << ',' << r.peak_mib << '\n';
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Arguments args = parse(argc, argv);
+  std::vector<Result> results;
+  try {
+    if (args.which == "2d" || args.which == "all") {
+      for (int t : args.threads) results.push_back(run_median<2>(scene_2d(), options_2d(), args, t));
+    }
+    if (args.which == "3d" || args.which == "all") {
+      for (int t : args.threads) results.push_back(run_median<3>(scene_3d(), options_3d(), args, t));
+    }
+  } catch (const std::exception& error) {
+    std::cerr << "mps_scene_bench: " << error.what() << "\n";
+    return 1;
+  }
+  print_table(results, std::cout);
+  if (!args.csv.empty()) write_csv(results, args.csv);
+  return 0;
+}
