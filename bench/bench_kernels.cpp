@@ -64,7 +64,8 @@ bool g_min_time_flag = false;
 template <int Dim>
 std::size_t tank_particles(std::size_t side, std::size_t layers) {
   std::size_t outer = side + layers;  // up axis: layers below only
-  for (int d = 0; d + 1 < Dim; ++d) outer *= side + 2 * layers;
+  for (int d = 0; d + 1 < Dim; ++d)
+    outer *= side + 2 * layers;
   return outer;  // fluid + walls and dummies
 }
 
@@ -75,8 +76,10 @@ std::size_t side_for(std::size_t target, std::size_t layers) {
   for (std::size_t side = 2; side < 20000; ++side) {
     const auto count = tank_particles<Dim>(side, layers);
     const auto distance = [&](std::size_t c) { return c > target ? c - target : target - c; };
-    if (distance(count) < distance(tank_particles<Dim>(best, layers))) best = side;
-    if (count > 2 * target) break;
+    if (distance(count) < distance(tank_particles<Dim>(best, layers)))
+      best = side;
+    if (count > 2 * target)
+      break;
   }
   return best;
 }
@@ -101,7 +104,8 @@ mps::Scene<Dim> tank_scene(std::size_t side) {
 template <int Dim>
 struct Lattice {
   explicit Lattice(std::size_t target) {
-    const auto layers = static_cast<std::size_t>(1 + mps::dummy_layer_count(options.re_number_density));
+    const auto layers =
+        static_cast<std::size_t>(1 + mps::dummy_layer_count(options.re_number_density));
     side = side_for<Dim>(target, layers);
     scene = tank_scene<Dim>(side);
     constants = mps::lattice_constants<Dim>(spacing, options.re_number_density * spacing,
@@ -120,8 +124,9 @@ struct Lattice {
       hi[d] = scene.tank.hi[d] + margin;
     }
     hi[Dim - 1] += scene.tank.hi[Dim - 1] - scene.tank.lo[Dim - 1];
-    cell_size = (std::max(options.re_number_density, options.re_laplacian) + options.neighbor_skin) *
-                spacing;
+    cell_size =
+        (std::max(options.re_number_density, options.re_laplacian) + options.neighbor_skin) *
+        spacing;
     grid = mps::CellGrid<Dim>::covering(lo, hi, cell_size);
 
     // Morton re-sort as the Simulation's first build does, then the neighbour lists at r.
@@ -151,11 +156,14 @@ struct Lattice {
     const auto x = positions();
     const Real re_lap = options.re_laplacian * spacing;
     for (std::size_t i = 0; i < n; ++i) {
-      if (!is_unknown[i]) continue;
+      if (!is_unknown[i])
+        continue;
       Real weights = 0;
-      neighbors.for_each_neighbor(x, i, re_lap, [&](std::uint32_t j, Real r2, const mps::Vec<Dim>&) {
-        if (kind[j] != mps::ParticleKind::dummy) weights += mps::kernel_weight_squared(r2, re_lap);
-      });
+      neighbors.for_each_neighbor(x, i, re_lap,
+                                  [&](std::uint32_t j, Real r2, const mps::Vec<Dim>&) {
+                                    if (kind[j] != mps::ParticleKind::dummy)
+                                      weights += mps::kernel_weight_squared(r2, re_lap);
+                                  });
       diagonal[i] = coefficient * weights + compressibility;
     }
     // A manufactured right-hand side: b = A p_h with p_h hydrostatic (rho g depth) on the
@@ -163,7 +171,8 @@ struct Lattice {
     hydrostatic.assign(n, 0);
     const Real top = scene.tank.hi[Dim - 1];
     for (std::size_t i = 0; i < n; ++i) {
-      if (is_unknown[i]) hydrostatic[i] = scene.fluid.density * 9.81 * std::max(top - x[Dim - 1][i], Real(0));
+      if (is_unknown[i])
+        hydrostatic[i] = scene.fluid.density * 9.81 * std::max(top - x[Dim - 1][i], Real(0));
     }
     auto p = store.pressure();
     std::copy(hydrostatic.begin(), hydrostatic.end(), p.begin());
@@ -171,8 +180,10 @@ struct Lattice {
     // Pair counts of each kernel's loops.
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t row = neighbors.neighbors(i).size();
-      if (kind[i] == mps::ParticleKind::fluid) fluid_row_pairs += row;
-      if (is_unknown[i]) unknown_row_pairs += row;
+      if (kind[i] == mps::ParticleKind::fluid)
+        fluid_row_pairs += row;
+      if (is_unknown[i])
+        unknown_row_pairs += row;
       if (kind[i] != mps::ParticleKind::dummy) {
         cells.for_each_candidate(i, [&](std::uint32_t) { ++candidates; });
       }
@@ -187,12 +198,14 @@ struct Lattice {
 
   mps::PositionColumns<Dim> positions() const {
     mps::PositionColumns<Dim> x;
-    for (int d = 0; d < Dim; ++d) x[d] = store.position(d);
+    for (int d = 0; d < Dim; ++d)
+      x[d] = store.position(d);
     return x;
   }
   mps::PositionColumns<Dim> unsorted_positions() const {
     mps::PositionColumns<Dim> x;
-    for (int d = 0; d < Dim; ++d) x[d] = builder_order_positions[d];
+    for (int d = 0; d < Dim; ++d)
+      x[d] = builder_order_positions[d];
     return x;
   }
   mps::StepContext<Dim> context() {
@@ -202,8 +215,8 @@ struct Lattice {
   Real re_laplacian() const { return options.re_laplacian * spacing; }
   /// The pair weight a w_ij of eq. (7) as the engine's solve_pressure uses it.
   mps::LaplacianPairWeight weight() const {
-    return mps::LaplacianPairWeight{mps::LaplacianModel::standard, Dim, re_laplacian(), constants.lambda,
-                                    constants.n0_laplacian};
+    return mps::LaplacianPairWeight{mps::LaplacianModel::standard, Dim, re_laplacian(),
+                                    constants.lambda, constants.n0_laplacian};
   }
   Real re_number_density() const { return options.re_number_density * spacing; }
 
@@ -213,7 +226,8 @@ struct Lattice {
   double neighbors_bpp() const { return double(neighbors.bytes()) / double(n); }
   /// Cached operator: row offsets (size_t), columns (uint32) and weights (double) per pair.
   static double cached_operator_bpp(std::size_t pairs, std::size_t rows) {
-    return double(sizeof(std::size_t) * (rows + 1) + (sizeof(std::uint32_t) + sizeof(Real)) * pairs) /
+    return double(sizeof(std::size_t) * (rows + 1) +
+                  (sizeof(std::uint32_t) + sizeof(Real)) * pairs) /
            double(rows);
   }
   /// The pressure system: is_unknown (1 byte) and diagonal.
@@ -247,7 +261,8 @@ template <int Dim>
 Lattice<Dim>& lattice(std::size_t target) {
   static std::map<std::size_t, std::unique_ptr<Lattice<Dim>>> cache;
   auto& slot = cache[target];
-  if (!slot) slot = std::make_unique<Lattice<Dim>>(target);
+  if (!slot)
+    slot = std::make_unique<Lattice<Dim>>(target);
   return *slot;
 }
 
@@ -328,7 +343,8 @@ void BM_neighbor_list(benchmark::State& state) {
     benchmark::DoNotOptimize(list.pair_count());
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * 2 * lat.candidates));
-  common_counters(state, lat, lat.registry_bpp() + lat.cells_bpp() + double(list.bytes()) / double(lat.n));
+  common_counters(state, lat,
+                  lat.registry_bpp() + lat.cells_bpp() + double(list.bytes()) / double(lat.n));
   state.counters["pairs_per_particle"] = double(list.pair_count()) / double(lat.n);
   state.counters["candidates_per_row"] =
       double(lat.candidates) / double(lat.counts.fluid + lat.counts.wall);
@@ -345,7 +361,8 @@ void BM_number_density(benchmark::State& state) {
     mps::compute_number_density(ctx);
     benchmark::ClobberMemory();
   }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * lat.neighbors.pair_count()));
+  state.SetItemsProcessed(
+      static_cast<std::int64_t>(state.iterations() * lat.neighbors.pair_count()));
   common_counters(state, lat, lat.registry_bpp() + lat.cells_bpp() + lat.neighbors_bpp());
 }
 
@@ -361,14 +378,17 @@ void BM_gradient(benchmark::State& state) {
   const Real re = lat.re_number_density();
   const Real n0 = lat.constants.n0_number_density;
   std::array<std::vector<Real>, Dim> gradient;
-  for (auto& g : gradient) g.assign(lat.n, 0);
+  for (auto& g : gradient)
+    g.assign(lat.n, 0);
   for (auto _ : state) {
     mps::parallel::for_each_index(lat.n, [&](std::size_t i) {
-      if (kind[i] != mps::ParticleKind::fluid) return;
-      const auto g = mps::gradient_at<Dim>(lat.neighbors, x, i, pressure, re, n0, [&](std::uint32_t j) {
-        return kind[j] != mps::ParticleKind::dummy;
-      });
-      for (int d = 0; d < Dim; ++d) gradient[d][i] = g[d];
+      if (kind[i] != mps::ParticleKind::fluid)
+        return;
+      const auto g = mps::gradient_at<Dim>(
+          lat.neighbors, x, i, pressure, re, n0,
+          [&](std::uint32_t j) { return kind[j] != mps::ParticleKind::dummy; });
+      for (int d = 0; d < Dim; ++d)
+        gradient[d][i] = g[d];
     });
     benchmark::ClobberMemory();
   }
@@ -383,7 +403,8 @@ template <int Dim>
 void BM_matvec_matrix_free(benchmark::State& state) {
   auto& lat = lattice<Dim>(static_cast<std::size_t>(state.range(0)));
   const mps::PressureOperator<Dim, mps::NeighborList<Dim>, mps::LaplacianPairWeight> A(
-      lat.neighbors, lat.positions(), lat.is_unknown, lat.diagonal, lat.re_laplacian(), lat.weight());
+      lat.neighbors, lat.positions(), lat.is_unknown, lat.diagonal, lat.re_laplacian(),
+      lat.weight());
   std::vector<Real> y(lat.n);
   for (auto _ : state) {
     A.apply(lat.hydrostatic, y);
@@ -400,8 +421,8 @@ void BM_matvec_matrix_free(benchmark::State& state) {
 template <int Dim>
 void BM_matvec_cached(benchmark::State& state) {
   auto& lat = lattice<Dim>(static_cast<std::size_t>(state.range(0)));
-  const mps::CachedPressureOperator<Dim> A(lat.neighbors, lat.positions(), lat.is_unknown, lat.diagonal,
-                                           lat.re_laplacian(), lat.weight());
+  const mps::CachedPressureOperator<Dim> A(lat.neighbors, lat.positions(), lat.is_unknown,
+                                           lat.diagonal, lat.re_laplacian(), lat.weight());
   std::vector<Real> y(lat.n);
   for (auto _ : state) {
     A.apply(lat.hydrostatic, y);
@@ -417,8 +438,9 @@ void BM_matvec_cached(benchmark::State& state) {
   // offsets, columns and weights of every pair, x, y, diagonal and is_unknown per row.
   const double streamed = double(A.pair_count()) * (sizeof(std::uint32_t) + sizeof(Real)) +
                           double(lat.n) * (sizeof(std::size_t) + 3 * sizeof(Real) + 1);
-  state.counters["streamed_bytes_per_s"] = benchmark::Counter(
-      streamed * double(state.iterations()), benchmark::Counter::kIsRate, benchmark::Counter::kIs1024);
+  state.counters["streamed_bytes_per_s"] =
+      benchmark::Counter(streamed * double(state.iterations()), benchmark::Counter::kIsRate,
+                         benchmark::Counter::kIs1024);
 }
 
 /// Building the cached operator: two passes over the neighbour lists of the unknown rows.
@@ -433,7 +455,8 @@ void BM_cached_operator_setup(benchmark::State& state) {
     pairs = A.pair_count();
     benchmark::DoNotOptimize(pairs);
   }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * 2 * lat.unknown_row_pairs));
+  state.SetItemsProcessed(
+      static_cast<std::int64_t>(state.iterations() * 2 * lat.unknown_row_pairs));
   common_counters(state, lat,
                   lat.registry_bpp() + lat.cells_bpp() + lat.neighbors_bpp() + lat.system_bpp() +
                       Lattice<Dim>::cached_operator_bpp(pairs, lat.n));
@@ -445,8 +468,8 @@ void BM_cached_operator_setup(benchmark::State& state) {
 template <int Dim>
 void BM_pcg(benchmark::State& state) {
   auto& lat = lattice<Dim>(static_cast<std::size_t>(state.range(0)));
-  const mps::CachedPressureOperator<Dim> A(lat.neighbors, lat.positions(), lat.is_unknown, lat.diagonal,
-                                           lat.re_laplacian(), lat.weight());
+  const mps::CachedPressureOperator<Dim> A(lat.neighbors, lat.positions(), lat.is_unknown,
+                                           lat.diagonal, lat.re_laplacian(), lat.weight());
   const mps::JacobiPreconditioner M(lat.diagonal);
   std::vector<Real> b(lat.n), x(lat.n);
   A.apply(lat.hydrostatic, b);
@@ -508,9 +531,10 @@ void BM_step(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(pairs));
   // Held during the solve: the registry and its saved copy, cell and neighbour lists, the
   // cached operator, is_unknown, diagonal, source, solution and the CG vectors r, z, p, q.
-  common_counters(state, lat,
-                  2 * lat.registry_bpp() + lat.cells_bpp() + lat.neighbors_bpp() + lat.system_bpp() +
-                      Lattice<Dim>::cached_operator_bpp(lat.cached_pairs, lat.n) + 6 * sizeof(Real));
+  common_counters(
+      state, lat,
+      2 * lat.registry_bpp() + lat.cells_bpp() + lat.neighbors_bpp() + lat.system_bpp() +
+          Lattice<Dim>::cached_operator_bpp(lat.cached_pairs, lat.n) + 6 * sizeof(Real));
   state.counters["particle_steps_per_s"] =
       benchmark::Counter(double(lat.n) * steps, benchmark::Counter::kIsRate);
   state.counters["cg_iterations"] = cg_iterations / steps;
@@ -546,7 +570,8 @@ void BM_triad(benchmark::State& state) {
         double* __restrict pa = a.data() + block * 1024;
         const double* __restrict pb = b.data() + block * 1024;
         const double* __restrict pc = c.data() + block * 1024;
-        for (std::size_t i = 0; i < 1024; ++i) pa[i] = pb[i] + s * pc[i];
+        for (std::size_t i = 0; i < 1024; ++i)
+          pa[i] = pb[i] + s * pc[i];
       });
     });
     benchmark::ClobberMemory();
@@ -622,7 +647,8 @@ void register_all() {
         auto* b = benchmark::RegisterBenchmark(base.c_str(), dim == 2 ? c.kernel2 : c.kernel3);
         b->Arg(n)->ArgName("N")->UseRealTime()->Unit(benchmark::kMillisecond);
         const int fixed = dim == 2 ? c.iterations_1e6_2d : c.iterations_1e6_3d;
-        if (g_min_time_flag) continue;
+        if (g_min_time_flag)
+          continue;
         if (n == 1000000 && fixed > 0) {
           b->Iterations(fixed);
         } else {
@@ -654,18 +680,22 @@ int main(int argc, char** argv) {
     if (std::strncmp(argv[k], "--mps_threads=", 14) == 0) {
       g_threads = std::atoi(argv[k] + 14);
     } else {
-      if (std::strncmp(argv[k], "--benchmark_min_time", 20) == 0) g_min_time_flag = true;
+      if (std::strncmp(argv[k], "--benchmark_min_time", 20) == 0)
+        g_min_time_flag = true;
       args.push_back(argv[k]);
     }
   }
   int count = static_cast<int>(args.size());
   std::optional<tbb::global_control> limit;
-  if (g_threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(g_threads));
+  if (g_threads > 0)
+    limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(g_threads));
   register_all();
   benchmark::Initialize(&count, args.data());
-  if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 1;
-  benchmark::AddCustomContext("mps_threads", std::to_string(g_threads > 0 ? g_threads
-                                                                          : tbb::this_task_arena::max_concurrency()));
+  if (benchmark::ReportUnrecognizedArguments(count, args.data()))
+    return 1;
+  benchmark::AddCustomContext(
+      "mps_threads",
+      std::to_string(g_threads > 0 ? g_threads : tbb::this_task_arena::max_concurrency()));
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -37,8 +37,8 @@ struct Arguments {
   std::string which = "all";
   std::vector<int> threads{0};
   int repeat = 1;
-  double end_time = -1;         // < 0: the case's own
-  double output_interval = 0;   // 0: no output
+  double end_time = -1;        // < 0: the case's own
+  double output_interval = 0;  // 0: no output
   std::string output = "scene_bench_out";
   std::string csv;
 };
@@ -81,7 +81,8 @@ const char* usage() {
 double parse_number(const std::string& flag, const std::string& text) {
   char* end = nullptr;
   const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0') fail(flag + ": not a number: " + text);
+  if (text.empty() || *end != '\0')
+    fail(flag + ": not a number: " + text);
   return value;
 }
 
@@ -93,10 +94,12 @@ Arguments parse(int argc, char** argv) {
       std::cout << usage();
       std::exit(0);
     }
-    if (k + 1 >= argc) fail(flag + ": missing value");
+    if (k + 1 >= argc)
+      fail(flag + ": missing value");
     const std::string value = argv[++k];
     if (flag == "--case") {
-      if (value != "2d" && value != "3d" && value != "all") fail("--case: 2d, 3d or all");
+      if (value != "2d" && value != "3d" && value != "all")
+        fail("--case: 2d, 3d or all");
       args.which = value;
     } else if (flag == "--threads") {
       args.threads.clear();
@@ -104,20 +107,25 @@ Arguments parse(int argc, char** argv) {
       std::string item;
       while (std::getline(list, item, ',')) {
         const double t = parse_number(flag, item);
-        if (t < 0 || t != static_cast<int>(t)) fail("--threads: whole numbers >= 0");
+        if (t < 0 || t != static_cast<int>(t))
+          fail("--threads: whole numbers >= 0");
         args.threads.push_back(static_cast<int>(t));
       }
-      if (args.threads.empty()) fail("--threads: empty list");
+      if (args.threads.empty())
+        fail("--threads: empty list");
     } else if (flag == "--repeat") {
       const double r = parse_number(flag, value);
-      if (r < 1 || r != static_cast<int>(r)) fail("--repeat: a whole number >= 1");
+      if (r < 1 || r != static_cast<int>(r))
+        fail("--repeat: a whole number >= 1");
       args.repeat = static_cast<int>(r);
     } else if (flag == "--end-time") {
       args.end_time = parse_number(flag, value);
-      if (!(args.end_time > 0)) fail("--end-time: must be positive");
+      if (!(args.end_time > 0))
+        fail("--end-time: must be positive");
     } else if (flag == "--output-interval") {
       args.output_interval = parse_number(flag, value);
-      if (!(args.output_interval > 0)) fail("--output-interval: must be positive");
+      if (!(args.output_interval > 0))
+        fail("--output-interval: must be positive");
     } else if (flag == "--output") {
       args.output = value;
     } else if (flag == "--csv") {
@@ -163,7 +171,9 @@ mps::Scene<3> scene_3d() {
   return scene;
 }
 
-mps::Options options_3d() { return mps::Options{}; }
+mps::Options options_3d() {
+  return mps::Options{};
+}
 
 double cpu_seconds() {
   rusage usage{};
@@ -200,8 +210,9 @@ Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Argume
     result.output += std::chrono::duration<double>(Clock::now() - before).count();
   };
   if (args.output_interval > 0) {
-    vtk.emplace(std::filesystem::path(args.output) / (scene.name + "_t" + std::to_string(result.threads)),
-                "particles");
+    vtk.emplace(
+        std::filesystem::path(args.output) / (scene.name + "_t" + std::to_string(result.threads)),
+        "particles");
     write_frame(0.0);
     next_frame = args.output_interval;
   }
@@ -219,7 +230,8 @@ Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Argume
     result.stages.checks += s.checks;
     if (vtk && report.time >= next_frame - 1e-12) {
       write_frame(report.time);
-      while (next_frame <= report.time + 1e-12) next_frame += args.output_interval;
+      while (next_frame <= report.time + 1e-12)
+        next_frame += args.output_interval;
     }
   });
   result.wall = std::chrono::duration<double>(Clock::now() - start).count();
@@ -239,11 +251,12 @@ Result run_median(const mps::Scene<Dim>& scene, const mps::Options& options, con
   std::vector<Result> runs;
   for (int k = 0; k < args.repeat; ++k) {
     runs.push_back(run_once<Dim>(scene, options, args, threads));
-    std::cerr << "mps_scene_bench: " << scene.name << ", threads " << runs.back().threads << ", run "
-              << k + 1 << "/" << args.repeat << ": " << runs.back().wall << " s wall, "
+    std::cerr << "mps_scene_bench: " << scene.name << ", threads " << runs.back().threads
+              << ", run " << k + 1 << "/" << args.repeat << ": " << runs.back().wall << " s wall, "
               << runs.back().steps << " steps\n";
   }
-  std::sort(runs.begin(), runs.end(), [](const Result& a, const Result& b) { return a.wall < b.wall; });
+  std::sort(runs.begin(), runs.end(),
+            [](const Result& a, const Result& b) { return a.wall < b.wall; });
   Result median = runs[(runs.size() - 1) / 2];
   median.peak_mib = peak_mib();
   return median;
@@ -255,10 +268,10 @@ struct Column {
 };
 
 const Column columns[] = {
-    {"case", 4},     {"thr", 3},     {"fluid", 7},   {"wall", 6},     {"dummy", 7},   {"total", 7},
-    {"steps", 6},    {"sim_s", 6},   {"wall_s", 8},  {"cpu_s", 8},    {"pstep/s", 9}, {"wall/sim", 8},
-    {"cg_mean", 7},  {"cg_max", 6},  {"neigh%", 6},  {"expl%", 5},    {"coll%", 5},   {"ndens%", 6},
-    {"press%", 6},   {"corr%", 5},   {"check%", 6},  {"out%", 5},     {"other%", 6},  {"peak_MiB", 8},
+    {"case", 4},    {"thr", 3},    {"fluid", 7},  {"wall", 6},  {"dummy", 7},   {"total", 7},
+    {"steps", 6},   {"sim_s", 6},  {"wall_s", 8}, {"cpu_s", 8}, {"pstep/s", 9}, {"wall/sim", 8},
+    {"cg_mean", 7}, {"cg_max", 6}, {"neigh%", 6}, {"expl%", 5}, {"coll%", 5},   {"ndens%", 6},
+    {"press%", 6},  {"corr%", 5},  {"check%", 6}, {"out%", 5},  {"other%", 6},  {"peak_MiB", 8},
 };
 
 std::vector<std::string> cells_of(const Result& r) {
@@ -312,14 +325,17 @@ void print_row(const std::vector<std::string>& cells, std::ostream& out) {
 
 void print_table(const std::vector<Result>& results, std::ostream& out) {
   std::vector<std::string> headers;
-  for (const auto& c : columns) headers.emplace_back(c.header);
+  for (const auto& c : columns)
+    headers.emplace_back(c.header);
   print_row(headers, out);
-  for (const auto& r : results) print_row(cells_of(r), out);
+  for (const auto& r : results)
+    print_row(cells_of(r), out);
 }
 
 void write_csv(const std::vector<Result>& results, const std::string& file) {
   std::ofstream out(file);
-  if (!out) fail("--csv: cannot write " + file);
+  if (!out)
+    fail("--csv: cannot write " + file);
   out << "case,threads,fluid,wall,dummy,total,steps,simulated_s,wall_s,cpu_s,particle_steps_per_s,"
          "wall_s_per_simulated_s,cg_mean,cg_max,cg_unconverged_steps,neighbors_s,explicit_forces_s,"
          "collision_s,number_density_s,pressure_solve_s,correction_s,checks_s,output_s,other_s,"
@@ -329,8 +345,9 @@ void write_csv(const std::vector<Result>& results, const std::string& file) {
     const double other = r.wall - r.stages.total() - r.output;
     out << r.name << ',' << r.threads << ',' << r.counts.fluid << ',' << r.counts.wall << ','
         << r.counts.dummy << ',' << r.counts.total() << ',' << r.steps << ',' << r.simulated << ','
-        << r.wall << ',' << r.cpu << ',' << double(r.steps) * double(r.counts.total()) / std::max(r.wall, 1e-300)
-        << ',' << r.wall / std::max(r.simulated, 1e-300) << ',' << r.cg_mean << ',' << r.cg_max << ','
+        << r.wall << ',' << r.cpu << ','
+        << double(r.steps) * double(r.counts.total()) / std::max(r.wall, 1e-300) << ','
+        << r.wall / std::max(r.simulated, 1e-300) << ',' << r.cg_mean << ',' << r.cg_max << ','
         << r.unconverged << ',' << r.stages.neighbors << ',' << r.stages.explicit_forces << ','
         << r.stages.collision << ',' << r.stages.number_density << ',' << r.stages.pressure_solve
         << ',' << r.stages.correction << ',' << r.stages.checks << ',' << r.output << ',' << other
@@ -345,16 +362,19 @@ int main(int argc, char** argv) {
   std::vector<Result> results;
   try {
     if (args.which == "2d" || args.which == "all") {
-      for (int t : args.threads) results.push_back(run_median<2>(scene_2d(), options_2d(), args, t));
+      for (int t : args.threads)
+        results.push_back(run_median<2>(scene_2d(), options_2d(), args, t));
     }
     if (args.which == "3d" || args.which == "all") {
-      for (int t : args.threads) results.push_back(run_median<3>(scene_3d(), options_3d(), args, t));
+      for (int t : args.threads)
+        results.push_back(run_median<3>(scene_3d(), options_3d(), args, t));
     }
   } catch (const std::exception& error) {
     std::cerr << "mps_scene_bench: " << error.what() << "\n";
     return 1;
   }
   print_table(results, std::cout);
-  if (!args.csv.empty()) write_csv(results, args.csv);
+  if (!args.csv.empty())
+    write_csv(results, args.csv);
   return 0;
 }

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "mps/async_writer.hpp"
 #include "mps/error.hpp"
 #include "mps/vtk_writer.hpp"
 #include "storage/particle_store.hpp"
@@ -257,4 +258,40 @@ TEST_CASE("an unwritable output folder throws InputError", "[io]") {
     CHECK(error.field() == "output directory");
     CHECK(error.value().find("a_file") != std::string::npos);
   }
+}
+
+TEST_CASE("AsyncFrameWriter writes snapshots in order off the calling thread", "[io]") {
+  TempDir dir;
+  auto store = sample_particles<2>(300, 11);
+  std::vector<mps::ParticleStore<2>> expected;
+  {
+    mps::AsyncFrameWriter<2> writer(dir.path, "frames", 2);
+    for (int frame = 0; frame < 5; ++frame) {
+      writer.submit(0.1 * frame, store.view());
+      expected.push_back(store);
+      // The simulation moves on at once: the frame must hold the values at submit time.
+      for (std::size_t i = 0; i < store.size(); ++i)
+        store.pressure()[i] += 1.0;
+    }
+    writer.finish();
+    CHECK(writer.frames_written() == 5);
+  }
+  const std::string pvd = read_all(dir.path / "frames.pvd");
+  for (int frame = 0; frame < 5; ++frame) {
+    INFO("frame " << frame);
+    CHECK(pvd.find("file=\"frames_" + std::to_string(frame) + ".vtu\"") != std::string::npos);
+    check_vtu<2>(dir.path / ("frames_" + std::to_string(frame) + ".vtu"), expected[frame].view());
+  }
+}
+
+TEST_CASE("AsyncFrameWriter rethrows a failed background write", "[io]") {
+  TempDir dir;
+  const fs::path target = dir.path / "out";
+  auto store = sample_particles<2>(10, 3);
+  mps::AsyncFrameWriter<2> writer(target, "frames");
+  // Replace the folder by a regular file after the writer checked it: the write must fail.
+  fs::remove_all(target);
+  std::ofstream(target) << "not a folder";
+  writer.submit(0.0, store.view());
+  CHECK_THROWS_AS(writer.finish(), mps::InputError);
 }

@@ -1,6 +1,7 @@
 /// @brief Umbrella header: everything an application needs.
 #pragma once
 
+#include "mps/async_writer.hpp"
 #include "mps/error.hpp"
 #include "mps/field_probes.hpp"
 #include "mps/options.hpp"

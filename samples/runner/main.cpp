@@ -51,7 +51,7 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
   mps::Simulation<Dim> simulation(scene, options);
   const double end_time = run_options.end_time >= 0 ? run_options.end_time : scene.end_time;
 
-  mps::VtkSeriesWriter vtk(run_options.output, "particles");
+  mps::AsyncFrameWriter<Dim> vtk(run_options.output, "particles");
   const auto csv_path = std::filesystem::path(run_options.output) /
                         (scene_kind == SceneKind::dam_break ? "front.csv" : "probes.csv");
   std::ofstream csv(csv_path);
@@ -101,7 +101,7 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
   const bool interactive = !run_options.quiet && isatty(STDERR_FILENO);
   double next_frame = 0;
   if (run_options.output_interval > 0) {
-    vtk.write_frame(0.0, simulation.particles());
+    vtk.submit(0.0, simulation.particles());
     next_frame = run_options.output_interval;
   }
   record(nullptr);
@@ -116,7 +116,7 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
     unconverged += report.solver.converged ? 0 : 1;
     record(&report);
     if (run_options.output_interval > 0 && report.time >= next_frame - 1e-12) {
-      vtk.write_frame(report.time, simulation.particles());
+      vtk.submit(report.time, simulation.particles());
       while (next_frame <= report.time + 1e-12)
         next_frame += run_options.output_interval;
     }
@@ -136,6 +136,7 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
       std::cerr << line << '\n';
     }
   });
+  vtk.finish();  // frames were written on the writer node while the steps ran
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   if (interactive)
     std::cerr << '\n';
@@ -148,7 +149,7 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
             << "  particle-steps " << (steps * counts.total()) / std::max(wall, 1e-9) << " per s\n"
             << "  CG iterations  mean " << (steps ? double(iterations_total) / steps : 0.0)
             << ", max " << iterations_max << ", unconverged steps " << unconverged << "\n"
-            << "  output         " << vtk.frames() << " frames in "
+            << "  output         " << vtk.frames_written() << " frames in "
             << vtk.collection_path().string() << ", probes in " << csv_path.string() << "\n";
   return 0;
 }
