@@ -241,7 +241,10 @@ StepReport Simulation<Dim>::step() {
 template <int Dim>
 void Simulation<Dim>::advance_to(double end_time,
                                  const std::function<void(const StepReport&)>& on_step) {
-  while (impl_->time < end_time) {
+  // Stop within a billionth of dt_max of the end: accumulated rounding of time += dt must not
+  // cost an extra step.
+  const double tolerance = 1e-9 * impl_->options.time_step.dt_max;
+  while (impl_->time < end_time - tolerance) {
     const StepReport report = impl_->step();
     if (on_step)
       on_step(report);

@@ -13,19 +13,22 @@ namespace mps {
 ///  standard, eq. (7):             c = 2d / (lambda n0) w(r)
 ///  higher order (Khayyer & Gotoh 2010, 2012): c = (5 - d) re / (n0 r^3) for r < re
 struct LaplacianPairWeight {
-  LaplacianModel model = LaplacianModel::standard;
-  int dimension = 2;
-  Real re = 0;
-  Real lambda = 0;
-  Real n0 = 0;
+  LaplacianPairWeight(LaplacianModel model_in, int dimension, Real re_in, Real lambda, Real n0)
+      : model(model_in),
+        re(re_in),
+        // The constant factor of each model, computed once (no division per pair).
+        factor(model_in == LaplacianModel::standard ? Real(2 * dimension) / (lambda * n0)
+                                                    : Real(5 - dimension) * re_in / n0) {}
 
   Real operator()(Real r2) const {
-    if (model == LaplacianModel::standard) {
-      return Real(2 * dimension) / (lambda * n0) * kernel_weight_squared(r2, re);
-    }
+    if (model == LaplacianModel::standard) return factor * kernel_weight_squared(r2, re);
     const Real r = std::sqrt(r2);
-    return (r > 0 && r < re) ? Real(5 - dimension) * re / (n0 * r2 * r) : Real(0);
+    return (r > 0 && r < re) ? factor / (r2 * r) : Real(0);
   }
+
+  LaplacianModel model;
+  Real re;
+  Real factor;
 };
 
 }  // namespace mps
