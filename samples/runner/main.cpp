@@ -126,7 +126,8 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
     last_percent = percent;
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
     const double steps_per_second = report.step / std::max(wall, 1e-9);
-    const double eta = report.time > 0 ? wall * (end_time - report.time) / report.time : 0;
+    const double eta =
+        report.time > 0 ? std::max(0.0, wall * (end_time - report.time) / report.time) : 0.0;
     char line[200];
     std::snprintf(line, sizeof line, "t = %.4f s  %3d%%  %.1f steps/s  ETA %.0f s  CG %d",
                   report.time, percent, steps_per_second, eta, report.solver.iterations);
