@@ -208,9 +208,10 @@ struct Lattice {
       x[d] = builder_order_positions[d];
     return x;
   }
+  mps::StepWorkspace workspace;
   mps::StepContext<Dim> context() {
     return mps::StepContext<Dim>{store,         neighbors, options, scene.fluid,
-                                 scene.gravity, constants, spacing};
+                                 scene.gravity, constants, spacing, workspace};
   }
   Real re_laplacian() const { return options.re_laplacian * spacing; }
   /// The pair weight a w_ij of eq. (7) as the engine's solve_pressure uses it.

@@ -95,8 +95,8 @@ struct Simulation<Dim>::Impl {
   }
 
   StepContext<Dim> context() {
-    return StepContext<Dim>{particles,     neighbors, options, scene.fluid,
-                            scene.gravity, constants, scene.l0};
+    return StepContext<Dim>{particles,     neighbors, options,  scene.fluid,
+                            scene.gravity, constants, scene.l0, workspace};
   }
 
   /// Builds the cell list at the current positions, re-sorting storage into Morton order
@@ -213,6 +213,7 @@ struct Simulation<Dim>::Impl {
   CellGrid<Dim> grid;
   CellList<Dim> cells;
   NeighborList<Dim> neighbors;
+  StepWorkspace workspace;
   Real cell_size = 0;
   Real displacement_since_build = 0;
   std::size_t builds = 0;

@@ -219,7 +219,9 @@ TEST_CASE("collision step: approaching pairs keep momentum, rebound with e, coun
   cells.build(x, mps::CellGrid<2>::covering({-0.05, -0.05}, {0.25, 0.15}, 3.3 * l0));
   mps::NeighborList<2> neighbors;
   neighbors.build(cells, x, 3.3 * l0, [](std::size_t) { return true; });
-  const mps::StepContext<2> context{store, neighbors, options, water, gravity, constants, l0};
+  mps::StepWorkspace workspace;
+  const mps::StepContext<2> context{store,   neighbors, options, water,
+                                    gravity, constants, l0,      workspace};
   const mps::CollisionResult result = mps::collide(context, dt);
 
   const double e = options.restitution;
@@ -266,7 +268,9 @@ TEST_CASE("pressure correction eq. (12) stays finite with two coincident particl
   cells.build(x, mps::CellGrid<2>::covering({0.0, 0.0}, {0.08, 0.08}, 3.3 * l0));
   mps::NeighborList<2> neighbors;
   neighbors.build(cells, x, 3.3 * l0, [](std::size_t) { return true; });
-  const mps::StepContext<2> context{store, neighbors, options, water, gravity, constants, l0};
+  mps::StepWorkspace workspace;
+  const mps::StepContext<2> context{store,   neighbors, options, water,
+                                    gravity, constants, l0,      workspace};
   mps::correct_with_pressure_gradient(context, dt);
   std::size_t non_finite = 0;
   for (std::size_t i = 0; i < store.size(); ++i) {

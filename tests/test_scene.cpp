@@ -197,8 +197,9 @@ TEMPLATE_TEST_CASE_SIG("wall particles with full support have number density n0"
     cells.build(positions_of(store), mps::CellGrid<Dim>::covering(lo, hi, re));
     mps::NeighborList<Dim> neighbors;
     neighbors.build(cells, positions_of(store), re, [](std::size_t) { return true; });
+    mps::StepWorkspace workspace;
     const mps::StepContext<Dim> context{store,         neighbors, options, scene.fluid,
-                                        scene.gravity, constants, l0};
+                                        scene.gravity, constants, l0,      workspace};
     mps::compute_number_density(context);
 
     const auto x = positions_of(store);

@@ -124,7 +124,8 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
   if (!solver.cache_weights)
     choice = PreconditionerKind::jacobi;  // the others need assembled rows
   if (solver.cache_weights) {
-    const CachedPressureOperator<Dim> A(context.neighbors, x, is_unknown, diagonal, re, weight);
+    CachedPressureOperator<Dim> A(context.neighbors, x, is_unknown, diagonal, re, weight,
+                                  std::move(context.workspace.pressure_operator));
     switch (choice) {
       case PreconditionerKind::incomplete_cholesky:
       case PreconditionerKind::eigen_incomplete_cholesky: {
@@ -147,6 +148,7 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
         result.solver = conjugate_gradient(A, JacobiPreconditioner(diagonal), b, p, solver);
         break;
     }
+    context.workspace.pressure_operator = A.release_storage();
   } else {
     const JacobiPreconditioner M(diagonal);
     const PressureOperator<Dim, NeighborList<Dim>, LaplacianPairWeight> A(

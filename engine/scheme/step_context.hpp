@@ -7,9 +7,16 @@
 #include "mps/scene.hpp"
 #include "mps/simulation.hpp"
 #include "neighbors/neighbor_list.hpp"
+#include "solver/pressure_operator.hpp"
 #include "storage/particle_store.hpp"
 
 namespace mps {
+
+/// Memory a stage keeps from one step to the next (never state: contents are rebuilt each
+/// step, only the allocations are reused). Owned by the Simulation.
+struct StepWorkspace {
+  CachedOperatorStorage pressure_operator;
+};
 
 /// Passed into each stage (never fetched from a global): a stage is a function of its inputs.
 template <int Dim>
@@ -22,6 +29,7 @@ struct StepContext {
   const Vec<Dim>& gravity;
   const LatticeConstants& constants;
   Real l0;
+  StepWorkspace& workspace;
 
   PositionColumns<Dim> positions() const {
     PositionColumns<Dim> x;

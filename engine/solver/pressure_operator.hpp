@@ -84,6 +84,14 @@ class PressureOperator {
 /// once per solve into rows aligned with the neighbour list: each product is then a gather and
 /// a multiply-add per pair instead of a distance, a square root and a division. Positions do
 /// not move during a solve, so both operators give the same products (to rounding).
+/// The arrays of a CachedPressureOperator, kept between solves so that each step reuses the
+/// memory of the last (a fresh allocation is page-faulted in on every step otherwise).
+struct CachedOperatorStorage {
+  std::vector<std::size_t> offsets;
+  std::vector<std::uint32_t> columns;
+  std::vector<Real> weights;
+};
+
 template <int Dim>
 class CachedPressureOperator {
  public:
@@ -96,13 +104,18 @@ class CachedPressureOperator {
           return coefficient * kernel_weight_squared(r2, re);
         }) {}
 
-  /// Weights c(r_ij^2) of any symmetric pair weight (e.g. LaplacianPairWeight).
+  /// Weights c(r_ij^2) of any symmetric pair weight (e.g. LaplacianPairWeight); `storage`
+  /// lends the arrays of an earlier operator (take them back with release_storage()).
   template <class Neighbors, class PairWeight>
   requires std::is_invocable_r_v<Real, PairWeight, Real> CachedPressureOperator(
       const Neighbors& neighbors, const PositionColumns<Dim>& positions,
       std::span<const std::uint8_t> is_unknown, std::span<const Real> diagonal, Real re,
-      const PairWeight& weight)
-      : is_unknown_(is_unknown), diagonal_(diagonal) {
+      const PairWeight& weight, CachedOperatorStorage storage = {})
+      : is_unknown_(is_unknown),
+        diagonal_(diagonal),
+        offsets_(std::move(storage.offsets)),
+        columns_(std::move(storage.columns)),
+        weights_(std::move(storage.weights)) {
     const std::size_t n = is_unknown.size();
     offsets_.assign(n + 1, 0);
     parallel::for_each_index(n, [&](std::size_t i) {
@@ -135,6 +148,15 @@ class CachedPressureOperator {
   std::size_t size() const noexcept { return is_unknown_.size(); }
   std::span<const Real> diagonal() const noexcept { return diagonal_; }
   std::size_t pair_count() const noexcept { return columns_.size(); }
+  /// Bytes held by the cached rows.
+  std::size_t bytes() const noexcept {
+    return sizeof(std::size_t) * offsets_.capacity() + sizeof(std::uint32_t) * columns_.capacity() +
+           sizeof(Real) * weights_.capacity();
+  }
+  /// Hands the arrays back for the next operator; this one is empty afterwards.
+  CachedOperatorStorage release_storage() {
+    return CachedOperatorStorage{std::move(offsets_), std::move(columns_), std::move(weights_)};
+  }
   /// Row i of the off-diagonal part: A_ij = -weights[k] for j = columns[k] (unknown i only).
   std::span<const std::uint32_t> row_columns(std::size_t i) const {
     return {columns_.data() + offsets_[i], columns_.data() + offsets_[i + 1]};
