@@ -1,0 +1,1220 @@
+#!/usr/bin/python3
+"""Runs the validation campaign of mps through the runner and writes docs/validation.md.
+
+Every (resolution, scheme) combination below is one `mps_run` process with its own output
+folder under --work (default out/validation):
+
+  - dam break 2D (Martin & Moyce 1952, n^2 = 2) at L/l0 = 10, 20, 40, 80 for the default and the
+    seed scheme, single-change ablations from the seed at L/20 and L/40 and from the default at
+    L/40, each to t = 0.3 s with --output-interval 0;
+  - two snapshot runs (default and seed at L/40, frames every 0.1 s) for the particle pictures;
+  - the hydrostatic tank 2D at H/l0 = 20 and 40, 5 s, default and seed;
+  - the 3D dam break at L/l0 = 10, default scheme, to t = 0.3 s.
+
+Cheap runs go first, the L/80 runs last; at most --jobs runner processes run at once (default 2,
+each with --threads 1; with --jobs 1 the default is --threads 2). With --reuse a run whose folder
+holds a finished record (run.json: exit status 0 or stopped, same command) is not run again, so
+
+    /usr/bin/python3 scripts/validation_report.py --reuse
+
+regenerates the report and the plots in seconds (--no-run: report from whatever has finished,
+start nothing). A watchdog stops a run whose time step has collapsed (a particle blown up to more
+than --blowup-speed) and keeps what it wrote, marked "stopped" in the report. Output:
+docs/validation.md and PNG figures in docs/img/validation/. Needs numpy and matplotlib (Debian
+python3-numpy, python3-matplotlib). The full campaign takes about 25-35 minutes on the shared
+2-core machine; build the runner first:
+
+    cmake -S . -B build-val -DCMAKE_BUILD_TYPE=Release -DMPS_BUILD_BENCHMARKS=OFF -DMPS_BUILD_TESTS=OFF
+    cmake --build build-val -j2 --target mps_run
+"""
+
+import argparse
+import concurrent.futures
+import datetime
+import json
+import math
+import os
+import re
+import shlex
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import vtu  # noqa: E402
+
+G = 9.81
+L = 0.146  # column width of the dam break [m] (DamBreakParameters::column_width)
+RHO = 1000.0
+GATE_SHIFT = 0.175  # published gate-release shift in T (experiment at T vs simulation at T - 0.175)
+T_MAX = 3.0  # table points compared: T <= 3.0 (front), sqrt(2) tau <= 3.0 (height)
+TAU_MAX = T_MAX / math.sqrt(2.0)
+DAM_END = 0.3
+HYDRO_END = 5.0
+HYDRO_WINDOW = (1.0, 5.0)
+SNAPSHOT_TIMES = (0.1, 0.2, 0.3)
+BLOWUP_SPEED = 50.0  # m/s: 20x the fastest water of the dam break; dt below 0.2 l0 / this = blown up
+DPI = 90
+REFERENCE = ROOT / "tests" / "data" / "martin_moyce_1952_n2_2.csv"
+
+# Flag value -> short name for labels.
+SHORT = {
+    ("source", "mixed"): "+mixed",
+    ("source", "hs"): "+hs",
+    ("source", "nd"): "+nd",
+    ("laplacian", "hl"): "+hl",
+    ("laplacian", "std"): "+std lap",
+    ("gradient", "cmps"): "+cmps",
+    ("gradient-correction", "on"): "+gc",
+    ("gradient-correction", "off"): "-gc",
+    ("surface", "distribution"): "+dist",
+    ("dummy-pressure", "on"): "+dummyP",
+}
+
+
+# --------------------------------------------------------------------------------------------
+# Runs
+
+
+@dataclass
+class Run:
+    scene: str
+    resolution: int
+    base: str  # "default" or "seed"
+    changes: tuple = ()  # ((flag, value), ...) applied after --scheme base
+    end_time: float = DAM_END
+    output_interval: float = 0.0
+    role: str = "metric"  # "metric" or "snapshot"
+    result: dict = field(default_factory=dict)
+
+    @property
+    def key(self):
+        parts = [self.scene, f"r{self.resolution}", self.base]
+        parts += [f"{flag}_{value}" for flag, value in self.changes]
+        if self.role == "snapshot":
+            parts.append("snapshots")
+        return "-".join(parts)
+
+    @property
+    def label(self):
+        return self.base + "".join(f" {SHORT[c]}" for c in self.changes)
+
+    @property
+    def flags_text(self):
+        text = f"--scheme {self.base}"
+        return text + "".join(f" --{flag} {value}" for flag, value in self.changes)
+
+    def arguments(self, binary, work, threads):
+        args = [str(binary), "--scene", self.scene, "--resolution", str(self.resolution),
+                "--end-time", f"{self.end_time:g}", "--output-interval", f"{self.output_interval:g}",
+                "--threads", str(threads), "--quiet", "--output", str(work / self.key),
+                "--scheme", self.base]
+        for flag, value in self.changes:
+            args += [f"--{flag}", value]
+        return args
+
+    @property
+    def folder(self):
+        return Path(self.result["folder"])
+
+    @property
+    def ok(self):
+        """Finished, or stopped by the watchdog with a CSV to evaluate."""
+        return self.result.get("rc") == 0 or (self.result.get("rc") == "stopped" and bool(self.result.get("summary")))
+
+    @property
+    def stopped(self):
+        return self.result.get("rc") == "stopped"
+
+
+def campaign(max_resolution):
+    """All runs, cheapest first (the order in which the workers take them)."""
+    seed_ablations = [(("source", "mixed"),), (("source", "hs"),), (("laplacian", "hl"),),
+                      (("gradient", "cmps"),), (("gradient-correction", "on"),),
+                      (("surface", "distribution"),), (("dummy-pressure", "on"),)]
+    default_ablations = [(("source", "nd"),), (("gradient-correction", "off"),),
+                         (("laplacian", "std"),)]
+    runs = []
+    dam = "dam_break_2d"
+    for r in (10, 20):
+        runs += [Run(dam, r, "default"), Run(dam, r, "seed")]
+    runs += [Run(dam, 20, "seed", c) for c in seed_ablations]
+    runs += [Run("hydrostatic_2d", 20, s, end_time=HYDRO_END) for s in ("default", "seed")]
+    runs += [Run("dam_break_3d", 10, "default")]
+    runs += [Run(dam, 40, "default"), Run(dam, 40, "seed")]
+    runs += [Run(dam, 40, "seed", c) for c in seed_ablations]
+    runs += [Run(dam, 40, "default", c) for c in default_ablations]
+    runs += [Run(dam, 40, s, output_interval=0.1, role="snapshot") for s in ("default", "seed")]
+    runs += [Run("hydrostatic_2d", 40, s, end_time=HYDRO_END) for s in ("default", "seed")]
+    runs += [Run(dam, 80, "default"), Run(dam, 80, "seed")]
+    return [r for r in runs if r.resolution <= max_resolution]
+
+
+SUMMARY_PATTERNS = {
+    "particles": (r"particles\s+(\d+) fluid, (\d+) wall, (\d+) dummy \((\d+)\)", (int, int, int, int)),
+    "steps": (r"steps\s+(\d+) to t = ([0-9.eE+-]+) s", (int, float)),
+    "wall": (r"wall time\s+([0-9.eE+-]+) s", (float,)),
+    "cg": (r"CG iterations\s+mean ([0-9.eE+-]+), max (\d+), unconverged steps (\d+)", (float, int, int)),
+}
+
+
+def parse_summary(text):
+    out = {}
+    for name, (pattern, types) in SUMMARY_PATTERNS.items():
+        match = re.search(pattern, text)
+        if match:
+            out[name] = [t(v) for t, v in zip(types, match.groups())]
+    if len(out) != len(SUMMARY_PATTERNS):
+        return None
+    return {
+        "fluid": out["particles"][0], "wall_particles": out["particles"][1],
+        "dummy": out["particles"][2], "total": out["particles"][3],
+        "steps": out["steps"][0], "sim_time": out["steps"][1], "wall_s": out["wall"][0],
+        "cg_mean": out["cg"][0], "cg_max": out["cg"][1], "unconverged": out["cg"][2],
+    }
+
+
+def last_csv_row(path):
+    """(t, dt) of the last complete row of a runner CSV that is being written, or None."""
+    try:
+        with open(path, "rb") as handle:
+            handle.seek(0, os.SEEK_END)
+            size = handle.tell()
+            handle.seek(max(0, size - 4096))
+            lines = handle.read().decode(errors="replace").splitlines()
+    except OSError:
+        return None
+    for line in reversed(lines[:-1]):  # the last line may be incomplete
+        parts = line.split(",")
+        try:
+            return float(parts[0]), float(parts[1])
+        except (ValueError, IndexError):
+            continue
+    return None
+
+
+def csv_summary(run, folder, seconds):
+    """The summary's numbers from the CSV and the first stderr line, for a run stopped early."""
+    data = read_csv(folder / ("probes.csv" if run.scene.startswith("hydro") else "front.csv"))
+    stderr = (folder / "stderr.txt").read_text()
+    match = re.search(r"(\d+) fluid \+ (\d+) wall \+ (\d+) dummy particles", stderr)
+    fluid, wall, dummy = (int(x) for x in match.groups()) if match else (0, 0, 0)
+    steps = data[1:]
+    return {"fluid": fluid, "wall_particles": wall, "dummy": dummy, "total": fluid + wall + dummy,
+            "steps": len(steps), "sim_time": float(steps["t"][-1]), "wall_s": seconds,
+            "cg_mean": float(np.mean(steps["cg_iterations"])), "cg_max": int(np.max(steps["cg_iterations"])),
+            "unconverged": int(np.sum(steps["cg_converged"] == 0)), "from_csv": True}
+
+
+def execute(run, args, context):
+    """Runs one runner process (or reuses its record); fills run.result.
+
+    A watchdog stops the process when its time step stays below the CFL step of a particle moving
+    at --blowup-speed (a blown-up particle: the run would take hours) for --stall-seconds of wall
+    time, or when it runs past --timeout; such a run is kept as "stopped" with the CSV it wrote.
+    """
+    folder = context["work"] / run.key
+    record_path = folder / "run.json"
+    command = shlex.join(args)
+    if context["reuse"] and record_path.exists():
+        record = json.loads(record_path.read_text())
+        if record.get("rc") in (0, "stopped") and record.get("command") == command:
+            record["reused"] = True
+            run.result = record
+            return run, "reused"
+    if context["no_run"]:
+        run.result = {"rc": "not run", "folder": str(folder)}
+        return run, "skip"
+    folder.mkdir(parents=True, exist_ok=True)
+    for stale in list(folder.glob("*.vtu")) + list(folder.glob("*.csv")) + list(folder.glob("*.pvd")):
+        stale.unlink()
+    if record_path.exists():
+        record_path.unlink()
+    reference_length = L if run.scene.startswith("dam") else 0.5
+    dt_floor = 0.2 * (reference_length / run.resolution) / context["blowup_speed"]
+    csv_path = folder / ("probes.csv" if run.scene.startswith("hydro") else "front.csv")
+    started = time.time()
+    stopped = None
+    below_since = None
+    with open(folder / "stdout.txt", "w") as out, open(folder / "stderr.txt", "w") as err:
+        process = subprocess.Popen(args, stdout=out, stderr=err)
+        while process.poll() is None:
+            time.sleep(2.0)
+            now = time.time()
+            row = last_csv_row(csv_path)
+            if row is not None and 0 < row[1] < dt_floor:
+                below_since = below_since or now
+                if now - below_since > context["stall_seconds"]:
+                    stopped = (f"time step {row[1]:.3g} s at t = {row[0]:.4f} s, below the CFL step of a "
+                               f"particle at {context['blowup_speed']:g} m/s for {context['stall_seconds']:g} s")
+            else:
+                below_since = None
+            if now - started > context["timeout"]:
+                stopped = f"over the {context['timeout']:g} s timeout at t = {row[0] if row else 0:.4f} s"
+            if stopped:
+                process.terminate()
+                try:
+                    process.wait(timeout=10)
+                except subprocess.TimeoutExpired:
+                    process.kill()
+                    process.wait()
+                break
+    seconds = time.time() - started
+    stdout = (folder / "stdout.txt").read_text()
+    stderr = (folder / "stderr.txt").read_text()
+    rc = "stopped" if stopped else process.returncode
+    summary = parse_summary(stdout)
+    if summary is None and stopped and csv_path.exists():
+        summary = csv_summary(run, folder, seconds)
+    record = {
+        "command": command, "rc": rc, "stopped": stopped, "process_seconds": seconds,
+        "folder": str(folder), "summary": summary, "stderr_tail": stderr[-2000:],
+        "threads": context["threads"], "jobs": context["jobs"], "made_by": context["invocation"],
+        "date": datetime.datetime.now().isoformat(timespec="seconds"), "load_after": context["load"](),
+    }
+    record_path.write_text(json.dumps(record, indent=1))
+    run.result = record
+    return run, "ran"
+
+
+def guarded_execute(run, args, context):
+    """execute(), with any error of this script recorded as the run's result instead of raised."""
+    try:
+        return execute(run, args, context)
+    except Exception as error:  # noqa: BLE001 - one broken run must not stop the campaign
+        run.result = {"rc": "error", "folder": str(context["work"] / run.key),
+                      "stderr_tail": f"validation_report.py: {type(error).__name__}: {error}"}
+        return run, "error"
+
+
+def run_all(runs, context):
+    log = context["log"]
+    total = len(runs)
+    with concurrent.futures.ThreadPoolExecutor(max_workers=context["jobs"]) as pool:
+        futures = []
+        for run in runs:
+            args = run.arguments(context["binary"], context["work"], context["threads"])
+            futures.append(pool.submit(guarded_execute, run, args, context))
+        for done, future in enumerate(concurrent.futures.as_completed(futures), 1):
+            run, how = future.result()
+            summary = run.result.get("summary") or {}
+            log(f"[{done:2d}/{total}] {how:6s} {run.key}: rc {run.result.get('rc')}, "
+                f"wall {summary.get('wall_s', float('nan')):.1f} s, "
+                f"CG mean {summary.get('cg_mean', float('nan')):.1f}")
+
+
+# --------------------------------------------------------------------------------------------
+# Data
+
+
+def read_reference():
+    front, height = [], []
+    for line in REFERENCE.read_text().splitlines():
+        if not line or line.startswith("#") or line.startswith("kind"):
+            continue
+        kind, x, y = line.split(",")
+        (front if kind == "front" else height).append((float(x), float(y)))
+    return np.array(front), np.array(height)
+
+
+def read_csv(path):
+    """A runner CSV; a run stopped by the watchdog may end in a half-written line (dropped)."""
+    lines = Path(path).read_text().splitlines(keepends=True)
+    if lines and not lines[-1].endswith("\n"):
+        lines = lines[:-1]
+    return np.genfromtxt(lines, delimiter=",", names=True)
+
+
+def error_stats(simulated, measured):
+    error = simulated - measured
+    if not np.all(np.isfinite(error)):
+        return {"rms": float("nan"), "max": float("nan"), "bias": float("nan")}
+    return {"rms": float(np.sqrt(np.mean(error**2))), "max": float(np.max(np.abs(error))),
+            "bias": float(np.mean(error))}
+
+
+def interp_or_nan(x, xs, ys):
+    values = np.interp(x, xs, ys)
+    return np.where((x >= xs[0]) & (x <= xs[-1]), values, np.nan)
+
+
+def dam_metrics(run, reference):
+    data = read_csv(run.folder / "front.csv")
+    front_ref, height_ref = reference
+    fr = front_ref[front_ref[:, 0] <= T_MAX + 1e-9]
+    hr = height_ref[height_ref[:, 0] <= TAU_MAX + 1e-9]
+    T, Z, tau, H = data["T"], data["Z"], data["tau"], data["H"]
+    m = {
+        "front_raw": error_stats(interp_or_nan(fr[:, 0], T, Z), fr[:, 1]),
+        "front_shift": error_stats(interp_or_nan(fr[:, 0] - GATE_SHIFT, T, Z), fr[:, 1]),
+        "height_raw": error_stats(interp_or_nan(hr[:, 0], tau, H), hr[:, 1]),
+        "height_shift": error_stats(interp_or_nan(hr[:, 0] - GATE_SHIFT / math.sqrt(2), tau, H), hr[:, 1]),
+        "front_points": len(fr), "height_points": len(hr),
+    }
+    steps = data[1:]
+    m["dt_min"] = float(np.min(steps["dt"]))
+    m["dt_median"] = float(np.median(steps["dt"]))
+    m["cg_unconverged_csv"] = int(np.sum(steps["cg_converged"] == 0))
+    m["cg_residual_max"] = float(np.max(steps["cg_residual"]))
+    energy = data["kinetic"] + data["potential"]
+    m["energy_gain"] = float((np.max(energy) - energy[0]) / energy[0])
+    m["energy_end"] = float((energy[-1] - energy[0]) / energy[0])
+    m["kinetic_max"] = float(np.max(data["kinetic"]))
+    m["volume_drift_max"] = float(np.max(np.abs(steps["volume_drift"])))
+    m["volume_drift_end"] = float(steps["volume_drift"][-1])
+    floor = 0.2 * (L / run.resolution) / BLOWUP_SPEED
+    collapsed = np.nonzero(steps["dt"] < floor)[0]
+    m["blowup_onset"] = float(steps["t"][collapsed[0]]) if len(collapsed) else None
+    wall_hit = np.nonzero(Z >= 3.95)[0]
+    m["T_wall_hit"] = float(T[wall_hit[0]]) if len(wall_hit) else None
+    m["Z_at_T"] = {f"{t:g}": float(np.interp(t, T, Z)) for t in (1.0, 2.0, 2.5, 3.0)}
+    return m
+
+
+def hydro_metrics(run):
+    data = read_csv(run.folder / "probes.csv")
+    steps = data[1:]
+    window = (steps["t"] >= HYDRO_WINDOW[0]) & (steps["t"] <= HYDRO_WINDOW[1])
+    p = steps["p_bottom_over_rho_g_H"][window]
+    return {
+        "p_mean": float(np.mean(p)), "p_noise": float(np.std(p) / np.mean(p)),
+        "p_min": float(np.min(p)), "p_max": float(np.max(p)),
+        "kinetic_max": float(np.max(data["kinetic"])),
+        "kinetic_max_window": float(np.max(steps["kinetic"][window])),
+        "unconverged": int(np.sum(steps["cg_converged"] == 0)),
+        "dt_min": float(np.min(steps["dt"])),
+        "dt_median": float(np.median(steps["dt"])),
+        "cg_residual_max": float(np.max(steps["cg_residual"])),
+        "energy_gain": float((np.max(data["kinetic"] + data["potential"]) - data["potential"][0])
+                             / data["potential"][0]),
+        "volume_drift_end": float(steps["volume_drift"][-1]),
+        "volume_drift_max": float(np.max(np.abs(steps["volume_drift"]))),
+    }
+
+
+def snapshot_frames(run):
+    """[(time, arrays)] of the frames closest to SNAPSHOT_TIMES."""
+    frames = vtu.read_pvd(run.folder / "particles.pvd")
+    chosen = []
+    for target in SNAPSHOT_TIMES:
+        t, name = min(frames, key=lambda frame: abs(frame[0] - target))
+        chosen.append((t, vtu.read_vtu(run.folder / name)))
+    return chosen
+
+
+def escaped_particles(arrays, resolution):
+    """Fluid particles outside the tank's walls or below its floor (the top is open)."""
+    l0 = L / resolution
+    fluid = arrays["kind"] == 0
+    x, y = arrays["points"][fluid, 0], arrays["points"][fluid, 1]
+    return int(np.sum((x < -0.5 * l0) | (x > 4 * L + 0.5 * l0) | (y < -0.5 * l0)))
+
+
+# --------------------------------------------------------------------------------------------
+# Figures
+
+RES_COLOURS = {10: "tab:orange", 20: "tab:green", 40: "tab:blue", 80: "tab:purple"}
+SCHEME_COLOURS = {}
+
+
+def scheme_colour(label):
+    palette = plt.get_cmap("tab20").colors
+    if label not in SCHEME_COLOURS:
+        SCHEME_COLOURS[label] = palette[len(SCHEME_COLOURS) % len(palette)]
+    return SCHEME_COLOURS[label]
+
+
+def save(fig, path, dpi=DPI):
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
+
+
+def plot_front_height(runs2d, run3d, reference, kind, path):
+    """kind 'front': Z(T); kind 'height': H(tau). Rows: default, seed; columns: raw, shifted."""
+    ref = reference[0] if kind == "front" else reference[1]
+    xcol, ycol = ("T", "Z") if kind == "front" else ("tau", "H")
+    shift = GATE_SHIFT if kind == "front" else GATE_SHIFT / math.sqrt(2)
+    xmax = 3.4 if kind == "front" else 2.6
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7.2), sharex=True, sharey=True)
+    for row, scheme in enumerate(("default", "seed")):
+        for col, shifted in enumerate((False, True)):
+            ax = axes[row, col]
+            ax.plot(ref[:, 0], ref[:, 1], "ko", ms=5, label="Martin & Moyce (1952)")
+            limit = T_MAX if kind == "front" else TAU_MAX
+            ax.axvline(limit, color="0.7", lw=0.8, ls=":")
+            for run in runs2d:
+                if run.base != scheme or not run.ok:
+                    continue
+                data = read_csv(run.folder / "front.csv")
+                x = data[xcol] + (shift if shifted else 0.0)
+                ax.plot(x, data[ycol], color=RES_COLOURS[run.resolution], lw=1.3,
+                        label=f"2D L/{run.resolution}")
+            if scheme == "default" and run3d is not None and run3d.ok:
+                data = read_csv(run3d.folder / "front.csv")
+                x = data[xcol] + (shift if shifted else 0.0)
+                ax.plot(x, data[ycol], color="0.3", lw=1.3, ls="--", label="3D L/10")
+            title = f"{scheme} scheme, " + (f"simulation shifted by +{shift:.3f}" if shifted else "raw")
+            ax.set_title(title, fontsize=10)
+            ax.set_xlim(0, xmax)
+            ax.grid(alpha=0.3)
+            if row == 1:
+                ax.set_xlabel("T = t sqrt(2g/L)" if kind == "front" else "tau = t sqrt(g/L)")
+            if col == 0:
+                ax.set_ylabel("Z = front / L" if kind == "front" else "H = height / 2L")
+            ax.legend(fontsize=7, loc="upper left" if kind == "front" else "lower left")
+    if kind == "height":
+        axes[0, 0].set_ylim(0.3, 1.05)
+    else:
+        axes[0, 0].set_ylim(0.9, 4.2)
+    fig.suptitle("Dam break: " + ("surge front Z(T)" if kind == "front" else "residual column height H(tau)"))
+    fig.tight_layout()
+    return save(fig, path)
+
+
+def plot_hydrostatic(hydro_runs, path):
+    """Top row: the full range (the seed's pressure spikes); bottom row: +-10 % around rho g H."""
+    resolutions = sorted({r.resolution for r in hydro_runs})
+    fig, axes = plt.subplots(2, len(resolutions), figsize=(5.5 * len(resolutions), 6.4), sharex=True,
+                             squeeze=False)
+    for col, resolution in enumerate(resolutions):
+        for row in range(2):
+            ax = axes[row, col]
+            for run in sorted(hydro_runs, key=lambda r: r.base == "default"):  # default drawn on top
+                if run.resolution != resolution or not run.ok:
+                    continue
+                data = read_csv(run.folder / "probes.csv")
+                colour = "tab:blue" if run.base == "default" else "tab:red"
+                ax.plot(data["t"][1:], data["p_bottom_over_rho_g_H"][1:], color=colour,
+                        lw=0.5 if run.base == "seed" else 0.8, alpha=0.6 if run.base == "seed" else 1.0,
+                        label=run.base)
+            ax.axhline(1.0, color="k", lw=0.8)
+            for bound in (0.98, 1.02):
+                ax.axhline(bound, color="k", lw=0.6, ls=":")
+            ax.axvspan(*HYDRO_WINDOW, color="0.92", zorder=0)
+            ax.grid(alpha=0.3)
+            if row == 0:
+                ax.set_title(f"hydrostatic tank 2D, H/l0 = {resolution}: full range", fontsize=10)
+                ax.legend(fontsize=8, loc="upper right")
+            else:
+                ax.set_title(f"H/l0 = {resolution}: zoom to +-10 %", fontsize=10)
+                ax.set_ylim(0.9, 1.1)
+                ax.set_xlabel("t [s]")
+            if col == 0:
+                ax.set_ylabel("bottom pressure / (rho g H)")
+    fig.tight_layout()
+    return save(fig, path)
+
+
+def log_axis(ax):
+    """Log x axis padded around the points, plain decimal tick labels."""
+    xs = [offsets[0] for collection in ax.collections for offsets in collection.get_offsets()]
+    ax.set_xscale("log")
+    if xs:
+        ax.set_xlim(min(xs) / 1.6, max(xs) * 1.6)
+    label = matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}")
+    ax.xaxis.set_major_formatter(label)
+    if xs and max(xs) / min(xs) < 20:  # less than about a decade shown: label the minor ticks too
+        ax.xaxis.set_minor_formatter(label)
+        ax.tick_params(axis="x", which="minor", labelsize=7)
+    else:
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+
+
+def plot_speed_accuracy(runs2d, run3d, hydro_runs, path):
+    fig, axes = plt.subplots(1, 3, figsize=(16, 6))
+    markers = {10: "v", 20: "s", 40: "o", 80: "D"}
+    panels = [("front_shift", "surge front RMS error in Z (shifted by +0.175 in T)"),
+              ("height_raw", "residual height RMS error in H")]
+    for ax, (metric, title) in zip(axes[:2], panels):
+        for run in runs2d + ([run3d] if run3d is not None else []):
+            if not run.ok:
+                continue
+            x = run.result["summary"]["wall_s"] / run.result["summary"]["sim_time"]
+            y = run.metrics[metric]["rms"]
+            is3d = run.scene == "dam_break_3d"
+            ax.scatter(x, y, marker="*" if is3d else markers[run.resolution], s=60 if is3d else 30,
+                       color="0.2" if is3d else scheme_colour(run.label), edgecolor="k", lw=0.4, zorder=3)
+            text = ("3D " if is3d else "") + f"L/{run.resolution} {run.label}" + (" (stopped)" if run.stopped else "")
+            ax.annotate(text, (x, y), fontsize=5.5, xytext=(3, 2 if len(ax.texts) % 2 == 0 else -6),
+                        textcoords="offset points")
+        log_axis(ax)
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel("wall seconds per simulated second")
+        ax.set_ylabel("RMS error")
+        ax.grid(alpha=0.3, which="both")
+    ax = axes[2]
+    for run in hydro_runs:
+        if not run.ok:
+            continue
+        x = run.result["summary"]["wall_s"] / run.result["summary"]["sim_time"]
+        y = run.metrics["p_noise"]
+        ax.scatter(x, y, marker=markers[run.resolution], s=30, color=scheme_colour(run.label),
+                   edgecolor="k", lw=0.4, zorder=3)
+        ax.annotate(f"H/{run.resolution} {run.label}", (x, y), fontsize=7, xytext=(3, 2),
+                    textcoords="offset points")
+    ax.axhline(0.05, color="k", lw=0.6, ls=":")
+    log_axis(ax)
+    ax.set_yscale("log")
+    ax.set_title("hydrostatic bottom-pressure noise (std / mean, t in [1, 5] s)", fontsize=10)
+    ax.set_xlabel("wall seconds per simulated second")
+    ax.set_ylabel("noise")
+    ax.grid(alpha=0.3, which="both")
+    fig.tight_layout()
+    return save(fig, path)
+
+
+def plot_snapshots(snapshot_runs, path):
+    rows = [r for r in snapshot_runs if r.ok]
+    fig, axes = plt.subplots(len(rows), 3, figsize=(13, 2.25 * len(rows) + 0.5), squeeze=False)
+    frames = {run.base: snapshot_frames(run) for run in rows}
+    vmax = RHO * G * 2 * L  # hydrostatic pressure at the foot of the initial column; spikes clip
+    image = None
+    for row, run in enumerate(rows):
+        for col, (t, arrays) in enumerate(frames[run.base]):
+            ax = axes[row, col]
+            points, kind = arrays["points"], arrays["kind"]
+            size = (1.4 * 270 * (L / run.resolution) / 0.65) ** 2  # markers overlap a little, in pt^2
+            solid = kind != 0
+            ax.scatter(points[solid, 0], points[solid, 1], s=0.5 * size, color="0.65", lw=0)
+            fluid = kind == 0
+            image = ax.scatter(points[fluid, 0], points[fluid, 1], s=size, c=arrays["pressure"][fluid],
+                               cmap="viridis", vmin=0, vmax=vmax, lw=0)
+            ax.set_aspect("equal")
+            ax.set_xlim(-0.012, 4 * L + 0.012)
+            ax.set_ylim(-0.012, 2.05 * L)
+            ax.set_title(f"{run.base}, L/{run.resolution}, t = {t:.3f} s", fontsize=9)
+            ax.tick_params(labelsize=7)
+            if row == len(rows) - 1:
+                ax.set_xlabel("x [m]", fontsize=8)
+            if col == 0:
+                ax.set_ylabel("y [m]", fontsize=8)
+    fig.tight_layout(rect=(0, 0, 0.93, 1))
+    bar = fig.add_axes((0.94, 0.12, 0.012, 0.76))
+    fig.colorbar(image, cax=bar, extend="max").set_label("pressure [Pa] (top: rho g 2L)", fontsize=8)
+    return save(fig, path, dpi=90)
+
+
+# --------------------------------------------------------------------------------------------
+# Report
+
+
+def fmt(value, digits=3):
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "n/a"
+    return f"{value:.{digits}f}"
+
+
+def machine():
+    model = "unknown"
+    try:
+        for line in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines():
+            if line.startswith("Model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    nproc = subprocess.run(["nproc"], capture_output=True, text=True).stdout.strip() or str(os.cpu_count())
+    return nproc, model
+
+
+def git_state():
+    head = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
+                          capture_output=True, text=True).stdout.strip()
+    dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "engine", "include", "samples"],
+                           capture_output=True, text=True).stdout.strip()
+    return head, bool(dirty)
+
+
+def caption(runs, context, what):
+    done = [r for r in runs if r is not None and r.ok]
+    threads = sorted({r.result.get("threads") for r in done})
+    jobs = sorted({r.result.get("jobs") for r in done})
+    made_by = sorted({r.result.get("made_by") for r in done})
+    dates = sorted(r.result.get("date", "") for r in done)
+    text = (f"*{what} Machine: {context['nproc']} CPUs ({context['model']}), shared with other jobs, so "
+            f"timings are noisy. Runner `--threads {', '.join(map(str, threads))}`, "
+            f"{', '.join(map(str, jobs))} runner process(es) at a time. Runs made "
+            f"{dates[0][:10] if dates else '?'} by `{'`, `'.join(made_by)}`")
+    if context["invocation"] not in made_by:
+        text += f"; figure drawn by `{context['invocation']}` (runs reused)"
+    return text + ".*"
+
+
+def run_name(run):
+    scene = {"dam_break_2d": "2D", "dam_break_3d": "3D", "hydrostatic_2d": "tank 2D"}.get(run.scene, run.scene)
+    prefix = "H" if run.scene.startswith("hydro") else "L"
+    return (f"{scene} {prefix}/{run.resolution} {run.label}"
+            + (" (snapshot run)" if run.role == "snapshot" else ""))
+
+
+def percent(x):
+    return f"{100 * x:+.1e} %" if abs(x) > 10 else f"{100 * x:+.2f} %"
+
+
+def status_text(run):
+    rc = run.result.get("rc")
+    return "not run" if rc == "not run" else f"**failed** (rc {rc})"
+
+
+def table_row(cells):
+    return "| " + " | ".join(str(c) for c in cells) + " |"
+
+
+def dam_table(runs):
+    lines = [table_row(["L/l0", "scheme", "particles (fluid/total)", "front RMS raw", "front max raw",
+                        "front RMS shifted", "front max shifted", "height RMS", "height max",
+                        "height RMS shifted", "wall s / sim s", "CG mean", "CG max"]),
+             table_row(["---"] * 13)]
+    for run in runs:
+        if not run.ok:
+            lines.append(table_row([run.resolution, run.label, status_text(run)] + [""] * 10))
+            continue
+        s, m = run.result["summary"], run.metrics
+        lines.append(table_row([
+            run.resolution, run.label + (f" (stopped at t = {s['sim_time']:.3f} s)" if run.stopped else ""),
+            f"{s['fluid']} / {s['total']}",
+            fmt(m["front_raw"]["rms"]), fmt(m["front_raw"]["max"]),
+            fmt(m["front_shift"]["rms"]), fmt(m["front_shift"]["max"]),
+            fmt(m["height_raw"]["rms"]), fmt(m["height_raw"]["max"]), fmt(m["height_shift"]["rms"]),
+            fmt(s["wall_s"] / s["sim_time"], 1), fmt(s["cg_mean"], 1), s["cg_max"]]))
+    return "\n".join(lines)
+
+
+def health_table(runs):
+    lines = [table_row(["run", "steps", "dt min / median [ms]", "unconverged steps", "max CG residual",
+                        "energy gain (max E - E0) / E0", "E(end) / E0 - 1", "max abs volume drift",
+                        "T at Z >= 3.95"]),
+             table_row(["---"] * 9)]
+    for run in runs:
+        if not run.ok:
+            tail = (run.result.get("stderr_tail") or "").strip().splitlines()
+            lines.append(table_row([run_name(run), status_text(run), tail[-1] if tail else ""] + [""] * 6))
+            continue
+        s, m = run.result["summary"], run.metrics
+        lines.append(table_row([
+            run_name(run) + (" (stopped)" if run.stopped else ""), s["steps"],
+            f"{1e3 * m['dt_min']:.3g} / {1e3 * m['dt_median']:.3g}", s["unconverged"],
+            f"{m['cg_residual_max']:.1e}", percent(m["energy_gain"]),
+            percent(m["energy_end"]), f"{100 * m['volume_drift_max']:.2f} %",
+            fmt(m["T_wall_hit"], 2) if m["T_wall_hit"] is not None else "-"]))
+    return "\n".join(lines)
+
+
+def hydro_table(runs):
+    lines = [table_row(["H/l0", "scheme", "particles (fluid/total)", "mean p_bottom / (rho g H)",
+                        "noise std / mean", "min / max", "max kinetic energy [J/m]",
+                        "max kinetic t in [1, 5] s [J/m]", "unconverged steps", "wall s / sim s",
+                        "CG mean", "CG max"]),
+             table_row(["---"] * 12)]
+    for run in runs:
+        if not run.ok:
+            lines.append(table_row([run.resolution, run.label, status_text(run)] + [""] * 9))
+            continue
+        s, m = run.result["summary"], run.metrics
+        lines.append(table_row([
+            run.resolution, run.label, f"{s['fluid']} / {s['total']}", fmt(m["p_mean"], 4),
+            f"{100 * m['p_noise']:.2f} %", f"{m['p_min']:.3f} / {m['p_max']:.3f}",
+            fmt(m["kinetic_max"], 3), fmt(m["kinetic_max_window"], 3),
+            f"{m['unconverged']}" + (" (none)" if m["unconverged"] == 0 else ""),
+            fmt(s["wall_s"] / s["sim_time"], 1), fmt(s["cg_mean"], 1), s["cg_max"]]))
+    return "\n".join(lines)
+
+
+def find(runs, scene, resolution, base, changes=(), role="metric"):
+    for run in runs:
+        if (run.scene, run.resolution, run.base, tuple(run.changes), run.role) == (
+                scene, resolution, base, tuple(changes), role) and run.ok:
+            return run
+    return None
+
+
+def targets(runs):
+    """[(target, default value text, seed value text, PASS/MISS)] at L/40 (H/40)."""
+    out = []
+    d = find(runs, "hydrostatic_2d", 40, "default")
+    s = find(runs, "hydrostatic_2d", 40, "seed")
+
+    def verdict(ok):
+        return "n/a" if ok is None else ("PASS" if ok else "MISS")
+
+    def hv(run, key):
+        return run.metrics[key] if run else None
+
+    pm_d, pm_s = hv(d, "p_mean"), hv(s, "p_mean")
+    out.append(("hydrostatic H/40: mean bottom pressure within 2 % of rho g H",
+                f"{pm_d:.4f} ({100 * (pm_d - 1):+.2f} %)" if d else "n/a",
+                f"{pm_s:.4f} ({100 * (pm_s - 1):+.2f} %)" if s else "n/a",
+                verdict(abs(pm_d - 1) <= 0.02 if d else None)))
+    out.append(("hydrostatic H/40: noise (std / mean, t in [1, 5] s) at most 5 %",
+                f"{100 * hv(d, 'p_noise'):.2f} %" if d else "n/a",
+                f"{100 * hv(s, 'p_noise'):.2f} %" if s else "n/a",
+                verdict(hv(d, "p_noise") <= 0.05 if d else None)))
+    d = find(runs, "dam_break_2d", 40, "default")
+    s = find(runs, "dam_break_2d", 40, "seed")
+    for key, sub, bound, text in (("front_raw", "rms", 0.25, "dam break L/40: surge front RMS error (raw) at most 0.25 in Z"),
+                                  ("front_shift", "rms", 0.10, "dam break L/40: surge front RMS error (shifted +0.175 in T) at most 0.10 in Z"),
+                                  ("height_raw", "rms", 0.05, "dam break L/40: residual height RMS error at most 0.05 in H")):
+        vd = d.metrics[key][sub] if d else None
+        vs = s.metrics[key][sub] if s else None
+        out.append((text, fmt(vd), fmt(vs), verdict(vd <= bound if vd is not None and math.isfinite(vd) else None)))
+    return out
+
+
+def trend_text(changes, tol):
+    """Words for a sequence of changes between successive refinements."""
+    if not changes:
+        return "n/a"
+    ups = sum(d > tol for d in changes)
+    downs = sum(d < -tol for d in changes)
+    if ups == len(changes):
+        return "grows with every refinement"
+    if downs == len(changes):
+        return "falls with every refinement"
+    if downs == 0 and ups:
+        return "does not fall with refinement"
+    if ups == 0 and downs:
+        return "does not grow with refinement"
+    if ups == 0 and downs == 0:
+        return f"changes by less than {tol:g} per refinement"
+    return "not monotonic in the resolution"
+
+
+def discussion(runs):
+    """Data-driven sentences for the discussion."""
+    lines = []
+    d40 = find(runs, "dam_break_2d", 40, "default")
+    s40 = find(runs, "dam_break_2d", 40, "seed")
+    if d40 and s40:
+        lines.append(
+            f"- **The simulated front runs ahead of the experiment.** At L/40 the mean signed error of Z "
+            f"over the {d40.metrics['front_points']} table points with T <= 3 is "
+            f"{d40.metrics['front_raw']['bias']:+.3f} (default) and {s40.metrics['front_raw']['bias']:+.3f} "
+            f"(seed) without the shift, and {d40.metrics['front_shift']['bias']:+.3f} / "
+            f"{s40.metrics['front_shift']['bias']:+.3f} with it. The simulation releases the column "
+            f"instantly at t = 0, while Martin & Moyce's gate took a finite time to lift: the published "
+            f"remedy is to compare at T - 0.175 (or to model the gate). The shift is that published "
+            f"value, not fitted here; the raw numbers are reported beside it."
+            + (f" The residual height at the back wall does not follow the same pattern: there the raw "
+               f"curve matches better than the shifted one (L/40 default: RMS {d40.metrics['height_raw']['rms']:.3f} "
+               f"raw, {d40.metrics['height_shift']['rms']:.3f} shifted; seed {s40.metrics['height_raw']['rms']:.3f} / "
+               f"{s40.metrics['height_shift']['rms']:.3f}), so a single time shift does not reconcile both "
+               f"measurements; we report both and do not model the gate."
+               if d40.metrics["height_raw"]["rms"] < d40.metrics["height_shift"]["rms"] else ""))
+    comparisons = []
+    for res in (20, 40):
+        a, b = find(runs, "dam_break_2d", res, "seed"), find(runs, "dam_break_2d", res, "seed", (("gradient-correction", "on"),))
+        if a and b:
+            comparisons.append((f"seed at L/{res}", a, b))
+    a, b = find(runs, "dam_break_2d", 40, "default", (("gradient-correction", "off"),)), d40
+    if a and b:
+        comparisons.append(("default at L/40", a, b))
+    if comparisons:
+        parts = []
+        faster = 0
+        for name, without, with_ in comparisons:
+            zw, zc = without.metrics["Z_at_T"]["2.5"], with_.metrics["Z_at_T"]["2.5"]
+            faster += zc > zw
+            parts.append(f"{name}: Z(T = 2.5) = {zw:.3f} without, {zc:.3f} with; raw front bias "
+                         f"{without.metrics['front_raw']['bias']:+.3f} -> {with_.metrics['front_raw']['bias']:+.3f}; "
+                         f"largest energy rise {100 * without.metrics['energy_gain']:.1f} % -> "
+                         f"{100 * with_.metrics['energy_gain']:.1f} %, energy at 0.3 s "
+                         f"{100 * without.metrics['energy_end']:+.1f} % -> {100 * with_.metrics['energy_end']:+.1f} %")
+        verb = ("makes the front faster in every pair" if faster == len(comparisons) else
+                f"makes the front faster in only {faster} of {len(comparisons)} pairs")
+        lines.append(
+            f"- **More accurate gradients make the front faster.** The gradient correction (corrective "
+            f"matrix, Randles & Libersky 1996; Khayyer & Gotoh 2011), which makes eq. (6) exact for "
+            f"linear pressure fields on any particle arrangement (uncorrected it is exact only on the "
+            f"full, symmetric lattice, not on the one-sided support at the front and the free surface), "
+            f"{verb}: " + "; ".join(parts) + ". Since the experiment's front is delayed by the gate, "
+            "a faster front means a larger raw error: a better raw front error is not a sign of a better "
+            "scheme here. A caveat from the same runs: with the correction the fluid's kinetic + "
+            "potential energy rises above its initial value, which a viscous flow cannot do. Neither "
+            "gradient is antisymmetric between pairs (that is what CMPS adds), so neither conserves "
+            "momentum or energy exactly; the runs show that the uncorrected form errs on the "
+            "dissipative side (the energy only falls) and the corrected one on the other, so part of "
+            "its extra front speed may be energy the scheme adds.")
+    conv = [find(runs, "dam_break_2d", r, "default") for r in (10, 20, 40, 80)]
+    conv_s = [find(runs, "dam_break_2d", r, "seed") for r in (10, 20, 40, 80)]
+    if any(conv):
+        def series(items, key):
+            return ", ".join(f"L/{r}: {fmt(x.metrics[key]['rms'])}" for r, x in zip((10, 20, 40, 80), items) if x)
+        def trend(items, key, tol=0.003):
+            values = [x.metrics[key]["rms"] for x in items if x]
+            return trend_text([b - a for a, b in zip(values, values[1:])], tol)
+        biases = [x.metrics["front_raw"]["bias"] for x in conv if x]
+        bias_text = ", ".join(f"L/{r}: {x.metrics['front_raw']['bias']:+.3f}" for r, x in zip((10, 20, 40, 80), conv) if x)
+        steps = [b - a for a, b in zip(biases, biases[1:])]
+        if len(biases) >= 2 and all(d > -0.003 for d in steps) and biases[-1] - biases[0] > 0.03:
+            speed_sentence = (
+                f" The default front gets faster as the particles get finer and does not slow down again "
+                f"(raw mean signed error {bias_text}), so its gap to the gate-delayed experiment grows: a "
+                "coarse run can look better than a fine one for that reason alone, and the front error is "
+                "not a convergence measure here.")
+            heights = [x.metrics["height_raw"]["rms"] for x in conv if x]
+            if max(heights) - min(heights) < 0.01:
+                speed_sentence += " The default's height error at the wall hardly depends on the resolution."
+        else:
+            speed_sentence = f" Raw mean signed front error of the default: {bias_text}."
+        lines.append(
+            f"- **Resolution.** Shifted front RMS, default: {series(conv, 'front_shift')} "
+            f"({trend(conv, 'front_shift')}); seed: {series(conv_s, 'front_shift')} "
+            f"({trend(conv_s, 'front_shift')}). Height RMS, default: {series(conv, 'height_raw')}; seed: "
+            f"{series(conv_s, 'height_raw')}." + speed_sentence)
+    r3, r2 = find(runs, "dam_break_3d", 10, "default"), find(runs, "dam_break_2d", 10, "default")
+    if r3 and r2:
+        lines.append(
+            f"- **3D.** The coarse 3D run (L/10, {r3.result['summary']['total']} particles) gives a shifted "
+            f"front RMS of {r3.metrics['front_shift']['rms']:.3f} and a height RMS of "
+            f"{r3.metrics['height_raw']['rms']:.3f}, against {r2.metrics['front_shift']['rms']:.3f} and "
+            f"{r2.metrics['height_raw']['rms']:.3f} for 2D at the same resolution. The 3D tank is one "
+            "column width deep, so the flow is nearly two-dimensional; the run checks the 3D code path "
+            "on the same reference rather than adding new physics.")
+    hd, hs = find(runs, "hydrostatic_2d", 40, "default"), find(runs, "hydrostatic_2d", 40, "seed")
+    if hd and hs:
+        lines.append(
+            f"- **Hydrostatic pressure.** At H/40 the default scheme gives a mean bottom pressure of "
+            f"{hd.metrics['p_mean']:.4f} rho g H with {100 * hd.metrics['p_noise']:.2f} % noise; the seed "
+            f"{hs.metrics['p_mean']:.4f} with {100 * hs.metrics['p_noise']:.2f} % noise (largest kinetic "
+            f"energy of the water at rest: {hd.metrics['kinetic_max']:.3g} against "
+            f"{hs.metrics['kinetic_max']:.3g} J/m; the water should stay at rest, so any kinetic "
+            f"energy is spurious). A noisy pressure is the known weakness of the number-density source "
+            f"of eq. (13) that the mixed and higher-order sources and the higher-order Laplacian were "
+            f"designed against (Tanaka & Masunaga 2010; Khayyer & Gotoh 2009, 2010); but the two schemes differ in five options at "
+            f"once and no tank ablation was run, so this report does not say which option removes the "
+            f"noise.")
+    lines.append(
+        "- **No constant was tuned to the experiment.** All runs use the library's defaults "
+        "(re = 2.1 l0 and 3.1 l0, beta = 0.97, relaxation 0.2, compressibility 0.45e-9 /Pa, collision "
+        "distance 0.5 l0 and restitution 0.2, CFL 0.2, dt_max 1 ms), which come from the seed, "
+        "Koshizuka & Oka (1996) and Koshizuka's textbook code; the scheme variants use the "
+        "coefficients of their papers (mixed density weight 0.01 from Tanaka & Masunaga's range). "
+        "The default *combination* of variants was chosen among published options by measurements "
+        "like these (hydrostatic noise and column height); the `seed` runs keep the seed's scheme "
+        "choices with the same common parameters (so they use the textbook 3.1 l0 Laplacian radius, "
+        "not the seed's 4.0 l0).")
+    return lines
+
+
+def anomalies(runs):
+    """Things that look wrong: unconverged solves, collapsed dt, energy gain, escaped particles."""
+    notes = []
+    wall_hits = []
+    gains = []
+    for run in runs:
+        name = run_name(run)
+        if run.result.get("rc") == "not run":
+            notes.append(f"- {name}: not run.")
+            continue
+        if not run.ok:
+            notes.append(f"- {name}: the run **failed** (rc {run.result.get('rc')}): "
+                         f"`{(run.result.get('stderr_tail') or '').strip().splitlines()[-1:] }`")
+            continue
+        m, s = run.metrics, run.result["summary"]
+        if run.stopped:
+            onset = m.get("blowup_onset")
+            onset_text = (f"; the time step first fell below 0.2 l0 / ({BLOWUP_SPEED:g} m/s) at t = {onset:.4f} s "
+                          f"(T = {onset * math.sqrt(2 * G / L):.2f})" if onset is not None else "")
+            notes.append(f"- {name}: **stopped by the watchdog**: {run.result['stopped']}{onset_text}, and "
+                         f"the fluid's kinetic energy reached "
+                         f"{m['kinetic_max']:.3g} J/m. Metrics use the CSV up to t = {s['sim_time']:.4f} s "
+                         "(n/a where the table points lie beyond it; points after the onset are "
+                         "suspect); its wall time is the process time to the stop, set-up included.")
+        if s["unconverged"]:
+            notes.append(f"- {name}: {s['unconverged']} steps where CG did not converge "
+                         f"(max relative residual {m['cg_residual_max']:.1e}).")
+        if m["dt_min"] < 0.2 * m["dt_median"]:
+            notes.append(f"- {name}: the time step fell to {1e3 * m['dt_min']:.3g} ms "
+                         f"(median {1e3 * m['dt_median']:.3g} ms): a fast particle set the CFL bound.")
+        if m["energy_gain"] > 0.01 and not run.stopped:
+            gains.append(f"{name} {100 * m['energy_gain']:.1f} %")
+        if m.get("escaped"):
+            notes.append(f"- {name}: {m['escaped']} fluid particles outside the tank in a snapshot frame.")
+        if (run.scene.startswith("dam") and run.role == "metric" and m.get("T_wall_hit") is not None
+                and m["T_wall_hit"] <= T_MAX):
+            wall_hits.append((m["T_wall_hit"], name))
+    if gains:
+        notes.append(
+            "- Kinetic + potential energy of the fluid rose more than 1 % above its initial value (a "
+            "viscous flow with walls at rest can only lose energy; the runner's energies count fluid "
+            "particles only): " + "; ".join(gains) + ". See the discussion (gradient correction; the "
+            "seed's pressure noise in the tank).")
+    if wall_hits:
+        first = min(wall_hits)
+        notes.append(
+            f"- In {len(wall_hits)} of the dam-break runs the simulated front reaches the far wall of the "
+            f"4 L tank (Z >= 3.95) before T = 3 (earliest: {first[1]} at T = {first[0]:.2f}), while the "
+            "experiment's front is at Z = 3.67 at T = 2.98: the raw comparison of the last one or two "
+            "table points is against a front held by the wall (the shifted one reads the simulation "
+            "0.175 earlier). The tank length is the scene's, not the experiment's.")
+    return notes
+
+
+def write_report(runs, context, reference):
+    docs = context["docs"]
+    img = docs / "img" / "validation"
+    img.mkdir(parents=True, exist_ok=True)
+    for run in runs:
+        if run.ok:
+            run.metrics = hydro_metrics(run) if run.scene.startswith("hydro") else dam_metrics(run, reference)
+    snaps = [r for r in runs if r.role == "snapshot"]
+    for run in snaps:
+        if run.ok:
+            run.metrics["escaped"] = max(escaped_particles(a, run.resolution) for _, a in snapshot_frames(run))
+            twin = find(runs, run.scene, run.resolution, run.base)
+            if twin:
+                same = (run.folder / "front.csv").read_bytes() == (twin.folder / "front.csv").read_bytes()
+                run.metrics["same_as_metric_run"] = same
+    dam2d = [r for r in runs if r.scene == "dam_break_2d" and r.role == "metric"]
+    main2d = [r for r in dam2d if not r.changes]
+    run3d = find(runs, "dam_break_3d", 10, "default")
+    hydro = [r for r in runs if r.scene == "hydrostatic_2d"]
+    figures = {}
+    figures["front"] = plot_front_height(main2d, run3d, reference, "front", img / "front.png")
+    figures["height"] = plot_front_height(main2d, run3d, reference, "height", img / "height.png")
+    figures["hydro"] = plot_hydrostatic(hydro, img / "hydrostatic.png")
+    figures["speed"] = plot_speed_accuracy(dam2d, run3d, hydro, img / "speed_accuracy.png")
+    if any(r.ok for r in snaps):
+        figures["snap"] = plot_snapshots(snaps, img / "snapshots.png")
+
+    def rel(path):
+        return os.path.relpath(path, docs)
+
+    head, dirty = context["git"]
+    n_dam = len([r for r in dam2d if r.ok])
+    order = {10: 0, 20: 1, 40: 2, 80: 3}
+    dam_sorted = sorted(dam2d, key=lambda r: (order[r.resolution], r.base != "default", len(r.changes), r.label))
+    out = []
+    out.append("# Validation\n")
+    out.append(
+        "Generated by `scripts/validation_report.py` (do not edit by hand; rerun "
+        "`/usr/bin/python3 scripts/validation_report.py --reuse` to regenerate it from the finished "
+        "runs). Every number below comes from one `mps_run` process per (resolution, scheme) "
+        f"combination; the runs live in `{os.path.relpath(context['work'], ROOT)}/<run>/` "
+        "(front.csv / probes.csv, the runner's summary in stdout.txt, run.json).\n")
+    out.append(
+        f"Engine: commit `{head}`" + (" with uncommitted changes in engine/, include/ or samples/ "
+                                     "(the working tree at the time of the runs)" if dirty else "")
+        + f"; runner `{os.path.relpath(context['binary'], ROOT)}` (Release, built "
+        f"{datetime.datetime.fromtimestamp(context['binary'].stat().st_mtime):%Y-%m-%d %H:%M}). Machine: {context['nproc']} CPUs, "
+        f"{context['model']}, shared with other jobs (load average {context['load_start']} at the start "
+        f"of this report run, {context['load']()} at its end): **wall times are noisy**, by tens of per "
+        f"cent between repeats. Threads: see each caption.\n")
+    out.append("## Cases and metrics\n")
+    out.append(
+        "- **Dam break 2D** (`--scene dam_break_2d`): a water column L = 0.146 m wide and 2L high in a "
+        "4L x 3L tank, released at t = 0, run to t = 0.3 s at L/l0 = 10, 20, 40, 80. Reference: Martin & "
+        "Moyce (1952), n^2 = 2 (`tests/data/martin_moyce_1952_n2_2.csv`): surge front Z = x/L against "
+        "T = t sqrt(2g/L) and residual height H = eta/(2L) against tau = t sqrt(g/L). Front errors use "
+        f"the table points with T <= {T_MAX} ({len([1 for p in reference[0] if p[0] <= T_MAX])} points), "
+        f"height errors those with T = sqrt(2) tau <= {T_MAX}, i.e. tau <= {TAU_MAX:.2f} "
+        f"({len([1 for p in reference[1] if p[0] <= TAU_MAX])} points); the simulated curve is linearly "
+        "interpolated at the table's abscissae. *Raw*: experiment at T against simulation at T. "
+        f"*Shifted*: experiment at T against simulation at T - {GATE_SHIFT} (the gate-release shift, "
+        "see the discussion); for the height the same shift in time, tau - 0.175/sqrt(2). Errors are "
+        "absolute, in units of Z and H.\n"
+        "- **Hydrostatic tank 2D** (`--scene hydrostatic_2d`): water of depth H = 0.5 m at rest in a 2H "
+        "wide tank, 5 s, H/l0 = 20 and 40. The bottom-centre sensor (runner column "
+        "`p_bottom_over_rho_g_H`) against rho g H: the mean and the noise std/mean over t in [1, 5] s.\n"
+        "- **Dam break 3D** (`--scene dam_break_3d`): the same column L deep in a 4L x L x 3L tank, "
+        "L/l0 = 10 (coarse), default scheme, to t = 0.3 s, against the same table.\n"
+        "- **Cost**: wall seconds per simulated second = the summary's wall time (the time loop, "
+        "without set-up) / simulated time; mean and largest CG iterations per step from the summary.\n")
+    out.append(
+        "Schemes (runner flags; formulas in [schemes.md](schemes.md)): `default` is "
+        "`mps::SchemeOptions{}` (mixed source, Tanaka & Masunaga 2010 / Lee et al. 2011; higher-order "
+        "Laplacian, Khayyer & Gotoh 2010/2012; eq. (6) gradient with the minimum and the corrective "
+        "matrix, Randles & Libersky 1996 / Khayyer & Gotoh 2011; dummy-particle pressure; "
+        "distribution-based free surface, Khayyer, Gotoh & Shao 2009), `seed` is "
+        "`SchemeOptions::seed()` (`--scheme seed`: number-density source eq. (13), Laplacian eq. (7), "
+        "gradient eq. (6) with the minimum, n* < 0.97 n0; Koshizuka & Oka 1996). Ablations change one "
+        "option: `+mixed` / `+hs` (`--source mixed|hs`; hs = Khayyer & Gotoh 2009 with the "
+        "error-compensating terms of Khayyer & Gotoh 2011), `+hl` (`--laplacian hl`), `+cmps` "
+        "(`--gradient cmps`, Khayyer & Gotoh 2008), `+gc` / `-gc` (`--gradient-correction on|off`), "
+        "`+dist` (`--surface distribution`), `+dummyP` (`--dummy-pressure on`), `+nd` (`--source nd`), "
+        "`+std lap` (`--laplacian std`).\n")
+
+    out.append("## Targets\n")
+    out.append("At L/40 (hydrostatic: H/40), 2D, default scheme; the seed's figure beside it for comparison.\n")
+    out.append(table_row(["target", "default", "seed", "default: verdict"]))
+    out.append(table_row(["---"] * 4))
+    for row in targets(runs):
+        out.append(table_row([row[0], row[1], row[2], f"**{row[3]}**"]))
+    out.append("")
+
+    out.append("## Dam break 2D\n")
+    out.append(dam_table(dam_sorted) + "\n")
+    out.append(f"{n_dam} finished runs. " + caption(dam2d, context, "Table: all 2D dam-break runs.") + "\n")
+    out.append(f"![front]({rel(figures['front'])})\n")
+    out.append(caption(main2d + ([run3d] if run3d else []), context,
+                       "Figure 1: surge front Z(T) of the default (top) and the seed (bottom) scheme at "
+                       "each resolution (and the 3D run at L/10, top) against Martin & Moyce (1952); "
+                       "left raw, right with the simulation shifted by +0.175 in T. The dotted line "
+                       "marks T = 3, the last table point compared.") + "\n")
+    out.append(f"![height]({rel(figures['height'])})\n")
+    out.append(caption(main2d + ([run3d] if run3d else []), context,
+                       "Figure 2: residual column height H(tau) at the wall, as Figure 1; right: shifted "
+                       "by +0.175/sqrt(2) in tau. The dotted line marks tau = 2.12 (T = 3).") + "\n")
+
+    out.append("## Dam break 3D\n")
+    out.append(dam_table([run3d] if run3d else []) + "\n")
+    out.append(caption([run3d] if run3d else [], context,
+                       "Table: 3D dam break at L/l0 = 10, default scheme (its curves are in Figures 1 "
+                       "and 2).") + "\n")
+
+    out.append("## Hydrostatic tank 2D\n")
+    out.append(hydro_table(sorted(hydro, key=lambda r: (r.resolution, r.base != "default"))) + "\n")
+    out.append(f"![hydrostatic]({rel(figures['hydro'])})\n")
+    out.append(caption(hydro, context,
+                       "Figure 3: bottom-centre pressure / (rho g H) against time, default and seed, at "
+                       "H/l0 = 20 and 40; the shaded window t in [1, 5] s is averaged, the dotted lines "
+                       "are +-2 %.") + "\n")
+
+    out.append("## Speed against accuracy\n")
+    out.append(f"![speed]({rel(figures['speed'])})\n")
+    out.append(caption(dam2d + ([run3d] if run3d else []) + hydro, context,
+                       "Figure 4: error against wall seconds per simulated second (log scale), one "
+                       "labelled point per (resolution, scheme) run: left the shifted surge-front RMS "
+                       "error, middle the residual-height RMS error (the 3D run is the star), right the "
+                       "hydrostatic noise (dotted: the 5 % target). Marker shape = resolution.") + "\n")
+
+    if "snap" in figures:
+        out.append("## Snapshots\n")
+        out.append(f"![snapshots]({rel(figures['snap'])})\n")
+        extra = []
+        for run in snaps:
+            if run.ok:
+                same = run.metrics.get("same_as_metric_run")
+                extra.append(f"{run.base}: {run.metrics['escaped']} fluid particles outside the tank; "
+                             f"front.csv {'identical to' if same else 'differs from'} the metric run's")
+        out.append(caption(snaps, context,
+                           "Figure 5: particles at t = 0.1, 0.2, 0.3 s, default (top) and seed (bottom) at "
+                           "L/40, fluid coloured by pressure (walls and dummies grey); from the two "
+                           "snapshot runs (`--output-interval 0.1`). Checks: " + "; ".join(extra) + ".")
+                   + "\n")
+
+    out.append("## Run health\n")
+    out.append("Per run: the smallest time step against the median (a collapse means a fast particle set "
+               "the CFL bound), CG steps that hit the iteration cap, the largest rise of kinetic + "
+               "potential energy above its initial value, the largest mean volume drift of the "
+               "interior particles, and when the front reached the far wall.\n")
+    order_all = dam_sorted + ([run3d] if run3d else [])
+    out.append(health_table(order_all) + "\n")
+    notes = anomalies(order_all + hydro + snaps)
+    out.append("Findings: " + ("none (no unconverged solve, no collapsed time step, no energy gain above "
+                               "1 %, no escaped particle)." if not notes else "\n\n" + "\n".join(notes)) + "\n")
+
+    out.append("## Discussion\n")
+    out.extend(discussion(runs))
+    out.append("")
+    out.append("## References\n")
+    out.append(
+        "- Martin, J. C. & Moyce, W. J. (1952). An experimental study of the collapse of liquid columns "
+        "on a rigid horizontal plane. Phil. Trans. R. Soc. Lond. A 244, 312-324.\n"
+        "- Koshizuka, S. & Oka, Y. (1996). Moving-particle semi-implicit method for fragmentation of "
+        "incompressible fluid. Nucl. Sci. Eng. 123, 421-434.\n"
+        "- Tanaka, M. & Masunaga, T. (2010). Stabilization and smoothing of pressure in MPS method by "
+        "quasi-compressibility. J. Comput. Phys. 229, 4279-4290.\n"
+        "- Lee, B.-H., Park, J.-C., Kim, M.-H. & Hwang, S.-C. (2011). Step-by-step improvement of MPS "
+        "method in simulating violent free-surface motions and impact-loads. Comput. Methods Appl. "
+        "Mech. Eng. 200, 1113-1125.\n"
+        "- Khayyer, A. & Gotoh, H. (2008). Development of CMPS method for accurate water-surface "
+        "tracking in breaking waves. Coastal Eng. J. 50, 179-207.\n"
+        "- Khayyer, A. & Gotoh, H. (2009). Modified moving particle semi-implicit methods for the "
+        "prediction of 2D wave impact pressure. Coastal Eng. 56, 419-440.\n"
+        "- Khayyer, A., Gotoh, H. & Shao, S. (2009). Enhanced predictions of wave impact pressure by "
+        "improved incompressible SPH methods. Appl. Ocean Res. 31, 111-131.\n"
+        "- Khayyer, A. & Gotoh, H. (2010). A higher order Laplacian model for enhancement and "
+        "stabilization of pressure calculation by the MPS method. Appl. Ocean Res. 32, 124-131.\n"
+        "- Khayyer, A. & Gotoh, H. (2011). Enhancement of stability and accuracy of the moving "
+        "particle semi-implicit method. J. Comput. Phys. 230, 3093-3118.\n"
+        "- Khayyer, A. & Gotoh, H. (2012). A 3D higher order Laplacian model for enhancement and "
+        "stabilization of pressure calculation in 3D MPS-based simulations. Appl. Ocean Res. 37, "
+        "120-126.\n"
+        "- Randles, P. W. & Libersky, L. D. (1996). Smoothed particle hydrodynamics: some recent "
+        "improvements and applications. Comput. Methods Appl. Mech. Eng. 139, 375-408.\n"
+        "- Ikeda, H., Koshizuka, S., Oka, Y., Park, H. S. & Sun, J. (2001). Numerical analysis of jet "
+        "injection behavior for fuel-coolant interaction using particle method. J. Nucl. Sci. "
+        "Technol. 38, 174-182.\n"
+        "- Ponnada, V. K. (2001). Moving Particle Semi-Implicit Method (MPS Method), seminar text, TU "
+        "Braunschweig (the seed; equation numbers eq. (N) refer to it).\n")
+    (docs / "validation.md").write_text("\n".join(out))
+    return figures
+
+
+# --------------------------------------------------------------------------------------------
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--work", default="out/validation", help="folder of the run folders (default out/validation)")
+    parser.add_argument("--reuse", action="store_true", help="do not rerun runs that finished with the same command")
+    parser.add_argument("--binary", default="build-val/samples/mps_run", help="the runner (default build-val/samples/mps_run)")
+    parser.add_argument("--jobs", type=int, default=2, help="runner processes at a time (1 or 2; default 2)")
+    parser.add_argument("--threads", type=int, default=None, help="--threads of every run (default: 1 with --jobs 2, else 2)")
+    parser.add_argument("--max-resolution", type=int, default=80, help="skip runs above this resolution (default 80; e.g. 40 for a quicker report)")
+    parser.add_argument("--no-run", action="store_true",
+                        help="start no run: report from the finished records only (implies --reuse)")
+    parser.add_argument("--timeout", type=float, default=2400, help="wall seconds before one run is stopped (default 2400)")
+    parser.add_argument("--blowup-speed", type=float, default=BLOWUP_SPEED,
+                        help="stop a run whose dt stays below 0.2 l0 / this speed [m/s] (default 50: 20x the dam break's)")
+    parser.add_argument("--stall-seconds", type=float, default=30.0,
+                        help="... for this many wall seconds (default 30)")
+    parser.add_argument("--docs", default="docs", help="where validation.md and img/validation/ go (default docs)")
+    args = parser.parse_args()
+    if not 1 <= args.jobs <= 2:
+        parser.error("--jobs must be 1 or 2 (this is a 2-core machine)")
+    threads = args.threads if args.threads is not None else (1 if args.jobs > 1 else 2)
+    work = (ROOT / args.work).resolve() if not Path(args.work).is_absolute() else Path(args.work)
+    binary = (ROOT / args.binary).resolve() if not Path(args.binary).is_absolute() else Path(args.binary)
+    docs = (ROOT / args.docs).resolve() if not Path(args.docs).is_absolute() else Path(args.docs)
+    if not binary.exists():
+        parser.error(f"{binary} not found: build it with cmake --build build-val --target mps_run")
+    work.mkdir(parents=True, exist_ok=True)
+    invocation = "/usr/bin/python3 scripts/validation_report.py" + (" " + shlex.join(sys.argv[1:]) if sys.argv[1:] else "")
+    nproc, model = machine()
+
+    def load():
+        return " / ".join(f"{x:.1f}" for x in os.getloadavg())
+
+    def log(message):
+        print(f"{datetime.datetime.now():%H:%M:%S} {message}", flush=True)
+
+    context = {"work": work, "binary": binary, "docs": docs, "reuse": args.reuse or args.no_run,
+               "no_run": args.no_run, "jobs": args.jobs,
+               "threads": threads, "timeout": args.timeout, "blowup_speed": args.blowup_speed,
+               "stall_seconds": args.stall_seconds, "invocation": invocation, "nproc": nproc,
+               "model": model, "load": load, "load_start": load(), "log": log, "git": git_state()}
+    runs = campaign(args.max_resolution)
+    started = time.time()
+    log(f"{len(runs)} runs, {args.jobs} at a time, --threads {threads}, work folder {work}")
+    run_all(runs, context)
+    log(f"runs done in {time.time() - started:.0f} s; writing {docs / 'validation.md'}")
+    figures = write_report(runs, context, read_reference())
+    for path in figures.values():
+        log(f"  {os.path.relpath(path, ROOT)}: {path.stat().st_size // 1024} KB")
+    for row in targets(runs):
+        log(f"  {row[3]:4s} {row[0]}: default {row[1]}, seed {row[2]}")
+    failed = [r.key for r in runs if not r.ok and r.result.get("rc") != "not run"]
+    if failed:
+        log("failed runs: " + ", ".join(failed))
+    missing = [r.key for r in runs if r.result.get("rc") == "not run"]
+    if missing:
+        log(f"{len(missing)} runs not run (--no-run)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
