@@ -47,6 +47,8 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
     options.time_step.dt_max = run_options.dt_max;
   if (run_options.cfl >= 0)
     options.time_step.cfl = run_options.cfl;
+  if (run_options.resort_interval >= 0)
+    options.resort_interval = run_options.resort_interval;
   mps::runner::apply_scheme_flags(run_options, options);
   mps::Simulation<Dim> simulation(scene, options);
   const double end_time = run_options.end_time >= 0 ? run_options.end_time : scene.end_time;

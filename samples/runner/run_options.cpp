@@ -41,6 +41,7 @@ std::string usage() {
          "gradient\n"
          "  --surface nd|count|distribution   free-surface detection\n"
          "  --preconditioner auto|jacobi|ic|eigen-ic|ssor|chebyshev   pressure PCG preconditioner\n"
+         "  --resort-interval N     Morton re-sort every N cell-list builds (0: never)\n"
          "  --quiet                 no progress line\n"
          "scenes: dam_break_2d, dam_break_3d (resolution = L / l0), hydrostatic_2d, "
          "hydrostatic_3d\n"
@@ -66,6 +67,8 @@ RunOptions parse_run_options(const std::vector<std::string>& arguments) {
       options.laplacian = value();
     } else if (flag == "--gradient") {
       options.gradient = value();
+    } else if (flag == "--resort-interval") {
+      options.resort_interval = static_cast<int>(number(flag, value()));
     } else if (flag == "--preconditioner") {
       options.preconditioner = value();
     } else if (flag == "--scheme") {

@@ -24,6 +24,7 @@ struct RunOptions {
   std::string gradient_correction = "";  ///< on | off
   std::string dummy_pressure = "";       ///< on | off
   std::string preconditioner = "";       ///< auto | jacobi | ic | eigen-ic | ssor | chebyshev
+  int resort_interval = -1;              ///< >= 0 overrides Options::resort_interval
   bool quiet = false;
   bool help = false;
 };
