@@ -32,3 +32,22 @@ add_library(mps_engine_internals INTERFACE)
 add_library(mps::engine_internals ALIAS mps_engine_internals)
 target_include_directories(mps_engine_internals INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mps_engine_internals INTERFACE mps TBB::tbb Eigen3::Eigen $<BUILD_INTERFACE:mps_xsimd_headers>)
+
+# Installation: headers, the library and an exported CMake package, so that an outside project
+# does find_package(mps CONFIG REQUIRED) and target_link_libraries(app PRIVATE mps::mps).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set_target_properties(mps PROPERTIES EXPORT_NAME mps)
+install(TARGETS mps EXPORT mpsTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/mps DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT mpsTargets NAMESPACE mps:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mps)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/mpsConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/mpsConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mps)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mpsConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mpsConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/mpsConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mps)

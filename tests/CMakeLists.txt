@@ -26,3 +26,9 @@ catch_discover_tests(mps_tests TEST_SPEC "~[validation]" TEST_PREFIX "unit: "
   PROPERTIES LABELS unit)
 catch_discover_tests(mps_tests TEST_SPEC "[validation]" TEST_PREFIX "validation: "
   PROPERTIES LABELS validation TIMEOUT 1800)
+
+# The installed CMake package serves an outside project (find_package + mps::mps).
+add_test(NAME "unit: installed package builds an outside consumer"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.sh ${PROJECT_BINARY_DIR}
+          ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
+set_tests_properties("unit: installed package builds an outside consumer" PROPERTIES LABELS unit TIMEOUT 300)
