@@ -1,0 +1,105 @@
+/// @brief Every scheme option (docs/schemes.md) and every preconditioner runs the coarse 2D dam
+/// break (L/10, 0.3 s): finite, contained, mass conserved, every solve converged; the
+/// preconditioners solve the same systems, so they give the same surge front.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mps/mps.hpp"
+
+namespace {
+
+struct Outcome {
+  std::size_t bad_particles = 0;  ///< non-finite or outside the tank (open top)
+  std::size_t fluid = 0;
+  std::size_t unconverged = 0;
+  double front = 0;
+};
+
+Outcome run_coarse_dam_break(const mps::Options& options) {
+  mps::DamBreakParameters parameters;
+  parameters.resolution = 10;
+  const auto scene = mps::dam_break_scene<2>(parameters);
+  mps::Simulation<2> simulation(scene, options);
+  Outcome outcome;
+  simulation.advance_to(0.3, [&](const mps::StepReport& report) {
+    if (!report.solver.converged)
+      ++outcome.unconverged;
+  });
+  const auto view = simulation.particles();
+  const double slack = 0.5 * scene.l0;
+  for (std::size_t i = 0; i < view.size(); ++i) {
+    if (view.kind[i] != mps::ParticleKind::fluid)
+      continue;
+    ++outcome.fluid;
+    const double x = view.position[0][i], y = view.position[1][i];
+    const bool ok = std::isfinite(x) && std::isfinite(y) && std::isfinite(view.pressure[i]) &&
+                    x >= scene.tank.lo[0] - slack && x <= scene.tank.hi[0] + slack &&
+                    y >= scene.tank.lo[1] - slack;
+    if (!ok)
+      ++outcome.bad_particles;
+  }
+  mps::FrontProbeOptions where;
+  where.l0 = scene.l0;
+  outcome.front = mps::surge_front(view, where);
+  return outcome;
+}
+
+}  // namespace
+
+TEST_CASE("every scheme option runs the coarse dam break stably", "[unit][scheme]") {
+  using Change = std::function<void(mps::SchemeOptions&)>;
+  const std::vector<std::pair<std::string, Change>> variants = {
+      {"seed", [](mps::SchemeOptions&) {}},
+      {"seed + mixed source", [](mps::SchemeOptions& s) { s.source = mps::SourceTerm::mixed; }},
+      {"seed + higher-order source",
+       [](mps::SchemeOptions& s) { s.source = mps::SourceTerm::higher_order; }},
+      {"seed + higher-order Laplacian",
+       [](mps::SchemeOptions& s) { s.laplacian = mps::LaplacianModel::higher_order; }},
+      {"seed + CMPS gradient",
+       [](mps::SchemeOptions& s) { s.gradient = mps::GradientModel::cmps; }},
+      {"seed + gradient correction", [](mps::SchemeOptions& s) { s.gradient_correction = true; }},
+      {"seed + dummy pressure", [](mps::SchemeOptions& s) { s.dummy_pressure = true; }},
+      {"seed + neighbour-count surface",
+       [](mps::SchemeOptions& s) { s.surface = mps::SurfaceDetection::neighbor_count; }},
+      {"seed + distribution surface",
+       [](mps::SchemeOptions& s) { s.surface = mps::SurfaceDetection::distribution; }},
+      {"default", [](mps::SchemeOptions& s) { s = mps::SchemeOptions{}; }},
+  };
+  for (const auto& [name, change] : variants) {
+    mps::Options options;
+    options.scheme = mps::SchemeOptions::seed();
+    change(options.scheme);
+    const Outcome outcome = run_coarse_dam_break(options);
+    INFO(name);
+    CHECK(outcome.bad_particles == 0);
+    CHECK(outcome.fluid == 200);
+    CHECK(outcome.unconverged == 0);
+    // The column has collapsed and spread: the front is past 2 L after 0.3 s in every variant.
+    CHECK(outcome.front > 2 * 0.146);
+  }
+}
+
+TEST_CASE("every preconditioner gives the same dam break", "[unit][solver]") {
+  mps::Options reference_options;
+  reference_options.solver.preconditioner = mps::PreconditionerKind::jacobi;
+  const Outcome reference = run_coarse_dam_break(reference_options);
+  REQUIRE(reference.unconverged == 0);
+  const double l0 = 0.146 / 10;
+  for (const auto kind :
+       {mps::PreconditionerKind::incomplete_cholesky,
+        mps::PreconditionerKind::eigen_incomplete_cholesky,
+        mps::PreconditionerKind::multicolor_ssor, mps::PreconditionerKind::chebyshev}) {
+    mps::Options options;
+    options.solver.preconditioner = kind;
+    const Outcome outcome = run_coarse_dam_break(options);
+    INFO("preconditioner " << static_cast<int>(kind));
+    CHECK(outcome.unconverged == 0);
+    CHECK(outcome.bad_particles == 0);
+    // Each solve meets the same 1e-8 relative residual: the fronts agree to a particle spacing.
+    CHECK(std::abs(outcome.front - reference.front) <= l0);
+  }
+}
