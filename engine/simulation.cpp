@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -30,6 +31,8 @@ const char* to_string(TimeStepLimit limit) noexcept {
       return "dt_max";
     case TimeStepLimit::cfl:
       return "cfl";
+    case TimeStepLimit::guard:
+      return "guard";
     case TimeStepLimit::viscous:
       return "viscous";
   }
@@ -92,6 +95,8 @@ struct Simulation<Dim>::Impl {
         (std::max(options.re_number_density, options.re_laplacian) + options.neighbor_skin) *
         scene.l0;
     grid = CellGrid<Dim>::covering(lo, hi, cell_size);
+    domain_lo = lo;
+    domain_hi = hi;
   }
 
   StepContext<Dim> context() {
@@ -124,36 +129,65 @@ struct Simulation<Dim>::Impl {
     });
   }
 
-  /// The first non-finite fluid value, described; empty if all are finite.
-  std::optional<std::string> find_non_finite() const {
+  /// A failed check of the stability guard.
+  struct Failure {
+    std::string check;
+    long long particle_id = -1;
+    std::string what;
+  };
+
+  /// The first failed check of the guard after a step of length dt; empty if all pass.
+  std::optional<Failure> check_step(const SolverReport& solver, Real dt) const {
     const auto kind = particles.kind();
+    const auto id = particles.id();
     for (std::size_t i = 0; i < particles.size(); ++i) {
       if (kind[i] != ParticleKind::fluid)
         continue;
+      bool inside = true;
       for (int d = 0; d < Dim; ++d) {
-        const char* what = nullptr;
-        if (!std::isfinite(particles.position(d)[i]))
-          what = "position";
-        if (!std::isfinite(particles.velocity(d)[i]))
-          what = "velocity";
-        if (!std::isfinite(particles.pressure()[i]))
-          what = "pressure";
-        if (what) {
-          std::ostringstream out;
-          out << "non-finite " << what << " of fluid particle id " << particles.id()[i];
-          return out.str();
+        const Real x = particles.position(d)[i];
+        if (!std::isfinite(x) || !std::isfinite(particles.velocity(d)[i]) ||
+            !std::isfinite(particles.pressure()[i])) {
+          return Failure{"non_finite", id[i], "non-finite position, velocity or pressure"};
         }
+        inside = inside && x >= domain_lo[d] && x <= domain_hi[d];
       }
+      if (!inside)
+        return Failure{"domain", id[i], "left the domain (tank, wall layers and splash room)"};
+    }
+    // CFL: the fastest fluid particle after the step may move at most max_courant l0 per dt.
+    long long fastest = -1;
+    Real speed = 0;
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+      if (kind[i] != ParticleKind::fluid)
+        continue;
+      Real s2 = 0;
+      for (int d = 0; d < Dim; ++d)
+        s2 += particles.velocity(d)[i] * particles.velocity(d)[i];
+      if (std::sqrt(s2) > speed) {
+        speed = std::sqrt(s2);
+        fastest = id[i];
+      }
+    }
+    if (speed * dt > options.guard.max_courant * scene.l0) {
+      std::ostringstream out;
+      out << "CFL violated: speed " << speed << " m/s moves " << speed * dt / scene.l0
+          << " l0 in one step (limit " << options.guard.max_courant << ")";
+      return Failure{"cfl", fastest, out.str()};
+    }
+    if (options.guard.check_solver && !solver.converged) {
+      std::ostringstream out;
+      out << "pressure solve did not converge (" << solver.iterations
+          << " iterations, relative residual " << solver.relative_residual << ")";
+      return Failure{"solver", -1, out.str()};
     }
     return std::nullopt;
   }
 
-  StepReport step() {
-    StepReport report;
+  /// One attempt at a step with dt at most dt_cap; fills `report`.
+  void attempt(StepReport& report, Real dt_cap) {
     auto& seconds = report.seconds;
     StageTimer timer;
-    saved.copy_values_from(particles.columns());
-    seconds.checks += timer.lap();
     arena.execute([&] {
       // The list built at r* of the previous step serves eq. (9) too, unless the correction
       // and collision moved particles by more than half the skin since.
@@ -162,7 +196,11 @@ struct Simulation<Dim>::Impl {
       }
       seconds.neighbors += timer.lap();
       const auto ctx = context();
-      const TimeStepChoice choice = choose_time_step(ctx);
+      TimeStepChoice choice = choose_time_step(ctx);
+      if (choice.dt > dt_cap) {
+        choice.dt = dt_cap;
+        choice.limit = TimeStepLimit::guard;
+      }
       report.dt = choice.dt;
       report.dt_limit = choice.limit;
       report.max_speed = choice.max_speed;
@@ -188,20 +226,44 @@ struct Simulation<Dim>::Impl {
       displacement_since_build = collision.max_displacement + correction;
       seconds.correction += timer.lap();
     });
-    const auto problem = find_non_finite();
-    seconds.checks += timer.lap();
-    if (problem) {
+  }
+
+  /// A step guarded by check_step: a failed attempt is discarded (the state before the step
+  /// comes back) and retried with half the dt, or reported, as GuardOptions say.
+  StepReport step() {
+    StageTimer timer;
+    saved.copy_values_from(particles.columns());
+    Real dt_cap = std::numeric_limits<Real>::infinity();
+    for (int retries = 0;; ++retries) {
+      StepReport report;
+      report.seconds.checks += timer.lap();
+      attempt(report, dt_cap);
+      timer.lap();
+      const auto failure = check_step(report.solver, report.dt);
+      report.seconds.checks += timer.lap();
+      if (!failure) {
+        report.retries = retries;
+        time += report.dt;
+        report.time = time;
+        report.step = ++step_index;
+        return report;
+      }
       particles.columns().copy_values_from(saved);
       builds = 0;  // the cell list describes the discarded state
+      if (options.guard.policy == GuardPolicy::retry_half_dt &&
+          retries < options.guard.max_retries) {
+        dt_cap = report.dt / 2;
+        continue;
+      }
       std::ostringstream out;
-      out << "step " << step_index + 1 << " at t = " << time << " s: " << *problem
-          << "; the last good state is kept";
-      throw SimulationError(out.str());
+      out << "step " << step_index + 1 << " at t = " << time << " s, dt = " << report.dt
+          << " s: check '" << failure->check << "' failed";
+      if (failure->particle_id >= 0)
+        out << " at fluid particle id " << failure->particle_id;
+      out << ": " << failure->what << " (after " << retries
+          << " retries); the last good state is kept";
+      throw SimulationError(out.str(), failure->check, failure->particle_id, time);
     }
-    time += report.dt;
-    report.time = time;
-    report.step = ++step_index;
-    return report;
   }
 
   Scene<Dim> scene;
@@ -215,6 +277,7 @@ struct Simulation<Dim>::Impl {
   NeighborList<Dim> neighbors;
   StepWorkspace workspace;
   Real cell_size = 0;
+  Vec<Dim> domain_lo{}, domain_hi{};  // fluid beyond this box has left the domain
   Real displacement_since_build = 0;
   std::size_t builds = 0;
   std::size_t step_index = 0;

@@ -325,7 +325,10 @@ TEST_CASE("a step that turns the state non-finite throws and keeps the last good
       CHECK(same);
       CHECK(simulation.time() == time_before);
       CHECK(simulation.step_count() == steps_before);
-      CHECK(std::string(error.what()).find("non-finite") != std::string::npos);
+      // The stability guard names the check that caught it: the extreme gravity throws the
+      // fluid out of the domain (or overflows it) within the step, whatever dt it retries with.
+      CHECK((error.check() == "non_finite" || error.check() == "domain"));
+      CHECK(std::string(error.what()).find("check '" + error.check() + "'") != std::string::npos);
     }
   }
   CHECK(thrown);

@@ -112,6 +112,9 @@ void validate(const Scene<Dim>& scene, const Options& options) {
               options.time_step.cfl <= 1,
           "options.time_step.cfl", options.time_step.cfl, "must lie in [0, 1] (0: fixed dt)");
   positive("options.time_step.viscous_number", options.time_step.viscous_number);
+  require(options.guard.max_retries >= 0, "options.guard.max_retries", options.guard.max_retries,
+          "must not be negative");
+  positive("options.guard.max_courant", options.guard.max_courant);
 }
 
 template void validate<2>(const Scene<2>&, const Options&);

@@ -21,10 +21,25 @@ class InputError : public std::invalid_argument {
   std::string value_;
 };
 
-/// A simulation that can no longer continue (non-finite state, failed solve, ...).
+/// A simulation that can no longer continue: which check failed (`non_finite`, `cfl`,
+/// `domain`, `solver`), on which particle (its stable id; -1 when none), at what time. The
+/// simulation keeps the last good state.
 class SimulationError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit SimulationError(const std::string& message, std::string check = {},
+                           long long particle_id = -1, double time = 0.0)
+      : std::runtime_error(message),
+        check_(std::move(check)),
+        particle_id_(particle_id),
+        time_(time) {}
+  const std::string& check() const noexcept { return check_; }
+  long long particle_id() const noexcept { return particle_id_; }
+  double time() const noexcept { return time_; }
+
+ private:
+  std::string check_;
+  long long particle_id_;
+  double time_;
 };
 
 }  // namespace mps

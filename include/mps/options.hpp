@@ -122,6 +122,23 @@ struct SchemeOptions {
   }
 };
 
+/// What the stability guard does when a step fails one of its checks.
+enum class GuardPolicy {
+  retry_half_dt,  ///< restore the state before the step and retry it with half the dt
+  stop            ///< restore the state before the step and throw SimulationError
+};
+
+/// The stability guard: after every step, checks for non-finite values, fluid particles that
+/// moved more than max_courant l0 in the step (CFL violation) or left the domain, and (if
+/// check_solver) a pressure solve that did not converge.
+struct GuardOptions {
+  GuardPolicy policy = GuardPolicy::retry_half_dt;
+  /// Retries of one step before the guard stops with SimulationError.
+  int max_retries = 4;
+  double max_courant = 1.0;
+  bool check_solver = true;
+};
+
 /// Everything numerical about the step. Ratios are in units of the particle spacing l0.
 struct Options {
   /// Effective radius of number density eq. (4) and gradient eq. (6): seed section 2.2.
@@ -155,6 +172,7 @@ struct Options {
   SolverOptions solver;
   TimeStepOptions time_step;
   SchemeOptions scheme;
+  GuardOptions guard;
 };
 
 }  // namespace mps

@@ -13,7 +13,13 @@ struct SolverReport {
 };
 
 /// Which bound chose the time step.
-enum class TimeStepLimit { fixed, maximum, cfl, viscous };
+enum class TimeStepLimit {
+  fixed,
+  maximum,
+  cfl,
+  viscous,
+  guard  ///< halved by the stability guard after a failed attempt
+};
 
 const char* to_string(TimeStepLimit limit) noexcept;
 
@@ -44,6 +50,7 @@ struct StepReport {
   std::size_t collisions = 0;       ///< particle pairs corrected by the collision step
   std::size_t neighbor_builds = 0;  ///< cell-list builds in this step
   bool resorted = false;            ///< storage re-sorted into Morton order in this step
+  int retries = 0;                  ///< attempts the stability guard discarded
   StageTimes seconds;               ///< where the step's wall time went
 };
 
