@@ -21,7 +21,7 @@ regenerates the report and the plots in seconds (--no-run: report from whatever 
 start nothing). A watchdog stops a run whose time step has collapsed (a particle blown up to more
 than --blowup-speed) and keeps what it wrote, marked "stopped" in the report. Output:
 docs/validation.md and PNG figures in docs/img/validation/. Needs numpy and matplotlib (Debian
-python3-numpy, python3-matplotlib). The full campaign takes about 25-35 minutes on the shared
+python3-numpy, python3-matplotlib). The full campaign takes about 15-30 minutes on the shared
 2-core machine; build the runner first:
 
     cmake -S . -B build-val -DCMAKE_BUILD_TYPE=Release -DMPS_BUILD_BENCHMARKS=OFF -DMPS_BUILD_TESTS=OFF
@@ -282,6 +282,8 @@ def execute(run, args, context):
         "folder": str(folder), "summary": summary, "stderr_tail": stderr[-2000:],
         "threads": context["threads"], "jobs": context["jobs"], "made_by": context["invocation"],
         "date": datetime.datetime.now().isoformat(timespec="seconds"), "load_after": context["load"](),
+        "git_head": context["git"][0], "git_dirty": context["git"][1],
+        "binary_mtime": context["binary"].stat().st_mtime,
     }
     record_path.write_text(json.dumps(record, indent=1))
     run.result = record
@@ -635,6 +637,33 @@ def git_state():
     dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "engine", "include", "samples"],
                            capture_output=True, text=True).stdout.strip()
     return head, bool(dirty)
+
+
+def engine_text(runs, context):
+    """Which engine the runs measured: the build record of --build, else HEAD at run time."""
+    binary = context["binary"]
+    mtime = binary.stat().st_mtime
+    when = f"{datetime.datetime.fromtimestamp(mtime):%Y-%m-%d %H:%M}"
+    name = f"`{os.path.relpath(binary, ROOT)}` (Release)"
+    build_path = context["work"] / "build.json"
+    done = [r for r in runs if r.ok]
+    stale = [r for r in done if r.result.get("binary_mtime") not in (None, mtime)]
+    text = ""
+    if build_path.exists():
+        build = json.loads(build_path.read_text())
+        if abs(build.get("binary_mtime", 0) - mtime) < 1e-6:
+            text = (f"Engine: runner {name} built by this script's `--build` on {when} from commit "
+                    f"`{build['head']}`" + (" plus uncommitted changes in engine/, include/ or samples/"
+                                          if build["dirty"] else " (engine/, include/, samples/ clean)") + ".")
+    if not text:
+        heads = sorted({r.result.get("git_head") for r in done if r.result.get("git_head")})
+        text = (f"Engine: runner {name}, built {when}; HEAD when the runs were made: "
+                f"{', '.join(f'`{h}`' for h in heads) or 'not recorded'} (the binary may predate it: build "
+                "with `--build` to tie the two).")
+    if stale:
+        text += (f" **{len(stale)} runs were made with an earlier build** of the runner "
+                 "(rerun without --reuse).")
+    return text
 
 
 def caption(runs, context, what):
@@ -992,7 +1021,6 @@ def write_report(runs, context, reference):
     def rel(path):
         return os.path.relpath(path, docs)
 
-    head, dirty = context["git"]
     n_dam = len([r for r in dam2d if r.ok])
     order = {10: 0, 20: 1, 40: 2, 80: 3}
     dam_sorted = sorted(dam2d, key=lambda r: (order[r.resolution], r.base != "default", len(r.changes), r.label))
@@ -1005,10 +1033,8 @@ def write_report(runs, context, reference):
         f"combination; the runs live in `{os.path.relpath(context['work'], ROOT)}/<run>/` "
         "(front.csv / probes.csv, the runner's summary in stdout.txt, run.json).\n")
     out.append(
-        f"Engine: commit `{head}`" + (" with uncommitted changes in engine/, include/ or samples/ "
-                                     "(the working tree at the time of the runs)" if dirty else "")
-        + f"; runner `{os.path.relpath(context['binary'], ROOT)}` (Release, built "
-        f"{datetime.datetime.fromtimestamp(context['binary'].stat().st_mtime):%Y-%m-%d %H:%M}). Machine: {context['nproc']} CPUs, "
+        engine_text(runs, context)
+        + f" Machine: {context['nproc']} CPUs, "
         f"{context['model']}, shared with other jobs (load average {context['load_start']} at the start "
         f"of this report run, {context['load']()} at its end): **wall times are noisy**, by tens of per "
         f"cent between repeats. Threads: see each caption.\n")
@@ -1165,6 +1191,9 @@ def main():
     parser.add_argument("--jobs", type=int, default=2, help="runner processes at a time (1 or 2; default 2)")
     parser.add_argument("--threads", type=int, default=None, help="--threads of every run (default: 1 with --jobs 2, else 2)")
     parser.add_argument("--max-resolution", type=int, default=80, help="skip runs above this resolution (default 80; e.g. 40 for a quicker report)")
+    parser.add_argument("--build", action="store_true",
+                        help="first build the runner (cmake --build <its build folder> --target mps_run) and "
+                             "record the commit it was built from in <work>/build.json")
     parser.add_argument("--no-run", action="store_true",
                         help="start no run: report from the finished records only (implies --reuse)")
     parser.add_argument("--timeout", type=float, default=2400, help="wall seconds before one run is stopped (default 2400)")
@@ -1180,9 +1209,19 @@ def main():
     work = (ROOT / args.work).resolve() if not Path(args.work).is_absolute() else Path(args.work)
     binary = (ROOT / args.binary).resolve() if not Path(args.binary).is_absolute() else Path(args.binary)
     docs = (ROOT / args.docs).resolve() if not Path(args.docs).is_absolute() else Path(args.docs)
-    if not binary.exists():
-        parser.error(f"{binary} not found: build it with cmake --build build-val --target mps_run")
     work.mkdir(parents=True, exist_ok=True)
+    if args.build:
+        build_dir = binary.parent.parent  # <build>/samples/mps_run
+        head, dirty = git_state()
+        result = subprocess.run(["cmake", "--build", str(build_dir), "-j2", "--target", "mps_run"],
+                                capture_output=True, text=True)
+        if result.returncode != 0:
+            sys.exit(f"validation_report.py: the build failed:\n{result.stdout[-3000:]}{result.stderr[-3000:]}")
+        (work / "build.json").write_text(json.dumps({
+            "head": head, "dirty": dirty, "binary_mtime": binary.stat().st_mtime,
+            "date": datetime.datetime.now().isoformat(timespec="seconds")}, indent=1))
+    elif not binary.exists():
+        parser.error(f"{binary} not found: build it (or pass --build)")
     invocation = "/usr/bin/python3 scripts/validation_report.py" + (" " + shlex.join(sys.argv[1:]) if sys.argv[1:] else "")
     nproc, model = machine()
 

@@ -88,8 +88,10 @@ enum class SurfaceDetection {
 };
 
 /// Scheme choices; each has its formula and citation in docs/schemes.md. The defaults are the
-/// best-measured combination of docs/validation.md (hydrostatic pressure noise and residual
-/// column height); `seed()` is the original scheme of the seed, the baseline of every chart.
+/// best-measured combination of docs/validation.md on hydrostatic pressure (mean and noise)
+/// and residual column height; on the dam-break surge front the seed's scheme is closer to
+/// the experiment (validation.md says by how much). `seed()` is the original scheme of the
+/// seed, the baseline of every chart.
 struct SchemeOptions {
   SourceTerm source = SourceTerm::mixed;
   /// Weight of the density-deviation part of the mixed source term (Tanaka & Masunaga 2010
