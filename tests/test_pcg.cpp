@@ -298,7 +298,8 @@ TEMPLATE_TEST_CASE_SIG("PressureOperator of eq. (13) is symmetric", "[solver]", 
   }
   // The operator as the pressure solve builds it: pair weights c_ij = a w_ij of eq. (7)
   // (LaplacianPairWeight, standard model, with lambda n0 chosen so that a = coefficient).
-  const mps::LaplacianPairWeight weight(mps::LaplacianModel::standard, Dim, re, 1.7 * l0 * l0, 20.0);
+  const mps::LaplacianPairWeight weight(mps::LaplacianModel::standard, Dim, re, 1.7 * l0 * l0,
+                                        20.0);
   REQUIRE(weight(0.25 * re * re) ==
           Approx(coefficient * mps::kernel_weight_squared(0.25 * re * re, re)));
   const mps::PressureOperator<Dim, mps::CellList<Dim>, mps::LaplacianPairWeight> matrix_free(

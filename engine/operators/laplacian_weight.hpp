@@ -21,7 +21,8 @@ struct LaplacianPairWeight {
                                                     : Real(5 - dimension) * re_in / n0) {}
 
   Real operator()(Real r2) const {
-    if (model == LaplacianModel::standard) return factor * kernel_weight_squared(r2, re);
+    if (model == LaplacianModel::standard)
+      return factor * kernel_weight_squared(r2, re);
     const Real r = std::sqrt(r2);
     return (r > 0 && r < re) ? factor / (r2 * r) : Real(0);
   }
