@@ -60,6 +60,21 @@ struct CellGrid {
   }
 };
 
+/// The neighbour filter shared by CellList and NeighborList: calls f(j, r2, x_j - x_i) if
+/// 0 < |x_j - x_i|^2 < radius2 at the given positions.
+template <int Dim, class F>
+inline void visit_if_within(const PositionColumns<Dim>& positions, const Vec<Dim>& xi,
+                            std::uint32_t j, Real radius2, const F& f) {
+  Vec<Dim> delta;
+  Real r2 = 0;
+  for (int d = 0; d < Dim; ++d) {
+    delta[d] = positions[d][j] - xi[d];
+    r2 += delta[d] * delta[d];
+  }
+  if (r2 < radius2 && r2 > 0)
+    f(j, r2, delta);
+}
+
 template <int Dim>
 class CellList {
  public:
@@ -117,16 +132,8 @@ class CellList {
     Vec<Dim> xi;
     for (int d = 0; d < Dim; ++d)
       xi[d] = positions[d][i];
-    for_each_candidate(i, [&](std::uint32_t j) {
-      Vec<Dim> delta;
-      Real r2 = 0;
-      for (int d = 0; d < Dim; ++d) {
-        delta[d] = positions[d][j] - xi[d];
-        r2 += delta[d] * delta[d];
-      }
-      if (r2 < radius2 && r2 > 0)
-        f(j, r2, delta);
-    });
+    for_each_candidate(
+        i, [&](std::uint32_t j) { visit_if_within<Dim>(positions, xi, j, radius2, f); });
   }
 
  private:

@@ -41,16 +41,8 @@ class NeighborList {
     Vec<Dim> xi;
     for (int d = 0; d < Dim; ++d)
       xi[d] = positions[d][i];
-    for (const std::uint32_t j : neighbors(i)) {
-      Vec<Dim> delta;
-      Real r2 = 0;
-      for (int d = 0; d < Dim; ++d) {
-        delta[d] = positions[d][j] - xi[d];
-        r2 += delta[d] * delta[d];
-      }
-      if (r2 < radius2 && r2 > 0)
-        f(j, r2, delta);
-    }
+    for (const std::uint32_t j : neighbors(i))
+      visit_if_within<Dim>(positions, xi, j, radius2, f);
   }
 
  private:
