@@ -42,6 +42,7 @@
 #include "operators/particle_operators.hpp"
 #include "parallel/parallel.hpp"
 #include "scene/particle_builder.hpp"
+#include "scene/scene_domain.hpp"
 #include "scheme/stages.hpp"
 #include "scheme/step_context.hpp"
 #include "solver/pcg.hpp"
@@ -117,17 +118,9 @@ struct Lattice {
       builder_order_positions[d].assign(p.begin(), p.end());
     }
     // The grid of the Simulation: tank, wall layers and room for splash above.
-    mps::Vec<Dim> lo, hi;
-    const Real margin = Real(1 + mps::dummy_layer_count(options.re_number_density) + 1) * spacing;
-    for (int d = 0; d < Dim; ++d) {
-      lo[d] = scene.tank.lo[d] - margin;
-      hi[d] = scene.tank.hi[d] + margin;
-    }
-    hi[Dim - 1] += scene.tank.hi[Dim - 1] - scene.tank.lo[Dim - 1];
-    cell_size =
-        (std::max(options.re_number_density, options.re_laplacian) + options.neighbor_skin) *
-        spacing;
-    grid = mps::CellGrid<Dim>::covering(lo, hi, cell_size);
+    const auto domain = mps::scene_domain(scene, options);
+    cell_size = domain.cell_size;
+    grid = mps::CellGrid<Dim>::covering(domain.lo, domain.hi, cell_size);
 
     // Morton re-sort as the Simulation's first build does, then the neighbour lists at r.
     cells.build(positions(), grid);

@@ -17,6 +17,7 @@
 #include "operators/lattice_constants.hpp"
 #include "parallel/parallel.hpp"
 #include "scene/particle_builder.hpp"
+#include "scene/scene_domain.hpp"
 #include "scene/validation.hpp"
 #include "scheme/stages.hpp"
 #include "storage/particle_store.hpp"
@@ -82,21 +83,11 @@ struct Simulation<Dim>::Impl {
     constants = lattice_constants<Dim>(scene.l0, options.re_number_density * scene.l0,
                                        options.re_laplacian * scene.l0);
     arena.execute([&] { build_particles(scene, options, particles); });
-    // The grid covers the tank with its wall layers and room for splash above; particles
-    // beyond it are clamped into the border cells (still exact, only slower).
-    Vec<Dim> lo, hi;
-    const Real margin = (1 + dummy_layer_count(options.re_number_density) + 1) * scene.l0;
-    for (int d = 0; d < Dim; ++d) {
-      lo[d] = scene.tank.lo[d] - margin;
-      hi[d] = scene.tank.hi[d] + margin;
-    }
-    hi[Dim - 1] += scene.tank.hi[Dim - 1] - scene.tank.lo[Dim - 1];
-    cell_size =
-        (std::max(options.re_number_density, options.re_laplacian) + options.neighbor_skin) *
-        scene.l0;
-    grid = CellGrid<Dim>::covering(lo, hi, cell_size);
-    domain_lo = lo;
-    domain_hi = hi;
+    const SceneDomain<Dim> domain = scene_domain(scene, options);
+    cell_size = domain.cell_size;
+    domain_lo = domain.lo;
+    domain_hi = domain.hi;
+    grid = CellGrid<Dim>::covering(domain.lo, domain.hi, cell_size);
   }
 
   StepContext<Dim> context() {
