@@ -2,6 +2,7 @@
 /// scenes.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -22,17 +23,65 @@ struct Material {
   double viscosity = 1.0e-6;  ///< kinematic viscosity nu [m^2/s]
 };
 
-/// A scene: a tank (walls on every side but the top), solid obstacles and fluid blocks. All
-/// particles sit on one lattice of spacing l0 whose cell centres are tank.lo + (k + 1/2) l0;
-/// wall and dummy layers are generated as deep as the number-density radius needs.
+/// A point (x, up) of the vertical profile plane: 2D scenes live in it, 3D scenes extrude a
+/// profile across the whole tank depth (axis 1).
+using ProfilePoint = std::array<double, 2>;
+
+/// A solid bounded by a simple closed polygon in the profile plane (vertices in either
+/// orientation, the last joined to the first): a slope, a bar, a step. Lattice points inside
+/// it within the wall and dummy depth of its surface become wall and dummy particles.
+struct SolidProfile {
+  std::vector<ProfilePoint> vertices;
+};
+
+/// Prescribed rigid motion of a wall body, tabulated: displacement from the initial position
+/// and velocity at strictly increasing times, each interpolated linearly between samples.
+/// Before the first sample the body is at rest at displacement[0]; after the last it stays at
+/// the last displacement with zero velocity. An empty table means the body does not move.
+template <int Dim>
+struct PrescribedMotion {
+  std::vector<double> time;            ///< [s]
+  std::vector<Vec<Dim>> displacement;  ///< [m]
+  std::vector<Vec<Dim>> velocity;      ///< [m/s]
+};
+
+/// A wall body that moves (a piston wave maker, a paddle): a box of wall particles (the layer
+/// on its surface) and dummy particles (deeper), all following `motion` rigidly. Its wall
+/// particles take part in the pressure solve and in the viscous term with their own velocity.
+template <int Dim>
+struct MovingWall {
+  std::string name = "moving_wall";
+  Box<Dim> box;  ///< initial position
+  PrescribedMotion<Dim> motion;
+};
+
+/// A porous region (e.g. the permeable upper layer of a slope over an impermeable bottom):
+/// fluid particles move through it freely and feel a Darcy-Forchheimer drag, linear plus
+/// quadratic in velocity (Gotoh & Sakai 1999), only while inside it.
+struct PermeableRegion {
+  std::string name = "permeable_region";
+  SolidProfile region;                  ///< polygon in the profile plane
+  double porosity = 0.4;                ///< volume fraction of pores, in (0, 1)
+  double grain_diameter = 0.0;          ///< representative grain size D [m]
+  double linear_coefficient = 150.0;    ///< alpha of the laminar (Darcy) term (Ergun)
+  double quadratic_coefficient = 1.75;  ///< beta of the turbulent (Forchheimer) term (Ergun)
+};
+
+/// A scene: a tank (walls on every side but the top), solid obstacles, solid profiles (slopes),
+/// moving walls, permeable regions and fluid blocks. All particles sit on one lattice of
+/// spacing l0 whose cell centres are tank.lo + (k + 1/2) l0; wall and dummy layers are
+/// generated as deep as the number-density radius needs.
 template <int Dim>
 struct Scene {
   std::string name = "scene";
   double l0 = 0.0;  ///< particle spacing [m]
   Material fluid;
-  Vec<Dim> gravity{};               ///< [m/s^2]
-  Box<Dim> tank;                    ///< interior of the container; its top is open
-  std::vector<Box<Dim>> obstacles;  ///< solid boxes inside the tank
+  Vec<Dim> gravity{};                ///< [m/s^2]
+  Box<Dim> tank;                     ///< interior of the container; its top is open
+  std::vector<Box<Dim>> obstacles;   ///< solid boxes inside the tank
+  std::vector<SolidProfile> solids;  ///< solid polygons in the profile plane (slopes)
+  std::vector<MovingWall<Dim>> moving_walls;
+  std::vector<PermeableRegion> permeable_regions;
   std::vector<Box<Dim>> fluid_blocks;
   double end_time = 1.0;  ///< default simulated time of the scene [s]
 };

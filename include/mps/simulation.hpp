@@ -11,6 +11,8 @@
 
 namespace mps {
 
+struct SimulationAccess;
+
 /// Lattice constants of the method, computed once on a full interior lattice.
 struct LatticeConstants {
   double n0_number_density = 0.0;  ///< n0 with re = re_number_density, eq. (4)
@@ -50,6 +52,7 @@ class Simulation {
   const LatticeConstants& constants() const noexcept;
 
  private:
+  friend struct SimulationAccess;  // engine-internal (checkpoints); not part of the API
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -1,0 +1,279 @@
+/// @brief The state behind Simulation<Dim> and the guarded step that advances it (seed
+/// section 3, Fig. 2). Internal: the public API is mps/simulation.hpp; engine parts that must
+/// read or restore the whole state (checkpoints) reach it through SimulationAccess.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <tbb/task_arena.h>
+
+#include "mps/error.hpp"
+#include "mps/simulation.hpp"
+#include "neighbors/cell_list.hpp"
+#include "neighbors/neighbor_list.hpp"
+#include "operators/lattice_constants.hpp"
+#include "parallel/parallel.hpp"
+#include "scene/particle_builder.hpp"
+#include "scene/scene_domain.hpp"
+#include "scene/validation.hpp"
+#include "scheme/stages.hpp"
+#include "storage/particle_store.hpp"
+
+namespace mps {
+
+/// Seconds since the last lap.
+class StageTimer {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double seconds = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return seconds;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+template <int Dim>
+struct Simulation<Dim>::Impl {
+  Impl(const Scene<Dim>& scene_in, const Options& options_in)
+      : scene(scene_in),
+        options(options_in),
+        arena(options_in.threads > 0 ? options_in.threads : tbb::task_arena::automatic) {
+    validate(scene, options);
+    constants = lattice_constants<Dim>(scene.l0, options.re_number_density * scene.l0,
+                                       options.re_laplacian * scene.l0);
+    arena.execute([&] { build_particles(scene, options, particles); });
+    const SceneDomain<Dim> domain = scene_domain(scene, options);
+    cell_size = domain.cell_size;
+    domain_lo = domain.lo;
+    domain_hi = domain.hi;
+    grid = CellGrid<Dim>::covering(domain.lo, domain.hi, cell_size);
+  }
+
+  StepContext<Dim> context() {
+    return StepContext<Dim>{particles,     neighbors, options,  scene.fluid,
+                            scene.gravity, constants, scene.l0, workspace};
+  }
+
+  /// Builds the cell list at the current positions, re-sorting storage into Morton order
+  /// every resort_interval builds.
+  void rebuild_cells(StepReport& report) {
+    PositionColumns<Dim> x;
+    for (int d = 0; d < Dim; ++d)
+      x[d] = std::as_const(particles).position(d);
+    cells.build(x, grid);
+    ++builds;
+    ++report.neighbor_builds;
+    displacement_since_build = 0;
+    if (options.resort_interval > 0 && (builds - 1) % options.resort_interval == 0) {
+      particles.columns().permute(cells.order());
+      cells.adopt_own_order();
+      for (int d = 0; d < Dim; ++d)
+        x[d] = std::as_const(particles).position(d);
+      report.resorted = true;
+    }
+    for (int d = 0; d < Dim; ++d)
+      list_positions[d].assign(x[d].begin(), x[d].end());
+    build_neighbor_lists(x);
+  }
+
+  /// Neighbour lists from the cell list and the positions it was built at.
+  void build_neighbor_lists(const PositionColumns<Dim>& x) {
+    const auto kind = std::as_const(particles).kind();
+    // Dummies need lists only when they take a pressure from their wall neighbours.
+    const bool dummies_need_lists = options.scheme.dummy_pressure;
+    neighbors.build(cells, x, cell_size, [&](std::size_t i) {
+      return dummies_need_lists || kind[i] != ParticleKind::dummy;
+    });
+  }
+
+  /// Rebuilds the cell and neighbour lists exactly as the last rebuild_cells made them, from the
+  /// positions it recorded (after a restart: the next step then runs bit for bit as it would
+  /// have). Storage is already in the order that build left it, so no re-sort happens here.
+  void rebuild_lists_from_recorded_positions() {
+    PositionColumns<Dim> x;
+    for (int d = 0; d < Dim; ++d)
+      x[d] = std::span<const Real>(list_positions[d]);
+    cells.build(x, grid);
+    build_neighbor_lists(x);
+  }
+
+  /// A failed check of the stability guard.
+  struct Failure {
+    std::string check;
+    long long particle_id = -1;
+    std::string what;
+  };
+
+  /// The first failed check of the guard after a step of length dt; empty if all pass.
+  std::optional<Failure> check_step(const SolverReport& solver, Real dt) const {
+    const auto kind = particles.kind();
+    const auto id = particles.id();
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+      if (kind[i] != ParticleKind::fluid)
+        continue;
+      bool inside = true;
+      for (int d = 0; d < Dim; ++d) {
+        const Real x = particles.position(d)[i];
+        if (!std::isfinite(x) || !std::isfinite(particles.velocity(d)[i]) ||
+            !std::isfinite(particles.pressure()[i])) {
+          return Failure{"non_finite", id[i], "non-finite position, velocity or pressure"};
+        }
+        inside = inside && x >= domain_lo[d] && x <= domain_hi[d];
+      }
+      if (!inside)
+        return Failure{"domain", id[i], "left the domain (tank, wall layers and splash room)"};
+    }
+    // CFL: the fastest fluid particle after the step may move at most max_courant l0 per dt.
+    long long fastest = -1;
+    Real speed = 0;
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+      if (kind[i] != ParticleKind::fluid)
+        continue;
+      Real s2 = 0;
+      for (int d = 0; d < Dim; ++d)
+        s2 += particles.velocity(d)[i] * particles.velocity(d)[i];
+      if (std::sqrt(s2) > speed) {
+        speed = std::sqrt(s2);
+        fastest = id[i];
+      }
+    }
+    if (speed * dt > options.guard.max_courant * scene.l0) {
+      std::ostringstream out;
+      out << "CFL violated: speed " << speed << " m/s moves " << speed * dt / scene.l0
+          << " l0 in one step (limit " << options.guard.max_courant << ")";
+      return Failure{"cfl", fastest, out.str()};
+    }
+    if (options.guard.check_solver && !solver.converged) {
+      std::ostringstream out;
+      out << "pressure solve did not converge (" << solver.iterations
+          << " iterations, relative residual " << solver.relative_residual << ")";
+      return Failure{"solver", -1, out.str()};
+    }
+    return std::nullopt;
+  }
+
+  /// One attempt at a step with dt at most dt_cap; fills `report`.
+  void attempt(StepReport& report, Real dt_cap) {
+    auto& seconds = report.seconds;
+    StageTimer timer;
+    arena.execute([&] {
+      // The list built at r* of the previous step serves eq. (9) too, unless the correction
+      // and collision moved particles by more than half the skin since.
+      if (builds == 0 || 2 * displacement_since_build > options.neighbor_skin * scene.l0) {
+        rebuild_cells(report);
+      }
+      seconds.neighbors += timer.lap();
+      const auto ctx = context();
+      TimeStepChoice choice = choose_time_step(ctx);
+      if (choice.dt > dt_cap) {
+        choice.dt = dt_cap;
+        choice.limit = TimeStepLimit::guard;
+      }
+      report.dt = choice.dt;
+      report.dt_limit = choice.limit;
+      report.max_speed = choice.max_speed;
+      explicit_forces_and_move(ctx, choice.dt);  // eqs. (9)-(10)
+      seconds.explicit_forces += timer.lap();
+      rebuild_cells(report);  // neighbours at r*
+      seconds.neighbors += timer.lap();
+      const CollisionResult collision = collide(ctx, choice.dt);
+      report.collisions = collision.pairs;
+      seconds.collision += timer.lap();
+      if (2 * collision.max_displacement > options.neighbor_skin * scene.l0) {
+        rebuild_cells(report);  // a hard collision moved particles beyond what the skin covers
+        seconds.neighbors += timer.lap();
+      }
+      compute_number_density(ctx);  // n*, eq. (4)
+      report.free_surface_particles = set_pressure_conditions(ctx);
+      seconds.number_density += timer.lap();
+      const PressureSolveResult pressure = solve_pressure(ctx, choice.dt);  // eq. (13)
+      report.solver = pressure.solver;
+      report.pressure_unknowns = pressure.unknowns;
+      seconds.pressure_solve += timer.lap();
+      const Real correction = correct_with_pressure_gradient(ctx, choice.dt);  // eq. (12)
+      displacement_since_build = collision.max_displacement + correction;
+      seconds.correction += timer.lap();
+    });
+  }
+
+  /// A step guarded by check_step: a failed attempt is discarded (the state before the step
+  /// comes back) and retried with half the dt, or reported, as GuardOptions say.
+  StepReport step() {
+    StageTimer timer;
+    saved.copy_values_from(particles.columns());
+    Real dt_cap = std::numeric_limits<Real>::infinity();
+    for (int retries = 0;; ++retries) {
+      StepReport report;
+      report.seconds.checks += timer.lap();
+      attempt(report, dt_cap);
+      timer.lap();
+      const auto failure = check_step(report.solver, report.dt);
+      report.seconds.checks += timer.lap();
+      if (!failure) {
+        report.retries = retries;
+        time += report.dt;
+        report.time = time;
+        report.step = ++step_index;
+        return report;
+      }
+      particles.columns().copy_values_from(saved);
+      builds = 0;  // the cell list describes the discarded state
+      if (options.guard.policy == GuardPolicy::retry_half_dt &&
+          retries < options.guard.max_retries) {
+        dt_cap = report.dt / 2;
+        continue;
+      }
+      std::ostringstream out;
+      out << "step " << step_index + 1 << " at t = " << time << " s, dt = " << report.dt
+          << " s: check '" << failure->check << "' failed";
+      if (failure->particle_id >= 0)
+        out << " at fluid particle id " << failure->particle_id;
+      out << ": " << failure->what << " (after " << retries
+          << " retries); the last good state is kept";
+      throw SimulationError(out.str(), failure->check, failure->particle_id, time);
+    }
+  }
+
+  Scene<Dim> scene;
+  Options options;
+  tbb::task_arena arena;
+  LatticeConstants constants;
+  ParticleStore<Dim> particles;
+  ColumnRegistry saved;
+  CellGrid<Dim> grid;
+  CellList<Dim> cells;
+  NeighborList<Dim> neighbors;
+  StepWorkspace workspace;
+  Real cell_size = 0;
+  Vec<Dim> domain_lo{}, domain_hi{};  // fluid beyond this box has left the domain
+  /// Positions at the last rebuild_cells (after any re-sort): what the lists describe.
+  std::array<std::vector<Real>, Dim> list_positions;
+  Real displacement_since_build = 0;
+  std::size_t builds = 0;
+  std::size_t step_index = 0;
+  double time = 0;
+};
+
+/// The one door from engine code to a Simulation's state (a friend of Simulation).
+struct SimulationAccess {
+  template <int Dim>
+  static typename Simulation<Dim>::Impl& state(Simulation<Dim>& simulation) {
+    return *simulation.impl_;
+  }
+  template <int Dim>
+  static const typename Simulation<Dim>::Impl& state(const Simulation<Dim>& simulation) {
+    return *simulation.impl_;
+  }
+};
+
+}  // namespace mps
