@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,19 @@ struct PrescribedMotion {
   std::vector<Vec<Dim>> velocity;      ///< [m/s]
 };
 
+/// A piston wave maker's target wave, in still water of depth h: a single wave of first-order
+/// cnoidal theory (height H, period T), or a solitary wave (its long-wave limit, height H).
+/// The piston follows the wave's depth-averaged velocity (Goring's method); the engine turns
+/// this into a PrescribedMotion along axis 0 when the simulation is built.
+struct PistonWave {
+  enum class Theory { cnoidal, solitary };
+  Theory theory = Theory::cnoidal;
+  double height = 0.0;      ///< H [m]
+  double period = 0.0;      ///< T [s] (cnoidal only)
+  double depth = 0.0;       ///< still-water depth h [m]
+  double start_time = 0.0;  ///< the piston starts moving at this time [s]
+};
+
 /// A wall body that moves (a piston wave maker, a paddle): a box of wall particles (the layer
 /// on its surface) and dummy particles (deeper), all following `motion` rigidly. Its wall
 /// particles take part in the pressure solve and in the viscous term with their own velocity.
@@ -52,7 +66,9 @@ template <int Dim>
 struct MovingWall {
   std::string name = "moving_wall";
   Box<Dim> box;  ///< initial position
+  /// The motion: a table, or (when `wave` is set) generated from wave theory, not both.
   PrescribedMotion<Dim> motion;
+  std::optional<PistonWave> wave;
 };
 
 /// A porous region (e.g. the permeable upper layer of a slope over an impermeable bottom):
