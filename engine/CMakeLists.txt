@@ -15,6 +15,7 @@ add_library(mps
   probes/field_probes.cpp
   io/vtk_writer.cpp
   io/async_writer.cpp
+  editing/fluid_edits.cpp
   simulation.cpp)
 add_library(mps::mps ALIAS mps)
 target_compile_features(mps PUBLIC cxx_std_20)

@@ -3,6 +3,13 @@
 
 #include "simulation_impl.hpp"
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "editing/fluid_edits.hpp"
+
 namespace mps {
 
 const char* to_string(TimeStepLimit limit) noexcept {
@@ -55,20 +62,123 @@ Simulation<Dim>& Simulation<Dim>::operator=(Simulation&&) noexcept = default;
 
 template <int Dim>
 StepReport Simulation<Dim>::step() {
-  return impl_->step();
+  const StepReport report = impl_->step();
+  impl_->observers.notify(*this, report);
+  return report;
 }
 
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
 template <int Dim>
-void Simulation<Dim>::advance_to(double end_time,
-                                 const std::function<void(const StepReport&)>& on_step) {
+AdvanceResult Simulation<Dim>::advance_to(double end_time,
+                                          const std::function<void(const StepReport&)>& on_step,
+                                          RunControl* control) {
+  const auto start = std::chrono::steady_clock::now();
+  const double start_time = impl_->time;
+  AdvanceResult result;
+  result.status = AdvanceStatus::reached;
   // Stop within a billionth of dt_max of the end: accumulated rounding of time += dt must not
   // cost an extra step.
   const double tolerance = 1e-9 * impl_->options.time_step.dt_max;
   while (impl_->time < end_time - tolerance) {
-    const StepReport report = impl_->step();
+    if (control && control->cancel_requested()) {
+      result.status = AdvanceStatus::cancelled;
+      break;
+    }
+    const StepReport report = step();
+    ++result.steps;
     if (on_step)
       on_step(report);
+    if (control && control->on_progress) {
+      const double span = end_time - start_time;
+      control->on_progress(span > 0 ? std::min(1.0, (impl_->time - start_time) / span) : 1.0);
+    }
   }
+  result.time = impl_->time;
+  result.wall_seconds = seconds_since(start);
+  return result;
+}
+
+template <int Dim>
+AdvanceResult Simulation<Dim>::advance_for(double wall_seconds, RunControl* control) {
+  if (!(std::isfinite(wall_seconds) && wall_seconds >= 0)) {
+    throw InputError("advance_for.wall_seconds", std::to_string(wall_seconds),
+                     "must be a finite number of seconds, not negative");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  AdvanceResult result;
+  result.status = AdvanceStatus::budget_spent;
+  double last_step = 0;
+  while (result.steps == 0 || seconds_since(start) + last_step <= wall_seconds) {
+    if (control && control->cancel_requested()) {
+      result.status = AdvanceStatus::cancelled;
+      break;
+    }
+    const auto step_start = std::chrono::steady_clock::now();
+    step();
+    last_step = seconds_since(step_start);
+    ++result.steps;
+    if (control && control->on_progress)
+      control->on_progress(wall_seconds > 0 ? std::min(1.0, seconds_since(start) / wall_seconds)
+                                            : 1.0);
+  }
+  result.time = impl_->time;
+  result.wall_seconds = seconds_since(start);
+  return result;
+}
+
+template <int Dim>
+ObserverId Simulation<Dim>::add_step_observer(StepObserver observer) {
+  return impl_->observers.add_step(std::move(observer));
+}
+
+template <int Dim>
+ObserverId Simulation<Dim>::add_frame_observer(double interval, FrameObserver observer) {
+  if (!(std::isfinite(interval) && interval > 0)) {
+    throw InputError("add_frame_observer.interval", std::to_string(interval),
+                     "must be a positive, finite number of seconds");
+  }
+  return impl_->observers.add_frame(interval, impl_->time, std::move(observer));
+}
+
+template <int Dim>
+bool Simulation<Dim>::remove_observer(ObserverId id) {
+  return impl_->observers.remove(id);
+}
+
+template <int Dim>
+void Simulation<Dim>::set_gravity(const Vec<Dim>& gravity) {
+  for (int d = 0; d < Dim; ++d) {
+    if (!std::isfinite(gravity[d])) {
+      throw InputError("set_gravity.gravity[" + std::to_string(d) + "]", std::to_string(gravity[d]),
+                       "must be a finite number");
+    }
+  }
+  impl_->scene.gravity = gravity;
+}
+
+template <int Dim>
+std::size_t Simulation<Dim>::add_fluid(const Box<Dim>& region, const Vec<Dim>& velocity) {
+  const std::size_t added =
+      add_fluid_particles<Dim>(impl_->particles, impl_->scene, region, velocity,
+                               impl_->options.collision_distance * impl_->scene.l0);
+  if (added > 0)
+    impl_->builds = 0;  // the lists describe the old particle set
+  return added;
+}
+
+template <int Dim>
+std::size_t Simulation<Dim>::remove_fluid(const Box<Dim>& sink) {
+  const std::size_t removed = remove_fluid_particles<Dim>(impl_->particles, sink);
+  if (removed > 0)
+    impl_->builds = 0;
+  return removed;
 }
 
 template <int Dim>

@@ -14,6 +14,7 @@
 
 #include <tbb/task_arena.h>
 
+#include "editing/observer_set.hpp"
 #include "mps/error.hpp"
 #include "mps/simulation.hpp"
 #include "neighbors/cell_list.hpp"
@@ -262,6 +263,7 @@ struct Simulation<Dim>::Impl {
   std::size_t builds = 0;
   std::size_t step_index = 0;
   double time = 0;
+  ObserverSet<Simulation<Dim>> observers;
 };
 
 /// The one door from engine code to a Simulation's state (a friend of Simulation).

@@ -8,6 +8,7 @@
 #include "mps/particles.hpp"
 #include "mps/probes.hpp"
 #include "mps/report.hpp"
+#include "mps/run_control.hpp"
 #include "mps/scene.hpp"
 #include "mps/simulation.hpp"
 #include "mps/types.hpp"

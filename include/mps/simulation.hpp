@@ -1,12 +1,14 @@
 /// @brief The simulation object: builds particles from a scene and advances them in time.
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 
 #include "mps/options.hpp"
 #include "mps/particles.hpp"
 #include "mps/report.hpp"
+#include "mps/run_control.hpp"
 #include "mps/scene.hpp"
 
 namespace mps {
@@ -36,12 +38,40 @@ class Simulation {
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
-  /// One semi-implicit step, eqs. (9)-(13). Throws SimulationError if the state turns
-  /// non-finite; the particles then keep the last good state.
+  using StepObserver = std::function<void(const Simulation&, const StepReport&)>;
+  using FrameObserver = std::function<void(const Simulation&, std::size_t frame)>;
+
+  /// One semi-implicit step, eqs. (9)-(13), then the observers. Throws SimulationError if the
+  /// stability guard gives up (GuardOptions); the particles then keep the last good state.
   StepReport step();
 
-  /// Steps until time() >= end_time, calling on_step after each step (if given).
-  void advance_to(double end_time, const std::function<void(const StepReport&)>& on_step = {});
+  /// Steps until time() >= end_time, calling on_step after each step (if given). With a
+  /// control: reports progress (fraction of the simulated interval) and stops early, with
+  /// status cancelled, after the step during which cancellation was requested.
+  AdvanceResult advance_to(double end_time,
+                           const std::function<void(const StepReport&)>& on_step = {},
+                           RunControl* control = nullptr);
+
+  /// Steps for a wall-clock budget (an interactive tool's frame): at least one step, then
+  /// another only while the time used plus the last step's duration stays within the budget.
+  AdvanceResult advance_for(double wall_seconds, RunControl* control = nullptr);
+
+  /// Observers run on the stepping thread after every step (step, advance_to, advance_for).
+  ObserverId add_step_observer(StepObserver observer);
+  /// Called once per frame k = 1, 2, ... when the simulated time reaches k * interval.
+  /// Throws InputError for an interval that is not positive and finite.
+  ObserverId add_frame_observer(double interval, FrameObserver observer);
+  /// Returns false if no observer has that id.
+  bool remove_observer(ObserverId id);
+
+  /// Changes the scene while it runs (each takes effect from the next step).
+  void set_gravity(const Vec<Dim>& gravity);
+  /// Emitter: fluid particles at rest relative to `velocity` on the scene lattice inside
+  /// `region` (which must lie in the tank), except where a particle is closer than
+  /// collision_distance l0 already. Returns the count added.
+  std::size_t add_fluid(const Box<Dim>& region, const Vec<Dim>& velocity = {});
+  /// Sink: removes the fluid particles whose centre lies in `sink`. Returns the count removed.
+  std::size_t remove_fluid(const Box<Dim>& sink);
 
   double time() const noexcept;
   std::size_t step_count() const noexcept;
