@@ -15,13 +15,16 @@ add_library(mps
   probes/field_probes.cpp
   io/vtk_writer.cpp
   io/async_writer.cpp
+  io/scene_file_reader.cpp
+  io/scene_file_writer.cpp
   simulation.cpp)
 add_library(mps::mps ALIAS mps)
 target_compile_features(mps PUBLIC cxx_std_20)
 target_include_directories(mps
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mps PRIVATE TBB::tbb Eigen3::Eigen $<BUILD_INTERFACE:mps_xsimd_headers>)
+target_link_libraries(mps PRIVATE TBB::tbb Eigen3::Eigen $<BUILD_INTERFACE:mps_xsimd_headers>
+  tomlplusplus::tomlplusplus)
 target_compile_options(mps PRIVATE -Wall -Wextra -Wpedantic)
 if(MPS_NATIVE)
   target_compile_options(mps PRIVATE -march=native)

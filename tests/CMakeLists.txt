@@ -17,12 +17,14 @@ add_executable(mps_tests
   test_operator_convergence.cpp
   test_scheme_variants.cpp
   test_stability_guard.cpp
-  test_validation.cpp)
+  test_validation.cpp
+  test_scene_file.cpp)
 target_include_directories(mps_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mps_tests PRIVATE mps::mps mps::engine_internals Catch2::Catch2WithMain Eigen3::Eigen)
 target_compile_options(mps_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(mps_tests PRIVATE
-  MPS_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  MPS_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  MPS_SCENES_DIR="${PROJECT_SOURCE_DIR}/samples/scenes")
 
 catch_discover_tests(mps_tests TEST_SPEC "~[validation]" TEST_PREFIX "unit: "
   PROPERTIES LABELS unit)

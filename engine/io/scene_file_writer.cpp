@@ -1,0 +1,240 @@
+/// @brief Scene-file writer: every key of a SceneFile as TOML, numbers in their shortest form
+/// that reads back to the same double (std::to_chars).
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+
+#include "io/scene_file_names.hpp"
+#include "mps/scene_file.hpp"
+
+namespace mps {
+namespace {
+
+using namespace scene_file;
+
+std::string number(double value) {
+  if (std::isnan(value))
+    return "nan";
+  if (std::isinf(value))
+    return value > 0 ? "inf" : "-inf";
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  std::string text(buffer, result.ptr);
+  // A TOML float needs a fraction or an exponent; "1" would read back as an integer.
+  if (text.find_first_of(".e") == std::string::npos)
+    text += ".0";
+  return text;
+}
+
+std::string toml_string(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (byte < 0x20 || byte == 0x7f) {
+      char escape[8];
+      std::snprintf(escape, sizeof escape, "\\u%04x", byte);
+      out += escape;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string boolean(bool value) {
+  return value ? "true" : "false";
+}
+
+template <std::size_t N>
+std::string point(const std::array<double, N>& values) {
+  std::string out = "[";
+  for (std::size_t k = 0; k < N; ++k)
+    out += (k ? ", " : "") + number(values[k]);
+  return out + "]";
+}
+
+std::string numbers(const std::vector<double>& values) {
+  std::string out = "[";
+  for (std::size_t k = 0; k < values.size(); ++k)
+    out += (k ? ", " : "") + number(values[k]);
+  return out + "]";
+}
+
+template <std::size_t N>
+std::string points(const std::vector<std::array<double, N>>& values) {
+  std::string out = "[";
+  for (std::size_t k = 0; k < values.size(); ++k)
+    out += (k ? ", " : "") + point(values[k]);
+  return out + "]";
+}
+
+/// Lines of `key = value`.
+class Writer {
+ public:
+  void header(std::string_view name) { out_ << "\n[" << name << "]\n"; }
+  void array_header(std::string_view name) { out_ << "\n[[" << name << "]]\n"; }
+  void line(std::string_view key, const std::string& value) {
+    out_ << key << " = " << value << '\n';
+  }
+  template <int Dim>
+  void box(const Box<Dim>& box) {
+    line("lo", point(box.lo));
+    line("hi", point(box.hi));
+  }
+  std::string str() const { return out_.str(); }
+
+ private:
+  std::ostringstream out_;
+};
+
+void write_options(Writer& w, const Options& o) {
+  w.header("options");
+  w.line("re_number_density", number(o.re_number_density));
+  w.line("re_laplacian", number(o.re_laplacian));
+  w.line("beta", number(o.beta));
+  w.line("relaxation", number(o.relaxation));
+  w.line("compressibility", number(o.compressibility));
+  w.line("clamp_negative_pressure", boolean(o.clamp_negative_pressure));
+  w.line("collision_distance", number(o.collision_distance));
+  w.line("restitution", number(o.restitution));
+  w.line("neighbor_skin", number(o.neighbor_skin));
+  w.line("resort_interval", std::to_string(o.resort_interval));
+  w.line("threads", std::to_string(o.threads));
+
+  w.header("options.solver");
+  w.line("preconditioner", toml_string(name_of(preconditioner_names, o.solver.preconditioner)));
+  w.line("ssor_omega", number(o.solver.ssor_omega));
+  w.line("tolerance", number(o.solver.tolerance));
+  w.line("max_iterations", std::to_string(o.solver.max_iterations));
+  w.line("warm_start", boolean(o.solver.warm_start));
+  w.line("cache_weights", boolean(o.solver.cache_weights));
+
+  w.header("options.time_step");
+  w.line("dt_max", number(o.time_step.dt_max));
+  w.line("cfl", number(o.time_step.cfl));
+  w.line("viscous_number", number(o.time_step.viscous_number));
+
+  const SchemeOptions& s = o.scheme;
+  w.header("options.scheme");
+  w.line("source", toml_string(name_of(source_names, s.source)));
+  w.line("mixed_density_weight", number(s.mixed_density_weight));
+  w.line("laplacian", toml_string(name_of(laplacian_names, s.laplacian)));
+  w.line("gradient", toml_string(name_of(gradient_names, s.gradient)));
+  w.line("gradient_correction", boolean(s.gradient_correction));
+  w.line("dummy_pressure", boolean(s.dummy_pressure));
+  w.line("surface", toml_string(name_of(surface_names, s.surface)));
+  w.line("neighbor_count_ratio", number(s.neighbor_count_ratio));
+  w.line("asymmetry_ratio", number(s.asymmetry_ratio));
+
+  w.header("options.guard");
+  w.line("policy", toml_string(name_of(guard_policy_names, o.guard.policy)));
+  w.line("max_retries", std::to_string(o.guard.max_retries));
+  w.line("max_courant", number(o.guard.max_courant));
+  w.line("check_solver", boolean(o.guard.check_solver));
+}
+
+template <int Dim>
+void write_probe(Writer& w, const Probe<Dim>& probe) {
+  w.array_header("probes");
+  if (const auto* p = std::get_if<WaterLevelProbe>(&probe)) {
+    w.line("type", toml_string(water_level_type));
+    w.line("name", toml_string(p->name));
+    w.line("x", number(p->x));
+  } else if (const auto* p = std::get_if<PressureProbe<Dim>>(&probe)) {
+    w.line("type", toml_string(pressure_type));
+    w.line("name", toml_string(p->name));
+    w.line("point", point(p->point));
+    w.line("radius", number(p->radius));
+    w.line("wall_only", boolean(p->wall_only));
+  } else if (const auto* p = std::get_if<WallForceProbe<Dim>>(&probe)) {
+    w.line("type", toml_string(wall_force_type));
+    w.line("name", toml_string(p->name));
+    w.box<Dim>(p->region);
+    w.line("normal", point(p->normal));
+  } else if (const auto* p = std::get_if<FrontProbe>(&probe)) {
+    w.line("type", toml_string(name_of(front_probe_types, p->quantity)));
+    w.line("name", toml_string(p->name));
+    w.line("band", number(p->band));
+    w.line("max_gap", number(p->max_gap));
+  } else if (const auto* p = std::get_if<FluidProbe>(&probe)) {
+    w.line("type", toml_string(name_of(fluid_probe_types, p->quantity)));
+    w.line("name", toml_string(p->name));
+  }
+}
+
+}  // namespace
+
+template <int Dim>
+std::string write_scene_file(const SceneFile<Dim>& file) {
+  const Scene<Dim>& scene = file.scene;
+  Writer w;
+  w.line("dimension", std::to_string(Dim));
+  w.line("name", toml_string(scene.name));
+  w.line("l0", number(scene.l0));
+  w.line("end_time", number(scene.end_time));
+  w.line("gravity", point(scene.gravity));
+
+  w.header("material");
+  w.line("density", number(scene.fluid.density));
+  w.line("viscosity", number(scene.fluid.viscosity));
+
+  w.header("tank");
+  w.box<Dim>(scene.tank);
+  for (const auto& box : scene.obstacles) {
+    w.array_header("obstacles");
+    w.box<Dim>(box);
+  }
+  for (const auto& solid : scene.solids) {
+    w.array_header("solids");
+    w.line("vertices", points(solid.vertices));
+  }
+  for (const auto& wall : scene.moving_walls) {
+    w.array_header("moving_walls");
+    w.line("name", toml_string(wall.name));
+    w.box<Dim>(wall.box);
+    if (!wall.motion.time.empty() || !wall.wave) {
+      w.header("moving_walls.motion");
+      w.line("time", numbers(wall.motion.time));
+      w.line("displacement", points(wall.motion.displacement));
+      w.line("velocity", points(wall.motion.velocity));
+    }
+    if (wall.wave) {
+      w.header("moving_walls.wave");
+      w.line("theory", toml_string(name_of(wave_theory_names, wall.wave->theory)));
+      w.line("height", number(wall.wave->height));
+      w.line("period", number(wall.wave->period));
+      w.line("depth", number(wall.wave->depth));
+      w.line("start_time", number(wall.wave->start_time));
+    }
+  }
+  for (const auto& region : scene.permeable_regions) {
+    w.array_header("permeable_regions");
+    w.line("name", toml_string(region.name));
+    w.line("vertices", points(region.region.vertices));
+    w.line("porosity", number(region.porosity));
+    w.line("grain_diameter", number(region.grain_diameter));
+    w.line("linear_coefficient", number(region.linear_coefficient));
+    w.line("quadratic_coefficient", number(region.quadratic_coefficient));
+  }
+  for (const auto& box : scene.fluid_blocks) {
+    w.array_header("fluid_blocks");
+    w.box<Dim>(box);
+  }
+  write_options(w, file.options);
+  for (const auto& probe : file.probes)
+    write_probe<Dim>(w, probe);
+  w.header("output");
+  w.line("folder", toml_string(file.output.folder));
+  w.line("frame_interval", number(file.output.frame_interval));
+  return w.str();
+}
+
+template std::string write_scene_file<2>(const SceneFile<2>&);
+template std::string write_scene_file<3>(const SceneFile<3>&);
+
+}  // namespace mps

@@ -1,0 +1,98 @@
+/// @brief Scene files: a whole run (scene, numerical options, probes, outputs) in one TOML
+/// document. The format, every key and its default are in docs/scene-format.md.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "mps/options.hpp"
+#include "mps/scene.hpp"
+
+namespace mps {
+
+/// Height of the water column at horizontal position x (water_level()).
+struct WaterLevelProbe {
+  std::string name = "water_level";
+  double x = 0.0;  ///< gauge position along axis 0 [m]
+};
+
+/// Mean pressure within `radius` of `point` (pressure_at(), or wall_pressure_at() when
+/// wall_only: a sensor mounted in a wall).
+template <int Dim>
+struct PressureProbe {
+  std::string name = "pressure";
+  Vec<Dim> point{};
+  double radius = 0.0;  ///< [m]; 0 means 1.1 l0 (the nearest row of particles)
+  bool wall_only = false;
+};
+
+/// Force of the fluid on the wall particles inside `region` along the outward normal
+/// (wall_force()).
+template <int Dim>
+struct WallForceProbe {
+  std::string name = "wall_force";
+  Box<Dim> region;
+  Vec<Dim> normal{};  ///< unit, from the fluid into the wall
+};
+
+/// Surge front or residual column height of a dam break (surge_front(), column_height()),
+/// measured from the tank's floor and its wall at x = tank.lo[0].
+struct FrontProbe {
+  enum class Quantity { surge_front, column_height };
+  std::string name = "front";
+  Quantity quantity = Quantity::surge_front;
+  double band = 1.5;     ///< in l0 (FrontProbeOptions::band)
+  double max_gap = 2.5;  ///< in l0 (FrontProbeOptions::max_gap)
+};
+
+/// Kinetic and potential energy of the fluid (fluid_energies()) or the volume drift
+/// (volume_drift()): whole-fluid quantities.
+struct FluidProbe {
+  enum class Quantity { energies, volume_drift };
+  std::string name = "energies";
+  Quantity quantity = Quantity::energies;
+};
+
+/// What a runner records at every step, one CSV column (or one per component) each.
+template <int Dim>
+using Probe =
+    std::variant<WaterLevelProbe, PressureProbe<Dim>, WallForceProbe<Dim>, FrontProbe, FluidProbe>;
+
+/// Where and how often a runner writes its results.
+struct OutputSettings {
+  std::string folder = "out";
+  double frame_interval = 0.02;  ///< simulated seconds between VTK frames; 0: no frames
+};
+
+/// Everything one scene file holds.
+template <int Dim>
+struct SceneFile {
+  Scene<Dim> scene;
+  Options options;
+  std::vector<Probe<Dim>> probes;
+  OutputSettings output;
+};
+
+/// A scene file of either dimension (the file's `dimension` key decides).
+using AnySceneFile = std::variant<SceneFile<2>, SceneFile<3>>;
+
+/// Parses a scene file. Syntax errors, unknown keys, wrong types and wrong shapes (a box with
+/// three numbers in 2D) throw InputError naming the key's full dotted path (e.g.
+/// "moving_walls[0].wave.height") and the line. Ranges are checked later, by the Simulation.
+AnySceneFile load_scene_file(const std::filesystem::path& path);
+
+/// Same, from text; `source_name` names the document in error messages.
+AnySceneFile parse_scene_file(std::string_view text, std::string_view source_name = "scene");
+
+/// Writes a scene file that parse_scene_file() reads back to the same values, bit for bit.
+/// Every key is written, defaults included.
+template <int Dim>
+std::string write_scene_file(const SceneFile<Dim>& file);
+
+extern template std::string write_scene_file<2>(const SceneFile<2>&);
+extern template std::string write_scene_file<3>(const SceneFile<3>&);
+
+}  // namespace mps
