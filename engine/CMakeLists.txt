@@ -15,6 +15,7 @@ add_library(mps
   probes/field_probes.cpp
   io/vtk_writer.cpp
   io/async_writer.cpp
+  io/scene_file_prescan.cpp
   io/scene_file_reader.cpp
   io/scene_file_writer.cpp
   simulation.cpp)

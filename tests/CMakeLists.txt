@@ -24,7 +24,8 @@ target_link_libraries(mps_tests PRIVATE mps::mps mps::engine_internals Catch2::C
 target_compile_options(mps_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(mps_tests PRIVATE
   MPS_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  MPS_SCENES_DIR="${PROJECT_SOURCE_DIR}/samples/scenes")
+  MPS_SCENES_DIR="${PROJECT_SOURCE_DIR}/samples/scenes"
+  MPS_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions")
 
 catch_discover_tests(mps_tests TEST_SPEC "~[validation]" TEST_PREFIX "unit: "
   PROPERTIES LABELS unit)
@@ -36,3 +37,12 @@ add_test(NAME "unit: installed package builds an outside consumer"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.sh ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
 set_tests_properties("unit: installed package builds an outside consumer" PROPERTIES LABELS unit TIMEOUT 300)
+
+# The runner's .pvd, .vtu and CSV output read back by VTK's own reader (Debian python3-vtk9).
+if(TARGET mps_run)
+  set(MPS_TEST_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with VTK's module, for the reader test")
+  add_test(NAME "unit: VTK reads the runner's output"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vtk_reader/run_vtk_reader_test.sh $<TARGET_FILE:mps_run>
+            ${MPS_TEST_PYTHON})
+  set_tests_properties("unit: VTK reads the runner's output" PROPERTIES LABELS unit TIMEOUT 120)
+endif()

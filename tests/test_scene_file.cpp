@@ -4,9 +4,12 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <variant>
 
+#include "fuzz/scene_file_property.hpp"
 #include "mps/error.hpp"
 #include "mps/scene_file.hpp"
 #include "mps/simulation.hpp"
@@ -251,7 +254,7 @@ TEST_CASE("Scene files: errors name the key and the line", "[scene_file]") {
              Contains("probes[0].x") && Contains("unknown key") && Contains("line 6"));
   // Wrong types.
   CHECK_THAT(parse_error("dimension = 2\nl0 = \"small\"\n[tank]\nlo = [0, 0]\nhi = [1, 1]\n"),
-             Contains("l0 = 'small'") && Contains("expected a number") && Contains("line 2"));
+             Contains("l0 = \"small\"") && Contains("expected a number") && Contains("line 2"));
   CHECK_THAT(
       parse_error(minimal_2d + "[options]\nthreads = 1.5\n"),
       Contains("options.threads = 1.5") && Contains("expected an integer") && Contains("line 5"));
@@ -280,7 +283,7 @@ TEST_CASE("Scene files: errors name the key and the line", "[scene_file]") {
              Contains("moving_walls[0].wave") && Contains("not both"));
   // Enumerations by name.
   CHECK_THAT(parse_error(minimal_2d + "[options.solver]\npreconditioner = \"ilu\"\n"),
-             Contains("options.solver.preconditioner = 'ilu'") &&
+             Contains("options.solver.preconditioner = \"ilu\"") &&
                  Contains("expected one of automatic, jacobi") && Contains("line 5"));
   CHECK_THAT(parse_error(minimal_2d + "[options.scheme]\nbase = \"best\"\n"),
              Contains("options.scheme.base") && Contains("seed, default"));
@@ -299,6 +302,14 @@ TEST_CASE("Scene files: errors name the key and the line", "[scene_file]") {
   CHECK_THAT(parse_error(minimal_2d + "end_time = = 2\n"),
              Contains("test.toml") && Contains("line 4"));
   CHECK_THAT(parse_error(minimal_2d + "l0 = 0.02\n"), Contains("line 4"));  // redefined key
+  // Non-ASCII text: fine in comments and strings, an error elsewhere (and never undefined
+  // behaviour inside toml++: tests/fuzz/regressions/).
+  CHECK(as<2>(mps::parse_scene_file(minimal_2d + "name = \"\u03b1 \u00b0\" # 30\u00b0\n"))
+            .scene.name == "\u03b1 \u00b0");
+  CHECK_THAT(parse_error(minimal_2d + "end_time = 2.0\u00b0\n"),
+             Contains("non-ASCII") && Contains("line 4, column 15"));
+  CHECK_THAT(parse_error(minimal_2d + "name = \"\"\"a \\\n  \u03b1\"\"\"\n"),
+             Contains("line-ending backslash") && Contains("line 5, column 3"));
   // A missing file.
   CHECK_THROWS_AS(mps::load_scene_file(scenes_dir / "no_such_scene.toml"), mps::InputError);
 }
@@ -314,4 +325,24 @@ TEST_CASE("Scene files: ranges are checked when the simulation is built", "[scen
   } catch (const mps::InputError& error) {
     CHECK(error.field().find("beta") != std::string::npos);
   }
+}
+
+TEST_CASE("Scene files: the fuzz corpus and every regression parse or throw InputError",
+          "[scene_file]") {
+  // The seeds of scripts/fuzz.sh and every input the fuzzer ever crashed on: each must parse
+  // (and write back to the same text) or throw InputError; anything else, or a crash, fails.
+  std::size_t replayed = 0;
+  for (const auto& folder : {scenes_dir, std::filesystem::path(MPS_FUZZ_REGRESSIONS_DIR)}) {
+    for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+      if (!entry.is_regular_file() || entry.path().filename() == "README.md")
+        continue;
+      std::ifstream in(entry.path(), std::ios::binary);
+      std::ostringstream bytes;
+      bytes << in.rdbuf();
+      INFO(entry.path().string());
+      CHECK(mps::fuzz::check_scene_file_input(bytes.str()).empty());
+      ++replayed;
+    }
+  }
+  CHECK(replayed >= 6);  // the five shipped scenes and at least one regression
 }

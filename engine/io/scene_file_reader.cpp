@@ -2,6 +2,7 @@
 /// checked for its type and shape; errors name the key's dotted path and its line.
 #include <toml++/toml.h>
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -9,6 +10,7 @@
 #include <string>
 
 #include "io/scene_file_names.hpp"
+#include "io/scene_file_prescan.hpp"
 #include "mps/error.hpp"
 #include "mps/scene_file.hpp"
 
@@ -39,11 +41,49 @@ std::string location(const toml::source_region& region) {
   return text;
 }
 
-/// The node as TOML text, on one line and short enough for a message.
+/// Appends the node as TOML-like text, on one line. (Not toml++'s own formatter: version 3.3
+/// estimates line widths with log10 of |x| < 1 cast to size_t, undefined behaviour the fuzzer
+/// found; tests/fuzz/regressions/crash-2797b869...)
+void render_into(std::string& out, const toml::node& node) {
+  constexpr std::size_t enough = 80;
+  if (out.size() > enough)
+    return;
+  if (const auto* values = node.as_array()) {
+    out += '[';
+    for (std::size_t k = 0; k < values->size() && out.size() <= enough; ++k) {
+      out += k ? ", " : "";
+      render_into(out, (*values)[k]);
+    }
+    out += ']';
+  } else if (const auto* table = node.as_table()) {
+    out += '{';
+    for (const auto& [key, value] : *table) {
+      if (out.size() > enough)
+        break;
+      out += (out.back() == '{' ? " " : ", ") + std::string(key.str()) + " = ";
+      render_into(out, value);
+    }
+    out += " }";
+  } else if (const auto* text = node.as_string()) {
+    out += '"' + text->get() + '"';
+  } else if (const auto* real = node.as_floating_point()) {
+    char buffer[64];
+    out.append(buffer, std::to_chars(buffer, buffer + sizeof buffer, real->get()).ptr);
+  } else if (const auto* whole = node.as_integer()) {
+    out += std::to_string(whole->get());
+  } else if (const auto* flag = node.as_boolean()) {
+    out += flag->get() ? "true" : "false";
+  } else {
+    std::ostringstream stream;  // dates and times
+    node.visit([&](const auto& value) { stream << value; });
+    out += stream.str();
+  }
+}
+
+/// The node as text short enough for a message, on one line.
 std::string render(const toml::node& node) {
-  std::ostringstream out;
-  node.visit([&](const auto& value) { out << value; });
-  std::string text = out.str();
+  std::string text;
+  render_into(text, node);
   for (char& c : text) {
     if (c == '\n' || c == '\r')
       c = ' ';
@@ -435,6 +475,7 @@ SceneFile<Dim> read_scene_file(Fields& root) {
 }  // namespace
 
 AnySceneFile parse_scene_file(std::string_view document, std::string_view source_name) {
+  reject_unsafe_characters(document, source_name);
   toml::table table;
   try {
     table = toml::parse(document, source_name);
