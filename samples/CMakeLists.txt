@@ -5,3 +5,7 @@ target_compile_options(mps_run PRIVATE -Wall -Wextra -Wpedantic)
 add_executable(mps_embedding_minimal embedding/minimal.cpp)
 target_link_libraries(mps_embedding_minimal PRIVATE mps::mps)
 target_compile_options(mps_embedding_minimal PRIVATE -Wall -Wextra -Wpedantic)
+
+if(MPS_BUILD_VIEWER)
+  add_subdirectory(viewer)
+endif()

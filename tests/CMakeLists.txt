@@ -39,10 +39,19 @@ add_test(NAME "unit: installed package builds an outside consumer"
 set_tests_properties("unit: installed package builds an outside consumer" PROPERTIES LABELS unit TIMEOUT 300)
 
 # The runner's .pvd, .vtu and CSV output read back by VTK's own reader (Debian python3-vtk9).
+set(MPS_TEST_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with VTK and matplotlib, for the output tests")
 if(TARGET mps_run)
-  set(MPS_TEST_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with VTK's module, for the reader test")
   add_test(NAME "unit: VTK reads the runner's output"
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vtk_reader/run_vtk_reader_test.sh $<TARGET_FILE:mps_run>
             ${MPS_TEST_PYTHON})
   set_tests_properties("unit: VTK reads the runner's output" PROPERTIES LABELS unit TIMEOUT 120)
+endif()
+
+# The interactive viewer under Xvfb with Mesa's software renderer: it starts, renders frames and
+# its screenshot shows the particles.
+if(TARGET mps_viewer)
+  add_test(NAME "unit: viewer renders a dam break under Xvfb"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/run_viewer_test.sh $<TARGET_FILE:mps_viewer>
+            ${MPS_TEST_PYTHON})
+  set_tests_properties("unit: viewer renders a dam break under Xvfb" PROPERTIES LABELS unit TIMEOUT 120)
 endif()

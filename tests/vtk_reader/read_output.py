@@ -128,9 +128,11 @@ def check_frame(path, time, summary):
     # (Khayyer & Gotoh 2009): a factor 10 bounds a sane run.
     check(pressure.min() >= 0, f"{path}: negative pressure {pressure.min()}")
     check(pressure.max() <= 10 * RHO * G * 2 * L, f"{path}: pressure {pressure.max()} Pa")
-    if time == 0.0:
+    check(np.all(number_density >= 0), f"{path}: negative number density")
+    if time == 0.0:  # the initial state: nothing computed yet
         check(np.all(pressure == 0.0), f"{path}: pressure before the first step")
-    check(np.all(number_density[fluid] > 0), f"{path}: fluid particle without neighbours")
+    else:  # before the surge reaches the far wall no fluid particle is alone (no splash yet)
+        check(np.all(number_density[fluid] > 0), f"{path}: fluid particle without neighbours")
 
 
 def check_csv(path, summary):

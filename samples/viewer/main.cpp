@@ -1,0 +1,226 @@
+/// @brief mps_viewer: runs a scene live in a window (GLFW + OpenGL + Dear ImGui): pause, single
+/// step, reset, colour by speed or pressure, steps per second. docs/viewer.md.
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl2.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <variant>
+
+#include "mps/mps.hpp"
+#include "mps/scene_file.hpp"
+#include "particle_painter.hpp"
+#include "screenshot.hpp"
+#include "viewer_options.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using mps::viewer::ColourBy;
+using mps::viewer::ViewerOptions;
+
+/// The window and its ImGui context, released in reverse order.
+class Window {
+ public:
+  Window(int width, int height, const std::string& title) {
+    if (!glfwInit())
+      throw std::runtime_error("GLFW could not be initialised (no display?)");
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 2);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 1);
+    window_ = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
+    if (!window_) {
+      glfwTerminate();
+      throw std::runtime_error("GLFW could not open an OpenGL 2.1 window");
+    }
+    glfwMakeContextCurrent(window_);
+    glfwSwapInterval(1);
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini written next to the user's files
+    ImGui::StyleColorsDark();
+    ImGui_ImplGlfw_InitForOpenGL(window_, true);
+    ImGui_ImplOpenGL2_Init();
+  }
+  ~Window() {
+    ImGui_ImplOpenGL2_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    glfwDestroyWindow(window_);
+    glfwTerminate();
+  }
+  Window(const Window&) = delete;
+  Window& operator=(const Window&) = delete;
+  GLFWwindow* get() const { return window_; }
+
+ private:
+  GLFWwindow* window_ = nullptr;
+};
+
+/// Steps per second over the last second of wall time.
+class StepRate {
+ public:
+  void add(std::size_t steps) {
+    steps_ += steps;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - since_).count();
+    if (elapsed >= 1.0) {
+      rate_ = steps_ / elapsed;
+      steps_ = 0;
+      since_ = Clock::now();
+    }
+  }
+  double rate() const { return rate_; }
+
+ private:
+  Clock::time_point since_ = Clock::now();
+  std::size_t steps_ = 0;
+  double rate_ = 0.0;
+};
+
+template <int Dim>
+int run_viewer(const mps::SceneFile<Dim>& file, const ViewerOptions& viewer) {
+  const mps::Scene<Dim>& scene = file.scene;
+  mps::Options options = file.options;
+  options.threads = viewer.threads;
+  auto simulation = std::make_unique<mps::Simulation<Dim>>(scene, options);
+  mps::viewer::ParticlePainter<Dim> painter(scene);
+
+  // Colour ranges of the scene: free-fall speed and hydrostatic pressure over the tank height.
+  const double g = std::abs(scene.gravity[Dim - 1]) > 0 ? std::abs(scene.gravity[Dim - 1]) : 9.81;
+  const double height = scene.tank.hi[Dim - 1] - scene.tank.lo[Dim - 1];
+  const double speed_range = std::sqrt(2 * g * height);
+  const double pressure_range = scene.fluid.density * g * height;
+
+  Window window(viewer.width, viewer.height, "mps viewer: " + scene.name);
+  bool running = viewer.frames > 0;  // a scripted run steps from the first frame
+  bool step_once = false;
+  int colour_by = 0;  // 0 speed, 1 pressure
+  int steps_per_frame = viewer.steps_per_frame;
+  std::string error;
+  StepRate rate;
+  const auto counts = simulation->counts();
+
+  for (int frame = 1; !glfwWindowShouldClose(window.get()); ++frame) {
+    glfwPollEvents();
+    const ImGuiIO& io = ImGui::GetIO();
+    if (!io.WantCaptureKeyboard) {
+      running = ImGui::IsKeyPressed(GLFW_KEY_SPACE) ? !running : running;
+      step_once = step_once || ImGui::IsKeyPressed(GLFW_KEY_S);
+      if (ImGui::IsKeyPressed(GLFW_KEY_R)) {
+        simulation = std::make_unique<mps::Simulation<Dim>>(scene, options);
+        error.clear();
+      }
+    }
+    const int steps = step_once ? 1 : (running && error.empty() ? steps_per_frame : 0);
+    step_once = false;
+    try {
+      for (int k = 0; k < steps; ++k)
+        simulation->step();
+      rate.add(static_cast<std::size_t>(steps));
+    } catch (const mps::SimulationError& failure) {
+      error = failure.what();  // the simulation keeps its last good state: show it
+      running = false;
+    }
+
+    ImGui_ImplOpenGL2_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    // Top right, over the air above the water of the built-in scenes.
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 10, 10), ImGuiCond_FirstUseEver,
+                            ImVec2(1, 0));
+    ImGui::Begin("mps");
+    ImGui::Text("%s: %zu fluid, %zu wall, %zu dummy", scene.name.c_str(), counts.fluid,
+                counts.wall, counts.dummy);
+    ImGui::Text("t = %.4f s, step %zu, %.1f steps/s", simulation->time(),
+                simulation->step_count(), rate.rate());
+    if (ImGui::Button(running ? "Pause" : "Run"))
+      running = !running;
+    ImGui::SameLine();
+    if (ImGui::Button("Step"))
+      step_once = true;
+    ImGui::SameLine();
+    if (ImGui::Button("Reset")) {
+      simulation = std::make_unique<mps::Simulation<Dim>>(scene, options);
+      error.clear();
+    }
+    ImGui::SliderInt("steps per frame", &steps_per_frame, 1, 50);
+    ImGui::RadioButton("speed", &colour_by, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("pressure", &colour_by, 1);
+    ImGui::Text("colour 0 .. %.3g %s", colour_by == 0 ? speed_range : pressure_range,
+                colour_by == 0 ? "m/s" : "Pa");
+    // PADDLE (issue 7 item 4): dragging a paddle with the mouse needs the embedding API's
+    // moving walls (change a wall's position while the simulation runs), which mps does not
+    // have yet. When it does: on ImGui::IsMouseDragging(ImGuiMouseButton_Left) outside this
+    // panel, map io.MousePos through the painter's projection to (x, up) and move the scene's
+    // moving wall there. Nothing here pretends to do it before then.
+    ImGui::TextDisabled("paddle drag: needs the moving-wall API (not in mps yet)");
+    if (!error.empty())
+      ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", error.c_str());
+    ImGui::End();
+    ImGui::Render();
+
+    int width = 0, height = 0;
+    glfwGetFramebufferSize(window.get(), &width, &height);
+    painter.draw(simulation->particles(), colour_by == 0 ? ColourBy::speed : ColourBy::pressure,
+                 colour_by == 0 ? speed_range : pressure_range, width, height);
+    ImGui_ImplOpenGL2_RenderDrawData(ImGui::GetDrawData());
+    if (viewer.frames > 0 && frame >= viewer.frames) {
+      if (!viewer.screenshot.empty())
+        mps::viewer::save_screenshot(viewer.screenshot, width, height);
+      std::cout << "mps_viewer: " << frame << " frames, " << simulation->step_count()
+                << " steps to t = " << simulation->time() << " s"
+                << (viewer.screenshot.empty() ? "" : ", screenshot " + viewer.screenshot)
+                << "\n";
+      break;
+    }
+    glfwSwapBuffers(window.get());
+  }
+  return 0;
+}
+
+/// A built-in scene as a scene file with default options.
+mps::AnySceneFile builtin(const ViewerOptions& viewer) {
+  const std::string& name = viewer.scene;
+  mps::DamBreakParameters dam_break;
+  dam_break.resolution = viewer.resolution;
+  mps::HydrostaticParameters hydrostatic;
+  hydrostatic.resolution = viewer.resolution;
+  if (name == "dam_break_2d")
+    return mps::SceneFile<2>{mps::dam_break_scene<2>(dam_break)};
+  if (name == "dam_break_3d")
+    return mps::SceneFile<3>{mps::dam_break_scene<3>(dam_break)};
+  if (name == "hydrostatic_2d")
+    return mps::SceneFile<2>{mps::hydrostatic_scene<2>(hydrostatic)};
+  if (name == "hydrostatic_3d")
+    return mps::SceneFile<3>{mps::hydrostatic_scene<3>(hydrostatic)};
+  throw mps::InputError("--scene", name, "neither a built-in scene nor a .toml scene file");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const ViewerOptions viewer =
+        mps::viewer::parse_viewer_options(std::vector<std::string>(argv + 1, argv + argc));
+    if (viewer.help) {
+      std::cout << mps::viewer::viewer_usage();
+      return 0;
+    }
+    const mps::AnySceneFile file = std::filesystem::path(viewer.scene).extension() == ".toml"
+                                       ? mps::load_scene_file(viewer.scene)
+                                       : builtin(viewer);
+    return std::visit([&](const auto& scene_file) { return run_viewer(scene_file, viewer); },
+                      file);
+  } catch (const mps::InputError& error) {
+    std::cerr << "mps_viewer: input error: " << error.what() << "\n";
+    return 2;
+  } catch (const std::exception& error) {
+    std::cerr << "mps_viewer: " << error.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,76 @@
+/// @brief Point drawing of the particles, projected on the (x, up) plane.
+#include "particle_painter.hpp"
+
+#include <GL/gl.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace mps::viewer {
+
+Colour colour_map(double t) {
+  const auto s = static_cast<float>(std::clamp(t, 0.0, 1.0));
+  return {0.1f + 0.85f * s, 0.25f * (1.0f - std::abs(2.0f * s - 1.0f)) + 0.15f,
+          0.95f - 0.85f * s};
+}
+
+template <int Dim>
+ParticlePainter<Dim>::ParticlePainter(const Scene<Dim>& scene) : scene_(scene) {}
+
+template <int Dim>
+void ParticlePainter<Dim>::draw(const ParticleView<Dim>& particles, ColourBy colour_by,
+                                double range, int width, int height) {
+  // The tank with room for its wall and dummy layers (4 l0) on each side.
+  const double margin = 4 * scene_.l0;
+  const double x0 = scene_.tank.lo[0] - margin, x1 = scene_.tank.hi[0] + margin;
+  const double y0 = scene_.tank.lo[Dim - 1] - margin, y1 = scene_.tank.hi[Dim - 1] + margin;
+  const double scale = std::min(width / (x1 - x0), height / (y1 - y0));  // pixels per metre
+  const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
+  const double half_w = 0.5 * width / scale, half_h = 0.5 * height / scale;
+
+  glViewport(0, 0, width, height);
+  glClearColor(background_colour.r, background_colour.g, background_colour.b, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  glOrtho(cx - half_w, cx + half_w, cy - half_h, cy + half_h, -1.0, 1.0);
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+
+  const std::size_t n = particles.size();
+  points_.resize(2 * n);
+  colours_.resize(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    points_[2 * i] = static_cast<float>(particles.position[0][i]);
+    points_[2 * i + 1] = static_cast<float>(particles.position[Dim - 1][i]);
+    Colour colour = wall_colour;
+    if (particles.kind[i] == ParticleKind::dummy) {
+      colour = dummy_colour;
+    } else if (particles.kind[i] == ParticleKind::fluid) {
+      double value = particles.pressure[i];
+      if (colour_by == ColourBy::speed) {
+        double speed2 = 0;
+        for (int d = 0; d < Dim; ++d)
+          speed2 += particles.velocity[d][i] * particles.velocity[d][i];
+        value = std::sqrt(speed2);
+      }
+      colour = colour_map(value / range);
+    }
+    colours_[3 * i] = colour.r;
+    colours_[3 * i + 1] = colour.g;
+    colours_[3 * i + 2] = colour.b;
+  }
+  glPointSize(static_cast<float>(std::max(1.0, 0.9 * scene_.l0 * scale)));
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_COLOR_ARRAY);
+  glVertexPointer(2, GL_FLOAT, 0, points_.data());
+  glColorPointer(3, GL_FLOAT, 0, colours_.data());
+  glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(n));
+  glDisableClientState(GL_COLOR_ARRAY);
+  glDisableClientState(GL_VERTEX_ARRAY);
+}
+
+template class ParticlePainter<2>;
+template class ParticlePainter<3>;
+
+}  // namespace mps::viewer
