@@ -1,9 +1,9 @@
 /// @brief mps_viewer: runs a scene live in a window (GLFW + OpenGL + Dear ImGui): pause, single
 /// step, reset, colour by speed or pressure, steps per second. docs/viewer.md.
 #include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl2.h>
 #include <imgui.h>
-#include <imgui_impl_glfw.h>
-#include <imgui_impl_opengl2.h>
 
 #include <chrono>
 #include <cmath>
@@ -133,10 +133,10 @@ int run_viewer(const mps::SceneFile<Dim>& file, const ViewerOptions& viewer) {
     ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 10, 10), ImGuiCond_FirstUseEver,
                             ImVec2(1, 0));
     ImGui::Begin("mps");
-    ImGui::Text("%s: %zu fluid, %zu wall, %zu dummy", scene.name.c_str(), counts.fluid,
-                counts.wall, counts.dummy);
-    ImGui::Text("t = %.4f s, step %zu, %.1f steps/s", simulation->time(),
-                simulation->step_count(), rate.rate());
+    ImGui::Text("%s: %zu fluid, %zu wall, %zu dummy", scene.name.c_str(), counts.fluid, counts.wall,
+                counts.dummy);
+    ImGui::Text("t = %.4f s, step %zu, %.1f steps/s", simulation->time(), simulation->step_count(),
+                rate.rate());
     if (ImGui::Button(running ? "Pause" : "Run"))
       running = !running;
     ImGui::SameLine();
@@ -174,13 +174,19 @@ int run_viewer(const mps::SceneFile<Dim>& file, const ViewerOptions& viewer) {
         mps::viewer::save_screenshot(viewer.screenshot, width, height);
       std::cout << "mps_viewer: " << frame << " frames, " << simulation->step_count()
                 << " steps to t = " << simulation->time() << " s"
-                << (viewer.screenshot.empty() ? "" : ", screenshot " + viewer.screenshot)
-                << "\n";
+                << (viewer.screenshot.empty() ? "" : ", screenshot " + viewer.screenshot) << "\n";
       break;
     }
     glfwSwapBuffers(window.get());
   }
   return 0;
+}
+
+template <int Dim>
+mps::SceneFile<Dim> with_default_options(mps::Scene<Dim> scene) {
+  mps::SceneFile<Dim> file;
+  file.scene = std::move(scene);
+  return file;
 }
 
 /// A built-in scene as a scene file with default options.
@@ -191,13 +197,13 @@ mps::AnySceneFile builtin(const ViewerOptions& viewer) {
   mps::HydrostaticParameters hydrostatic;
   hydrostatic.resolution = viewer.resolution;
   if (name == "dam_break_2d")
-    return mps::SceneFile<2>{mps::dam_break_scene<2>(dam_break)};
+    return with_default_options(mps::dam_break_scene<2>(dam_break));
   if (name == "dam_break_3d")
-    return mps::SceneFile<3>{mps::dam_break_scene<3>(dam_break)};
+    return with_default_options(mps::dam_break_scene<3>(dam_break));
   if (name == "hydrostatic_2d")
-    return mps::SceneFile<2>{mps::hydrostatic_scene<2>(hydrostatic)};
+    return with_default_options(mps::hydrostatic_scene<2>(hydrostatic));
   if (name == "hydrostatic_3d")
-    return mps::SceneFile<3>{mps::hydrostatic_scene<3>(hydrostatic)};
+    return with_default_options(mps::hydrostatic_scene<3>(hydrostatic));
   throw mps::InputError("--scene", name, "neither a built-in scene nor a .toml scene file");
 }
 
@@ -214,8 +220,7 @@ int main(int argc, char** argv) {
     const mps::AnySceneFile file = std::filesystem::path(viewer.scene).extension() == ".toml"
                                        ? mps::load_scene_file(viewer.scene)
                                        : builtin(viewer);
-    return std::visit([&](const auto& scene_file) { return run_viewer(scene_file, viewer); },
-                      file);
+    return std::visit([&](const auto& scene_file) { return run_viewer(scene_file, viewer); }, file);
   } catch (const mps::InputError& error) {
     std::cerr << "mps_viewer: input error: " << error.what() << "\n";
     return 2;

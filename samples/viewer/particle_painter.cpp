@@ -10,8 +10,7 @@ namespace mps::viewer {
 
 Colour colour_map(double t) {
   const auto s = static_cast<float>(std::clamp(t, 0.0, 1.0));
-  return {0.1f + 0.85f * s, 0.25f * (1.0f - std::abs(2.0f * s - 1.0f)) + 0.15f,
-          0.95f - 0.85f * s};
+  return {0.1f + 0.85f * s, 0.25f * (1.0f - std::abs(2.0f * s - 1.0f)) + 0.15f, 0.95f - 0.85f * s};
 }
 
 template <int Dim>
