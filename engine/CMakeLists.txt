@@ -18,6 +18,7 @@ add_library(mps
   io/scene_file_prescan.cpp
   io/scene_file_reader.cpp
   io/scene_file_writer.cpp
+  io/scene_file_probes.cpp
   simulation.cpp)
 add_library(mps::mps ALIAS mps)
 target_compile_features(mps PUBLIC cxx_std_20)

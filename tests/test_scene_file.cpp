@@ -346,3 +346,40 @@ TEST_CASE("Scene files: the fuzz corpus and every regression parse or throw Inpu
   }
   CHECK(replayed >= 6);  // the five shipped scenes and at least one regression
 }
+
+TEST_CASE("Scene files: probes give their columns and the initial state's known values",
+          "[scene_file]") {
+  // The dam break at rest: the column is L = 0.146 m wide and 2L high (each particle an
+  // l0-wide cell), so the surge front is L and the column height 2L (Martin & Moyce's Z = 1,
+  // H = 1 at t = 0).
+  const auto file = as<2>(mps::load_scene_file(scenes_dir / "dam_break_2d.toml"));
+  const mps::Simulation<2> dam_break(file.scene, file.options);
+  CHECK(mps::probe_columns(file.probes) ==
+        std::vector<std::string>{"surge_front", "column_height", "energies_kinetic",
+                                 "energies_potential", "volume_drift"});
+  const auto values = mps::probe_values(file.probes, dam_break.particles(), file.scene,
+                                        dam_break.constants().n0_number_density);
+  REQUIRE(values.size() == 5);
+  CHECK(values[0] == Approx(0.146).epsilon(1e-12));
+  CHECK(values[1] == Approx(0.292).epsilon(1e-12));
+  CHECK(values[2] == 0.0);  // at rest
+  // Potential energy rho g sum(y) l0^2 of the lattice column: rho g (L x 2L) (2L / 2) per unit
+  // depth, exactly, since the cell centres average to the column's mid-height.
+  CHECK(values[3] == Approx(1000.0 * 9.81 * 0.146 * 0.292 * 0.146).epsilon(1e-9));
+
+  // Water at rest H = 0.5 m deep: a gauge reads H; a wall force probe on the right wall (the
+  // wall layer at x = 1 + l0/2) has no force before the first pressure solve.
+  auto still = as<2>(mps::load_scene_file(scenes_dir / "hydrostatic_2d.toml"));
+  still.probes.push_back(mps::WallForceProbe<2>{"right", {{1.0, 0.0}, {1.05, 0.5}}, {1.0, 0.0}});
+  const mps::Simulation<2> tank(still.scene, still.options);
+  CHECK(mps::probe_columns(still.probes) ==
+        std::vector<std::string>{"p_bottom", "level_centre", "energies_kinetic",
+                                 "energies_potential", "volume_drift", "right_0", "right_1"});
+  const auto level = mps::probe_values(still.probes, tank.particles(), still.scene,
+                                       tank.constants().n0_number_density);
+  REQUIRE(level.size() == 7);
+  CHECK(level[0] == 0.0);  // no pressure before the first step
+  CHECK(level[1] == Approx(0.5).epsilon(1e-12));
+  CHECK(level[5] == 0.0);
+  CHECK(level[6] == 0.0);
+}

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mps/options.hpp"
+#include "mps/particles.hpp"
 #include "mps/scene.hpp"
 
 namespace mps {
@@ -79,6 +80,19 @@ struct SceneFile {
 /// A scene file of either dimension (the file's `dimension` key decides).
 using AnySceneFile = std::variant<SceneFile<2>, SceneFile<3>>;
 
+/// CSV column names of the probes, in order: one per probe, except a wall force (one
+/// column per axis: name_0, name_1[, name_2]) and energies
+/// (name_kinetic, name_potential).
+template <int Dim>
+std::vector<std::string> probe_columns(const std::vector<Probe<Dim>>& probes);
+
+/// The probes' values for `particles` of `scene`, in the order of probe_columns(); `n0` is the
+/// number density of the full lattice (Simulation::constants().n0_number_density).
+template <int Dim>
+std::vector<double> probe_values(const std::vector<Probe<Dim>>& probes,
+                                 const ParticleView<Dim>& particles, const Scene<Dim>& scene,
+                                 double n0);
+
 /// Parses a scene file. Syntax errors, unknown keys, wrong types and wrong shapes (a box with
 /// three numbers in 2D) throw InputError naming the key's full dotted path (e.g.
 /// "moving_walls[0].wave.height") and the line. Ranges are checked later, by the Simulation.
@@ -92,6 +106,14 @@ AnySceneFile parse_scene_file(std::string_view text, std::string_view source_nam
 template <int Dim>
 std::string write_scene_file(const SceneFile<Dim>& file);
 
+extern template std::vector<std::string> probe_columns<2>(const std::vector<Probe<2>>&);
+extern template std::vector<std::string> probe_columns<3>(const std::vector<Probe<3>>&);
+extern template std::vector<double> probe_values<2>(const std::vector<Probe<2>>&,
+                                                    const ParticleView<2>&, const Scene<2>&,
+                                                    double);
+extern template std::vector<double> probe_values<3>(const std::vector<Probe<3>>&,
+                                                    const ParticleView<3>&, const Scene<3>&,
+                                                    double);
 extern template std::string write_scene_file<2>(const SceneFile<2>&);
 extern template std::string write_scene_file<3>(const SceneFile<3>&);
 

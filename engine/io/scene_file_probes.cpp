@@ -1,0 +1,84 @@
+/// @brief The probes of a scene file evaluated on particles: one CSV column each (vectors and
+/// energies have several), by the functions of probes.hpp and field_probes.hpp.
+#include <string>
+#include <vector>
+
+#include "mps/field_probes.hpp"
+#include "mps/probes.hpp"
+#include "mps/scene_file.hpp"
+
+namespace mps {
+namespace {
+
+/// 1.1 l0 reaches the nearest row of particles around a point on the lattice.
+constexpr double default_radius_in_l0 = 1.1;
+
+}  // namespace
+
+template <int Dim>
+std::vector<std::string> probe_columns(const std::vector<Probe<Dim>>& probes) {
+  std::vector<std::string> columns;
+  for (const auto& probe : probes) {
+    if (const auto* force = std::get_if<WallForceProbe<Dim>>(&probe)) {
+      for (int d = 0; d < Dim; ++d)
+        columns.push_back(force->name + "_" + std::to_string(d));
+    } else if (const auto* fluid = std::get_if<FluidProbe>(&probe);
+               fluid && fluid->quantity == FluidProbe::Quantity::energies) {
+      columns.push_back(fluid->name + "_kinetic");
+      columns.push_back(fluid->name + "_potential");
+    } else {
+      columns.push_back(std::visit([](const auto& p) { return p.name; }, probe));
+    }
+  }
+  return columns;
+}
+
+template <int Dim>
+std::vector<double> probe_values(const std::vector<Probe<Dim>>& probes,
+                                 const ParticleView<Dim>& particles, const Scene<Dim>& scene,
+                                 double n0) {
+  std::vector<double> values;
+  const double floor = scene.tank.lo[Dim - 1];
+  for (const auto& probe : probes) {
+    if (const auto* level = std::get_if<WaterLevelProbe>(&probe)) {
+      values.push_back(water_level(particles, level->x, floor, scene.l0));
+    } else if (const auto* sensor = std::get_if<PressureProbe<Dim>>(&probe)) {
+      const double radius = sensor->radius > 0 ? sensor->radius : default_radius_in_l0 * scene.l0;
+      values.push_back(sensor->wall_only
+                           ? wall_pressure_at(particles, sensor->point, radius).pressure
+                           : pressure_at(particles, sensor->point, radius).pressure);
+    } else if (const auto* force = std::get_if<WallForceProbe<Dim>>(&probe)) {
+      const Vec<Dim> f = wall_force(particles, force->region, force->normal, scene.l0);
+      values.insert(values.end(), f.begin(), f.end());
+    } else if (const auto* front = std::get_if<FrontProbe>(&probe)) {
+      FrontProbeOptions where;
+      where.l0 = scene.l0;
+      where.floor = floor;
+      where.wall = scene.tank.lo[0];
+      where.band = front->band;
+      where.max_gap = front->max_gap;
+      values.push_back(front->quantity == FrontProbe::Quantity::surge_front
+                           ? surge_front(particles, where)
+                           : column_height(particles, where));
+    } else if (const auto* fluid = std::get_if<FluidProbe>(&probe)) {
+      if (fluid->quantity == FluidProbe::Quantity::energies) {
+        const Energies energies =
+            fluid_energies(particles, scene.fluid.density, scene.l0, scene.gravity);
+        values.push_back(energies.kinetic);
+        values.push_back(energies.potential);
+      } else {
+        values.push_back(volume_drift(particles, n0));
+      }
+    }
+  }
+  return values;
+}
+
+template std::vector<std::string> probe_columns<2>(const std::vector<Probe<2>>&);
+template std::vector<std::string> probe_columns<3>(const std::vector<Probe<3>>&);
+template std::vector<double> probe_values<2>(const std::vector<Probe<2>>&, const ParticleView<2>&,
+                                             const Scene<2>&, double);
+template std::vector<double> probe_values<3>(const std::vector<Probe<3>>&, const ParticleView<3>&,
+                                             const Scene<3>&, double);
+
+}  // namespace mps
