@@ -310,6 +310,10 @@ TEST_CASE("Scene files: errors name the key and the line", "[scene_file]") {
              Contains("non-ASCII") && Contains("line 4, column 15"));
   CHECK_THAT(parse_error(minimal_2d + "name = \"\"\"a \\\n  \u03b1\"\"\"\n"),
              Contains("line-ending backslash") && Contains("line 5, column 3"));
+  CHECK_THAT(parse_error(minimal_2d + "end_time = 1-\"\u00da\"\n"),
+             Contains("non-ASCII") && Contains("line 4"));
+  // A UTF-8 byte-order mark is allowed.
+  CHECK(as<2>(mps::parse_scene_file("\xEF\xBB\xBF" + minimal_2d)).scene.l0 == 0.01);
   // A missing file.
   CHECK_THROWS_AS(mps::load_scene_file(scenes_dir / "no_such_scene.toml"), mps::InputError);
 }

@@ -16,12 +16,21 @@ bool blank(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\n';
 }
 
+/// A quote opens a string only where TOML allows a key or a value: first on its line or after
+/// one of these. Anywhere else it is inside a malformed token, which toml++ scans character by
+/// character, non-ASCII included (tests/fuzz/regressions/crash-a0af2963...).
+bool opens_string_after(char previous) {
+  return previous == '\n' || previous == '=' || previous == '[' || previous == ',' ||
+         previous == '{' || previous == '.';
+}
+
 }  // namespace
 
 void reject_unsafe_characters(std::string_view text, std::string_view source_name) {
   enum class State { normal, comment, basic, literal, multi_line_basic, multi_line_literal };
   State state = State::normal;
   std::size_t line = 1, line_start = 0;
+  char previous = '\n';  // the last character outside strings and comments, blanks aside
   auto refuse = [&](std::size_t at, const char* why) {
     std::size_t column = 1;  // in characters, as toml++ counts them
     for (std::size_t k = line_start; k < at; ++k)
@@ -38,7 +47,8 @@ void reject_unsafe_characters(std::string_view text, std::string_view source_nam
       ++n;
     return n;
   };
-  for (std::size_t i = 0; i < text.size(); ++i) {
+  const std::size_t start = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;  // a UTF-8 BOM
+  for (std::size_t i = start; i < text.size(); ++i) {
     const char c = text[i];
     if (c == '\n') {
       ++line;
@@ -48,7 +58,7 @@ void reject_unsafe_characters(std::string_view text, std::string_view source_nam
       case State::normal:
         if (c == '#') {
           state = State::comment;
-        } else if (c == '"' || c == '\'') {
+        } else if ((c == '"' || c == '\'') && opens_string_after(previous)) {
           const bool multi_line = run(i, c) >= 3;
           state = c == '"' ? (multi_line ? State::multi_line_basic : State::basic)
                            : (multi_line ? State::multi_line_literal : State::literal);
@@ -56,15 +66,18 @@ void reject_unsafe_characters(std::string_view text, std::string_view source_nam
         } else if (non_ascii(c)) {
           refuse(i, "a non-ASCII character outside a string or comment");
         }
+        previous = c == '\n' || !blank(c) ? c : previous;
         break;
       case State::comment:
         state = c == '\n' ? State::normal : state;
+        previous = c == '\n' ? c : previous;
         break;
       case State::literal:
       case State::basic:
         if (c == '\n' || (state == State::literal && c == '\'') ||
             (state == State::basic && c == '"')) {
           state = State::normal;
+          previous = c;
         } else if (state == State::basic && c == '\\') {
           if (i + 1 < text.size() && non_ascii(text[i + 1]))
             refuse(i + 1, "a non-ASCII character after a backslash");
@@ -76,7 +89,10 @@ void reject_unsafe_characters(std::string_view text, std::string_view source_nam
         const char quote = state == State::multi_line_basic ? '"' : '\'';
         if (c == quote) {
           const std::size_t n = run(i, quote);
-          state = n >= 3 ? State::normal : state;  // up to two more quotes belong to the string
+          if (n >= 3) {  // up to two more quotes belong to the string
+            state = State::normal;
+            previous = quote;
+          }
           i += n - 1;
         } else if (state == State::multi_line_basic && c == '\\' && i + 1 < text.size()) {
           std::size_t next = i + 1;
