@@ -302,14 +302,18 @@ TEST_CASE("Scene files: errors name the key and the line", "[scene_file]") {
   CHECK_THAT(parse_error(minimal_2d + "end_time = = 2\n"),
              Contains("test.toml") && Contains("line 4"));
   CHECK_THAT(parse_error(minimal_2d + "l0 = 0.02\n"), Contains("line 4"));  // redefined key
-  // Non-ASCII text: fine in comments and strings, an error elsewhere (and never undefined
-  // behaviour inside toml++: tests/fuzz/regressions/).
-  CHECK(as<2>(mps::parse_scene_file(minimal_2d + "name = \"\u03b1 \u00b0\" # 30\u00b0\n"))
-            .scene.name == "\u03b1 \u00b0");
+  // Non-ASCII text: anything in comments; in strings, what toml++ 3.3 reads safely (the rest
+  // as \uXXXX escapes); an error elsewhere, and never undefined behaviour inside toml++
+  // (tests/fuzz/regressions/).
+  CHECK(as<2>(mps::parse_scene_file(minimal_2d +
+                                    "name = \"\u20ac \u6c34 \\u00e9\" # 30\u00b0 \u03b1\n"))
+            .scene.name == "\u20ac \u6c34 \u00e9");
+  CHECK_THAT(parse_error(minimal_2d + "name = \"caf\u00e9\"\n"),
+             Contains("\\u00E9") && Contains("line 4, column 12"));
   CHECK_THAT(parse_error(minimal_2d + "end_time = 2.0\u00b0\n"),
              Contains("non-ASCII") && Contains("line 4, column 15"));
   CHECK_THAT(parse_error(minimal_2d + "name = \"\"\"a \\\n  \u03b1\"\"\"\n"),
-             Contains("line-ending backslash") && Contains("line 5, column 3"));
+             Contains("\\u03B1") && Contains("line 5, column 3"));
   CHECK_THAT(parse_error(minimal_2d + "end_time = 1-\"\u00da\"\n"),
              Contains("non-ASCII") && Contains("line 4"));
   // A UTF-8 byte-order mark is allowed.

@@ -2,26 +2,47 @@
 /// four kinds of strings.
 #include "io/scene_file_prescan.hpp"
 
+#include <cstdio>
 #include <string>
+#include <utility>
 
 #include "mps/error.hpp"
 
 namespace mps::scene_file {
 namespace {
 
-bool non_ascii(char c) {
-  return static_cast<unsigned char>(c) >= 0x80;
+/// The code point of the UTF-8 sequence at text[i] and its length (1 and the byte itself for
+/// ASCII or a malformed sequence, which toml++ reports on its own).
+std::pair<char32_t, std::size_t> decode(std::string_view text, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  const unsigned char lead = byte(i);
+  const std::size_t length = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC0 ? 2 : 1;
+  if (length == 1 || i + length > text.size())
+    return {lead, 1};
+  char32_t code = lead & (0x7F >> length);
+  for (std::size_t k = 1; k < length; ++k) {
+    if ((byte(i + k) & 0xC0) != 0x80)
+      return {lead, 1};
+    code = (code << 6) | (byte(i + k) & 0x3F);
+  }
+  return {code, length};
 }
-bool blank(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\n';
+
+/// The code points for which toml++ 3.3's is_non_ascii_horizontal_whitespace() is undefined.
+bool unsafe_for_toml(char32_t c) {
+  return (c >= 0xA1 && c <= 0x499) || (c >= 0x2C5E && c <= 0x2FFF) ||
+         (c >= 0x3001 && c <= 0x3057) || (c >= 0xFB26 && c <= 0xFEFE);
 }
 
 /// A quote opens a string only where TOML allows a key or a value: first on its line or after
-/// one of these. Anywhere else it is inside a malformed token, which toml++ scans character by
-/// character, non-ASCII included (tests/fuzz/regressions/crash-a0af2963...).
+/// one of these. Anywhere else it is inside a malformed token.
 bool opens_string_after(char previous) {
   return previous == '\n' || previous == '=' || previous == '[' || previous == ',' ||
          previous == '{' || previous == '.';
+}
+
+bool blank(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n';
 }
 
 }  // namespace
@@ -31,14 +52,13 @@ void reject_unsafe_characters(std::string_view text, std::string_view source_nam
   State state = State::normal;
   std::size_t line = 1, line_start = 0;
   char previous = '\n';  // the last character outside strings and comments, blanks aside
-  auto refuse = [&](std::size_t at, const char* why) {
+  auto refuse = [&](std::size_t at, const std::string& why) {
     std::size_t column = 1;  // in characters, as toml++ counts them
     for (std::size_t k = line_start; k < at; ++k)
       column += (static_cast<unsigned char>(text[k]) & 0xC0) != 0x80 ? 1 : 0;
     throw InputError("scene file", std::string(source_name),
-                     std::string("TOML syntax error: ") + why + " (" + std::string(source_name) +
-                         ", line " + std::to_string(line) + ", column " + std::to_string(column) +
-                         ")");
+                     "TOML syntax error: " + why + " (" + std::string(source_name) + ", line " +
+                         std::to_string(line) + ", column " + std::to_string(column) + ")");
   };
   // Number of consecutive `quote` characters from `at`.
   auto run = [&](std::size_t at, char quote) {
@@ -54,6 +74,19 @@ void reject_unsafe_characters(std::string_view text, std::string_view source_nam
       ++line;
       line_start = i + 1;
     }
+    if (static_cast<unsigned char>(c) >= 0x80 && state != State::comment) {
+      const auto [code, length] = decode(text, i);
+      if (state == State::normal)
+        refuse(i, "a non-ASCII character outside a string or comment");
+      if (unsafe_for_toml(code)) {
+        char escape[16];
+        std::snprintf(escape, sizeof escape, "\\u%04X", static_cast<unsigned>(code));
+        refuse(i, std::string("write this character as ") + escape +
+                      " (toml++ 3.3 cannot read it safely outside comments)");
+      }
+      i += length - 1;
+      continue;
+    }
     switch (state) {
       case State::normal:
         if (c == '#') {
@@ -63,8 +96,6 @@ void reject_unsafe_characters(std::string_view text, std::string_view source_nam
           state = c == '"' ? (multi_line ? State::multi_line_basic : State::basic)
                            : (multi_line ? State::multi_line_literal : State::literal);
           i += multi_line ? 2 : 0;
-        } else if (non_ascii(c)) {
-          refuse(i, "a non-ASCII character outside a string or comment");
         }
         previous = c == '\n' || !blank(c) ? c : previous;
         break;
@@ -78,10 +109,9 @@ void reject_unsafe_characters(std::string_view text, std::string_view source_nam
             (state == State::basic && c == '"')) {
           state = State::normal;
           previous = c;
-        } else if (state == State::basic && c == '\\') {
-          if (i + 1 < text.size() && non_ascii(text[i + 1]))
-            refuse(i + 1, "a non-ASCII character after a backslash");
-          ++i;
+        } else if (state == State::basic && c == '\\' && i + 1 < text.size() &&
+                   text[i + 1] != '\n' && static_cast<unsigned char>(text[i + 1]) < 0x80) {
+          ++i;  // an escaped character (a quote does not end the string)
         }
         break;
       case State::multi_line_basic:
@@ -94,19 +124,9 @@ void reject_unsafe_characters(std::string_view text, std::string_view source_nam
             previous = quote;
           }
           i += n - 1;
-        } else if (state == State::multi_line_basic && c == '\\' && i + 1 < text.size()) {
-          std::size_t next = i + 1;
-          while (next < text.size() && blank(text[next])) {
-            if (text[next] == '\n') {
-              ++line;
-              line_start = next + 1;
-            }
-            ++next;
-          }
-          if (next < text.size() && non_ascii(text[next]))
-            refuse(next, next == i + 1 ? "a non-ASCII character after a backslash"
-                                       : "a non-ASCII character after a line-ending backslash");
-          i = next == i + 1 ? i + 1 : next - 1;
+        } else if (state == State::multi_line_basic && c == '\\' && i + 1 < text.size() &&
+                   (text[i + 1] == quote || text[i + 1] == '\\')) {
+          ++i;  // an escaped quote or backslash
         }
         break;
       }
