@@ -19,11 +19,15 @@ add_executable(mps_tests
   test_stability_guard.cpp
   test_embedding.cpp
   test_validation.cpp)
+  test_validation.cpp
+  test_scene_file.cpp)
 target_include_directories(mps_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mps_tests PRIVATE mps::mps mps::engine_internals Catch2::Catch2WithMain Eigen3::Eigen)
 target_compile_options(mps_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(mps_tests PRIVATE
-  MPS_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  MPS_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  MPS_SCENES_DIR="${PROJECT_SOURCE_DIR}/samples/scenes"
+  MPS_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions")
 
 catch_discover_tests(mps_tests TEST_SPEC "~[validation]" TEST_PREFIX "unit: "
   PROPERTIES LABELS unit)
@@ -35,3 +39,21 @@ add_test(NAME "unit: installed package builds an outside consumer"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.sh ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
 set_tests_properties("unit: installed package builds an outside consumer" PROPERTIES LABELS unit TIMEOUT 300)
+
+# The runner's .pvd, .vtu and CSV output read back by VTK's own reader (Debian python3-vtk9).
+set(MPS_TEST_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with VTK and matplotlib, for the output tests")
+if(TARGET mps_run)
+  add_test(NAME "unit: VTK reads the runner's output"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vtk_reader/run_vtk_reader_test.sh $<TARGET_FILE:mps_run>
+            ${MPS_TEST_PYTHON})
+  set_tests_properties("unit: VTK reads the runner's output" PROPERTIES LABELS unit TIMEOUT 120)
+endif()
+
+# The interactive viewer under Xvfb with Mesa's software renderer: it starts, renders frames and
+# its screenshot shows the particles.
+if(TARGET mps_viewer)
+  add_test(NAME "unit: viewer renders a dam break under Xvfb"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/run_viewer_test.sh $<TARGET_FILE:mps_viewer>
+            ${MPS_TEST_PYTHON})
+  set_tests_properties("unit: viewer renders a dam break under Xvfb" PROPERTIES LABELS unit TIMEOUT 120)
+endif()
