@@ -11,7 +11,16 @@ case "$mode" in
   *) echo "usage: scripts/setup.sh run|test [options]" >&2; exit 2 ;;
 esac
 
-packages=(cmake g++ make libtbb-dev libeigen3-dev libxsimd-dev catch2 libbenchmark-dev)
+# The library and the runner; the test suite also reads the output with VTK's reader
+# (python3-vtk9), runs the viewer under Xvfb and fuzzes the scene-file parser with clang.
+packages=(cmake g++ make libtbb-dev libeigen3-dev libxsimd-dev libtomlplusplus-dev catch2
+  libbenchmark-dev)
+configure_flags=()
+if [ "$mode" = test ]; then
+  packages+=(python3 python3-vtk9 libglfw3-dev libimgui-dev libstb-dev xvfb xauth
+    libgl1-mesa-dri clang)
+  configure_flags+=(-DMPS_BUILD_VIEWER=ON)
+fi
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" ||
@@ -26,7 +35,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 build=${MPS_BUILD_DIR:-build}
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release "${configure_flags[@]}"
 cmake --build "$build" -j"$(nproc)"
 
 if [ "$mode" = run ]; then

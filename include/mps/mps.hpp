@@ -10,6 +10,7 @@
 #include "mps/report.hpp"
 #include "mps/run_control.hpp"
 #include "mps/scene.hpp"
+#include "mps/scene_file.hpp"
 #include "mps/simulation.hpp"
 #include "mps/types.hpp"
 #include "mps/vtk_writer.hpp"
