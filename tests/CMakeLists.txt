@@ -56,3 +56,13 @@ if(TARGET mps_viewer)
             ${MPS_TEST_PYTHON})
   set_tests_properties("unit: viewer renders a dam break under Xvfb" PROPERTIES LABELS unit TIMEOUT 120)
 endif()
+
+# The README's embedding example is the sample, line for line, and the sample runs.
+add_test(NAME "unit: README embedding example is the compiled sample"
+  COMMAND ${MPS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/readme/check_readme_example.py
+          ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/samples/embedding/minimal.cpp)
+add_test(NAME "unit: README embedding example runs" COMMAND mps_embedding_minimal)
+set_tests_properties("unit: README embedding example is the compiled sample"
+  "unit: README embedding example runs" PROPERTIES LABELS unit)
+set_tests_properties("unit: README embedding example runs" PROPERTIES
+  PASS_REGULAR_EXPRESSION "frame 4 t = .*steps; front at 0\\.[0-9]+ m")

@@ -1,15 +1,18 @@
-/// @brief The README's embedding example, built as a sample so that it keeps compiling.
+/// @brief The README's embedding example, built as a sample and run by the tests.
 #include <iostream>
 #include <mps/mps.hpp>
 
 int main() {
-  mps::DamBreakParameters dam;  // L = 0.146 m, L / l0 = 20
-  mps::Simulation<2> simulation(mps::dam_break_scene<2>(dam), mps::Options{});
+  mps::Simulation<2> simulation(mps::dam_break_scene<2>(), mps::Options{});  // L/l0 = 20
+  simulation.add_frame_observer(0.05, [](const mps::Simulation<2>& sim, std::size_t frame) {
+    const auto energy = mps::fluid_energies<2>(sim.particles(), sim.scene().fluid.density,
+                                               sim.scene().l0, sim.scene().gravity);
+    std::cout << "frame " << frame << " t = " << sim.time() << " s, kinetic " << energy.kinetic
+              << " J/m\n";
+  });
+  const mps::AdvanceResult run = simulation.advance_to(0.2);
   mps::FrontProbeOptions probe;
   probe.l0 = simulation.scene().l0;
-  simulation.advance_to(0.2, [](const mps::StepReport& report) {
-    if (!report.solver.converged)
-      std::cerr << "PCG did not converge at t = " << report.time << "\n";
-  });
-  std::cout << "front at t = 0.2 s: " << mps::surge_front(simulation.particles(), probe) << " m\n";
+  std::cout << run.steps << " steps; front at " << mps::surge_front(simulation.particles(), probe)
+            << " m\n";
 }
