@@ -8,6 +8,11 @@ add_library(mps
   scheme/free_surface.cpp
   scheme/pressure_solve.cpp
   scheme/pressure_gradient.cpp
+  scheme/moving_walls.cpp
+  scheme/permeable_drag.cpp
+  waves/elliptic.cpp
+  waves/wave_maker.cpp
+  waves/wave_probes.cpp
   scene/validation.cpp
   scene/particle_builder.cpp
   scene/builtin_scenes.cpp

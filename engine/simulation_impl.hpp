@@ -23,6 +23,8 @@
 #include "scene/particle_builder.hpp"
 #include "scene/scene_domain.hpp"
 #include "scene/validation.hpp"
+#include "scheme/moving_walls.hpp"
+#include "scheme/permeable_drag.hpp"
 #include "scheme/stages.hpp"
 #include "storage/particle_store.hpp"
 
@@ -57,6 +59,7 @@ struct Simulation<Dim>::Impl {
     domain_lo = domain.lo;
     domain_hi = domain.hi;
     grid = CellGrid<Dim>::covering(domain.lo, domain.hi, cell_size);
+    wall_motions = resolve_wall_motions(scene);
   }
 
   StepContext<Dim> context() {
@@ -183,6 +186,8 @@ struct Simulation<Dim>::Impl {
       report.dt_limit = choice.limit;
       report.max_speed = choice.max_speed;
       explicit_forces_and_move(ctx, choice.dt);  // eqs. (9)-(10)
+      apply_permeable_drag<Dim>(ctx, scene.permeable_regions, choice.dt);
+      move_walls<Dim>(ctx, wall_motions, time, time + choice.dt);  // walls at t + dt
       seconds.explicit_forces += timer.lap();
       rebuild_cells(report);  // neighbours at r*
       seconds.neighbors += timer.lap();
@@ -254,6 +259,7 @@ struct Simulation<Dim>::Impl {
   CellList<Dim> cells;
   NeighborList<Dim> neighbors;
   StepWorkspace workspace;
+  std::vector<PrescribedMotion<Dim>> wall_motions;  ///< of scene.moving_walls, waves resolved
   Real cell_size = 0;
   Vec<Dim> domain_lo{}, domain_hi{};  // fluid beyond this box has left the domain
   /// Positions at the last rebuild_cells (after any re-sort): what the lists describe.

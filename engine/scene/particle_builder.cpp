@@ -1,12 +1,16 @@
-/// @brief Lattice particle generation for tanks, obstacles and fluid blocks.
+/// @brief Lattice particle generation for tanks, obstacles, solid profiles (slopes), moving
+/// walls and fluid blocks.
 #include "scene/particle_builder.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "mps/error.hpp"
+#include "scene/profile_geometry.hpp"
 
 namespace mps {
 namespace {
@@ -47,6 +51,56 @@ void for_each_index(const Index& lo, const Index& hi, const F& f) {
   }
 }
 
+/// Which interior lattice points of the profile plane (axis 0 by axis up) lie inside a solid
+/// profile, and how far each lattice point is from the nearest one that does not (the fluid
+/// side), in spacings. 3D scenes extrude the profile across axis 1, so the plane serves them.
+class ProfileMask {
+ public:
+  ProfileMask(const std::vector<SolidProfile>& solids, long columns, long rows,
+              const std::function<ProfilePoint(long, long)>& centre)
+      : columns_(columns), rows_(rows), solid_(std::size_t(columns * rows), 0) {
+    for (long r = 0; r < rows; ++r) {
+      for (long c = 0; c < columns; ++c) {
+        const ProfilePoint p = centre(c, r);
+        solid_[std::size_t(r * columns + c)] = std::any_of(
+            solids.begin(), solids.end(),
+            [&](const SolidProfile& solid) { return inside_profile(solid.vertices, p[0], p[1]); });
+      }
+    }
+  }
+
+  bool solid(long c, long r) const {
+    return c >= 0 && c < columns_ && r >= 0 && r < rows_ && solid_[std::size_t(r * columns_ + c)];
+  }
+
+  /// Distance (in spacings) from lattice point (c, r) to the nearest interior point that is
+  /// not solid, searched within `reach`; `interior_seen` tells whether any interior point was
+  /// within reach at all. Returns a value above reach when no fluid-side point is in reach.
+  double fluid_distance(long c, long r, double reach, bool& interior_seen) const {
+    const long window = static_cast<long>(std::ceil(reach));
+    double best = reach + 1;
+    interior_seen = false;
+    for (long dr = -window; dr <= window; ++dr) {
+      for (long dc = -window; dc <= window; ++dc) {
+        const long cc = c + dc, rr = r + dr;
+        if (cc < 0 || cc >= columns_ || rr < 0 || rr >= rows_)
+          continue;
+        const double distance = std::sqrt(double(dc * dc + dr * dr));
+        if (distance > reach)
+          continue;
+        interior_seen = true;
+        if (!solid_[std::size_t(rr * columns_ + cc)])
+          best = std::min(best, distance);
+      }
+    }
+    return best;
+  }
+
+ private:
+  long columns_, rows_;
+  std::vector<char> solid_;
+};
+
 }  // namespace
 
 int dummy_layer_count(double re_number_density_ratio) {
@@ -69,6 +123,28 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
   const long layers = 1 + dummy_layer_count(options.re_number_density);
   constexpr int up = Dim - 1;
 
+  // Solid profiles: a lattice point inside one is a wall particle when it faces the fluid side
+  // (a 4- or 8-neighbour on the lattice: distance 1 or sqrt 2), a dummy when it lies within
+  // the number-density radius of such a wall particle (distance <= sqrt 2 + re), and left out
+  // deeper: every fluid and wall particle next to the staircase then sees a full lattice.
+  const ProfileMask mask(scene.solids, cells[0], cells[up], [&](long c, long r) {
+    Index k{0, 0, 0};
+    k[0] = c;
+    k[up] = r;
+    return profile_of<Dim>(centre_of(scene, k));
+  });
+  constexpr double wall_reach = 1.5;
+  const double keep_reach = wall_reach + options.re_number_density;
+  // A tank-layer point is buried (left out) when every interior point within keep_reach of it
+  // lies inside a solid profile: under a slope, nothing sees it.
+  auto buried = [&](const Index& k) {
+    if (scene.solids.empty())
+      return false;
+    bool interior_seen = false;
+    const double distance = mask.fluid_distance(k[0], k[up], keep_reach, interior_seen);
+    return interior_seen && distance > keep_reach;
+  };
+
   // Tank: lattice points outside the interior, up to `layers` deep on the sides and below;
   // depth 1 is the wall layer, deeper ones are dummies. The top stays open.
   Index lo{0, 0, 0}, hi{0, 0, 0};
@@ -84,7 +160,7 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
       if (k[d] >= cells[d])
         depth = std::max(depth, k[d] - cells[d] + 1);
     }
-    if (depth == 0)
+    if (depth == 0 || buried(k))
       return;
     particles.append(centre_of(scene, k), depth == 1 ? ParticleKind::wall : ParticleKind::dummy);
   });
@@ -111,7 +187,43 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
     });
   }
 
-  // Fluid: interior lattice points inside a block.
+  // Solid profiles (slopes): interior lattice points inside a polygon, by their distance to
+  // the fluid side (see ProfileMask above).
+  if (!scene.solids.empty()) {
+    for_each_index<Dim>(interior_lo, interior_hi, [&](const Index& k) {
+      if (!mask.solid(k[0], k[up]))
+        return;
+      bool interior_seen = false;
+      const double distance = mask.fluid_distance(k[0], k[up], keep_reach, interior_seen);
+      if (distance > keep_reach)
+        return;
+      particles.append(centre_of(scene, k),
+                       distance <= wall_reach ? ParticleKind::wall : ParticleKind::dummy);
+    });
+  }
+
+  // Moving walls: like obstacles (depth below the box surface decides the kind), each particle
+  // tagged with its body so that the moving-wall stage can move it.
+  for (std::size_t b = 0; b < scene.moving_walls.size(); ++b) {
+    const Box<Dim>& box = scene.moving_walls[b].box;
+    for_each_index<Dim>(interior_lo, interior_hi, [&](const Index& k) {
+      const Vec<Dim> p = centre_of(scene, k);
+      if (!inside<Dim>(box, p))
+        return;
+      long depth = layers + 1;
+      for (int d = 0; d < Dim; ++d) {
+        const long from_lo = static_cast<long>(std::floor((p[d] - box.lo[d]) / l0)) + 1;
+        const long from_hi = static_cast<long>(std::floor((box.hi[d] - p[d]) / l0)) + 1;
+        depth = std::min({depth, from_lo, from_hi});
+      }
+      if (depth > layers)
+        return;
+      particles.append(p, depth == 1 ? ParticleKind::wall : ParticleKind::dummy,
+                       static_cast<std::int32_t>(b));
+    });
+  }
+
+  // Fluid: interior lattice points inside a block and outside every solid profile.
   std::size_t fluid = 0;
   for_each_index<Dim>(interior_lo, interior_hi, [&](const Index& k) {
     const Vec<Dim> p = centre_of(scene, k);
@@ -125,6 +237,14 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
                          "fluid and walls may not share space");
       }
     }
+    for (std::size_t b = 0; b < scene.moving_walls.size(); ++b) {
+      if (inside<Dim>(scene.moving_walls[b].box, p)) {
+        throw InputError("scene.moving_walls[" + std::to_string(b) + "].box",
+                         "overlaps a fluid block", "fluid and walls may not share space");
+      }
+    }
+    if (mask.solid(k[0], k[up]))
+      return;  // the fluid block is carved by the solid profiles
     particles.append(p, ParticleKind::fluid);
     ++fluid;
   });

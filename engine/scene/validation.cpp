@@ -50,6 +50,45 @@ void well_formed_box(const std::string& field, const Box<Dim>& box) {
   }
 }
 
+void well_formed_polygon(const std::string& field, const std::vector<ProfilePoint>& vertices) {
+  if (vertices.size() < 3) {
+    throw InputError(field + ".vertices", std::to_string(vertices.size()) + " vertices",
+                     "a polygon needs at least 3 vertices");
+  }
+  for (std::size_t v = 0; v < vertices.size(); ++v) {
+    for (int c = 0; c < 2; ++c)
+      finite(indexed(indexed(field + ".vertices", v), std::size_t(c)), vertices[v][c]);
+  }
+  double twice_area = 0;
+  for (std::size_t a = 0, b = vertices.size() - 1; a < vertices.size(); b = a++)
+    twice_area += vertices[b][0] * vertices[a][1] - vertices[a][0] * vertices[b][1];
+  require(std::abs(twice_area) > 0, field + ".vertices", twice_area / 2,
+          "polygon area must not be zero");
+}
+
+template <int Dim>
+void valid_motion(const std::string& field, const PrescribedMotion<Dim>& motion) {
+  const std::size_t n = motion.time.size();
+  if (motion.displacement.size() != n || motion.velocity.size() != n) {
+    throw InputError(field + ".displacement", std::to_string(motion.displacement.size()) + " rows",
+                     "time, displacement and velocity need the same number of samples (" +
+                         std::to_string(n) + " times, " + std::to_string(motion.velocity.size()) +
+                         " velocities)");
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    finite(indexed(field + ".time", k), motion.time[k]);
+    if (k > 0) {
+      require(motion.time[k] > motion.time[k - 1], indexed(field + ".time", k), motion.time[k],
+              "sample times must increase strictly");
+    }
+    for (int d = 0; d < Dim; ++d) {
+      finite(indexed(indexed(field + ".displacement", k), std::size_t(d)),
+             motion.displacement[k][d]);
+      finite(indexed(indexed(field + ".velocity", k), std::size_t(d)), motion.velocity[k][d]);
+    }
+  }
+}
+
 }  // namespace
 
 template <int Dim>
@@ -63,6 +102,40 @@ void validate(const Scene<Dim>& scene, const Options& options) {
   well_formed_box<Dim>("scene.tank", scene.tank);
   for (std::size_t b = 0; b < scene.obstacles.size(); ++b) {
     well_formed_box<Dim>(indexed("scene.obstacles", b), scene.obstacles[b]);
+  }
+  for (std::size_t s = 0; s < scene.solids.size(); ++s)
+    well_formed_polygon(indexed("scene.solids", s), scene.solids[s].vertices);
+  for (std::size_t w = 0; w < scene.moving_walls.size(); ++w) {
+    const auto& wall = scene.moving_walls[w];
+    const std::string field = indexed("scene.moving_walls", w);
+    well_formed_box<Dim>(field + ".box", wall.box);
+    for (int d = 0; d < Dim; ++d) {
+      require(wall.box.lo[d] >= scene.tank.lo[d] - 1e-9 * scene.l0, indexed(field + ".box.lo", d),
+              wall.box.lo[d], "moving wall lies outside the tank");
+      require(wall.box.hi[d] <= scene.tank.hi[d] + 1e-9 * scene.l0, indexed(field + ".box.hi", d),
+              wall.box.hi[d], "moving wall lies outside the tank");
+    }
+    valid_motion<Dim>(field + ".motion", wall.motion);
+    if (wall.wave) {
+      if (!wall.motion.time.empty()) {
+        throw InputError(field + ".wave", "set", "a moving wall takes a motion table or a wave, not both");
+      }
+      positive(field + ".wave.height", wall.wave->height);
+      positive(field + ".wave.depth", wall.wave->depth);
+      finite(field + ".wave.start_time", wall.wave->start_time);
+      if (wall.wave->theory == PistonWave::Theory::cnoidal)
+        positive(field + ".wave.period", wall.wave->period);
+    }
+  }
+  for (std::size_t r = 0; r < scene.permeable_regions.size(); ++r) {
+    const auto& region = scene.permeable_regions[r];
+    const std::string field = indexed("scene.permeable_regions", r);
+    well_formed_polygon(field + ".region", region.region.vertices);
+    require(std::isfinite(region.porosity) && region.porosity > 0 && region.porosity < 1,
+            field + ".porosity", region.porosity, "must lie in (0, 1)");
+    positive(field + ".grain_diameter", region.grain_diameter);
+    non_negative(field + ".linear_coefficient", region.linear_coefficient);
+    non_negative(field + ".quadratic_coefficient", region.quadratic_coefficient);
   }
   if (scene.fluid_blocks.empty()) {
     throw InputError("scene.fluid_blocks", "[]", "a scene needs at least one fluid block");

@@ -26,7 +26,11 @@ class ParticleStore {
     kind_ = columns_.add<ParticleKind>("kind", ParticleKind::fluid);
     condition_ = columns_.add<PressureCondition>("condition", PressureCondition::unknown);
     id_ = columns_.add<std::uint32_t>("id");
+    body_ = columns_.add<std::int32_t>("body", no_body);
   }
+
+  /// The body column's value for particles that belong to no moving wall.
+  static constexpr std::int32_t no_body = -1;
 
   std::size_t size() const noexcept { return columns_.size(); }
   ColumnRegistry& columns() noexcept { return columns_; }
@@ -46,6 +50,9 @@ class ParticleStore {
   std::span<const PressureCondition> condition() const { return columns_.get(condition_); }
   std::span<std::uint32_t> id() { return columns_.get(id_); }
   std::span<const std::uint32_t> id() const { return columns_.get(id_); }
+  /// Index into Scene::moving_walls of the body a wall or dummy particle moves with, or no_body.
+  std::span<std::int32_t> body() { return columns_.get(body_); }
+  std::span<const std::int32_t> body() const { return columns_.get(body_); }
 
   Vec<Dim> position_of(std::size_t i) const {
     Vec<Dim> p;
@@ -55,13 +62,15 @@ class ParticleStore {
   }
 
   /// Appends one particle at rest; returns its index.
-  std::size_t append(const Vec<Dim>& position, ParticleKind kind) {
+  std::size_t append(const Vec<Dim>& position, ParticleKind kind,
+                     std::int32_t body = no_body) {
     const std::size_t index = size();
     columns_.resize(index + 1);
     for (int d = 0; d < Dim; ++d)
       columns_.get(position_[d])[index] = position[d];
     columns_.get(kind_)[index] = kind;
     columns_.get(id_)[index] = static_cast<std::uint32_t>(index);
+    columns_.get(body_)[index] = body;
     columns_.get(condition_)[index] =
         kind == ParticleKind::dummy ? PressureCondition::not_solved : PressureCondition::unknown;
     return index;
@@ -78,6 +87,7 @@ class ParticleStore {
     v.kind = kind();
     v.condition = condition();
     v.id = id();
+    v.body = body();
     return v;
   }
 
@@ -90,6 +100,7 @@ class ParticleStore {
   ColumnHandle<ParticleKind> kind_;
   ColumnHandle<PressureCondition> condition_;
   ColumnHandle<std::uint32_t> id_;
+  ColumnHandle<std::int32_t> body_;
 };
 
 }  // namespace mps

@@ -22,6 +22,9 @@ struct ParticleView {
   std::span<const ParticleKind> kind;
   std::span<const PressureCondition> condition;
   std::span<const std::uint32_t> id;
+  /// Index into Scene::moving_walls of the body a wall or dummy particle moves with; -1 for
+  /// fluid particles and fixed walls.
+  std::span<const std::int32_t> body;
 
   std::size_t size() const noexcept { return pressure.size(); }
 };

@@ -128,8 +128,63 @@ struct HydrostaticParameters {
 template <int Dim>
 Scene<Dim> hydrostatic_scene(const HydrostaticParameters& parameters = {});
 
+/// A plunging breaker on a 1:10 slope (seed section 5.2; Koshizuka, Nobe & Oka 1998): a piston
+/// wave maker (3 l0 thick, at the left end) sends a single cnoidal wave over a flat bed of
+/// flat_length, then up a straight slope that rises to the tank top, freeboard above the still
+/// water. The defaults give the seed's scene: l0 = 1 cm, H = 9 cm, T = 1.5 s and
+/// h = 0.20 m, flat 0.60 m: 0.60 h + h^2 / (2 slope) = 0.32 m^2 of water, 3,200 particles
+/// (docs/waves.md has the choice).
+struct SlopeWaveParameters {
+  double l0 = 0.01;           ///< particle spacing [m]
+  double depth = 0.20;        ///< still-water depth h over the flat bed [m]
+  double flat_length = 0.60;  ///< from the piston face to the slope's toe [m]
+  double slope = 0.1;         ///< rise over run (1:10)
+  double freeboard = 0.20;    ///< tank top above the still water [m]
+  double wave_height = 0.09;  ///< H [m]
+  double wave_period = 1.5;   ///< T [s]
+  double end_time = 4.0;      ///< [s]
+};
+
+/// Scene<2> of SlopeWaveParameters (2D only: the vertical plane of the tank).
+Scene<2> uniform_slope_scene(const SlopeWaveParameters& parameters = {});
+
+/// The permeable upper layer of the slope (seed section 5.3; Gotoh & Sakai 1999): thickness
+/// measured vertically, over an impermeable slope parallel to it; Ergun's coefficients.
+struct PermeableLayerParameters {
+  double thickness = 0.08;              ///< [m]
+  double porosity = 0.4;                ///< eps
+  double grain_diameter = 0.02;         ///< D [m]
+  double linear_coefficient = 150.0;    ///< Ergun's alpha
+  double quadratic_coefficient = 1.75;  ///< Ergun's beta
+  /// Make the layer solid (an impermeable slope of the same surface): the reference case of
+  /// the permeable-versus-impermeable comparison.
+  bool solid = false;
+};
+
+/// The plunging breaker on a permeable 1:10 slope (seed section 5.3): l0 = 1 cm, H = 11.8 cm,
+/// T = 1.5 s, h = 0.26 m (H / h = 0.45 as in the uniform-slope scene), flat 0.90 m, layer
+/// 8 cm: 7,500 fluid particles in all, open water and pore water (docs/waves.md).
+struct PermeableSlopeParameters {
+  SlopeWaveParameters wave{.l0 = 0.01,
+                           .depth = 0.26,
+                           .flat_length = 0.90,
+                           .slope = 0.1,
+                           .freeboard = 0.20,
+                           .wave_height = 0.118,
+                           .wave_period = 1.5,
+                           .end_time = 4.5};
+  PermeableLayerParameters layer;
+};
+
+Scene<2> permeable_slope_scene(const PermeableSlopeParameters& parameters = {});
+
+/// x of the piston face (3 l0 from the tank's left wall) and of the slope's toe in the scenes
+/// above.
+double piston_face(const SlopeWaveParameters& parameters);
+double slope_toe(const SlopeWaveParameters& parameters);
+
 /// Names of the built-in scenes ("dam_break_2d", "dam_break_3d", "hydrostatic_2d",
-/// "hydrostatic_3d").
+/// "hydrostatic_3d", "uniform_slope_2d", "permeable_slope_2d").
 std::vector<std::string> builtin_scene_names();
 
 }  // namespace mps

@@ -1,5 +1,6 @@
 /// @brief mps_run: runs a built-in scene, writes VTK frames and a CSV of the surge front and
-/// residual column height, shows progress and ends with a summary.
+/// residual column height (or, for the wave scenes, of gauges and run-up: breaker_run.cpp),
+/// shows progress and ends with a summary.
 #include <unistd.h>
 
 #include <chrono>
@@ -8,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "breaker_run.hpp"
 #include "mps/mps.hpp"
 #include "run_options.hpp"
 #include "scheme_flags.hpp"
@@ -175,9 +177,11 @@ int main(int argc, char** argv) {
       return run<2>(SceneKind::hydrostatic, options);
     if (options.scene == "hydrostatic_3d")
       return run<3>(SceneKind::hydrostatic, options);
-    throw mps::InputError(
-        "--scene", options.scene,
-        "unknown scene (dam_break_2d, dam_break_3d, hydrostatic_2d, hydrostatic_3d)");
+    if (options.scene == "uniform_slope_2d" || options.scene == "permeable_slope_2d")
+      return mps::runner::run_breaker(options);
+    throw mps::InputError("--scene", options.scene,
+                          "unknown scene (dam_break_2d, dam_break_3d, hydrostatic_2d, "
+                          "hydrostatic_3d, uniform_slope_2d, permeable_slope_2d)");
   } catch (const mps::InputError& error) {
     std::cerr << "mps_run: input error: " << error.what() << "\n";
     return 2;

@@ -42,10 +42,13 @@ std::string usage() {
          "  --surface nd|count|distribution   free-surface detection\n"
          "  --preconditioner auto|jacobi|ic|eigen-ic|ssor|chebyshev   pressure PCG preconditioner\n"
          "  --resort-interval N     Morton re-sort every N cell-list builds (0: never)\n"
+         "  --solid-layer           permeable_slope_2d: the layer made solid (impermeable "
+         "reference)\n"
          "  --quiet                 no progress line\n"
          "scenes: dam_break_2d, dam_break_3d (resolution = L / l0), hydrostatic_2d, "
          "hydrostatic_3d\n"
-         "(resolution = H / l0)\n";
+         "(resolution = H / l0), uniform_slope_2d, permeable_slope_2d (--l0, default 0.01 m;\n"
+         "waves.csv and summary.csv: gauge, run-up, breaking point; docs/waves.md)\n";
 }
 
 RunOptions parse_run_options(const std::vector<std::string>& arguments) {
@@ -61,6 +64,8 @@ RunOptions parse_run_options(const std::vector<std::string>& arguments) {
       options.help = true;
     } else if (flag == "--quiet") {
       options.quiet = true;
+    } else if (flag == "--solid-layer") {
+      options.solid_layer = true;
     } else if (flag == "--source") {
       options.source = value();
     } else if (flag == "--laplacian") {

@@ -25,6 +25,7 @@ struct RunOptions {
   std::string dummy_pressure = "";       ///< on | off
   std::string preconditioner = "";       ///< auto | jacobi | ic | eigen-ic | ssor | chebyshev
   int resort_interval = -1;              ///< >= 0 overrides Options::resort_interval
+  bool solid_layer = false;  ///< permeable_slope_2d: make the layer solid (the reference case)
   bool quiet = false;
   bool help = false;
 };
