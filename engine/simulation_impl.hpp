@@ -60,6 +60,7 @@ struct Simulation<Dim>::Impl {
     domain_hi = domain.hi;
     grid = CellGrid<Dim>::covering(domain.lo, domain.hi, cell_size);
     wall_motions = resolve_wall_motions(scene);
+    place_walls<Dim>(particles, wall_motions, time);
   }
 
   StepContext<Dim> context() {

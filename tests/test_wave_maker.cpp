@@ -10,7 +10,6 @@
 #include "mps/wave_maker.hpp"
 #include "waves/elliptic.hpp"
 
-using Catch::Approx;
 using mps::waves::elliptic_e;
 using mps::waves::elliptic_k;
 using mps::waves::jacobi_elliptic;
@@ -32,7 +31,8 @@ TEST_CASE("Complete elliptic integrals match tabulated values", "[waves]") {
     CHECK(legendre == Approx(std::numbers::pi / 2).epsilon(1e-13));
   }
   // Logarithmic singularity (A&S 17.3.26): K -> ln(4 / sqrt(1 - m)) as m -> 1.
-  CHECK(elliptic_k(1 - 1e-12) == Approx(std::log(4 / std::sqrt(1e-12))).epsilon(1e-10));
+  const double m_near_one = 1 - 1e-12;
+  CHECK(elliptic_k(m_near_one) == Approx(std::log(4 / std::sqrt(1 - m_near_one))).epsilon(1e-10));
   CHECK_THROWS_AS(elliptic_k(1.0), mps::InputError);
   CHECK_THROWS_AS(elliptic_k(-0.1), mps::InputError);
 }
@@ -54,8 +54,8 @@ TEST_CASE("Jacobi elliptic functions match known values, identities and limits",
   for (double mm : {0.0, 0.3, 0.8, 0.99, 1.0}) {
     for (double u : {-2.0, 0.1, 0.7, 1.9, 4.0}) {
       const auto f = jacobi_elliptic(u, mm);
-      CHECK(f.sn * f.sn + f.cn * f.cn == Approx(1.0).epsilon(1e-13));          // A&S 16.9.1
-      CHECK(f.dn * f.dn + mm * f.sn * f.sn == Approx(1.0).epsilon(1e-12));     // A&S 16.9.2
+      CHECK(f.sn * f.sn + f.cn * f.cn == Approx(1.0).epsilon(1e-13));       // A&S 16.9.1
+      CHECK(f.dn * f.dn + mm * f.sn * f.sn == Approx(1.0).epsilon(1e-12));  // A&S 16.9.2
     }
   }
   // Limits m -> 0: sin, cos; m -> 1: tanh, sech (A&S 16.13, 16.15).
@@ -78,6 +78,9 @@ TEST_CASE("First-order cnoidal wave: dispersion, mean level and solitary limit",
   // small-amplitude correction) and the solitary sqrt(g (h + H)) (Svendsen 2006, fig. 10.6).
   CHECK(wave.celerity < std::sqrt(g * (h + H)));
   CHECK(wave.celerity > 0.9 * std::sqrt(g * h));
+  // Relative to its trough water the wave is faster, still below the solitary limit.
+  CHECK(wave.single_wave_celerity > wave.celerity);
+  CHECK(wave.single_wave_celerity < std::sqrt(g * (h + H)));
   // The trough lies below the mean level, the crest above; the profile averages to the mean:
   // integral of eta_t + H cn^2 over one wavelength vanishes (midpoint rule).
   CHECK(wave.trough < 0.0);
@@ -89,10 +92,15 @@ TEST_CASE("First-order cnoidal wave: dispersion, mean level and solitary limit",
   CHECK(std::abs(mean / samples) < 1e-6 * H);
   CHECK(wave.elevation_above_trough(0.5) == Approx(H).epsilon(1e-12));
   CHECK(wave.elevation_above_trough(0.0) < 1e-12);
-  // Longer periods approach the solitary wave: m -> 1, c -> sqrt(g (h + H)).
-  const mps::CnoidalWave longer = mps::cnoidal_wave(H, 20 * T, h, g);
-  CHECK(longer.parameter > 1 - 1e-6);
-  CHECK(longer.celerity == Approx(std::sqrt(g * (h + H))).epsilon(1e-3));
+  // Longer periods approach the solitary wave: m -> 1 and c rises towards sqrt(g (h + H))
+  // (slowly: the deficit goes as 1 / K(m), Svendsen 2006, eq. 10.45).
+  const mps::CnoidalWave longer = mps::cnoidal_wave(H, 2 * T, h, g);
+  const mps::CnoidalWave longest = mps::cnoidal_wave(H, 3 * T, h, g);
+  CHECK(longer.parameter > wave.parameter);
+  CHECK(longest.parameter > 1 - 1e-6);
+  CHECK(wave.celerity < longer.celerity);
+  CHECK(longer.celerity < longest.celerity);
+  CHECK(longest.celerity < std::sqrt(g * (h + H)));
   CHECK_THROWS_AS(mps::cnoidal_wave(-H, T, h, g), mps::InputError);
 }
 
@@ -106,23 +114,23 @@ TEST_CASE("Goring's piston stroke balances the wave's volume", "[waves]") {
     CHECK(motion.velocity.front()[0] < 1e-3);  // starts (nearly) at rest
     CHECK(motion.velocity.back()[0] == 0.0);   // ends at rest
     double stroke = motion.displacement.back()[0];
-    // Volume displaced: (h + eta) dX summed over the stroke equals the wave's volume
-    // c * integral of eta dt at the piston face (Goring 1978, eq. 2.x), and the stroke lies
-    // between V / (h + H) and V / h.
+    // Mass balance at the piston face, (h + eta) dX = c eta dt (Goring 1978), with the phase
+    // dtheta = dt / T - dX / (c T): integrated, h X = c T integral of eta dtheta, the volume of
+    // the wave above the still water. The stroke times the depth is the wave's volume.
     double wave_volume = 0;
     if (theory == mps::PistonWave::Theory::cnoidal) {
       const auto cnoidal = mps::cnoidal_wave(0.09, 1.5, h, g);
-      // One wavelength of the profile above the trough: H L (E/K - 1 + m) / m.
+      // One period of the profile above the trough, over the single wave's length c_s T.
       const int samples = 20000;
       for (int k = 0; k < samples; ++k)
         wave_volume += cnoidal.elevation_above_trough((k + 0.5) / samples);
-      wave_volume *= cnoidal.wavelength / samples;
+      wave_volume *= cnoidal.single_wave_celerity * cnoidal.period / samples;
     } else {
-      // integral of H sech^2(k x) dx = 2 H / k (Boussinesq), k = sqrt(3 H / (4 h^3)).
-      wave_volume = 2 * 0.09 / std::sqrt(3 * 0.09 / (4 * h * h * h));
+      // integral of H sech^2(k x) dx = 2 H / k (Boussinesq), k = sqrt(3 H / (4 h^3)), over the
+      // generated part |k x| < acosh(sqrt(1000)) (sech^2 = 0.001): 2 H / k tanh(acosh(...)).
+      wave_volume = 2 * 0.09 / std::sqrt(3 * 0.09 / (4 * h * h * h)) * std::sqrt(1 - 1e-3);
     }
-    CHECK(stroke * h < wave_volume);
-    CHECK(stroke * (h + 0.09) > wave_volume);
+    CHECK(stroke * h == Approx(wave_volume).epsilon(1e-4));
     // The piston's velocity is the derivative of its displacement.
     const std::size_t mid = motion.time.size() / 2;
     const double slope = (motion.displacement[mid + 1][0] - motion.displacement[mid - 1][0]) /

@@ -96,12 +96,19 @@ TEST_CASE("Moving-wall input is validated", "[waves]") {
 TEST_CASE("A piston wave maker moves as Goring's stroke says", "[waves]") {
   auto scene = tank_with_moving_wall({});
   scene.moving_walls[0].wave =
-      mps::PistonWave{mps::PistonWave::Theory::solitary, 0.03, 0.0, 0.10, 0.0};
+      mps::PistonWave{mps::PistonWave::Theory::solitary, 0.03, 0.0, 0.10, -0.6};
   mps::Simulation<2> simulation(scene);
-  const auto start = body_positions(simulation.particles());
-  simulation.advance_to(0.3);
   const auto stroke = mps::piston_motion<2>(*scene.moving_walls[0].wave, 9.81, 1e-4);
-  const double expected = mps::motion_at<2>(stroke, simulation.time()).displacement[0];
+  // The wave started before t = 0: the piston starts displaced by D(0) from its box.
+  const double at_start = mps::motion_at<2>(stroke, 0.0).displacement[0];
+  CHECK(at_start > 0.001);
+  const auto start = body_positions(simulation.particles());
+  double leftmost = 1.0;
+  for (const auto& [id, p] : start)
+    leftmost = std::min(leftmost, p[0]);
+  CHECK(leftmost == Approx(0.005 + at_start).epsilon(1e-3));
+  simulation.advance_to(0.3);
+  const double expected = mps::motion_at<2>(stroke, simulation.time()).displacement[0] - at_start;
   CHECK(expected > 0.01);
   const auto view = simulation.particles();
   for (std::size_t i = 0; i < view.size(); ++i) {
@@ -168,4 +175,62 @@ TEST_CASE("The breaking-wave scenes have the seed's particle counts", "[waves]")
     const auto names = mps::builtin_scene_names();
     CHECK(std::find(names.begin(), names.end(), name) != names.end());
   }
+}
+
+namespace {
+
+/// Runs a slope scene to end_time and samples the breaker probes every 0.01 s.
+mps::BreakerSummary run_breaker(const mps::Scene<2>& scene, const mps::SlopeWaveParameters& p,
+                                double end_time) {
+  mps::Simulation<2> simulation(scene);
+  mps::BreakerProbes where;
+  where.l0 = scene.l0;
+  where.slope.toe = mps::slope_toe(p);
+  where.slope.slope = p.slope;
+  where.slope.still_water_level = p.depth;
+  where.gauge = where.slope.toe - 0.1;
+  where.x_end = scene.tank.hi[0];
+  std::vector<mps::BreakerSample> record;
+  double next = 0;
+  simulation.advance_to(end_time, [&](const mps::StepReport& report) {
+    if (report.time < next)
+      return;
+    next += 0.01;
+    record.push_back(mps::sample_breaker(simulation.particles(), report.time, where));
+  });
+  CHECK(simulation.counts().fluid == mps::Simulation<2>(scene).counts().fluid);  // no loss
+  return mps::summarize_breaker(record);
+}
+
+}  // namespace
+
+TEST_CASE("Uniform slope: the wave at the flat-bed gauge has the target height",
+          "[validation][waves]") {
+  // Seed section 5.2 at full resolution (l0 = 1 cm), until the crest has passed the gauge
+  // 10 cm before the toe (about t = 1.0 s): the single cnoidal wave of H = 9.0 cm, within 10%
+  // (issue 5). The wave has not broken yet, so the summary's height is the crest's.
+  const mps::SlopeWaveParameters p;
+  const auto summary = run_breaker(mps::uniform_slope_scene(p), p, 1.3);
+  CHECK_FALSE(summary.broke);
+  CHECK(summary.wave_height == Approx(p.wave_height).epsilon(0.10));
+}
+
+TEST_CASE("Permeable slope: run-up, secondary jet and bore front smaller than on a solid one",
+          "[validation][waves]") {
+  // Seed section 5.3: on the permeable slope the secondary jet is weaker and the wave front
+  // smaller than on the impermeable one; the entrained water in the layer takes the bore's
+  // energy. Compared with the same slope surface made solid (same wave, same depth), at
+  // l0 = 2 cm to keep the test short (docs/waves.md has the full-resolution figures).
+  mps::PermeableSlopeParameters permeable;
+  permeable.wave.l0 = 0.02;
+  mps::PermeableSlopeParameters solid = permeable;
+  solid.layer.solid = true;
+  const double end = 3.6;
+  const auto with_layer = run_breaker(mps::permeable_slope_scene(permeable), permeable.wave, end);
+  const auto reference = run_breaker(mps::permeable_slope_scene(solid), solid.wave, end);
+  REQUIRE(with_layer.broke);
+  REQUIRE(reference.broke);
+  CHECK(with_layer.run_up < reference.run_up);
+  CHECK(with_layer.secondary_jet < reference.secondary_jet);
+  CHECK(with_layer.bore_front < reference.bore_front);
 }

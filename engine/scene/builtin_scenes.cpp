@@ -143,10 +143,12 @@ Scene<2> permeable_slope_scene(const PermeableSlopeParameters& parameters) {
   const double rise = p.slope * (end - toe);
   // Impermeable bottom: the slope's surface lowered by the layer thickness.
   const double bottom_toe = toe + layer.thickness / p.slope;
-  scene.solids.push_back(SolidProfile{{{bottom_toe, 0.0}, {end, rise - layer.thickness}, {end, 0.0}}});
+  scene.solids.push_back(
+      SolidProfile{{{bottom_toe, 0.0}, {end, rise - layer.thickness}, {end, 0.0}}});
   PermeableRegion region;
   region.name = "permeable_layer";
-  region.region.vertices = {{toe, 0.0}, {end, rise}, {end, rise - layer.thickness}, {bottom_toe, 0.0}};
+  region.region.vertices = {
+      {toe, 0.0}, {end, rise}, {end, rise - layer.thickness}, {bottom_toe, 0.0}};
   region.porosity = layer.porosity;
   region.grain_diameter = layer.grain_diameter;
   region.linear_coefficient = layer.linear_coefficient;

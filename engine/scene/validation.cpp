@@ -118,7 +118,8 @@ void validate(const Scene<Dim>& scene, const Options& options) {
     valid_motion<Dim>(field + ".motion", wall.motion);
     if (wall.wave) {
       if (!wall.motion.time.empty()) {
-        throw InputError(field + ".wave", "set", "a moving wall takes a motion table or a wave, not both");
+        throw InputError(field + ".wave", "set",
+                         "a moving wall takes a motion table or a wave, not both");
       }
       positive(field + ".wave.height", wall.wave->height);
       positive(field + ".wave.depth", wall.wave->depth);

@@ -22,9 +22,9 @@ std::vector<PrescribedMotion<Dim>> resolve_wall_motions(const Scene<Dim>& scene)
       continue;
     }
     if (!(g > 0)) {
-      throw InputError("scene.gravity", "0",
-                       "scene.moving_walls[" + std::to_string(w) +
-                           "].wave needs gravity for its wave celerity");
+      throw InputError(
+          "scene.gravity", "0",
+          "scene.moving_walls[" + std::to_string(w) + "].wave needs gravity for its wave celerity");
     }
     // Samples of the stroke: 1000 per wave period (or per solitary time scale h / sqrt(g h)).
     const double scale = wall.wave->theory == PistonWave::Theory::cnoidal
@@ -33,6 +33,21 @@ std::vector<PrescribedMotion<Dim>> resolve_wall_motions(const Scene<Dim>& scene)
     motions.push_back(piston_motion<Dim>(*wall.wave, g, scale / 1000));
   }
   return motions;
+}
+
+template <int Dim>
+void place_walls(ParticleStore<Dim>& particles, std::span<const PrescribedMotion<Dim>> motions,
+                 double t) {
+  const auto body = std::as_const(particles).body();
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    if (body[i] < 0)
+      continue;
+    const auto state = motion_at<Dim>(motions[static_cast<std::size_t>(body[i])], t);
+    for (int d = 0; d < Dim; ++d) {
+      particles.position(d)[i] += state.displacement[d];
+      particles.velocity(d)[i] = state.velocity[d];
+    }
+  }
 }
 
 template <int Dim>
@@ -63,6 +78,8 @@ Real move_walls(const StepContext<Dim>& context, std::span<const PrescribedMotio
 
 template std::vector<PrescribedMotion<2>> resolve_wall_motions<2>(const Scene<2>&);
 template std::vector<PrescribedMotion<3>> resolve_wall_motions<3>(const Scene<3>&);
+template void place_walls<2>(ParticleStore<2>&, std::span<const PrescribedMotion<2>>, double);
+template void place_walls<3>(ParticleStore<3>&, std::span<const PrescribedMotion<3>>, double);
 template Real move_walls<2>(const StepContext<2>&, std::span<const PrescribedMotion<2>>, double,
                             double);
 template Real move_walls<3>(const StepContext<3>&, std::span<const PrescribedMotion<3>>, double,

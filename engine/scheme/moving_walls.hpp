@@ -14,6 +14,13 @@ namespace mps {
 template <int Dim>
 std::vector<PrescribedMotion<Dim>> resolve_wall_motions(const Scene<Dim>& scene);
 
+/// When the simulation starts at time t: every particle of a moving body is displaced by D(t)
+/// from where the scene put it (its box is the position at displacement zero) and takes the
+/// velocity V(t).
+template <int Dim>
+void place_walls(ParticleStore<Dim>& particles, std::span<const PrescribedMotion<Dim>> motions,
+                 double t);
+
 /// In the explicit part of the step: every particle of a moving body goes to the body's
 /// position at t_new and takes its velocity there (r += D(t_new) - D(t_old), u = V(t_new)),
 /// so that n*, the divergence of the source term and the viscous term see the wall where it

@@ -62,8 +62,7 @@ class ParticleStore {
   }
 
   /// Appends one particle at rest; returns its index.
-  std::size_t append(const Vec<Dim>& position, ParticleKind kind,
-                     std::int32_t body = no_body) {
+  std::size_t append(const Vec<Dim>& position, ParticleKind kind, std::int32_t body = no_body) {
     const std::size_t index = size();
     columns_.resize(index + 1);
     for (int d = 0; d < Dim; ++d)

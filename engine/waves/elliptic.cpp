@@ -81,15 +81,13 @@ JacobiElliptic jacobi_elliptic(double u, double m) {
   // A&S 16.4.2-3: phi_N = 2^N a_N u, phi_(n-1) = (phi_n + asin(c_n / a_n sin phi_n)) / 2.
   const int N = scale.steps;
   double phi = std::ldexp(scale.a[N] * u, N);
-  double previous = phi;
   for (int n = N; n >= 1; --n) {
-    previous = phi;
     phi = 0.5 * (phi + std::asin(scale.c[n] / scale.a[n] * std::sin(phi)));
   }
-  // sn = sin phi_0, cn = cos phi_0, dn = cos phi_0 / cos(phi_1 - phi_0) (A&S 16.4.4).
-  const double cn = std::cos(phi);
-  const double dn = N >= 1 ? cn / std::cos(previous - phi) : 1.0;
-  return {std::sin(phi), cn, dn};
+  // sn = sin phi_0, cn = cos phi_0 (A&S 16.4.4); dn = sqrt(1 - m sn^2) (A&S 16.9.2; dn > 0
+  // for real u), which stays accurate where the form cos phi_0 / cos(phi_1 - phi_0) is 0 / 0.
+  const double sn = std::sin(phi);
+  return {sn, std::cos(phi), std::sqrt(1.0 - m * sn * sn)};
 }
 
 }  // namespace mps::waves

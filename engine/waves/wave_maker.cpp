@@ -36,6 +36,7 @@ CnoidalWave cnoidal_of_parameter(double m, double height, double depth, double g
   // eta_t = H / m (1 - m - E / K) (Svendsen 2006, eq. 10.37).
   wave.trough = height / m * (1.0 - m - E / K);
   wave.period = wave.wavelength / wave.celerity;
+  wave.single_wave_celerity = wave.celerity * depth / (depth + wave.trough);
   return wave;
 }
 
@@ -112,9 +113,11 @@ PrescribedMotion<Dim> piston_motion(const PistonWave& wave, double gravity,
   const double t0 = wave.start_time;
   if (wave.theory == PistonWave::Theory::cnoidal) {
     const CnoidalWave cnoidal = cnoidal_wave(wave.height, wave.period, h, gravity);
-    const double c = cnoidal.celerity;
-    // Phase at the piston face X(t): (t - t0) / T - X / L, one period from trough to trough.
-    auto phase = [&](double t, double x) { return (t - t0) / cnoidal.period - x / cnoidal.wavelength; };
+    // The single wave in still water: speed c_s, length c_s T (docs/waves.md, "single wave").
+    const double c = cnoidal.single_wave_celerity;
+    const double length = c * cnoidal.period;
+    // Phase at the piston face X(t): (t - t0) / T - X / (c_s T), from trough to trough.
+    auto phase = [&](double t, double x) { return (t - t0) / cnoidal.period - x / length; };
     auto velocity = [&](double t, double x) {
       const double theta = std::clamp(phase(t, x), 0.0, 1.0);
       const double eta = cnoidal.elevation_above_trough(theta);
@@ -155,8 +158,7 @@ MotionState<Dim> motion_at(const PrescribedMotion<Dim>& motion, double t) {
   const std::size_t j = static_cast<std::size_t>(upper - motion.time.begin());
   const double w = (t - motion.time[j - 1]) / (motion.time[j] - motion.time[j - 1]);
   for (int d = 0; d < Dim; ++d) {
-    state.displacement[d] =
-        (1 - w) * motion.displacement[j - 1][d] + w * motion.displacement[j][d];
+    state.displacement[d] = (1 - w) * motion.displacement[j - 1][d] + w * motion.displacement[j][d];
     state.velocity[d] = (1 - w) * motion.velocity[j - 1][d] + w * motion.velocity[j][d];
   }
   return state;

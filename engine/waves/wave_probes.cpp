@@ -23,14 +23,13 @@ void require_spacing(double l0) {
 
 template <int Dim>
 std::optional<ProfilePoint> overturning_jet(const ParticleView<Dim>& particles, double x_from,
-                                            double l0, double min_gap,
-                                            std::size_t min_particles) {
+                                            double l0, double min_gap, std::size_t min_particles) {
   require_spacing(l0);
   // Fluid particles by column of width l0: (height, x), sorted by height.
   std::map<long, std::vector<std::array<double, 2>>> columns;
   for (std::size_t i = 0; i < particles.size(); ++i) {
-    if (particles.kind[i] != ParticleKind::fluid || particles.position[0][i] < x_from)
-      continue;
+    if (particles.kind[i] != ParticleKind::fluid || particles.position[0][i] < x_from - 2 * l0)
+      continue;  // (particles just before x_from still count as the water below)
     const double x = particles.position[0][i];
     columns[static_cast<long>(std::floor((x - x_from) / l0))].push_back(
         {double(particles.position[Dim - 1][i]), x});
@@ -43,6 +42,8 @@ std::optional<ProfilePoint> overturning_jet(const ParticleView<Dim>& particles, 
   std::optional<ProfilePoint> jet;
   for (const auto& [column, members] : columns) {
     for (const auto& p : members) {
+      if (p[1] < x_from)
+        continue;
       bool air_below = true, water_below = false;
       std::size_t above = 0;
       for (long c = column - 1; c <= column + 1 && air_below; ++c) {
@@ -62,8 +63,7 @@ std::optional<ProfilePoint> overturning_jet(const ParticleView<Dim>& particles, 
             ++above;
         }
       }
-      if (air_below && water_below && above + 1 >= min_particles &&
-          (!jet || p[1] > (*jet)[0]))
+      if (air_below && water_below && above + 1 >= min_particles && (!jet || p[1] > (*jet)[0]))
         jet = ProfilePoint{p[1], p[0]};
     }
   }
@@ -86,14 +86,37 @@ double run_up(const ParticleView<Dim>& particles, const SlopeProfile& slope, dou
 }
 
 template <int Dim>
-double highest_fluid(const ParticleView<Dim>& particles, const SlopeProfile& slope,
-                     double x_from) {
-  double highest = -std::numeric_limits<double>::infinity();
+double highest_fluid(const ParticleView<Dim>& particles, const SlopeProfile& slope, double x_from,
+                     double l0) {
+  require_spacing(l0);
+  std::vector<std::size_t> fluid;
   for (std::size_t i = 0; i < particles.size(); ++i) {
-    if (particles.kind[i] == ParticleKind::fluid && particles.position[0][i] >= x_from)
-      highest = std::max(highest, double(particles.position[Dim - 1][i]));
+    if (particles.kind[i] == ParticleKind::fluid)
+      fluid.push_back(i);
   }
-  return highest - slope.still_water_level;
+  std::vector<std::size_t> candidates;
+  for (std::size_t i : fluid) {
+    if (particles.position[0][i] >= x_from)
+      candidates.push_back(i);
+  }
+  const auto up = [&](std::size_t i) { return double(particles.position[Dim - 1][i]); };
+  std::sort(candidates.begin(), candidates.end(),
+            [&](std::size_t a, std::size_t b) { return up(a) > up(b); });
+  // From the top down, the first particle with two fluid neighbours within 2 l0: a piece of a
+  // jet, not a lone droplet.
+  for (std::size_t i : candidates) {
+    int neighbours = 0;
+    for (std::size_t j : fluid) {
+      double r2 = 0;
+      for (int d = 0; d < Dim; ++d) {
+        const double delta = particles.position[d][j] - particles.position[d][i];
+        r2 += delta * delta;
+      }
+      if (j != i && r2 < 4 * l0 * l0 && ++neighbours >= 2)
+        return up(i) - slope.still_water_level;
+    }
+  }
+  return -std::numeric_limits<double>::infinity();
 }
 
 template <int Dim>
@@ -116,12 +139,10 @@ template std::optional<ProfilePoint> overturning_jet<3>(const ParticleView<3>&, 
                                                         double, std::size_t);
 template double run_up<2>(const ParticleView<2>&, const SlopeProfile&, double, double);
 template double run_up<3>(const ParticleView<3>&, const SlopeProfile&, double, double);
-template double highest_fluid<2>(const ParticleView<2>&, const SlopeProfile&, double);
-template double highest_fluid<3>(const ParticleView<3>&, const SlopeProfile&, double);
-template double bore_height<2>(const ParticleView<2>&, const SlopeProfile&, double, double,
-                               double);
-template double bore_height<3>(const ParticleView<3>&, const SlopeProfile&, double, double,
-                               double);
+template double highest_fluid<2>(const ParticleView<2>&, const SlopeProfile&, double, double);
+template double highest_fluid<3>(const ParticleView<3>&, const SlopeProfile&, double, double);
+template double bore_height<2>(const ParticleView<2>&, const SlopeProfile&, double, double, double);
+template double bore_height<3>(const ParticleView<3>&, const SlopeProfile&, double, double, double);
 
 }  // namespace mps
 
@@ -136,7 +157,7 @@ BreakerSample sample_breaker(const ParticleView<Dim>& particles, double time,
   sample.gauge_elevation =
       water_level<Dim>(particles, where.gauge, where.slope.floor, where.l0) - depth;
   sample.run_up = run_up<Dim>(particles, where.slope, where.slope.toe, where.l0);
-  sample.highest = highest_fluid<Dim>(particles, where.slope, where.slope.toe);
+  sample.highest = highest_fluid<Dim>(particles, where.slope, where.slope.toe, where.l0);
   sample.bore = bore_height<Dim>(particles, where.slope, where.slope.toe, where.x_end, where.l0);
   sample.jet = overturning_jet<Dim>(particles, where.gauge, where.l0);
   return sample;

@@ -162,12 +162,12 @@ struct PermeableLayerParameters {
 };
 
 /// The plunging breaker on a permeable 1:10 slope (seed section 5.3): l0 = 1 cm, H = 11.8 cm,
-/// T = 1.5 s, h = 0.26 m (H / h = 0.45 as in the uniform-slope scene), flat 0.90 m, layer
+/// T = 1.5 s, h = 0.26 m (H / h = 0.45 as in the uniform-slope scene), flat 0.80 m, layer
 /// 8 cm: 7,500 fluid particles in all, open water and pore water (docs/waves.md).
 struct PermeableSlopeParameters {
   SlopeWaveParameters wave{.l0 = 0.01,
                            .depth = 0.26,
-                           .flat_length = 0.90,
+                           .flat_length = 0.80,
                            .slope = 0.1,
                            .freeboard = 0.20,
                            .wave_height = 0.118,

@@ -17,6 +17,10 @@ struct CnoidalWave {
   double celerity = 0.0;    ///< c = sqrt(g h (1 + H / h (2 / m - 1 - 3 E / (m K)))) [m/s]
   double trough = 0.0;      ///< eta_t = H / m (1 - m - E / K): trough below the mean level [m]
   double ursell = 0.0;      ///< U = H L^2 / h^3 = 16 m K^2 / 3
+  /// Speed of the wave relative to the water at its troughs: c h / (h + eta_t) = c - u_t, with
+  /// u_t = c eta_t / (h + eta_t) < 0 the depth-averaged velocity under a trough (mass flux in
+  /// the wave's frame). A single wave runs into still water at its trough level at this speed.
+  double single_wave_celerity = 0.0;
 
   /// H cn^2(2 K (phase - 1/2) | m): elevation above the trough at phase (x / L - t / T
   /// measured from a trough), 0 at phase 0 and 1, H at the crest (phase 1/2).
@@ -31,8 +35,10 @@ CnoidalWave cnoidal_wave(double height, double period, double depth, double grav
 /// the wave's depth-averaged velocity at the piston face, integrated by RK4 and sampled every
 /// `sample_interval` seconds along axis 0.
 /// - cnoidal: a single wave, one period of the profile from trough to trough, raised so that
-///   its troughs lie at the still-water level (the water ahead is at rest): the piston starts
-///   and ends at rest and moves forward once, by the wave's volume over the depth.
+///   its troughs lie at the still-water level, in water at rest: eta = H cn^2(...) above the
+///   still water, travelling at CnoidalWave::single_wave_celerity (the water ahead of a single
+///   wave is its trough water, at rest). The piston starts and ends at rest and moves forward
+///   once, by the wave's volume over the depth.
 /// - solitary: eta = H sech^2(k (c t - x)), k = sqrt(3 H / (4 h^3)), c = sqrt(g (h + H)),
 ///   from eta = 0.001 H before the crest to 0.001 H after it.
 /// The piston rests before wave.start_time and after the wave has passed.

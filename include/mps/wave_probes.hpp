@@ -36,11 +36,11 @@ template <int Dim>
 double run_up(const ParticleView<Dim>& particles, const SlopeProfile& slope, double x_from,
               double l0);
 
-/// Elevation above the still water level of the highest fluid particle over x >= x_from
-/// (splash and jets included).
+/// Elevation above the still water level of the highest fluid particle over x >= x_from that
+/// has at least two fluid neighbours within 2 l0 (jets count, lone droplets do not).
 template <int Dim>
-double highest_fluid(const ParticleView<Dim>& particles, const SlopeProfile& slope,
-                     double x_from);
+double highest_fluid(const ParticleView<Dim>& particles, const SlopeProfile& slope, double x_from,
+                     double l0);
 
 /// Bore height: the largest elevation above the still water level of a connected water column
 /// standing on the bed (mps::water_level from one spacing below the bed), over columns of width
@@ -64,10 +64,10 @@ struct BreakerProbes {
 /// One instant of a breaker record.
 struct BreakerSample {
   double time = 0.0;
-  double gauge_elevation = 0.0;  ///< water level at the gauge above the still water [m]
-  double run_up = 0.0;           ///< mps::run_up over x >= toe [m]
-  double highest = 0.0;          ///< mps::highest_fluid over x >= toe [m]
-  double bore = 0.0;             ///< mps::bore_height from the toe to x_end [m]
+  double gauge_elevation = 0.0;     ///< water level at the gauge above the still water [m]
+  double run_up = 0.0;              ///< mps::run_up over x >= toe [m]
+  double highest = 0.0;             ///< mps::highest_fluid over x >= toe [m]
+  double bore = 0.0;                ///< mps::bore_height from the toe to x_end [m]
   std::optional<ProfilePoint> jet;  ///< mps::overturning_jet over x >= the gauge
 };
 

@@ -24,8 +24,7 @@ int run_breaker(const RunOptions& run_options) {
   if (run_options.l0 > 0)
     wave.l0 = run_options.l0;
   parameters.layer.solid = run_options.solid_layer;
-  const Scene<2> scene =
-      permeable ? permeable_slope_scene(parameters) : uniform_slope_scene(wave);
+  const Scene<2> scene = permeable ? permeable_slope_scene(parameters) : uniform_slope_scene(wave);
   Options options;
   options.threads = run_options.threads;
   if (run_options.dt_max > 0)
@@ -67,9 +66,8 @@ int run_breaker(const RunOptions& run_options) {
     csv << t << ',' << (report ? report->dt : 0.0) << ','
         << (report ? report->solver.iterations : 0) << ','
         << (report ? report->solver.converged : 1) << ',' << energies.kinetic << ','
-        << energies.potential << ','
-        << volume_drift(view, simulation.constants().n0_number_density) << ','
-        << simulation.counts().fluid << ',' << motion_at<2>(stroke, t).displacement[0] << ','
+        << energies.potential << ',' << volume_drift(view, simulation.constants().n0_number_density)
+        << ',' << simulation.counts().fluid << ',' << motion_at<2>(stroke, t).displacement[0] << ','
         << sample.gauge_elevation << ',' << sample.run_up << ',' << sample.highest << ','
         << sample.bore << ',';
     if (sample.jet)
@@ -81,8 +79,8 @@ int run_breaker(const RunOptions& run_options) {
   const auto counts = simulation.counts();
   std::cerr << "mps_run: " << scene.name << (run_options.solid_layer ? " (layer solid)" : "")
             << ", l0 = " << scene.l0 << " m, " << counts.fluid << " fluid + " << counts.wall
-            << " wall + " << counts.dummy << " dummy particles, " << end_time
-            << " s simulated -> " << run_options.output << "/\n";
+            << " wall + " << counts.dummy << " dummy particles, " << end_time << " s simulated -> "
+            << run_options.output << "/\n";
   const double probe_interval = 0.01;
   double next_probe = probe_interval, next_frame = 0;
   if (run_options.output_interval > 0) {
@@ -111,23 +109,24 @@ int run_breaker(const RunOptions& run_options) {
     }
   });
   vtk.finish();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const BreakerSummary summary = summarize_breaker(record);
-  const double drift = volume_drift(simulation.particles(), simulation.constants().n0_number_density);
+  const double drift =
+      volume_drift(simulation.particles(), simulation.constants().n0_number_density);
   std::ofstream out(std::filesystem::path(run_options.output) / "summary.csv");
   out.precision(8);
   out << "key,value\n"
       << "scene," << scene.name << (run_options.solid_layer ? "_solid_layer" : "") << '\n'
-      << "l0," << scene.l0 << "\nfluid," << counts.fluid << "\nwall," << counts.wall
-      << "\ndummy," << counts.dummy << "\ntarget_height," << wave.wave_height
-      << "\ndepth," << wave.depth << "\ngauge_x," << where.gauge
-      << "\ntoe_x," << where.slope.toe << "\nstroke," << stroke.displacement.back()[0]
-      << "\nwave_height," << summary.wave_height << "\nbroke," << summary.broke
-      << "\nbreaking_time," << summary.breaking_time << "\nbreaking_x," << summary.breaking_x
-      << "\nbreaking_z," << summary.breaking_z << "\nrun_up," << summary.run_up
-      << "\nsecondary_jet," << summary.secondary_jet << "\nbore_front," << summary.bore_front
-      << "\nfinal_volume_drift," << drift << "\nsteps," << simulation.step_count()
-      << "\nwall_seconds," << wall << '\n';
+      << "l0," << scene.l0 << "\nfluid," << counts.fluid << "\nwall," << counts.wall << "\ndummy,"
+      << counts.dummy << "\ntarget_height," << wave.wave_height << "\ndepth," << wave.depth
+      << "\ngauge_x," << where.gauge << "\ntoe_x," << where.slope.toe << "\nstroke,"
+      << stroke.displacement.back()[0] << "\nwave_height," << summary.wave_height << "\nbroke,"
+      << summary.broke << "\nbreaking_time," << summary.breaking_time << "\nbreaking_x,"
+      << summary.breaking_x << "\nbreaking_z," << summary.breaking_z << "\nrun_up,"
+      << summary.run_up << "\nsecondary_jet," << summary.secondary_jet << "\nbore_front,"
+      << summary.bore_front << "\nfinal_volume_drift," << drift << "\nsteps,"
+      << simulation.step_count() << "\nwall_seconds," << wall << '\n';
   std::cout << "summary: " << scene.name << (run_options.solid_layer ? " (layer solid)" : "")
             << "\n  particles       " << counts.fluid << " fluid, " << counts.wall << " wall, "
             << counts.dummy << " dummy\n  piston stroke   " << stroke.displacement.back()[0]
