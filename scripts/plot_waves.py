@@ -43,12 +43,6 @@ def nearest_frame(frames, t):
     return min(frames, key=lambda frame: abs(frame[0] - t))
 
 
-def bed_lines(summary, ax, x_max):
-    toe = float(summary["toe_x"])
-    x = np.array([0.0, toe, x_max])
-    ax.plot(x, [0.0, 0.0, 0.1 * (x_max - toe)], color="0.3", lw=0.8)
-
-
 def snapshots(folder, out, vectors):
     summary = read_summary(folder)
     name = summary["scene"]
@@ -76,6 +70,9 @@ def snapshots(folder, out, vectors):
         else:
             q = ax.scatter(p[sel, 0], p[sel, 1], s=2.5, c=speed[sel], cmap="viridis", vmin=0,
                            vmax=2.0, lw=0)
+        toe = float(summary["toe_x"])
+        xs = np.array([x_b - 0.6, x_b + 1.0])
+        ax.plot(xs, 0.1 * np.maximum(xs - toe, 0), color="0.3", lw=0.6, ls="--")  # slope surface
         ax.set_xlim(x_b - 0.6, x_b + 1.0)
         ax.set_ylim(h - 0.2, h + 0.2)
         ax.set_aspect("equal")
