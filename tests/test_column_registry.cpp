@@ -195,10 +195,10 @@ TEST_CASE("ColumnRegistry: copies are deep and copy_values_from restores a saved
 TEMPLATE_TEST_CASE_SIG("ParticleStore: append and view", "[storage]", ((int Dim), Dim), 2, 3) {
   mps::ParticleStore<Dim> store;
   CHECK(store.size() == 0);
-  // Positions, velocities, pressure, number density, kind, condition, id.
+  // Positions, velocities, pressure, number density, kind, condition, id, moving body.
   CHECK(store.columns().bytes_per_particle() ==
         2 * Dim * sizeof(mps::Real) + 2 * sizeof(mps::Real) + sizeof(mps::ParticleKind) +
-            sizeof(mps::PressureCondition) + sizeof(std::uint32_t));
+            sizeof(mps::PressureCondition) + sizeof(std::uint32_t) + sizeof(std::int32_t));
 
   const mps::ParticleKind kinds[] = {mps::ParticleKind::fluid, mps::ParticleKind::wall,
                                      mps::ParticleKind::dummy, mps::ParticleKind::fluid,
