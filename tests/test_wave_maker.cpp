@@ -37,7 +37,7 @@ TEST_CASE("Complete elliptic integrals match tabulated values", "[waves]") {
   CHECK_THROWS_AS(elliptic_k(-0.1), mps::InputError);
 }
 
-TEST_CASE("Jacobi elliptic functions match known values, identities and limits", "[waves]") {
+TEST_CASE("Jacobi elliptic functions match known values and identities and limits", "[waves]") {
   // sn(K) = 1, cn(K) = 0, dn(K) = sqrt(1 - m) (A&S 16.5).
   for (double m : {0.2, 0.5, 0.9, 0.999}) {
     const auto at_k = jacobi_elliptic(elliptic_k(m), m);
@@ -67,7 +67,7 @@ TEST_CASE("Jacobi elliptic functions match known values, identities and limits",
   }
 }
 
-TEST_CASE("First-order cnoidal wave: dispersion, mean level and solitary limit", "[waves]") {
+TEST_CASE("First-order cnoidal wave: dispersion and mean level and solitary limit", "[waves]") {
   const double g = 9.81, H = 0.09, T = 1.5, h = 0.20;
   const mps::CnoidalWave wave = mps::cnoidal_wave(H, T, h, g);
   CHECK(wave.parameter > 0.0);

@@ -117,8 +117,7 @@ TEST_CASE("A piston wave maker moves as Goring's stroke says", "[waves]") {
   }
 }
 
-TEST_CASE("Darcy-Forchheimer drag: Ergun's coefficients, applied only inside the layer",
-          "[waves]") {
+TEST_CASE("Darcy-Forchheimer drag: Ergun's coefficients applied only inside the layer", "[waves]") {
   mps::PermeableRegion region;
   region.porosity = 0.4;
   region.grain_diameter = 0.02;
@@ -215,7 +214,7 @@ TEST_CASE("Uniform slope: the wave at the flat-bed gauge has the target height",
   CHECK(summary.wave_height == Approx(p.wave_height).epsilon(0.10));
 }
 
-TEST_CASE("Permeable slope: run-up, secondary jet and bore front smaller than on a solid one",
+TEST_CASE("Permeable slope: run-up and secondary jet and bore front smaller than on a solid one",
           "[validation][waves]") {
   // Seed section 5.3: on the permeable slope the secondary jet is weaker and the wave front
   // smaller than on the impermeable one; the entrained water in the layer takes the bore's
@@ -228,6 +227,8 @@ TEST_CASE("Permeable slope: run-up, secondary jet and bore front smaller than on
   const double end = 3.6;
   const auto with_layer = run_breaker(mps::permeable_slope_scene(permeable), permeable.wave, end);
   const auto reference = run_breaker(mps::permeable_slope_scene(solid), solid.wave, end);
+  CAPTURE(with_layer.run_up, reference.run_up, with_layer.secondary_jet, reference.secondary_jet,
+          with_layer.bore_front, reference.bore_front);
   REQUIRE(with_layer.broke);
   REQUIRE(reference.broke);
   CHECK(with_layer.run_up < reference.run_up);
