@@ -24,6 +24,8 @@
 #include "scene/particle_builder.hpp"
 #include "scene/scene_domain.hpp"
 #include "scene/validation.hpp"
+#include "scheme/moving_walls.hpp"
+#include "scheme/permeable_drag.hpp"
 #include "scheme/stages.hpp"
 #include "storage/particle_store.hpp"
 
@@ -58,6 +60,8 @@ struct Simulation<Dim>::Impl {
     domain_lo = domain.lo;
     domain_hi = domain.hi;
     grid = CellGrid<Dim>::covering(domain.lo, domain.hi, cell_size);
+    wall_motions = resolve_wall_motions(scene);
+    place_walls<Dim>(particles, wall_motions, time);
   }
 
   StepContext<Dim> context() {
@@ -184,6 +188,8 @@ struct Simulation<Dim>::Impl {
       report.dt_limit = choice.limit;
       report.max_speed = choice.max_speed;
       explicit_forces_and_move(ctx, choice.dt);  // eqs. (9)-(10)
+      apply_permeable_drag<Dim>(ctx, scene.permeable_regions, choice.dt);
+      move_walls<Dim>(ctx, wall_motions, time, time + choice.dt);  // walls at t + dt
       seconds.explicit_forces += timer.lap();
       rebuild_cells(report);  // neighbours at r*
       seconds.neighbors += timer.lap();
@@ -255,6 +261,7 @@ struct Simulation<Dim>::Impl {
   CellList<Dim> cells;
   NeighborList<Dim> neighbors;
   StepWorkspace workspace;
+  std::vector<PrescribedMotion<Dim>> wall_motions;  ///< of scene.moving_walls, waves resolved
   Real cell_size = 0;
   Vec<Dim> domain_lo{}, domain_hi{};  // fluid beyond this box has left the domain
   /// Positions at the last rebuild_cells (after any re-sort): what the lists describe.
