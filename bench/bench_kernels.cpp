@@ -45,6 +45,8 @@
 #include "scene/scene_domain.hpp"
 #include "scheme/stages.hpp"
 #include "scheme/step_context.hpp"
+#include "simd/interaction_kernels.hpp"
+#include "solver/incomplete_cholesky.hpp"
 #include "solver/pcg.hpp"
 #include "solver/pressure_operator.hpp"
 #include "storage/particle_store.hpp"
@@ -607,6 +609,168 @@ void BM_read(benchmark::State& state) {
   state.counters["threads"] = double(state.range(0));
 }
 
+// --- SIMD against width 1 -------------------------------------------------------------------
+// The kernels of simd/interaction_kernels.hpp at batch width W = 1 (the scalar path) and at the
+// native width of the compile target, registered next to each other so that one run measures
+// both under the same load.
+
+/// Eq. (4) at every fluid and wall particle: number_density_row<W>.
+template <int Dim, std::size_t W>
+void BM_simd_number_density(benchmark::State& state) {
+  auto& lat = lattice<Dim>(static_cast<std::size_t>(state.range(0)));
+  const auto x = lat.positions();
+  const auto kind = std::as_const(lat.store).kind();
+  const Real re = lat.re_number_density();
+  std::vector<Real> n(lat.n);
+  for (auto _ : state) {
+    mps::parallel::for_each_index(lat.n, [&](std::size_t i) {
+      n[i] = kind[i] == mps::ParticleKind::dummy
+                 ? Real(0)
+                 : mps::simd::number_density_row<W, Dim>(x, i, lat.neighbors.neighbors(i), re);
+    });
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(
+      static_cast<std::int64_t>(state.iterations() * lat.neighbors.pair_count()));
+  state.counters["width"] = double(W);
+}
+
+/// The viscous Laplacian eq. (7) of all Dim velocity components in one pass at every fluid
+/// particle: vector_laplacian_sum_row<W> (the field: the hydrostatic pressure in every component).
+template <int Dim, std::size_t W>
+void BM_simd_viscous(benchmark::State& state) {
+  auto& lat = lattice<Dim>(static_cast<std::size_t>(state.range(0)));
+  const auto x = lat.positions();
+  const auto kind = std::as_const(lat.store).kind();
+  const Real re = lat.re_laplacian();
+  mps::PositionColumns<Dim> phi;
+  for (int d = 0; d < Dim; ++d)
+    phi[d] = lat.hydrostatic;
+  std::array<std::vector<Real>, Dim> out;
+  for (auto& o : out)
+    o.assign(lat.n, 0);
+  for (auto _ : state) {
+    mps::parallel::for_each_index(lat.n, [&](std::size_t i) {
+      if (kind[i] != mps::ParticleKind::fluid)
+        return;
+      const auto sum =
+          mps::simd::vector_laplacian_sum_row<W, Dim>(x, phi, i, lat.neighbors.neighbors(i), re);
+      for (int d = 0; d < Dim; ++d)
+        out[d][i] = sum[d];
+    });
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * lat.fluid_row_pairs));
+  state.counters["width"] = double(W);
+}
+
+/// The cached Laplacian matvec y = A x on compressed rows with weights stored as Weight (double,
+/// or float: 8 bytes per pair instead of 12); x, y and the sums stay double.
+template <int Dim, std::size_t W, class Weight>
+void BM_simd_matvec(benchmark::State& state) {
+  auto& lat = lattice<Dim>(static_cast<std::size_t>(state.range(0)));
+  const mps::CachedPressureOperator<Dim> A(lat.neighbors, lat.positions(), lat.is_unknown,
+                                           lat.diagonal, lat.re_laplacian(), lat.weight());
+  std::vector<std::size_t> offsets(lat.n + 1, 0);
+  std::vector<std::uint32_t> columns;
+  std::vector<Weight> weights;
+  for (std::size_t i = 0; i < lat.n; ++i) {
+    const auto c = A.row_columns(i);
+    const auto w = A.row_weights(i);
+    columns.insert(columns.end(), c.begin(), c.end());
+    for (const Real value : w)
+      weights.push_back(static_cast<Weight>(value));
+    offsets[i + 1] = columns.size();
+  }
+  std::vector<Real> y(lat.n);
+  const Real* x = lat.hydrostatic.data();
+  for (auto _ : state) {
+    mps::parallel::for_each_index(lat.n, [&](std::size_t i) {
+      const std::size_t begin = offsets[i];
+      const Real off = mps::simd::row_dot<W>(weights.data() + begin, columns.data() + begin,
+                                             offsets[i + 1] - begin, x);
+      y[i] = lat.is_unknown[i] ? lat.diagonal[i] * x[i] - off : Real(0);
+    });
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * A.pair_count()));
+  state.counters["width"] = double(W);
+  state.counters["weight_bytes"] = double(sizeof(Weight));
+}
+
+/// One IC(0)-PCG solve from zero to 1e-8 (as BM_pcg, with the engine's 2D preconditioner), the
+/// factor stored in double or rounded to float (SolverOptions::preconditioner_precision); the
+/// factorisation is timed too, as every step pays it.
+template <int Dim, bool SingleFactor>
+void BM_pcg_ic(benchmark::State& state) {
+  auto& lat = lattice<Dim>(static_cast<std::size_t>(state.range(0)));
+  const mps::CachedPressureOperator<Dim> A(lat.neighbors, lat.positions(), lat.is_unknown,
+                                           lat.diagonal, lat.re_laplacian(), lat.weight());
+  std::vector<Real> b(lat.n), x(lat.n), exact(lat.n);
+  A.apply(lat.hydrostatic, b);
+  const mps::SolverOptions options = lat.options.solver;
+  mps::IncompleteCholeskyOptions ic;
+  ic.method = mps::IncompleteCholeskyMethod::zero_fill;
+  ic.single_precision_factor = SingleFactor;
+  mps::IncompleteCholeskyPreconditioner M;
+  std::int64_t iterations = 0;
+  mps::SolverReport report;
+  for (auto _ : state) {
+    M.factorize(A, ic);
+    std::fill(x.begin(), x.end(), Real(0));
+    report = mps::conjugate_gradient(A, M, std::span<const Real>(b), std::span<Real>(x), options);
+    iterations += report.iterations;
+  }
+  // Error against the manufactured solution, relative to its largest value.
+  Real error = 0, scale = 0;
+  for (std::size_t i = 0; i < lat.n; ++i) {
+    error = std::max(error, std::abs(x[i] - lat.hydrostatic[i]));
+    scale = std::max(scale, std::abs(lat.hydrostatic[i]));
+  }
+  state.SetItemsProcessed(
+      static_cast<std::int64_t>((iterations + state.iterations()) * std::int64_t(A.pair_count())));
+  state.counters["cg_iterations"] = double(report.iterations);
+  state.counters["converged"] = report.converged ? 1 : 0;
+  state.counters["relative_residual"] = report.relative_residual;
+  state.counters["max_error_over_max_p"] = error / scale;
+}
+
+void register_simd() {
+  constexpr std::size_t native = mps::simd::native_width<Real>;
+  struct SimdCase {
+    std::string name;
+    void (*kernel)(benchmark::State&);
+  };
+  const SimdCase cases[] = {
+      {"BM_simd_number_density/2D/W:1", BM_simd_number_density<2, 1>},
+      {"BM_simd_number_density/2D/W:native", BM_simd_number_density<2, native>},
+      {"BM_simd_number_density/3D/W:1", BM_simd_number_density<3, 1>},
+      {"BM_simd_number_density/3D/W:native", BM_simd_number_density<3, native>},
+      {"BM_simd_viscous/2D/W:1", BM_simd_viscous<2, 1>},
+      {"BM_simd_viscous/2D/W:native", BM_simd_viscous<2, native>},
+      {"BM_simd_viscous/3D/W:1", BM_simd_viscous<3, 1>},
+      {"BM_simd_viscous/3D/W:native", BM_simd_viscous<3, native>},
+      {"BM_simd_matvec/2D/double/W:1", BM_simd_matvec<2, 1, double>},
+      {"BM_simd_matvec/2D/double/W:native", BM_simd_matvec<2, native, double>},
+      {"BM_simd_matvec/2D/float/W:1", BM_simd_matvec<2, 1, float>},
+      {"BM_simd_matvec/2D/float/W:native", BM_simd_matvec<2, native, float>},
+      {"BM_simd_matvec/3D/double/W:1", BM_simd_matvec<3, 1, double>},
+      {"BM_simd_matvec/3D/double/W:native", BM_simd_matvec<3, native, double>},
+      {"BM_simd_matvec/3D/float/W:1", BM_simd_matvec<3, 1, float>},
+      {"BM_simd_matvec/3D/float/W:native", BM_simd_matvec<3, native, float>},
+      {"BM_pcg_ic/2D/factor:double", BM_pcg_ic<2, false>},
+      {"BM_pcg_ic/2D/factor:float", BM_pcg_ic<2, true>},
+  };
+  for (std::int64_t n : {10000, 100000, 1000000}) {
+    for (const auto& c : cases) {
+      auto* b = benchmark::RegisterBenchmark(c.name.c_str(), c.kernel);
+      b->Arg(n)->ArgName("N")->UseRealTime()->Unit(benchmark::kMillisecond);
+      if (!g_min_time_flag)
+        b->MinTime(n == 1000000 ? 1.0 : 0.3);
+    }
+  }
+}
+
 // --- registration -------------------------------------------------------------------------
 
 using Kernel = void (*)(benchmark::State&);
@@ -684,6 +848,7 @@ int main(int argc, char** argv) {
   if (g_threads > 0)
     limit.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(g_threads));
   register_all();
+  register_simd();
   benchmark::Initialize(&count, args.data());
   if (benchmark::ReportUnrecognizedArguments(count, args.data()))
     return 1;

@@ -81,17 +81,25 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
   parallel::for_each_index(n, [&](std::size_t i) {
     is_unknown[i] = condition[i] == PressureCondition::unknown ? 1 : 0;
   });
+  // Diagonal: every fluid or wall neighbour, unknown or free surface (P = 0 moves nothing to
+  // the right-hand side); dummies carry no pressure. The cached operator fills it in the pass
+  // that gathers its rows; the matrix-free one needs it here.
+  const auto in_diagonal = [&](std::uint32_t j) { return !is_dummy(kind[j]); };
+  if (!context.options.solver.cache_weights) {
+    parallel::for_each_index(n, [&](std::size_t i) {
+      if (!is_unknown[i])
+        return;
+      Real weights = 0;
+      context.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
+        if (in_diagonal(j))
+          weights += weight(r2);
+      });
+      diagonal[i] = weights + compressibility;
+    });
+  }
   parallel::for_each_index(n, [&](std::size_t i) {
     if (!is_unknown[i])
       return;
-    // Diagonal: every fluid or wall neighbour, unknown or free surface (P = 0 moves nothing to
-    // the right-hand side); dummies carry no pressure.
-    Real weights = 0;
-    context.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
-      if (!is_dummy(kind[j]))
-        weights += weight(r2);
-    });
-    diagonal[i] = weights + compressibility;
     // Right-hand side of -lap P = b (eq. (13) negated, so that A is positive definite).
     const Real density_error = (number_density[i] - n0) / n0;
     switch (scheme.source) {
@@ -124,7 +132,8 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
   if (!solver.cache_weights)
     choice = PreconditionerKind::jacobi;  // the others need assembled rows
   if (solver.cache_weights) {
-    CachedPressureOperator<Dim> A(context.neighbors, x, is_unknown, diagonal, re, weight,
+    CachedPressureOperator<Dim> A(context.neighbors, x, is_unknown, std::span<Real>(diagonal), re,
+                                  weight, in_diagonal, compressibility,
                                   std::move(context.workspace.pressure_operator));
     switch (choice) {
       case PreconditionerKind::incomplete_cholesky:
@@ -133,8 +142,10 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
         ic.method = choice == PreconditionerKind::incomplete_cholesky
                         ? IncompleteCholeskyMethod::zero_fill
                         : IncompleteCholeskyMethod::eigen;
-        result.solver =
-            conjugate_gradient(A, IncompleteCholeskyPreconditioner(A, ic), b, p, solver);
+        ic.single_precision_factor = solver.preconditioner_precision == Precision::single_precision;
+        auto& factor = context.workspace.incomplete_cholesky;
+        factor.factorize(A, ic);
+        result.solver = conjugate_gradient(A, factor, b, p, solver);
         break;
       }
       case PreconditionerKind::multicolor_ssor:

@@ -8,6 +8,7 @@
 
 #include "operators/particle_operators.hpp"
 #include "parallel/parallel.hpp"
+#include "simd/interaction_kernels.hpp"
 
 namespace mps {
 namespace {}  // namespace
@@ -59,17 +60,20 @@ Real explicit_forces_and_move(const StepContext<Dim>& context, Real dt) {
   std::array<std::vector<Real>, Dim> acceleration;
   for (auto& a : acceleration)
     a.assign(n, 0);
+  PositionColumns<Dim> velocity;
+  for (int d = 0; d < Dim; ++d)
+    velocity[d] = std::as_const(store).velocity(d);
+  const Real laplacian_factor = Real(2 * Dim) / (constants.lambda * constants.n0_laplacian);
   parallel::for_each_index(n, [&](std::size_t i) {
     if (!is_fluid(kind[i]))
       return;
-    for (int d = 0; d < Dim; ++d) {
-      const Real viscous =
-          nu > 0 ? nu * laplacian_at<Dim>(context.neighbors, x, i, std::as_const(store).velocity(d),
-                                          re, constants.lambda, constants.n0_laplacian,
-                                          [](std::uint32_t) { return true; })
-                 : Real(0);
-      acceleration[d][i] = viscous + context.gravity[d];
-    }
+    // All components in one pass over the list (simd/interaction_kernels.hpp).
+    const auto sum =
+        nu > 0 ? simd::vector_laplacian_sum_row<simd::engine_width, Dim>(
+                     x, velocity, i, context.neighbors.neighbors(i), re)
+               : std::array<Real, Dim>{};
+    for (int d = 0; d < Dim; ++d)
+      acceleration[d][i] = nu * (laplacian_factor * sum[d]) + context.gravity[d];
   });
   // Eq. (10): move with the temporary velocity.
   return parallel::maximum(n, Real(0), [&](std::size_t i) {
@@ -149,10 +153,9 @@ void compute_number_density(const StepContext<Dim>& context) {
   auto number_density = store.number_density();
   const Real re = context.re_number_density();
   parallel::for_each_index(store.size(), [&](std::size_t i) {
-    number_density[i] = is_dummy(kind[i])
-                            ? Real(0)
-                            : number_density_at<Dim>(context.neighbors, x, i, re,
-                                                     [](std::uint32_t) { return true; });
+    number_density[i] = is_dummy(kind[i]) ? Real(0)
+                                          : simd::number_density_row<simd::engine_width, Dim>(
+                                                x, i, context.neighbors.neighbors(i), re);
   });
 }
 

@@ -7,6 +7,7 @@
 #include "mps/scene.hpp"
 #include "mps/simulation.hpp"
 #include "neighbors/neighbor_list.hpp"
+#include "solver/incomplete_cholesky.hpp"
 #include "solver/pressure_operator.hpp"
 #include "storage/particle_store.hpp"
 
@@ -16,6 +17,7 @@ namespace mps {
 /// step, only the allocations are reused). Owned by the Simulation.
 struct StepWorkspace {
   CachedOperatorStorage pressure_operator;
+  IncompleteCholeskyPreconditioner incomplete_cholesky;
 };
 
 /// Passed into each stage (never fetched from a global): a stage is a function of its inputs.

@@ -6,6 +6,8 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
 
+#include "simd/interaction_kernels.hpp"
+
 namespace mps {
 
 struct IncompleteCholeskyPreconditioner::EigenFactor {
@@ -14,6 +16,7 @@ struct IncompleteCholeskyPreconditioner::EigenFactor {
   mutable Eigen::VectorXd rhs, solution;
 };
 
+IncompleteCholeskyPreconditioner::IncompleteCholeskyPreconditioner() = default;
 IncompleteCholeskyPreconditioner::~IncompleteCholeskyPreconditioner() = default;
 IncompleteCholeskyPreconditioner::IncompleteCholeskyPreconditioner(
     IncompleteCholeskyPreconditioner&&) noexcept = default;
@@ -29,11 +32,11 @@ namespace {
 bool factor_zero_fill(const std::vector<std::size_t>& offsets,
                       const std::vector<std::uint32_t>& columns, const std::vector<Real>& a,
                       const std::vector<Real>& diagonal, Real shift, std::vector<Real>& l,
-                      std::vector<Real>& inverse_pivot) {
+                      std::vector<Real>& inverse_pivot, std::vector<Real>& row) {
   const std::size_t m = diagonal.size();
   // L_ij of the current row i, scattered; zero off its pattern and where not yet computed, so
   // the sum over j needs no pattern test. Reset after each row.
-  std::vector<Real> row(m, 0);
+  row.assign(m, 0);
   for (std::size_t i = 0; i < m; ++i) {
     Real pivot = diagonal[i] * (1 + shift);
     for (std::size_t e = offsets[i]; e < offsets[i + 1]; ++e) {
@@ -57,29 +60,32 @@ bool factor_zero_fill(const std::vector<std::size_t>& offsets,
 
 }  // namespace
 
-IncompleteCholeskyPreconditioner::IncompleteCholeskyPreconditioner(
-    HalfRows rows, const IncompleteCholeskyOptions& options)
-    : method_(options.method),
-      compact_(std::move(rows.compact)),
-      unknowns_(std::move(rows.unknowns)) {
-  const std::size_t m = unknowns_.size();
+void IncompleteCholeskyPreconditioner::factorize_rows() {
+  const std::size_t m = rows_.unknowns.size();
+  shift_ = 0;
   if (method_ == IncompleteCholeskyMethod::zero_fill) {
-    // rows holds the strictly lower rows of A: the pattern of L.
-    lower_offsets_ = std::move(rows.offsets);
-    lower_columns_ = std::move(rows.columns);
-    lower_values_.resize(rows.values.size());
+    eigen_.reset();
+    // rows_ holds the strictly lower rows of A: the pattern of L.
+    lower_values_.resize(rows_.values.size());
     inverse_pivot_.resize(m);
     work_.resize(m);
-    for (int attempt = 0; !factor_zero_fill(lower_offsets_, lower_columns_, rows.values,
-                                            rows.diagonal, shift_, lower_values_, inverse_pivot_);
+    for (int attempt = 0;
+         !factor_zero_fill(rows_.offsets, rows_.columns, rows_.values, rows_.diagonal, shift_,
+                           lower_values_, inverse_pivot_, row_);
          ++attempt) {
       if (attempt == 30) {
         throw std::runtime_error("IncompleteCholeskyPreconditioner: no positive IC(0) factor");
       }
       shift_ = shift_ == 0 ? Real(1e-3) : 2 * shift_;
     }
+    transpose_factor();
+    if (single_precision_) {
+      lower_values_float_.assign(lower_values_.begin(), lower_values_.end());
+      upper_values_float_.assign(upper_values_.begin(), upper_values_.end());
+    }
     return;
   }
+  const HalfRows& rows = rows_;
   eigen_ = std::make_unique<EigenFactor>();
   const auto size = static_cast<Eigen::Index>(m);
   eigen_->rhs.resize(size);
@@ -111,48 +117,86 @@ IncompleteCholeskyPreconditioner::IncompleteCholeskyPreconditioner(
   }
 }
 
+void IncompleteCholeskyPreconditioner::transpose_factor() {
+  // Rows of L^T (= columns of L) by a counting sort of the entries of L by column; within a
+  // row the columns come out increasing, as the rows of L were visited in order.
+  const std::size_t m = rows_.unknowns.size();
+  const auto& lower_offsets = rows_.offsets;
+  const auto& lower_columns = rows_.columns;
+  upper_offsets_.assign(m + 1, 0);
+  for (const std::uint32_t c : lower_columns)
+    ++upper_offsets_[c + 1];
+  for (std::size_t k = 0; k < m; ++k)
+    upper_offsets_[k + 1] += upper_offsets_[k];
+  upper_columns_.resize(lower_columns.size());
+  upper_values_.resize(lower_columns.size());
+  next_.assign(upper_offsets_.begin(), upper_offsets_.end() - 1);
+  for (std::size_t i = 0; i < m; ++i) {
+    for (std::size_t e = lower_offsets[i]; e < lower_offsets[i + 1]; ++e) {
+      const std::size_t at = next_[lower_columns[e]]++;
+      upper_columns_[at] = static_cast<std::uint32_t>(i);
+      upper_values_[at] = lower_values_[e];
+    }
+  }
+}
+
+template <class Value>
+void IncompleteCholeskyPreconditioner::solve_zero_fill(const Value* lower, const Value* upper,
+                                                       std::span<const Real> r) const {
+  // L y = r by rows of L, then L^T z = y by rows of L^T, both as row sums in batches
+  // (simd/interaction_kernels.hpp), in place in work_; sums in double whatever Value is.
+  constexpr std::size_t W = simd::engine_width;
+  const std::size_t m = rows_.unknowns.size();
+  const auto& offsets = rows_.offsets;
+  for (std::size_t i = 0; i < m; ++i) {
+    const std::size_t begin = offsets[i];
+    const Real sum =
+        r[rows_.unknowns[i]] - simd::row_dot<W>(lower + begin, rows_.columns.data() + begin,
+                                                offsets[i + 1] - begin, work_.data());
+    work_[i] = sum * inverse_pivot_[i];
+  }
+  for (std::size_t i = m; i-- > 0;) {
+    const std::size_t begin = upper_offsets_[i];
+    const Real sum = work_[i] - simd::row_dot<W>(upper + begin, upper_columns_.data() + begin,
+                                                 upper_offsets_[i + 1] - begin, work_.data());
+    work_[i] = sum * inverse_pivot_[i];
+  }
+}
+
 std::size_t IncompleteCholeskyPreconditioner::factor_nonzeros() const noexcept {
   if (method_ == IncompleteCholeskyMethod::zero_fill)
-    return lower_columns_.size() + unknowns_.size();
-  return eigen_ && !unknowns_.empty() ? static_cast<std::size_t>(eigen_->ic.matrixL().nonZeros())
-                                      : 0;
+    return rows_.columns.size() + rows_.unknowns.size();
+  return eigen_ && !rows_.unknowns.empty()
+             ? static_cast<std::size_t>(eigen_->ic.matrixL().nonZeros())
+             : 0;
 }
 
 void IncompleteCholeskyPreconditioner::apply(std::span<const Real> r, std::span<Real> z) const {
-  for (std::size_t i = 0; i < compact_.size(); ++i) {
-    if (compact_[i] == not_unknown)
+  const auto& compact = rows_.compact;
+  const auto& unknowns = rows_.unknowns;
+  for (std::size_t i = 0; i < compact.size(); ++i) {
+    if (compact[i] == not_unknown)
       z[i] = r[i];
   }
-  const std::size_t m = unknowns_.size();
+  const std::size_t m = unknowns.size();
   if (m == 0)
     return;
   if (method_ == IncompleteCholeskyMethod::zero_fill) {
-    // L y = r by rows, then L^T z = y by columns of L^T (= rows of L), in place in work_.
-    for (std::size_t i = 0; i < m; ++i) {
-      Real sum = r[unknowns_[i]];
-      for (std::size_t e = lower_offsets_[i]; e < lower_offsets_[i + 1]; ++e) {
-        sum -= lower_values_[e] * work_[lower_columns_[e]];
-      }
-      work_[i] = sum * inverse_pivot_[i];
-    }
-    for (std::size_t i = m; i-- > 0;) {
-      const Real zi = work_[i] * inverse_pivot_[i];
-      work_[i] = zi;
-      for (std::size_t e = lower_offsets_[i]; e < lower_offsets_[i + 1]; ++e) {
-        work_[lower_columns_[e]] -= lower_values_[e] * zi;
-      }
-    }
+    if (single_precision_)
+      solve_zero_fill(lower_values_float_.data(), upper_values_float_.data(), r);
+    else
+      solve_zero_fill(lower_values_.data(), upper_values_.data(), r);
     for (std::size_t i = 0; i < m; ++i)
-      z[unknowns_[i]] = work_[i];
+      z[unknowns[i]] = work_[i];
     return;
   }
   Eigen::VectorXd& rhs = eigen_->rhs;
   Eigen::VectorXd& solution = eigen_->solution;
   for (std::size_t k = 0; k < m; ++k)
-    rhs[static_cast<Eigen::Index>(k)] = r[unknowns_[k]];
+    rhs[static_cast<Eigen::Index>(k)] = r[unknowns[k]];
   solution = eigen_->ic.solve(rhs);
   for (std::size_t k = 0; k < m; ++k)
-    z[unknowns_[k]] = solution[static_cast<Eigen::Index>(k)];
+    z[unknowns[k]] = solution[static_cast<Eigen::Index>(k)];
 }
 
 }  // namespace mps

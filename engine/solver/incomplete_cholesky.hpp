@@ -33,6 +33,9 @@ enum class IncompleteCholeskyMethod {
 
 struct IncompleteCholeskyOptions {
   IncompleteCholeskyMethod method = IncompleteCholeskyMethod::eigen;
+  /// zero_fill: factor entries rounded to float for the triangular solves (computed in double;
+  /// the solves accumulate in double). Ignored by eigen.
+  bool single_precision_factor = false;
 };
 
 /// M = L L^T with L an incomplete Cholesky factor of A restricted to the unknowns, in their
@@ -45,20 +48,33 @@ struct IncompleteCholeskyOptions {
 /// not for concurrent calls on one object.
 class IncompleteCholeskyPreconditioner {
  public:
+  /// Empty (size 0) until factorize(): a workspace member whose memory serves every step.
+  IncompleteCholeskyPreconditioner();
   template <AssembledRows Rows>
   explicit IncompleteCholeskyPreconditioner(const Rows& a,
                                             const IncompleteCholeskyOptions& options = {})
-      : IncompleteCholeskyPreconditioner(
-            half_rows(a, options.method == IncompleteCholeskyMethod::zero_fill), options) {}
+      : IncompleteCholeskyPreconditioner() {
+    factorize(a, options);
+  }
   ~IncompleteCholeskyPreconditioner();
   IncompleteCholeskyPreconditioner(IncompleteCholeskyPreconditioner&&) noexcept;
   IncompleteCholeskyPreconditioner& operator=(IncompleteCholeskyPreconditioner&&) noexcept;
 
+  /// Factorises A anew, reusing the memory of the last factor (no allocation once the sizes
+  /// have been reached). Throws std::runtime_error if no factor is found.
+  template <AssembledRows Rows>
+  void factorize(const Rows& a, const IncompleteCholeskyOptions& options = {}) {
+    method_ = options.method;
+    single_precision_ = options.single_precision_factor;
+    half_rows(a, options.method == IncompleteCholeskyMethod::zero_fill, rows_);
+    factorize_rows();
+  }
+
   /// z = M^-1 r.
   void apply(std::span<const Real> r, std::span<Real> z) const;
 
-  std::size_t size() const noexcept { return compact_.size(); }
-  std::size_t unknowns() const noexcept { return unknowns_.size(); }
+  std::size_t size() const noexcept { return rows_.compact.size(); }
+  std::size_t unknowns() const noexcept { return rows_.unknowns.size(); }
   IncompleteCholeskyMethod method() const noexcept { return method_; }
   /// Entries of the factor L (diagonal included).
   std::size_t factor_nonzeros() const noexcept;
@@ -72,6 +88,7 @@ class IncompleteCholeskyPreconditioner {
   /// One triangle of A on the unknowns in compressed rows of compact indices: row k holds the
   /// A_kc with c < k (lower) or c > k (upper), columns increasing; and the diagonal, and the
   /// particle <-> compact index maps. The upper rows are the columns of the lower triangle.
+  /// zero_fill keeps the lower rows: the pattern of L.
   struct HalfRows {
     std::vector<std::uint32_t> compact;   // particle -> compact index (not_unknown if none)
     std::vector<std::uint32_t> unknowns;  // compact index -> particle
@@ -81,32 +98,41 @@ class IncompleteCholeskyPreconditioner {
     std::vector<Real> diagonal;
   };
   template <AssembledRows Rows>
-  static HalfRows half_rows(const Rows& a, bool lower);
-  /// Factorises; throws std::runtime_error if no factor is found.
-  IncompleteCholeskyPreconditioner(HalfRows rows, const IncompleteCholeskyOptions& options);
+  static void half_rows(const Rows& a, bool lower, HalfRows& rows);
+  /// Factorises rows_ by method_.
+  void factorize_rows();
+  void transpose_factor();
 
   struct EigenFactor;
-  IncompleteCholeskyMethod method_;
+  IncompleteCholeskyMethod method_ = IncompleteCholeskyMethod::zero_fill;
+  bool single_precision_ = false;
   Real shift_ = 0;
-  std::vector<std::uint32_t> compact_;
-  std::vector<std::uint32_t> unknowns_;
+  HalfRows rows_;
   std::unique_ptr<EigenFactor> eigen_;
-  // zero_fill: strictly lower rows of L (compact indices) and 1 / L_ii.
-  std::vector<std::size_t> lower_offsets_;
-  std::vector<std::uint32_t> lower_columns_;
+  // zero_fill: L on the pattern of rows_ (strictly lower part) and 1 / L_ii.
   std::vector<Real> lower_values_;
   std::vector<Real> inverse_pivot_;
+  // zero_fill: rows of L^T (the columns of L), so that both triangular solves are row sums.
+  std::vector<std::size_t> upper_offsets_;
+  std::vector<std::uint32_t> upper_columns_;
+  std::vector<Real> upper_values_;
+  // single_precision_: the entries of L and L^T rounded to float (the solves use these).
+  std::vector<float> lower_values_float_;
+  std::vector<float> upper_values_float_;
+  template <class Value>
+  void solve_zero_fill(const Value* lower, const Value* upper, std::span<const Real> r) const;
+  std::vector<std::size_t> next_;  // scratch of transpose_factor
+  std::vector<Real> row_;          // scratch of the factorisation
   mutable std::vector<Real> work_;
 };
 
 template <AssembledRows Rows>
-IncompleteCholeskyPreconditioner::HalfRows IncompleteCholeskyPreconditioner::half_rows(
-    const Rows& a, bool lower) {
+void IncompleteCholeskyPreconditioner::half_rows(const Rows& a, bool lower, HalfRows& rows) {
   const std::size_t n = a.size();
   const std::span<const std::uint8_t> is_unknown = a.is_unknown();
   const std::span<const Real> diagonal = a.diagonal();
-  HalfRows rows;
   rows.compact.assign(n, not_unknown);
+  rows.unknowns.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (!is_unknown[i])
       continue;
@@ -150,7 +176,6 @@ IncompleteCholeskyPreconditioner::HalfRows IncompleteCholeskyPreconditioner::hal
     }
     rows.diagonal[k] = diagonal[i];
   });
-  return rows;
 }
 
 }  // namespace mps

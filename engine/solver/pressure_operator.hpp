@@ -9,6 +9,7 @@
 #include "neighbors/cell_list.hpp"
 #include "operators/kernel.hpp"
 #include "parallel/parallel.hpp"
+#include "simd/interaction_kernels.hpp"
 
 namespace mps {
 
@@ -116,33 +117,33 @@ class CachedPressureOperator {
         offsets_(std::move(storage.offsets)),
         columns_(std::move(storage.columns)),
         weights_(std::move(storage.weights)) {
-    const std::size_t n = is_unknown.size();
-    offsets_.assign(n + 1, 0);
-    parallel::for_each_index(n, [&](std::size_t i) {
-      if (!is_unknown[i])
-        return;
-      std::size_t count = 0;
-      neighbors.for_each_neighbor(positions, i, re, [&](std::uint32_t j, Real, const Vec<Dim>&) {
-        count += is_unknown[j];
-      });
-      offsets_[i + 1] = count;
-    });
-    for (std::size_t i = 0; i < n; ++i)
-      offsets_[i + 1] += offsets_[i];
-    columns_.resize(offsets_[n]);
-    weights_.resize(offsets_[n]);
-    parallel::for_each_index(n, [&](std::size_t i) {
-      if (!is_unknown[i])
-        return;
-      std::size_t k = offsets_[i];
-      neighbors.for_each_neighbor(positions, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
-        if (!is_unknown[j])
-          return;
-        columns_[k] = j;
-        weights_[k] = weight(r2);
-        ++k;
-      });
-    });
+    gather_rows(neighbors, positions, re, weight, [](std::size_t, Real) {});
+  }
+
+  /// The same, and fills the diagonal of the unknown rows in the same pass over the lists:
+  /// diagonal[i] = sum_{j within re, in_diagonal(j)} c(r_ij^2) + shift (the pairs with free-surface
+  /// neighbours included, which have no column), as eq. (13) needs it; other rows are left as
+  /// they are. The sum runs over the list in its order: the same bits as a separate loop.
+  template <class Neighbors, class PairWeight, class InDiagonal>
+  requires std::is_invocable_r_v<Real, PairWeight, Real> CachedPressureOperator(
+      const Neighbors& neighbors, const PositionColumns<Dim>& positions,
+      std::span<const std::uint8_t> is_unknown, std::span<Real> diagonal, Real re,
+      const PairWeight& weight, const InDiagonal& in_diagonal, Real shift,
+      CachedOperatorStorage storage)
+      : is_unknown_(is_unknown),
+        diagonal_(diagonal),
+        offsets_(std::move(storage.offsets)),
+        columns_(std::move(storage.columns)),
+        weights_(std::move(storage.weights)) {
+    gather_rows(
+        neighbors, positions, re,
+        [&](std::uint32_t j, Real r2, Real& sum) {
+          const Real c = weight(r2);
+          if (in_diagonal(j))
+            sum += c;
+          return c;
+        },
+        [&](std::size_t i, Real sum) { diagonal[i] = sum + shift; });
   }
 
   std::size_t size() const noexcept { return is_unknown_.size(); }
@@ -166,13 +167,64 @@ class CachedPressureOperator {
   }
   std::span<const std::uint8_t> is_unknown() const noexcept { return is_unknown_; }
 
+  /// y = A x with the row sums in batches of W lanes (simd/interaction_kernels.hpp; W = 1: the
+  /// scalar loop).
+  template <std::size_t W = simd::engine_width>
   void apply(std::span<const Real> x, std::span<Real> y) const {
     parallel::for_each_index(size(), [&](std::size_t i) {
-      Real off_diagonal = 0;
-      for (std::size_t k = offsets_[i], end = offsets_[i + 1]; k < end; ++k) {
-        off_diagonal += weights_[k] * x[columns_[k]];
-      }
+      const std::size_t begin = offsets_[i];
+      const Real off_diagonal = simd::row_dot<W>(weights_.data() + begin, columns_.data() + begin,
+                                                 offsets_[i + 1] - begin, x.data());
       y[i] = is_unknown_[i] ? diagonal_[i] * x[i] - off_diagonal : Real(0);
+    });
+  }
+
+ private:
+  /// Two passes over the lists of the unknown rows: count the unknown neighbours within re, then
+  /// store their columns and weights. pair(j, r2, row_sum) (or pair(r2)) returns the weight of (i,
+  /// j) for every neighbour within re (unknown or not) and may add to row_sum; row_done(i, row_sum)
+  /// receives the sum after the row.
+  template <class Neighbors, class Pair, class RowDone>
+  void gather_rows(const Neighbors& neighbors, const PositionColumns<Dim>& positions, Real re,
+                   const Pair& pair, const RowDone& row_done) {
+    const std::span<const std::uint8_t> is_unknown = is_unknown_;
+    const std::size_t n = is_unknown.size();
+    offsets_.assign(n + 1, 0);
+    parallel::for_each_index(n, [&](std::size_t i) {
+      if (!is_unknown[i])
+        return;
+      std::size_t count = 0;
+      neighbors.for_each_neighbor(positions, i, re, [&](std::uint32_t j, Real, const Vec<Dim>&) {
+        count += is_unknown[j];
+      });
+      offsets_[i + 1] = count;
+    });
+    for (std::size_t i = 0; i < n; ++i)
+      offsets_[i + 1] += offsets_[i];
+    columns_.resize(offsets_[n]);
+    weights_.resize(offsets_[n]);
+    parallel::for_each_index(n, [&](std::size_t i) {
+      if (!is_unknown[i])
+        return;
+      std::size_t k = offsets_[i];
+      Real row_sum = 0;
+      neighbors.for_each_neighbor(positions, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
+        if constexpr (std::is_invocable_v<Pair, Real>) {
+          if (!is_unknown[j])
+            return;
+          columns_[k] = j;
+          weights_[k] = pair(r2);
+          ++k;
+        } else {
+          const Real c = pair(j, r2, row_sum);
+          if (!is_unknown[j])
+            return;
+          columns_[k] = j;
+          weights_[k] = c;
+          ++k;
+        }
+      });
+      row_done(i, row_sum);
     });
   }
 

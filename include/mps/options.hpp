@@ -16,6 +16,12 @@ enum class PreconditionerKind {
   chebyshev                   ///< degree-4 Chebyshev polynomial in D^-1 A (Gershgorin bounds)
 };
 
+/// Floating-point precision of a stored quantity.
+enum class Precision {
+  double_precision,  ///< 8-byte IEEE double
+  single_precision   ///< 4-byte IEEE float (half the bytes per entry)
+};
+
 /// Options of the pressure solver (matrix-free preconditioned conjugate gradient).
 struct SolverOptions {
   PreconditionerKind preconditioner = PreconditionerKind::automatic;
@@ -30,6 +36,11 @@ struct SolverOptions {
   /// Gather the Laplacian weights a w_ij once per solve (true), or recompute them from the
   /// positions in every operator product (false: the strictly matrix-free form).
   bool cache_weights = true;
+  /// Precision of the stored IC(0) factor (incomplete_cholesky only): single keeps the
+  /// factorisation and the CG iteration in double and rounds only the factor's entries, a
+  /// mixed-precision preconditioner; the solve still stops at `tolerance` in double
+  /// (docs/performance.md, "Float against double").
+  Precision preconditioner_precision = Precision::double_precision;
 };
 
 /// How the time step is chosen.

@@ -1,0 +1,119 @@
+/// @brief The hot interaction loops of a step, each written once as a template on the batch width
+/// W (simd/batch.hpp): W = 1 is the scalar path and gives exactly the sums of the plain loops
+/// (same terms, same order); W > 1 keeps W partial sums, one per lane, added in a fixed order at
+/// the end, so results differ from W = 1 only by rounding and never depend on the thread count.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "mps/types.hpp"
+#include "simd/batch.hpp"
+
+namespace mps::simd {
+
+/// Width the engine's stages use: the widest native batch of Real on the compile target.
+inline constexpr std::size_t engine_width = native_width<Real>;
+
+/// sum_k weights[k] x[columns[k]] over one compressed row of `count` entries: the off-diagonal
+/// part of the Laplacian matvec of eq. (13) with cached pair weights (Weight = double or float).
+template <std::size_t W, class Weight>
+[[gnu::always_inline]] inline Real row_dot(const Weight* weights, const std::uint32_t* columns,
+                                           std::size_t count, const Real* x) {
+  std::size_t k = 0;
+  Real sum = 0;
+  if constexpr (W > 1) {
+    Batch<Real, W> lanes = broadcast<W>(Real(0));
+    for (; k + W <= count; k += W)
+      lanes += load<W, Real>(weights + k) * gather<W, Real>(x, columns + k);
+    sum = reduce_add(lanes);
+  }
+  for (; k < count; ++k)
+    sum += static_cast<Real>(weights[k]) * x[columns[k]];
+  return sum;
+}
+
+/// Squared distances |x_j - x_i|^2 of W neighbours j = neighbors[0..W) and their differences.
+template <std::size_t W, int Dim>
+Batch<Real, W> squared_distance(const std::array<std::span<const Real>, Dim>& x,
+                                const std::array<Real, Dim>& xi, const std::uint32_t* neighbors,
+                                std::array<Batch<Real, W>, Dim>& delta) {
+  Batch<Real, W> r2 = broadcast<W>(Real(0));
+  for (int d = 0; d < Dim; ++d) {
+    delta[d] = gather<W, Real>(x[d].data(), neighbors) - broadcast<W>(xi[d]);
+    r2 += delta[d] * delta[d];
+  }
+  return r2;
+}
+
+/// The kernel w(r) = re / r - 1 of eq. (3) for 0 < r < re, else 0, from r^2, per lane.
+template <class B>
+B kernel_weight_lanes(const B& r2, Real re) {
+  const B zero(0);
+  const auto inside = both(r2<B(re * re), r2> zero);
+  return select(inside, B(re) / simd::sqrt(r2) - B(1), zero);
+}
+
+/// n_i = sum_j w(|x_j - x_i|), eq. (4), over the neighbour list row `neighbors` of particle i.
+template <std::size_t W, int Dim>
+Real number_density_row(const std::array<std::span<const Real>, Dim>& x, std::size_t i,
+                        std::span<const std::uint32_t> neighbors, Real re) {
+  std::array<Real, Dim> xi;
+  for (int d = 0; d < Dim; ++d)
+    xi[d] = x[d][i];
+  const std::uint32_t* row = neighbors.data();
+  const std::size_t count = neighbors.size();
+  std::size_t k = 0;
+  Real sum = 0;
+  if constexpr (W > 1) {
+    Batch<Real, W> lanes = broadcast<W>(Real(0));
+    std::array<Batch<Real, W>, Dim> delta;
+    for (; k + W <= count; k += W)
+      lanes += kernel_weight_lanes(squared_distance<W, Dim>(x, xi, row + k, delta), re);
+    sum = reduce_add(lanes);
+  }
+  std::array<Real, Dim> delta;
+  for (; k < count; ++k)
+    sum += kernel_weight_lanes(squared_distance<1, Dim>(x, xi, row + k, delta), re);
+  return sum;
+}
+
+/// sum_j (phi_j - phi_i) w(|x_j - x_i|) for every component phi = u_0 .. u_{Dim-1} at once: the
+/// sum of the Laplacian eq. (7) of a vector field (the viscous term of eq. (9)), one pass over
+/// the neighbour list row instead of Dim.
+template <std::size_t W, int Dim>
+std::array<Real, Dim> vector_laplacian_sum_row(const std::array<std::span<const Real>, Dim>& x,
+                                               const std::array<std::span<const Real>, Dim>& phi,
+                                               std::size_t i,
+                                               std::span<const std::uint32_t> neighbors, Real re) {
+  std::array<Real, Dim> xi;
+  for (int d = 0; d < Dim; ++d)
+    xi[d] = x[d][i];
+  const std::uint32_t* row = neighbors.data();
+  const std::size_t count = neighbors.size();
+  std::size_t k = 0;
+  std::array<Real, Dim> sum{};
+  if constexpr (W > 1) {
+    std::array<Batch<Real, W>, Dim> lanes;
+    lanes.fill(broadcast<W>(Real(0)));
+    std::array<Batch<Real, W>, Dim> delta;
+    for (; k + W <= count; k += W) {
+      const auto w = kernel_weight_lanes(squared_distance<W, Dim>(x, xi, row + k, delta), re);
+      for (int d = 0; d < Dim; ++d)
+        lanes[d] += (gather<W, Real>(phi[d].data(), row + k) - broadcast<W>(phi[d][i])) * w;
+    }
+    for (int d = 0; d < Dim; ++d)
+      sum[d] = reduce_add(lanes[d]);
+  }
+  std::array<Real, Dim> delta;
+  for (; k < count; ++k) {
+    const Real w = kernel_weight_lanes(squared_distance<1, Dim>(x, xi, row + k, delta), re);
+    for (int d = 0; d < Dim; ++d)
+      sum[d] += (phi[d][row[k]] - phi[d][i]) * w;
+  }
+  return sum;
+}
+
+}  // namespace mps::simd

@@ -1,0 +1,155 @@
+/// @brief The batch-width kernels of simd/interaction_kernels.hpp: width 1 gives exactly the sums
+/// of the plain operators (same terms, same order), the native width the same to rounding.
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "neighbors/cell_list.hpp"
+#include "neighbors/neighbor_list.hpp"
+#include "operators/kernel.hpp"
+#include "operators/particle_operators.hpp"
+#include "simd/interaction_kernels.hpp"
+
+namespace {
+
+constexpr std::size_t native = mps::simd::native_width<double>;
+
+/// A jittered lattice of side^Dim points of spacing l0 with its cell list and neighbour lists
+/// within `radius` (a disordered neighbourhood, as after some steps of a flow).
+template <int Dim>
+struct Cloud {
+  std::array<std::vector<double>, Dim> x;
+  std::array<std::vector<double>, Dim> u;
+  mps::CellList<Dim> cells;
+  mps::NeighborList<Dim> neighbors;
+
+  Cloud(int side, double l0, double radius) {
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> jitter(-0.2 * l0, 0.2 * l0);
+    std::uniform_real_distribution<double> speed(-1.0, 1.0);
+    std::array<int, Dim> k{};
+    while (true) {
+      for (int d = 0; d < Dim; ++d) {
+        x[d].push_back(k[d] * l0 + jitter(random));
+        u[d].push_back(speed(random));
+      }
+      int d = 0;
+      for (; d < Dim; ++d) {
+        if (++k[d] < side)
+          break;
+        k[d] = 0;
+      }
+      if (d == Dim)
+        break;
+    }
+    mps::Vec<Dim> lo, hi;
+    lo.fill(-l0);
+    hi.fill(side * l0);
+    cells.build(columns(x), mps::CellGrid<Dim>::covering(lo, hi, radius));
+    neighbors.build(cells, columns(x), radius, [](std::size_t) { return true; });
+  }
+  static mps::PositionColumns<Dim> columns(const std::array<std::vector<double>, Dim>& v) {
+    mps::PositionColumns<Dim> c;
+    for (int d = 0; d < Dim; ++d)
+      c[d] = v[d];
+    return c;
+  }
+  std::size_t size() const { return x[0].size(); }
+};
+
+/// |a - b| within a few roundings of the sum of the magnitudes of its terms.
+bool within_rounding(double a, double b, double magnitude, std::size_t terms) {
+  return std::abs(a - b) <= 4 * double(terms + 1) * 1.2e-16 * magnitude;
+}
+
+template <int Dim>
+void check_number_density(int side) {
+  const double l0 = 1.0, re = 2.1 * l0;
+  const Cloud<Dim> cloud(side, l0, 3.3 * l0);
+  const auto x = Cloud<Dim>::columns(cloud.x);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto row = cloud.neighbors.neighbors(i);
+    const double reference =
+        mps::number_density_at<Dim>(cloud.neighbors, x, i, re, [](std::uint32_t) { return true; });
+    const double scalar = mps::simd::number_density_row<1, Dim>(x, i, row, re);
+    const double batched = mps::simd::number_density_row<native, Dim>(x, i, row, re);
+    REQUIRE(scalar == reference);  // width 1 is the plain loop, bit for bit
+    REQUIRE(within_rounding(batched, reference, reference, row.size()));
+  }
+}
+
+template <int Dim>
+void check_vector_laplacian(int side) {
+  const double l0 = 1.0, re = 3.1 * l0, lambda = 1.7, n0 = 20.0;
+  const Cloud<Dim> cloud(side, l0, 3.3 * l0);
+  const auto x = Cloud<Dim>::columns(cloud.x);
+  const auto u = Cloud<Dim>::columns(cloud.u);
+  const double factor = double(2 * Dim) / (lambda * n0);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto row = cloud.neighbors.neighbors(i);
+    const auto scalar = mps::simd::vector_laplacian_sum_row<1, Dim>(x, u, i, row, re);
+    const auto batched = mps::simd::vector_laplacian_sum_row<native, Dim>(x, u, i, row, re);
+    for (int d = 0; d < Dim; ++d) {
+      const double reference = mps::laplacian_at<Dim>(cloud.neighbors, x, i, u[d], re, lambda, n0,
+                                                      [](std::uint32_t) { return true; });
+      REQUIRE(factor * scalar[d] == reference);
+      // Each term is at most 2 max|u| w(r) with w(r) < re / l0 on this cloud.
+      double magnitude = 0;
+      cloud.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t, double r2, const auto&) {
+        magnitude += 2 * mps::kernel_weight_squared(r2, re);
+      });
+      REQUIRE(within_rounding(batched[d], scalar[d], magnitude, row.size()));
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("SIMD number density equals the scalar operator", "[simd]") {
+  check_number_density<2>(14);
+  check_number_density<3>(7);
+}
+
+TEST_CASE("SIMD vector Laplacian equals the scalar operator per component", "[simd]") {
+  check_vector_laplacian<2>(14);
+  check_vector_laplacian<3>(7);
+}
+
+TEST_CASE("SIMD row sum equals the scalar row sum for every row length", "[simd]") {
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> value(-1.0, 1.0);
+  const std::size_t size = 200;
+  std::vector<double> x(size);
+  for (auto& v : x)
+    v = value(random);
+  std::uniform_int_distribution<std::uint32_t> column(0, size - 1);
+  for (std::size_t count = 0; count <= 40; ++count) {
+    std::vector<double> weights(count);
+    std::vector<float> weights_float(count);
+    std::vector<std::uint32_t> columns(count);
+    double magnitude = 0, reference = 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      weights[k] = value(random);
+      weights_float[k] = static_cast<float>(weights[k]);
+      columns[k] = column(random);
+      magnitude += std::abs(weights[k] * x[columns[k]]);
+      reference += weights[k] * x[columns[k]];
+    }
+    const double scalar = mps::simd::row_dot<1>(weights.data(), columns.data(), count, x.data());
+    const double batched =
+        mps::simd::row_dot<native>(weights.data(), columns.data(), count, x.data());
+    REQUIRE(scalar == reference);
+    REQUIRE(within_rounding(batched, reference, magnitude, count));
+    // Float weights: the products of the rounded weights, summed in double.
+    double rounded = 0;
+    for (std::size_t k = 0; k < count; ++k)
+      rounded += double(weights_float[k]) * x[columns[k]];
+    const double batched_float =
+        mps::simd::row_dot<native>(weights_float.data(), columns.data(), count, x.data());
+    REQUIRE(within_rounding(batched_float, rounded, magnitude, count));
+  }
+}
