@@ -68,10 +68,9 @@ Real explicit_forces_and_move(const StepContext<Dim>& context, Real dt) {
     if (!is_fluid(kind[i]))
       return;
     // All components in one pass over the list (simd/interaction_kernels.hpp).
-    const auto sum =
-        nu > 0 ? simd::vector_laplacian_sum_row<simd::engine_width, Dim>(
-                     x, velocity, i, context.neighbors.neighbors(i), re)
-               : std::array<Real, Dim>{};
+    const auto sum = nu > 0 ? simd::vector_laplacian_sum_row<simd::engine_width, Dim>(
+                                  x, velocity, i, context.neighbors.neighbors(i), re)
+                            : std::array<Real, Dim>{};
     for (int d = 0; d < Dim; ++d)
       acceleration[d][i] = nu * (laplacian_factor * sum[d]) + context.gravity[d];
   });
@@ -153,9 +152,10 @@ void compute_number_density(const StepContext<Dim>& context) {
   auto number_density = store.number_density();
   const Real re = context.re_number_density();
   parallel::for_each_index(store.size(), [&](std::size_t i) {
-    number_density[i] = is_dummy(kind[i]) ? Real(0)
-                                          : simd::number_density_row<simd::engine_width, Dim>(
-                                                x, i, context.neighbors.neighbors(i), re);
+    number_density[i] = is_dummy(kind[i])
+                            ? Real(0)
+                            : simd::number_density_row<simd::number_density_width<Dim>, Dim>(
+                                  x, i, context.neighbors.neighbors(i), re);
   });
 }
 

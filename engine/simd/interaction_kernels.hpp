@@ -17,6 +17,12 @@ namespace mps::simd {
 /// Width the engine's stages use: the widest native batch of Real on the compile target.
 inline constexpr std::size_t engine_width = native_width<Real>;
 
+/// Width of the number density eq. (4): in 2D only a third of the list entries lie within re,
+/// and the scalar loop skips the square root and division of the others; two lanes (SSE2) then
+/// lose to it (0.9x measured, docs/performance.md), four or more win.
+template <int Dim>
+inline constexpr std::size_t number_density_width = Dim == 2 && engine_width < 4 ? 1 : engine_width;
+
 /// sum_k weights[k] x[columns[k]] over one compressed row of `count` entries: the off-diagonal
 /// part of the Laplacian matvec of eq. (13) with cached pair weights (Weight = double or float).
 template <std::size_t W, class Weight>
