@@ -53,17 +53,27 @@ TEST_CASE("guard, stop policy: a CFL violation throws, names the check and keeps
 }
 
 TEST_CASE("guard, retry policy: halving dt gets past the same CFL violation", "[unit][guard]") {
-  mps::Simulation<2> simulation(coarse_dam_break(),
-                                oversized_steps(mps::GuardPolicy::retry_half_dt));
+  // Fixed steps of about 0.02 s, far above the CFL step; six halvings reach below it. With
+  // the default max_courant of 1 l0 per step, accepted steps could still carry a particle into
+  // a wall layer, and a later domain check then fails whatever the dt (it did for some of these
+  // dt_max, by chance): half a spacing per accepted step and an end before the surge hits the
+  // far wall (T = 2.9, t = 0.25 s) keep this test about the retry, not about wall impacts
+  // (tests/test_long_run.cpp).
+  const double dt_max = GENERATE(0.019, 0.02, 0.0201, 0.021);
+  auto options = oversized_steps(mps::GuardPolicy::retry_half_dt);
+  options.time_step.dt_max = dt_max;
+  options.guard.max_retries = 6;
+  options.guard.max_courant = 0.5;  // accepted steps move at most half a spacing
+  mps::Simulation<2> simulation(coarse_dam_break(), options);
   int retried_steps = 0;
   bool guard_limited = false;
-  simulation.advance_to(0.3, [&](const mps::StepReport& report) {
+  simulation.advance_to(0.2, [&](const mps::StepReport& report) {
     retried_steps += report.retries > 0;
     guard_limited = guard_limited || report.dt_limit == mps::TimeStepLimit::guard;
   });
   CHECK(retried_steps > 0);
   CHECK(guard_limited);
-  CHECK(simulation.time() >= 0.3 - 1e-9);
+  CHECK(simulation.time() >= 0.2 - 1e-9);
   CHECK(simulation.counts().fluid == 200);
 }
 
