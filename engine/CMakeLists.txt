@@ -11,10 +11,13 @@ add_library(mps
   scene/validation.cpp
   scene/particle_builder.cpp
   scene/builtin_scenes.cpp
+  scene/memory_estimate.cpp
   probes/front_probes.cpp
   probes/field_probes.cpp
   io/vtk_writer.cpp
   io/async_writer.cpp
+  io/checkpoint.cpp
+  io/checkpoint_fingerprint.cpp
   simulation.cpp)
 add_library(mps::mps ALIAS mps)
 target_compile_features(mps PUBLIC cxx_std_20)

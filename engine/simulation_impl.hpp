@@ -20,6 +20,7 @@
 #include "neighbors/neighbor_list.hpp"
 #include "operators/lattice_constants.hpp"
 #include "parallel/parallel.hpp"
+#include "scene/memory_estimate.hpp"
 #include "scene/particle_builder.hpp"
 #include "scene/scene_domain.hpp"
 #include "scene/validation.hpp"
@@ -49,6 +50,7 @@ struct Simulation<Dim>::Impl {
         options(options_in),
         arena(options_in.threads > 0 ? options_in.threads : tbb::task_arena::automatic) {
     validate(scene, options);
+    check_memory_budget(scene, options);  // before any particle is allocated
     constants = lattice_constants<Dim>(scene.l0, options.re_number_density * scene.l0,
                                        options.re_laplacian * scene.l0);
     arena.execute([&] { build_particles(scene, options, particles); });

@@ -17,12 +17,24 @@ add_executable(mps_tests
   test_operator_convergence.cpp
   test_scheme_variants.cpp
   test_stability_guard.cpp
-  test_validation.cpp)
+  test_validation.cpp
+  test_checkpoint.cpp
+  test_determinism.cpp
+  test_long_run.cpp
+  test_input_catalogue.cpp)
 target_include_directories(mps_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mps_tests PRIVATE mps::mps mps::engine_internals Catch2::Catch2WithMain Eigen3::Eigen)
 target_compile_options(mps_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(mps_tests PRIVATE
   MPS_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# The process test_checkpoint.cpp kills while it writes checkpoints.
+add_executable(mps_checkpoint_child checkpoint_child.cpp)
+target_link_libraries(mps_checkpoint_child PRIVATE mps::mps)
+target_compile_options(mps_checkpoint_child PRIVATE -Wall -Wextra -Wpedantic)
+add_dependencies(mps_tests mps_checkpoint_child)
+target_compile_definitions(mps_tests PRIVATE
+  MPS_CHECKPOINT_CHILD="$<TARGET_FILE:mps_checkpoint_child>")
 
 catch_discover_tests(mps_tests TEST_SPEC "~[validation]" TEST_PREFIX "unit: "
   PROPERTIES LABELS unit)

@@ -6,7 +6,9 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace mps {
@@ -55,6 +57,22 @@ class ColumnRegistry {
   /// Copies all values from a registry with the same columns (a saved state).
   void copy_values_from(const ColumnRegistry& other);
 
+  /// What a column's values are, for code that stores columns generically (checkpoints):
+  /// 'f' floating point, 'i' signed integer, 'u' unsigned integer (and bool), 'e' enumeration,
+  /// 'r' other trivially copyable; `bytes` is sizeof of one value.
+  struct ValueType {
+    char code = 'r';
+    std::size_t bytes = 0;
+    bool operator==(const ValueType&) const = default;
+  };
+  ValueType value_type(std::size_t column) const { return columns_[column]->value_type(); }
+  /// The raw bytes of a column's values (size() * value_type().bytes). Throws std::logic_error
+  /// for a column whose values are not trivially copyable.
+  std::span<const std::byte> column_bytes(std::size_t column) const {
+    return columns_[column]->bytes();
+  }
+  std::span<std::byte> column_bytes(std::size_t column) { return columns_[column]->bytes(); }
+
  private:
   struct Column {
     explicit Column(std::string column_name) : name(std::move(column_name)) {}
@@ -64,6 +82,8 @@ class ColumnRegistry {
     virtual std::size_t value_bytes() const = 0;
     virtual std::unique_ptr<Column> clone() const = 0;
     virtual void copy_values_from(const Column& other) = 0;
+    virtual ValueType value_type() const = 0;
+    virtual std::span<std::byte> bytes() = 0;
     std::string name;
   };
   template <class T>
@@ -81,6 +101,25 @@ class ColumnRegistry {
     std::unique_ptr<Column> clone() const override { return std::make_unique<Typed>(*this); }
     void copy_values_from(const Column& other) override {
       values = static_cast<const Typed&>(other).values;
+    }
+    ValueType value_type() const override {
+      if constexpr (std::is_floating_point_v<T>)
+        return {'f', sizeof(T)};
+      else if constexpr (std::is_enum_v<T>)
+        return {'e', sizeof(T)};
+      else if constexpr (std::is_integral_v<T> && std::is_signed_v<T>)
+        return {'i', sizeof(T)};
+      else if constexpr (std::is_integral_v<T>)
+        return {'u', sizeof(T)};
+      else
+        return {'r', sizeof(T)};
+    }
+    std::span<std::byte> bytes() override {
+      if constexpr (std::is_trivially_copyable_v<T>) {
+        return std::as_writable_bytes(std::span<T>(values));
+      } else {
+        throw std::logic_error("ColumnRegistry: column '" + name + "' is not trivially copyable");
+      }
     }
     std::vector<T> values;
     T initial;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "mps/async_writer.hpp"
+#include "mps/checkpoint.hpp"
 #include "mps/error.hpp"
 #include "mps/field_probes.hpp"
 #include "mps/options.hpp"

@@ -171,6 +171,11 @@ struct Options {
   int resort_interval = 10;
   /// Worker threads for this simulation (0: all available).
   int threads = 0;
+  /// Largest memory [bytes] the particle state may need, estimated from the scene's lattice
+  /// before any particle is built (engine/scene/memory_estimate.hpp); a larger scene is refused
+  /// with InputError. A fixed 8 GiB by default, so that a scene accepted on one machine is
+  /// accepted on every other; raise it for bigger runs.
+  std::size_t memory_budget_bytes = std::size_t{8} << 30;
   SolverOptions solver;
   TimeStepOptions time_step;
   SchemeOptions scheme;

@@ -1,0 +1,351 @@
+/// @brief Checkpoint files: the particle columns (all of the registry, generically), the
+/// stepping state and a checksum; written atomically, read with every field checked. The byte
+/// layout is documented in docs/reliability.md.
+#include "mps/checkpoint.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "io/fnv1a.hpp"
+#include "simulation_impl.hpp"
+
+namespace mps {
+namespace {
+
+static_assert(std::endian::native == std::endian::little,
+              "checkpoints are little-endian; a big-endian build needs byte swapping");
+
+constexpr std::array<char, 8> magic = {'M', 'P', 'S', 'C', 'K', 'P', 'T', '\0'};
+/// Written as a native u32: reads back as 0x04030201 on a machine of the other byte order.
+constexpr std::uint32_t byte_order_mark = 0x01020304;
+constexpr std::size_t header_bytes = 72;
+constexpr std::size_t file_bytes_offset = 24;
+constexpr std::size_t checksum_bytes = 8;
+
+std::string hex(std::uint64_t value) {
+  std::ostringstream out;
+  out << "0x" << std::hex << std::setw(16) << std::setfill('0') << value;
+  return out.str();
+}
+
+[[noreturn]] void refuse(const std::string& field, const std::string& value,
+                         const std::string& why) {
+  throw CheckpointError(field, value, why);
+}
+
+/// Appends values in native (little-endian) byte order.
+class ByteWriter {
+ public:
+  template <class T>
+  void put(const T& value) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const auto* first = reinterpret_cast<const std::byte*>(&value);
+    bytes_.insert(bytes_.end(), first, first + sizeof(T));
+  }
+  void put_bytes(std::span<const std::byte> data) {
+    bytes_.insert(bytes_.end(), data.begin(), data.end());
+  }
+  void put_string(const std::string& text) {
+    put(static_cast<std::uint32_t>(text.size()));
+    put_bytes(std::as_bytes(std::span(text.data(), text.size())));
+  }
+  template <class T>
+  void patch(std::size_t offset, const T& value) {
+    std::memcpy(bytes_.data() + offset, &value, sizeof(T));
+  }
+  std::vector<std::byte>& bytes() { return bytes_; }
+
+ private:
+  std::vector<std::byte> bytes_;
+};
+
+/// Reads values back; a read past the end means the layout disagrees with the header (the
+/// checksum has already passed, so the writer of this file was not this format).
+class ByteReader {
+ public:
+  ByteReader(std::span<const std::byte> data, std::size_t offset) : data_(data), offset_(offset) {}
+  template <class T>
+  T get(const char* what) {
+    T value;
+    std::memcpy(&value, take(sizeof(T), what).data(), sizeof(T));
+    return value;
+  }
+  std::span<const std::byte> take(std::size_t count, const char* what) {
+    if (count > data_.size() - offset_) {
+      refuse("checkpoint.layout", what,
+             "runs past the end of the data: the file is not format version " +
+                 std::to_string(checkpoint_format_version));
+    }
+    const auto part = data_.subspan(offset_, count);
+    offset_ += count;
+    return part;
+  }
+  std::string get_string(const char* what) {
+    const auto length = get<std::uint32_t>(what);
+    const auto chars = take(length, what);
+    return std::string(reinterpret_cast<const char*>(chars.data()), chars.size());
+  }
+  std::size_t offset() const { return offset_; }
+
+ private:
+  std::span<const std::byte> data_;
+  std::size_t offset_;
+};
+
+std::uint64_t checksum_of(std::span<const std::byte> data) {
+  Fnv1a64 hash;
+  hash.add(data);
+  return hash.value();
+}
+
+/// The whole file, with magic, version, byte order, length and checksum checked.
+struct VerifiedFile {
+  std::vector<std::byte> bytes;
+  CheckpointHeader header;
+};
+
+VerifiedFile read_verified(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  if (!in)
+    refuse("checkpoint file", file.string(), "cannot be opened for reading");
+  VerifiedFile result;
+  result.bytes.resize(static_cast<std::size_t>(std::max<std::streamoff>(in.tellg(), 0)));
+  in.seekg(0);
+  in.read(reinterpret_cast<char*>(result.bytes.data()),
+          static_cast<std::streamsize>(result.bytes.size()));
+  if (!in)
+    refuse("checkpoint file", file.string(), "could not be read");
+  const auto& bytes = result.bytes;
+  const std::size_t size = bytes.size();
+
+  if (size < magic.size() || std::memcmp(bytes.data(), magic.data(), magic.size()) != 0)
+    refuse("checkpoint.magic", file.string(), "not an mps checkpoint file");
+  if (size < header_bytes + checksum_bytes) {
+    refuse("checkpoint file", file.string(),
+           "truncated: " + std::to_string(size) + " bytes, shorter than a header and checksum");
+  }
+  ByteReader header(bytes, magic.size());
+  CheckpointHeader& h = result.header;
+  h.format_version = header.get<std::uint32_t>("format_version");
+  if (h.format_version != checkpoint_format_version) {
+    refuse(
+        "checkpoint.version", std::to_string(h.format_version),
+        "this build reads format version " + std::to_string(checkpoint_format_version) + " only");
+  }
+  const auto mark = header.get<std::uint32_t>("byte_order");
+  if (mark != byte_order_mark)
+    refuse("checkpoint.byte_order", hex(mark), "written on a machine of the other byte order");
+  h.dimension = header.get<std::uint32_t>("dimension");
+  h.scalar_bytes = header.get<std::uint32_t>("scalar_bytes");
+  h.file_bytes = header.get<std::uint64_t>("file_bytes");
+  if (h.file_bytes != size) {
+    refuse("checkpoint file", file.string(),
+           (size < h.file_bytes ? "truncated: " : "trailing data: ") + std::to_string(size) +
+               " bytes, the header announces " + std::to_string(h.file_bytes));
+  }
+  std::uint64_t stored = 0;
+  std::memcpy(&stored, bytes.data() + size - checksum_bytes, checksum_bytes);
+  const std::uint64_t computed = checksum_of(std::span(bytes.data(), size - checksum_bytes));
+  if (stored != computed) {
+    refuse("checkpoint.checksum", hex(stored),
+           "does not match the contents (" + hex(computed) + "): the file is corrupted");
+  }
+  h.particle_count = header.get<std::uint64_t>("particle_count");
+  h.time = header.get<double>("time");
+  h.step = header.get<std::uint64_t>("step");
+  h.fingerprint = header.get<std::uint64_t>("fingerprint");
+  return result;
+}
+
+/// Writes `bytes` to `file` through a temporary file in the same folder: write, fsync, rename,
+/// fsync of the folder (POSIX rename replaces the target atomically).
+void write_atomically(const std::filesystem::path& file, std::span<const std::byte> bytes) {
+  const std::filesystem::path folder =
+      file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
+  std::ostringstream suffix;
+  suffix << ".tmp." << ::getpid() << "."
+         << std::hash<std::thread::id>{}(std::this_thread::get_id());
+  const std::filesystem::path temporary = folder / (file.filename().string() + suffix.str());
+  const auto fail = [&](const char* stage) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(temporary.c_str());
+    refuse("checkpoint file", file.string(),
+           std::string("could not be written (") + stage + "): " + reason);
+  };
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0)
+    fail("creating the temporary file");
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ::ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n <= 0) {
+      ::close(fd);
+      fail("write");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    ::close(fd);
+    fail("fsync");
+  }
+  if (::close(fd) != 0)
+    fail("close");
+  if (::rename(temporary.c_str(), file.c_str()) != 0)
+    fail("rename");
+  // The rename itself is durable once the folder's entry is on disk.
+  const int folder_fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (folder_fd >= 0) {
+    ::fsync(folder_fd);
+    ::close(folder_fd);
+  }
+}
+
+}  // namespace
+
+CheckpointHeader read_checkpoint_header(const std::filesystem::path& file) {
+  return read_verified(file).header;
+}
+
+template <int Dim>
+void write_checkpoint(const Simulation<Dim>& simulation, const std::filesystem::path& file) {
+  const auto& state = SimulationAccess::state(simulation);
+  const ColumnRegistry& columns = state.particles.columns();
+  ByteWriter out;
+  out.put(magic);
+  out.put(checkpoint_format_version);
+  out.put(byte_order_mark);
+  out.put(static_cast<std::uint32_t>(Dim));
+  out.put(static_cast<std::uint32_t>(sizeof(Real)));
+  out.put(std::uint64_t{0});  // file_bytes, patched below
+  out.put(static_cast<std::uint64_t>(columns.size()));
+  out.put(state.time);
+  out.put(static_cast<std::uint64_t>(state.step_index));
+  out.put(scene_fingerprint(state.scene, state.options));
+  out.put(static_cast<std::uint32_t>(columns.column_count()));
+  out.put(std::uint32_t{0});  // reserved
+  // Every column of the registry, by name and value type, so that columns added later are
+  // saved without a change here.
+  for (std::size_t c = 0; c < columns.column_count(); ++c) {
+    const ColumnRegistry::ValueType type = columns.value_type(c);
+    out.put_string(columns.column_name(c));
+    out.put(static_cast<std::uint8_t>(type.code));
+    out.put(std::array<std::uint8_t, 3>{});  // reserved
+    out.put(static_cast<std::uint32_t>(type.bytes));
+    out.put_bytes(columns.column_bytes(c));
+  }
+  // The stepping state: what the next step reads besides the columns.
+  out.put(static_cast<std::uint64_t>(state.builds));
+  out.put(state.displacement_since_build);
+  out.put(static_cast<std::uint64_t>(state.list_positions[0].size()));
+  for (int d = 0; d < Dim; ++d)
+    out.put_bytes(std::as_bytes(std::span(state.list_positions[d])));
+
+  out.patch(file_bytes_offset, static_cast<std::uint64_t>(out.bytes().size() + checksum_bytes));
+  out.put(checksum_of(out.bytes()));
+  write_atomically(file, out.bytes());
+}
+
+template <int Dim>
+void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path& file) {
+  auto& state = SimulationAccess::state(simulation);
+  const VerifiedFile verified = read_verified(file);
+  const CheckpointHeader& h = verified.header;
+  if (h.dimension != Dim) {
+    refuse("checkpoint.dimension", std::to_string(h.dimension),
+           "the simulation is " + std::to_string(Dim) + "D");
+  }
+  if (h.scalar_bytes != sizeof(Real)) {
+    refuse("checkpoint.scalar_bytes", std::to_string(h.scalar_bytes),
+           "this build's scalar has " + std::to_string(sizeof(Real)) + " bytes");
+  }
+  const std::uint64_t fingerprint = scene_fingerprint(state.scene, state.options);
+  if (h.fingerprint != fingerprint) {
+    refuse(
+        "checkpoint.fingerprint", hex(h.fingerprint),
+        "written for another scene or other options (this simulation's: " + hex(fingerprint) + ")");
+  }
+
+  // Everything is parsed into a new registry first: a refused file leaves the simulation as
+  // it was.
+  const std::span<const std::byte> data(verified.bytes.data(),
+                                        verified.bytes.size() - checksum_bytes);
+  ByteReader in(data, header_bytes - 8);
+  const auto column_count = in.get<std::uint32_t>("column_count");
+  in.get<std::uint32_t>("reserved");
+  ColumnRegistry columns = state.particles.columns();
+  if (column_count != columns.column_count()) {
+    refuse("checkpoint.column_count", std::to_string(column_count),
+           "the simulation has " + std::to_string(columns.column_count()) + " columns");
+  }
+  columns.resize(h.particle_count);
+  for (std::size_t c = 0; c < columns.column_count(); ++c) {
+    const std::string field = "checkpoint.columns[" + std::to_string(c) + "]";
+    const std::string name = in.get_string("column name");
+    if (name != columns.column_name(c)) {
+      refuse(
+          field, name,
+          "the simulation's column " + std::to_string(c) + " is '" + columns.column_name(c) + "'");
+    }
+    ColumnRegistry::ValueType type;
+    type.code = static_cast<char>(in.get<std::uint8_t>("column type"));
+    in.take(3, "reserved");
+    type.bytes = in.get<std::uint32_t>("column value bytes");
+    if (type != columns.value_type(c)) {
+      refuse(field + ".type", std::string(1, type.code) + std::to_string(type.bytes),
+             "column '" + name + "' of the simulation holds " +
+                 std::string(1, columns.value_type(c).code) +
+                 std::to_string(columns.value_type(c).bytes));
+    }
+    const auto target = columns.column_bytes(c);
+    const auto source = in.take(target.size(), "column values");
+    std::memcpy(target.data(), source.data(), target.size());
+  }
+  const auto builds = in.get<std::uint64_t>("builds");
+  const auto displacement = in.get<double>("displacement_since_build");
+  const auto list_count = in.get<std::uint64_t>("list position count");
+  if (list_count != 0 && list_count != h.particle_count) {
+    refuse("checkpoint.list_positions", std::to_string(list_count),
+           "must be 0 or the particle count " + std::to_string(h.particle_count));
+  }
+  std::array<std::vector<Real>, Dim> list_positions;
+  for (int d = 0; d < Dim; ++d) {
+    list_positions[d].resize(list_count);
+    const auto source = in.take(list_count * sizeof(Real), "list positions");
+    std::memcpy(list_positions[d].data(), source.data(), source.size());
+  }
+  if (in.offset() != data.size()) {
+    refuse("checkpoint.layout", std::to_string(data.size() - in.offset()) + " bytes",
+           "left over after the stepping state");
+  }
+
+  state.particles.columns() = std::move(columns);
+  state.time = h.time;
+  state.step_index = h.step;
+  state.builds = builds;
+  state.displacement_since_build = displacement;
+  state.list_positions = std::move(list_positions);
+  if (state.builds > 0)
+    state.arena.execute([&] { state.rebuild_lists_from_recorded_positions(); });
+}
+
+template void write_checkpoint<2>(const Simulation<2>&, const std::filesystem::path&);
+template void write_checkpoint<3>(const Simulation<3>&, const std::filesystem::path&);
+template void restore_checkpoint<2>(Simulation<2>&, const std::filesystem::path&);
+template void restore_checkpoint<3>(Simulation<3>&, const std::filesystem::path&);
+
+}  // namespace mps

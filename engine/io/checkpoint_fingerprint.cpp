@@ -1,0 +1,148 @@
+/// @brief The fingerprint a checkpoint carries of its scene and options: FNV-1a 64 over every
+/// field that changes the dynamics, so that a checkpoint of another scene is refused.
+#include <cstring>
+#include <string>
+#include <type_traits>
+
+#include "io/fnv1a.hpp"
+#include "mps/checkpoint.hpp"
+
+namespace mps {
+namespace {
+
+// A field added to one of these structs must be added to the fingerprint below (or named in
+// the comment of scene_fingerprint as left out on purpose), and the size here updated.
+static_assert(sizeof(Options) == 216, "Options changed: update checkpoint_fingerprint.cpp");
+static_assert(sizeof(SolverOptions) == 32, "SolverOptions changed: update the fingerprint");
+static_assert(sizeof(TimeStepOptions) == 24, "TimeStepOptions changed: update the fingerprint");
+static_assert(sizeof(SchemeOptions) == 48, "SchemeOptions changed: update the fingerprint");
+static_assert(sizeof(GuardOptions) == 24, "GuardOptions changed: update the fingerprint");
+static_assert(sizeof(Material) == 16, "Material changed: update the fingerprint");
+static_assert(sizeof(PistonWave) == 40, "PistonWave changed: update the fingerprint");
+
+/// Feeds values field by field (never whole structs: padding bytes are indeterminate).
+class Fingerprint {
+ public:
+  template <class T>
+  requires std::is_arithmetic_v<T> || std::is_enum_v<T>
+  void add(T value) {
+    // Integers and enums widened to 64 bits and doubles by their bit pattern: the same value
+    // gives the same bytes whatever its declared type.
+    if constexpr (std::is_floating_point_v<T>) {
+      const double wide = static_cast<double>(value);
+      hash_.add(std::as_bytes(std::span<const double, 1>(&wide, 1)));
+    } else {
+      const auto wide = static_cast<std::int64_t>(value);
+      hash_.add(std::as_bytes(std::span<const std::int64_t, 1>(&wide, 1)));
+    }
+  }
+  template <std::size_t N>
+  void add(const std::array<double, N>& values) {
+    for (const double v : values)
+      add(v);
+  }
+  template <int Dim>
+  void add(const Box<Dim>& box) {
+    add(box.lo);
+    add(box.hi);
+  }
+  /// A sequence: its length first, so that [a][b] and [a, b] differ.
+  template <class T>
+  void add(const std::vector<T>& values) {
+    add(values.size());
+    for (const T& v : values)
+      add(v);
+  }
+  void add(const SolidProfile& solid) { add(solid.vertices); }
+  template <int Dim>
+  void add(const MovingWall<Dim>& wall) {
+    add(wall.box);
+    add(wall.motion.time);
+    add(wall.motion.displacement);
+    add(wall.motion.velocity);
+    add(wall.wave.has_value());
+    if (wall.wave) {
+      add(wall.wave->theory);
+      add(wall.wave->height);
+      add(wall.wave->period);
+      add(wall.wave->depth);
+      add(wall.wave->start_time);
+    }
+  }
+  void add(const PermeableRegion& region) {
+    add(region.region);
+    add(region.porosity);
+    add(region.grain_diameter);
+    add(region.linear_coefficient);
+    add(region.quadratic_coefficient);
+  }
+
+  std::uint64_t value() const { return hash_.value(); }
+
+ private:
+  Fnv1a64 hash_;
+};
+
+}  // namespace
+
+// Left out: scene.name, scene.end_time (a run may be continued past its planned end),
+// moving_walls[].name, permeable_regions[].name, options.threads (results do not depend on it:
+// tests/test_determinism.cpp) and options.memory_budget_bytes.
+template <int Dim>
+std::uint64_t scene_fingerprint(const Scene<Dim>& scene, const Options& options) {
+  Fingerprint f;
+  f.add(std::uint64_t{Dim});
+  f.add(scene.l0);
+  f.add(scene.fluid.density);
+  f.add(scene.fluid.viscosity);
+  f.add(scene.gravity);
+  f.add(scene.tank);
+  f.add(scene.obstacles);
+  f.add(scene.solids);
+  f.add(scene.moving_walls);
+  f.add(scene.permeable_regions);
+  f.add(scene.fluid_blocks);
+
+  f.add(options.re_number_density);
+  f.add(options.re_laplacian);
+  f.add(options.beta);
+  f.add(options.relaxation);
+  f.add(options.compressibility);
+  f.add(options.clamp_negative_pressure);
+  f.add(options.collision_distance);
+  f.add(options.restitution);
+  f.add(options.neighbor_skin);
+  f.add(options.resort_interval);
+  const SolverOptions& solver = options.solver;
+  f.add(solver.preconditioner);
+  f.add(solver.ssor_omega);
+  f.add(solver.tolerance);
+  f.add(solver.max_iterations);
+  f.add(solver.warm_start);
+  f.add(solver.cache_weights);
+  const TimeStepOptions& time_step = options.time_step;
+  f.add(time_step.dt_max);
+  f.add(time_step.cfl);
+  f.add(time_step.viscous_number);
+  const SchemeOptions& scheme = options.scheme;
+  f.add(scheme.source);
+  f.add(scheme.mixed_density_weight);
+  f.add(scheme.laplacian);
+  f.add(scheme.gradient);
+  f.add(scheme.gradient_correction);
+  f.add(scheme.dummy_pressure);
+  f.add(scheme.surface);
+  f.add(scheme.neighbor_count_ratio);
+  f.add(scheme.asymmetry_ratio);
+  const GuardOptions& guard = options.guard;
+  f.add(guard.policy);
+  f.add(guard.max_retries);
+  f.add(guard.max_courant);
+  f.add(guard.check_solver);
+  return f.value();
+}
+
+template std::uint64_t scene_fingerprint<2>(const Scene<2>&, const Options&);
+template std::uint64_t scene_fingerprint<3>(const Scene<3>&, const Options&);
+
+}  // namespace mps

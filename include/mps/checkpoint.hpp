@@ -1,0 +1,69 @@
+/// @brief Checkpoint and restart: the whole state of a Simulation in one versioned, checksummed
+/// binary file (layout in docs/reliability.md), written atomically.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "mps/error.hpp"
+#include "mps/simulation.hpp"
+
+namespace mps {
+
+/// The format this build writes and the only one it reads.
+inline constexpr std::uint32_t checkpoint_format_version = 1;
+
+/// A checkpoint that cannot be read or does not belong to the simulation. field() names what is
+/// wrong ("checkpoint.version", "checkpoint.checksum", "checkpoint.fingerprint", ...) and value()
+/// what the file holds there.
+class CheckpointError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+/// What the header of a checkpoint says (read without restoring anything).
+struct CheckpointHeader {
+  std::uint32_t format_version = 0;
+  std::uint32_t dimension = 0;
+  std::uint32_t scalar_bytes = 0;  ///< sizeof(Real): 8, IEEE-754 binary64
+  std::uint64_t file_bytes = 0;
+  std::uint64_t particle_count = 0;
+  double time = 0;
+  std::uint64_t step = 0;
+  /// FNV-1a 64 of everything in the scene and options that changes the dynamics
+  /// (scene_fingerprint).
+  std::uint64_t fingerprint = 0;
+};
+
+/// Fingerprint of what determines a run's dynamics: every scene field but name and end_time,
+/// every option but threads and memory_budget_bytes (which change no bit of the result).
+template <int Dim>
+std::uint64_t scene_fingerprint(const Scene<Dim>& scene, const Options& options);
+
+/// Writes the simulation's state to `file` atomically: into a temporary file in the same folder,
+/// flushed to disk (fsync), then renamed over `file`, so that a crash or a kill at any moment
+/// leaves either the previous checkpoint or the new one. Throws CheckpointError (field
+/// "checkpoint file") if the folder cannot be written.
+template <int Dim>
+void write_checkpoint(const Simulation<Dim>& simulation, const std::filesystem::path& file);
+
+/// Replaces the state of `simulation` (built from the same scene and options) with the one in
+/// `file`; the run then continues bit for bit as the run that wrote it would have. Throws
+/// CheckpointError naming what is wrong for a missing, truncated or corrupted file, another
+/// format version, dimension or scalar type, or a checkpoint of another scene or other options;
+/// the simulation is then unchanged.
+template <int Dim>
+void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path& file);
+
+/// Reads and checks (magic, version, length, checksum) the header of a checkpoint file.
+CheckpointHeader read_checkpoint_header(const std::filesystem::path& file);
+
+extern template std::uint64_t scene_fingerprint<2>(const Scene<2>&, const Options&);
+extern template std::uint64_t scene_fingerprint<3>(const Scene<3>&, const Options&);
+extern template void write_checkpoint<2>(const Simulation<2>&, const std::filesystem::path&);
+extern template void write_checkpoint<3>(const Simulation<3>&, const std::filesystem::path&);
+extern template void restore_checkpoint<2>(Simulation<2>&, const std::filesystem::path&);
+extern template void restore_checkpoint<3>(Simulation<3>&, const std::filesystem::path&);
+
+}  // namespace mps
