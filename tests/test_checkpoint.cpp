@@ -149,7 +149,8 @@ TEST_CASE("checkpoint: the header says what the file holds", "[unit][checkpoint]
   CHECK(header.particle_count == simulation.particles().kind.size());
   CHECK(header.time == simulation.time());
   CHECK(header.step == 3);
-  CHECK(header.fingerprint == mps::scene_fingerprint(simulation.scene(), simulation.options()));
+  CHECK(header.scene_fingerprint == mps::scene_fingerprint(simulation.scene()));
+  CHECK(header.options_fingerprint == mps::options_fingerprint(simulation.options()));
   // Written atomically: no temporary file stays behind, and a second write replaces the first.
   simulation.step();
   mps::write_checkpoint(simulation, file);
@@ -249,20 +250,34 @@ TEST_CASE("checkpoint: bad files are refused naming what is wrong, the state unc
       CHECK(error.value() == "3");
     }
   }
-  SECTION("another scene or other options") {
+  SECTION("another scene") {
     mps::Simulation<2> finer(small_dam_break<2>(12));
-    CHECK(refused_field(finer, good) == "checkpoint.fingerprint");
-    mps::Options options;
-    options.beta = 0.95;
-    mps::Simulation<2> other_beta(scene, options);
-    CHECK(refused_field(other_beta, good) == "checkpoint.fingerprint");
+    CHECK(refused_field(finer, good) == "checkpoint.scene_fingerprint");
     auto moved = scene;
     moved.gravity[1] = -9.8;
     mps::Simulation<2> other_gravity(moved);
-    CHECK(refused_field(other_gravity, good) == "checkpoint.fingerprint");
-    // Threads change no bit of the result (test_determinism.cpp): accepted.
+    CHECK(refused_field(other_gravity, good) == "checkpoint.scene_fingerprint");
+    // Not even when other options are allowed.
+    CHECK_THROWS_AS(mps::restore_checkpoint(other_gravity, good, mps::CheckpointMatch::scene_only),
+                    mps::CheckpointError);
+  }
+  SECTION("other options: refused unless asked for, then restored") {
+    mps::Options options;
+    options.beta = 0.95;
+    mps::Simulation<2> other_beta(scene, options);
+    CHECK(refused_field(other_beta, good) == "checkpoint.options_fingerprint");
+    options = {};
+    options.guard.policy = mps::GuardPolicy::stop;
+    options.time_step.dt_max = 5e-4;
+    mps::Simulation<2> smaller_steps(scene, options);
+    CHECK(refused_field(smaller_steps, good) == "checkpoint.options_fingerprint");
+    mps::restore_checkpoint(smaller_steps, good, mps::CheckpointMatch::scene_only);
+    CHECK(smaller_steps.step_count() == 5);
+    require_identical_columns(smaller_steps, writer);
+    // Threads change no bit of the result (test_determinism.cpp): accepted as they are.
     options = {};
     options.threads = 1;
+    options.memory_budget_bytes = std::size_t{1} << 30;
     mps::Simulation<2> one_thread(scene, options);
     CHECK_NOTHROW(mps::restore_checkpoint(one_thread, good));
     CHECK(one_thread.step_count() == 5);

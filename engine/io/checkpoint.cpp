@@ -31,7 +31,7 @@ static_assert(std::endian::native == std::endian::little,
 constexpr std::array<char, 8> magic = {'M', 'P', 'S', 'C', 'K', 'P', 'T', '\0'};
 /// Written as a native u32: reads back as 0x04030201 on a machine of the other byte order.
 constexpr std::uint32_t byte_order_mark = 0x01020304;
-constexpr std::size_t header_bytes = 72;
+constexpr std::size_t header_bytes = 80;
 constexpr std::size_t file_bytes_offset = 24;
 constexpr std::size_t checksum_bytes = 8;
 
@@ -166,7 +166,8 @@ VerifiedFile read_verified(const std::filesystem::path& file) {
   h.particle_count = header.get<std::uint64_t>("particle_count");
   h.time = header.get<double>("time");
   h.step = header.get<std::uint64_t>("step");
-  h.fingerprint = header.get<std::uint64_t>("fingerprint");
+  h.scene_fingerprint = header.get<std::uint64_t>("scene_fingerprint");
+  h.options_fingerprint = header.get<std::uint64_t>("options_fingerprint");
   return result;
 }
 
@@ -235,7 +236,8 @@ void write_checkpoint(const Simulation<Dim>& simulation, const std::filesystem::
   out.put(static_cast<std::uint64_t>(columns.size()));
   out.put(state.time);
   out.put(static_cast<std::uint64_t>(state.step_index));
-  out.put(scene_fingerprint(state.scene, state.options));
+  out.put(scene_fingerprint(state.scene));
+  out.put(options_fingerprint(state.options));
   out.put(static_cast<std::uint32_t>(columns.column_count()));
   out.put(std::uint32_t{0});  // reserved
   // Every column of the registry, by name and value type, so that columns added later are
@@ -261,7 +263,8 @@ void write_checkpoint(const Simulation<Dim>& simulation, const std::filesystem::
 }
 
 template <int Dim>
-void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path& file) {
+void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path& file,
+                        CheckpointMatch match) {
   auto& state = SimulationAccess::state(simulation);
   const VerifiedFile verified = read_verified(file);
   const CheckpointHeader& h = verified.header;
@@ -273,11 +276,16 @@ void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path
     refuse("checkpoint.scalar_bytes", std::to_string(h.scalar_bytes),
            "this build's scalar has " + std::to_string(sizeof(Real)) + " bytes");
   }
-  const std::uint64_t fingerprint = scene_fingerprint(state.scene, state.options);
-  if (h.fingerprint != fingerprint) {
-    refuse(
-        "checkpoint.fingerprint", hex(h.fingerprint),
-        "written for another scene or other options (this simulation's: " + hex(fingerprint) + ")");
+  const std::uint64_t scene = scene_fingerprint(state.scene);
+  if (h.scene_fingerprint != scene) {
+    refuse("checkpoint.scene_fingerprint", hex(h.scene_fingerprint),
+           "written for another scene (this simulation's: " + hex(scene) + ")");
+  }
+  const std::uint64_t options = options_fingerprint(state.options);
+  if (match == CheckpointMatch::scene_and_options && h.options_fingerprint != options) {
+    refuse("checkpoint.options_fingerprint", hex(h.options_fingerprint),
+           "written with other options (this simulation's: " + hex(options) +
+               "); CheckpointMatch::scene_only restores it anyway");
   }
 
   // Everything is parsed into a new registry first: a refused file leaves the simulation as
@@ -345,7 +353,7 @@ void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path
 
 template void write_checkpoint<2>(const Simulation<2>&, const std::filesystem::path&);
 template void write_checkpoint<3>(const Simulation<3>&, const std::filesystem::path&);
-template void restore_checkpoint<2>(Simulation<2>&, const std::filesystem::path&);
-template void restore_checkpoint<3>(Simulation<3>&, const std::filesystem::path&);
+template void restore_checkpoint<2>(Simulation<2>&, const std::filesystem::path&, CheckpointMatch);
+template void restore_checkpoint<3>(Simulation<3>&, const std::filesystem::path&, CheckpointMatch);
 
 }  // namespace mps

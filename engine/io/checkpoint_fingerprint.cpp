@@ -89,7 +89,7 @@ class Fingerprint {
 // moving_walls[].name, permeable_regions[].name, options.threads (results do not depend on it:
 // tests/test_determinism.cpp) and options.memory_budget_bytes.
 template <int Dim>
-std::uint64_t scene_fingerprint(const Scene<Dim>& scene, const Options& options) {
+std::uint64_t scene_fingerprint(const Scene<Dim>& scene) {
   Fingerprint f;
   f.add(std::uint64_t{Dim});
   f.add(scene.l0);
@@ -102,7 +102,11 @@ std::uint64_t scene_fingerprint(const Scene<Dim>& scene, const Options& options)
   f.add(scene.moving_walls);
   f.add(scene.permeable_regions);
   f.add(scene.fluid_blocks);
+  return f.value();
+}
 
+std::uint64_t options_fingerprint(const Options& options) {
+  Fingerprint f;
   f.add(options.re_number_density);
   f.add(options.re_laplacian);
   f.add(options.beta);
@@ -142,7 +146,7 @@ std::uint64_t scene_fingerprint(const Scene<Dim>& scene, const Options& options)
   return f.value();
 }
 
-template std::uint64_t scene_fingerprint<2>(const Scene<2>&, const Options&);
-template std::uint64_t scene_fingerprint<3>(const Scene<3>&, const Options&);
+template std::uint64_t scene_fingerprint<2>(const Scene<2>&);
+template std::uint64_t scene_fingerprint<3>(const Scene<3>&);
 
 }  // namespace mps
