@@ -309,7 +309,6 @@ TEST_CASE("checkpoint: a kill during a write leaves the previous checkpoint inta
   TempDir dir;
   const fs::path file = dir.path / "state.mpsckpt";
   std::mt19937 random(20261213);
-  std::uniform_int_distribution<int> delay_us(30'000, 90'000);
   std::uint64_t last_step = 0;
   int kills = 0, mid_write = 0, restores = 0;
   const auto temporaries = [&] {
@@ -318,25 +317,44 @@ TEST_CASE("checkpoint: a kill during a write leaves the previous checkpoint inta
       count += entry.path().filename().string().find(".tmp.") != std::string::npos;
     return count;
   };
-  // Enough kills that several land inside a write (seen by the temporary file each leaves).
-  while ((kills < 12 || mid_write < 2) && kills < 60) {
-    const long temporaries_before = temporaries();
+  const auto start_child = [&] {
     const pid_t child = ::fork();
     REQUIRE(child >= 0);
     if (child == 0) {
       ::execl(MPS_CHECKPOINT_CHILD, MPS_CHECKPOINT_CHILD, file.c_str(), nullptr);
       ::_exit(127);
     }
-    // The child needs a moment to start and build its simulation before it writes.
-    std::this_thread::sleep_for(std::chrono::microseconds(delay_us(random)));
+    return child;
+  };
+  const auto kill_child = [&](pid_t child) {
     ::kill(child, SIGKILL);
     int status = 0;
     REQUIRE(::waitpid(child, &status, 0) == child);
     REQUIRE(WIFSIGNALED(status));  // killed, not exited (an exec failure exits with 127)
     ++kills;
+  };
+  // The first child runs until its first checkpoint is there: how long a child needs to start,
+  // build its simulation and write (much longer in a sanitizer build) sets the kill moments.
+  const auto started = std::chrono::steady_clock::now();
+  kill_child([&] {
+    const pid_t child = start_child();
+    while (!fs::exists(file) &&
+           std::chrono::steady_clock::now() - started < std::chrono::seconds(60))
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return child;
+  }());
+  REQUIRE(fs::exists(file));
+  const auto first_write = std::chrono::steady_clock::now() - started;
+  const auto first_us = std::chrono::duration_cast<std::chrono::microseconds>(first_write).count();
+  // Later children restore first, then step and write; kill them within a few more writes.
+  std::uniform_int_distribution<long> delay_us(first_us, 3 * first_us);
+  // Enough kills that several land inside a write (seen by the temporary file each leaves).
+  while ((kills < 12 || mid_write < 2) && kills < 60) {
+    const long temporaries_before = temporaries();
+    const pid_t child = start_child();
+    std::this_thread::sleep_for(std::chrono::microseconds(delay_us(random)));
+    kill_child(child);
     mid_write += temporaries() > temporaries_before;
-    if (!fs::exists(file))
-      continue;  // killed before its first write
     mps::Simulation<2> restored(small_dam_break<2>(10));
     REQUIRE_NOTHROW(mps::restore_checkpoint(restored, file));
     CHECK(restored.step_count() >= last_step);
@@ -345,6 +363,6 @@ TEST_CASE("checkpoint: a kill during a write leaves the previous checkpoint inta
   }
   INFO(kills << " kills, " << mid_write << " during a write, " << restores << " restores");
   CHECK(mid_write >= 2);
-  CHECK(restores >= kills / 2);
+  CHECK(restores == kills - 1);
   CHECK(last_step > 0);
 }

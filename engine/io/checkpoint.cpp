@@ -321,7 +321,8 @@ void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path
     }
     const auto target = columns.column_bytes(c);
     const auto source = in.take(target.size(), "column values");
-    std::memcpy(target.data(), source.data(), target.size());
+    if (!source.empty())
+      std::memcpy(target.data(), source.data(), target.size());
   }
   const auto builds = in.get<std::uint64_t>("builds");
   const auto displacement = in.get<double>("displacement_since_build");
@@ -334,7 +335,8 @@ void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path
   for (int d = 0; d < Dim; ++d) {
     list_positions[d].resize(list_count);
     const auto source = in.take(list_count * sizeof(Real), "list positions");
-    std::memcpy(list_positions[d].data(), source.data(), source.size());
+    if (!source.empty())  // memcpy from or to a null pointer is undefined even for 0 bytes
+      std::memcpy(list_positions[d].data(), source.data(), source.size());
   }
   if (in.offset() != data.size()) {
     refuse("checkpoint.layout", std::to_string(data.size() - in.offset()) + " bytes",
