@@ -24,11 +24,14 @@ configure() {  # build folder, sanitizer flags
 }
 
 start=$SECONDS
-configure "$root/build-asan" "-fsanitize=address,undefined -fno-sanitize-recover=all"
+# vptr stays recoverable only so that scripts/ubsan_suppressions.txt can name the one report
+# inside oneTBB's headers; halt_on_error=1 still stops at any report not suppressed there.
+configure "$root/build-asan" \
+  "-fsanitize=address,undefined -fno-sanitize-recover=all -fsanitize-recover=vptr"
 # The installed-package test builds an outside program against the instrumented library
 # without the sanitizer runtime; it says nothing about memory safety, so it is left out here.
 ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1" \
-UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
+UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$root/scripts/ubsan_suppressions.txt" \
   ctest --test-dir "$root/build-asan" -L unit -E "installed package" --output-on-failure -j"$jobs"
 echo "sanitize.sh: ASan+UBSan unit suite passed ($((SECONDS - start)) s)"
 
