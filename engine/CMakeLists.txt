@@ -16,6 +16,7 @@ add_library(mps
   scene/validation.cpp
   scene/particle_builder.cpp
   scene/builtin_scenes.cpp
+  scene/memory_estimate.cpp
   probes/front_probes.cpp
   probes/field_probes.cpp
   io/vtk_writer.cpp
@@ -25,6 +26,8 @@ add_library(mps
   io/scene_file_reader.cpp
   io/scene_file_writer.cpp
   io/scene_file_probes.cpp
+  io/checkpoint.cpp
+  io/checkpoint_fingerprint.cpp
   simulation.cpp)
 add_library(mps::mps ALIAS mps)
 target_compile_features(mps PUBLIC cxx_std_20)
