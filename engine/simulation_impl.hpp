@@ -135,10 +135,13 @@ struct Simulation<Dim>::Impl {
             !std::isfinite(particles.pressure()[i])) {
           return Failure{"non_finite", id[i], "non-finite position, velocity or pressure"};
         }
-        inside = inside && x >= domain_lo[d] && x <= domain_hi[d];
+        // The tank's top is open: splash above it is in free flight (the cell grid clamps it
+        // into its top cells, still exact), so only the sides and the floor bound the domain.
+        const bool above_open_top = d == Dim - 1 && x > domain_hi[d];
+        inside = inside && x >= domain_lo[d] && (x <= domain_hi[d] || above_open_top);
       }
       if (!inside)
-        return Failure{"domain", id[i], "left the domain (tank, wall layers and splash room)"};
+        return Failure{"domain", id[i], "left the domain through a side or the floor"};
     }
     // CFL: the fastest fluid particle after the step may move at most max_courant l0 per dt.
     long long fastest = -1;

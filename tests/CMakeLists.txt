@@ -24,12 +24,11 @@ add_executable(mps_tests
   test_waves.cpp
   test_simd.cpp
   test_mixed_precision.cpp
-  test_validation.cpp)
-  test_validation.cpp
   test_checkpoint.cpp
   test_determinism.cpp
   test_long_run.cpp
-  test_input_catalogue.cpp)
+  test_input_catalogue.cpp
+  test_validation.cpp)
 target_include_directories(mps_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mps_tests PRIVATE mps::mps mps::engine_internals Catch2::Catch2WithMain Eigen3::Eigen)
 target_compile_options(mps_tests PRIVATE -Wall -Wextra -Wpedantic)

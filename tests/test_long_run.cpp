@@ -108,23 +108,15 @@ TEST_CASE("long run: hydrostatic tank, H/l0 = 20, 10 s: nothing lost, finite, en
 
 namespace {
 
-/// The 2D dam break at L/resolution run to 2 s with the guard set to stop at its first failed
-/// check. `closed`: a lid at the tank's top (3L) keeps the splash in.
-void run_dam_break_to_two_seconds(double resolution, bool closed) {
+/// The built-in 2D dam break (open top) at L/resolution run to 2 s with the guard set to stop
+/// at its first failed check.
+void run_dam_break_to_two_seconds(double resolution) {
   const Stopwatch clock;
   mps::DamBreakParameters parameters;
   parameters.resolution = resolution;
   parameters.end_time = 2.0;
-  auto scene = mps::dam_break_scene<2>(parameters);
-  double lid = std::numeric_limits<double>::infinity();
-  if (closed) {
-    lid = scene.tank.hi[1];
-    mps::Box<2> ceiling;
-    ceiling.lo = {scene.tank.lo[0], lid};
-    scene.tank.hi[1] = lid + 3 * scene.l0;  // room for the lid's wall and dummy layers
-    ceiling.hi = scene.tank.hi;
-    scene.obstacles.push_back(ceiling);
-  }
+  const auto scene = mps::dam_break_scene<2>(parameters);
+  const double lid = std::numeric_limits<double>::infinity();  // no lid: splash flies free
   mps::Options options;
   // Stop at the first failed check instead of retrying: any firing of the guard fails the test.
   options.guard.policy = mps::GuardPolicy::stop;
@@ -132,7 +124,6 @@ void run_dam_break_to_two_seconds(double resolution, bool closed) {
   const std::size_t fluid = simulation.counts().fluid;
   std::size_t retries = 0, unconverged = 0;
   Containment contained;
-  const char* tank = closed ? "closed" : "open";
   try {
     simulation.advance_to(parameters.end_time, [&](const mps::StepReport& report) {
       retries += std::size_t(report.retries);
@@ -140,10 +131,9 @@ void run_dam_break_to_two_seconds(double resolution, bool closed) {
       contained.add(simulation.particles(), scene.tank, scene.l0, lid);
     });
   } catch (const mps::SimulationError& error) {
-    FAIL("L/" << resolution << ", " << tank << " tank: the guard fired: " << error.what());
+    FAIL("L/" << resolution << ": the guard fired: " << error.what());
   }
-  std::cout << "long run dam break L/" << resolution << ", " << tank
-            << " tank, to 2 s: " << simulation.step_count()
+  std::cout << "long run dam break L/" << resolution << " to 2 s: " << simulation.step_count()
             << " steps, deepest reach past a wall face " << contained.deepest << " l0, "
             << clock.seconds() << " s wall\n";
   CHECK(retries == 0);
@@ -156,24 +146,12 @@ void run_dam_break_to_two_seconds(double resolution, bool closed) {
 
 }  // namespace
 
-TEST_CASE(
-    "long run: 2D dam break in a closed tank to 2 s at L/10, L/20, L/40 without the "
-    "guard firing",
-    "[validation][long_run]") {
-  run_dam_break_to_two_seconds(GENERATE(10.0, 20.0, 40.0), true);
-}
-
-// Known failure (docs/reliability.md): at L/20 and L/40 the jet that runs up the right wall at
-// t = 0.26 s throws single particles upward at about 4 m/s; at t = 0.50 s one climbs above the
-// guard's domain (tank top plus one tank height) and the domain check stops the run. The
-// particle is ballistic splash, not an instability. [!mayfail] reports the failure without
-// failing the suite until the guard's domain treats the open top differently.
-// L/40 fails the same way at the same moment; it is left out to save its run time.
-TEST_CASE(
-    "long run: 2D dam break in the open tank to 2 s at L/10 and L/20 without the guard "
-    "firing",
-    "[validation][long_run][!mayfail]") {
-  run_dam_break_to_two_seconds(GENERATE(10.0, 20.0), false);
+// The built-in scene (open top) at three resolutions. Splash thrown up the right wall at
+// t = 0.26 s flies above the tank in free fall; the guard's domain has no upper bound over the
+// open top (it once had, and stopped these runs at t = 0.50 s with a `domain` failure).
+TEST_CASE("long run: 2D dam break to 2 s at L/10 L/20 and L/40 without the guard firing",
+          "[validation][long_run]") {
+  run_dam_break_to_two_seconds(GENERATE(10.0, 20.0, 40.0));
 }
 
 TEST_CASE("long run: a block of water thrown at a wall at several m/s does not pass into it",
