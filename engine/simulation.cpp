@@ -9,6 +9,7 @@
 #include <string>
 
 #include "editing/fluid_edits.hpp"
+#include "scene/validation.hpp"
 
 namespace mps {
 
@@ -179,6 +180,77 @@ std::size_t Simulation<Dim>::remove_fluid(const Box<Dim>& sink) {
   if (removed > 0)
     impl_->builds = 0;
   return removed;
+}
+
+namespace {
+
+/// The wall index, checked against the number of moving walls.
+std::size_t checked_wall(const char* field, std::size_t wall, std::size_t count) {
+  if (wall >= count) {
+    throw InputError(field, std::to_string(wall),
+                     "the scene has " + std::to_string(count) + " moving walls");
+  }
+  return wall;
+}
+
+}  // namespace
+
+template <int Dim>
+std::size_t Simulation<Dim>::moving_wall_count() const noexcept {
+  return impl_->wall_motions.size();
+}
+
+template <int Dim>
+Vec<Dim> Simulation<Dim>::wall_displacement(std::size_t wall) const {
+  const auto& motions = impl_->wall_motions;
+  return wall_state<Dim>(motions[checked_wall("wall_displacement.wall", wall, motions.size())],
+                         impl_->time)
+      .displacement;
+}
+
+template <int Dim>
+Vec<Dim> Simulation<Dim>::wall_velocity(std::size_t wall) const {
+  const auto& motions = impl_->wall_motions;
+  return wall_state<Dim>(motions[checked_wall("wall_velocity.wall", wall, motions.size())],
+                         impl_->time)
+      .velocity;
+}
+
+namespace {
+
+/// Gives wall `wall` a new motion and moves its particles to where that motion has it at time
+/// t. Returns whether they jumped.
+template <int Dim>
+bool replace_wall_motion(ParticleStore<Dim>& particles, std::vector<WallMotion<Dim>>& motions,
+                         double t, std::size_t wall, WallMotion<Dim> motion) {
+  const MotionState<Dim> from = wall_state<Dim>(motions[wall], t);
+  motions[wall] = std::move(motion);
+  const MotionState<Dim> to = wall_state<Dim>(motions[wall], t);
+  return shift_wall<Dim>(particles, static_cast<std::int32_t>(wall), from, to) > 0;
+}
+
+}  // namespace
+
+template <int Dim>
+void Simulation<Dim>::set_wall_motion(std::size_t wall, PrescribedMotion<Dim> motion) {
+  checked_wall("set_wall_motion.wall", wall, impl_->wall_motions.size());
+  validate_motion<Dim>("set_wall_motion.motion", motion);
+  if (replace_wall_motion<Dim>(impl_->particles, impl_->wall_motions, impl_->time, wall,
+                               WallMotion<Dim>{std::move(motion), std::nullopt}))
+    impl_->builds = 0;  // the lists describe the wall where it was
+}
+
+template <int Dim>
+void Simulation<Dim>::drive_wall(std::size_t wall, const Vec<Dim>& velocity) {
+  checked_wall("drive_wall.wall", wall, impl_->wall_motions.size());
+  for (int d = 0; d < Dim; ++d) {
+    if (!std::isfinite(velocity[d])) {
+      throw InputError("drive_wall.velocity[" + std::to_string(d) + "]",
+                       std::to_string(velocity[d]), "must be a finite number");
+    }
+  }
+  replace_wall_motion<Dim>(impl_->particles, impl_->wall_motions, impl_->time, wall,
+                           driven_from<Dim>(impl_->wall_motions[wall], impl_->time, velocity));
 }
 
 template <int Dim>

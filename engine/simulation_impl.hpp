@@ -261,7 +261,7 @@ struct Simulation<Dim>::Impl {
   CellList<Dim> cells;
   NeighborList<Dim> neighbors;
   StepWorkspace workspace;
-  std::vector<PrescribedMotion<Dim>> wall_motions;  ///< of scene.moving_walls, waves resolved
+  std::vector<WallMotion<Dim>> wall_motions;  ///< of scene.moving_walls, waves resolved
   Real cell_size = 0;
   Vec<Dim> domain_lo{}, domain_hi{};  // fluid beyond this box has left the domain
   /// Positions at the last rebuild_cells (after any re-sort): what the lists describe.

@@ -1,11 +1,15 @@
 /// @brief The embedding API (issue 7): advancing by a step, to a time or for a wall-clock
 /// budget, progress and cancellation, observers, scene changes while running (gravity,
-/// emitter, sink), and two simulations side by side on different threads.
+/// emitter, sink, moving a wall), and two simulations side by side on different threads.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <set>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -54,6 +58,53 @@ bool same_bits(const mps::ParticleView<2>& a, const mps::ParticleView<2>& b) {
       return false;
   }
   return true;
+}
+
+/// A tank 0.3 m x 0.2 m (l0 = 1 cm) with a paddle: a moving wall 4 l0 thick standing on the
+/// bottom at x = 3 l0, air behind it, water 8 cm deep in front of it; the paddle's motion
+/// table is empty (it stands still until driven).
+mps::Scene<2> paddle_tank() {
+  mps::Scene<2> scene;
+  scene.name = "paddle_tank";
+  scene.l0 = 0.01;
+  scene.gravity = {0.0, -9.81};
+  scene.tank = {{0.0, 0.0}, {0.3, 0.2}};
+  mps::MovingWall<2> paddle;
+  paddle.name = "paddle";
+  paddle.box = {{0.03, 0.0}, {0.07, 0.2}};
+  scene.moving_walls.push_back(paddle);
+  scene.fluid_blocks.push_back({{0.07, 0.0}, {0.3, 0.08}});
+  return scene;
+}
+
+/// Position of every particle of moving wall 0, by id.
+std::map<std::uint32_t, std::array<double, 2>> paddle_positions(const mps::ParticleView<2>& view) {
+  std::map<std::uint32_t, std::array<double, 2>> positions;
+  for (std::size_t i = 0; i < view.size(); ++i)
+    if (view.body[i] == 0)
+      positions[view.id[i]] = {view.position[0][i], view.position[1][i]};
+  return positions;
+}
+
+/// Largest distance of a paddle particle from (its position in `start` + shift).
+double largest_offset(const std::map<std::uint32_t, std::array<double, 2>>& start,
+                      const mps::ParticleView<2>& view, const mps::Vec<2>& shift) {
+  const auto now = paddle_positions(view);
+  REQUIRE(now.size() == start.size());
+  double largest = 0;
+  for (const auto& [id, r] : start) {
+    const auto& q = now.at(id);
+    largest = std::max(largest, std::hypot(q[0] - r[0] - shift[0], q[1] - r[1] - shift[1]));
+  }
+  return largest;
+}
+
+double mean_fluid_velocity_x(const mps::ParticleView<2>& view) {
+  double sum = 0;
+  for (std::size_t i = 0; i < view.size(); ++i)
+    if (view.kind[i] == mps::ParticleKind::fluid)
+      sum += view.velocity[0][i];
+  return sum / double(fluid_count(view));
 }
 
 }  // namespace
@@ -242,4 +293,125 @@ TEST_CASE("two simulations side by side on two threads give the bits of each alo
   second.join();
   CHECK(same_bits(a.particles(), alone_a.particles()));
   CHECK(same_bits(b.particles(), alone_b.particles()));
+}
+
+TEST_CASE("a driven paddle moves rigidly at its velocity and pushes the water along +x",
+          "[embedding]") {
+  const auto scene = paddle_tank();
+  mps::Simulation<2> still(scene, single_thread());
+  mps::Simulation<2> driven(scene, single_thread());
+  REQUIRE(driven.moving_wall_count() == 1);
+  const auto start = paddle_positions(driven.particles());
+  REQUIRE(start.size() == 4 * 20);  // 4 x 20 lattice points in the paddle's box
+
+  const double speed = 0.2;  // [m/s]
+  driven.drive_wall(0, {speed, 0.0});
+  CHECK(driven.wall_velocity(0)[0] == speed);
+  const double duration = 0.1;  // the paddle moves 2 cm = 2 l0
+  driven.advance_to(duration);
+  still.advance_to(duration);
+  const double elapsed = driven.time();
+  // Every paddle particle moved by speed * elapsed (to rounding of the sums of steps), so the
+  // paddle kept its shape, and moves at the paddle's velocity.
+  CHECK(largest_offset(start, driven.particles(), {speed * elapsed, 0.0}) < 1e-12);
+  CHECK(std::abs(driven.wall_displacement(0)[0] - speed * elapsed) < 1e-12);
+  CHECK(driven.wall_displacement(0)[1] == 0.0);
+  const auto view = driven.particles();
+  for (std::size_t i = 0; i < view.size(); ++i) {
+    if (view.body[i] == 0) {
+      CHECK(view.velocity[0][i] == speed);
+      CHECK(view.velocity[1][i] == 0.0);
+    }
+  }
+  CHECK(largest_offset(start, still.particles(), {0.0, 0.0}) == 0.0);  // never driven
+
+  // Linear long-wave theory of a piston started at speed U in depth h: a front runs into the
+  // still water at c = sqrt(g h), the water behind it moves at U. After t (c t < L, the
+  // water's length) the mean velocity of the water is U c t / L. The coarse lattice and
+  // the start from rest lose some of it: ask for half.
+  const double h = 0.08, length = 0.23, g = 9.81;
+  const double c = std::sqrt(g * h);
+  REQUIRE(c * elapsed < length);
+  const double long_wave_mean = speed * c * elapsed / length;
+  const double pushed = mean_fluid_velocity_x(driven.particles());
+  const double resting = mean_fluid_velocity_x(still.particles());
+  CHECK(pushed > 0.5 * long_wave_mean);
+  CHECK(std::abs(resting) < 0.1 * long_wave_mean);
+
+  // Released: the paddle stops where it is.
+  const auto held = driven.wall_displacement(0);
+  driven.drive_wall(0, {0.0, 0.0});
+  driven.advance_to(duration + 0.02);
+  CHECK(driven.wall_displacement(0)[0] == held[0]);
+  CHECK(largest_offset(start, driven.particles(), held) < 1e-12);
+}
+
+TEST_CASE("set_wall_motion replaces the paddle's table with absolute times", "[embedding]") {
+  mps::Simulation<2> simulation(paddle_tank(), single_thread());
+  const auto start = paddle_positions(simulation.particles());
+  simulation.advance_to(0.01);
+  // From now on: 5 mm along +x in 50 ms at 0.1 m/s, then at rest (PrescribedMotion).
+  const double t0 = simulation.time();
+  mps::PrescribedMotion<2> table;
+  table.time = {t0, t0 + 0.05};
+  table.displacement = {{0.0, 0.0}, {0.005, 0.0}};
+  table.velocity = {{0.1, 0.0}, {0.1, 0.0}};
+  simulation.set_wall_motion(0, table);
+  simulation.advance_to(t0 + 0.025);
+  const double halfway = 0.1 * (simulation.time() - t0);
+  CHECK(std::abs(simulation.wall_displacement(0)[0] - halfway) < 1e-12);
+  CHECK(simulation.wall_velocity(0)[0] == Approx(0.1));
+  CHECK(largest_offset(start, simulation.particles(), {halfway, 0.0}) < 1e-12);
+  simulation.advance_to(t0 + 0.08);
+  CHECK(simulation.wall_displacement(0)[0] == 0.005);
+  CHECK(simulation.wall_velocity(0)[0] == 0.0);
+  CHECK(largest_offset(start, simulation.particles(), {0.005, 0.0}) < 1e-12);
+
+  // A table that does not start where the paddle is: it goes there at once. An empty table
+  // means no motion: the paddle is back in its box.
+  simulation.set_wall_motion(0, {});
+  CHECK(simulation.wall_displacement(0)[0] == 0.0);
+  CHECK(largest_offset(start, simulation.particles(), {0.0, 0.0}) < 1e-12);
+  simulation.advance_to(t0 + 0.1);  // and the step goes on from there
+  CHECK(largest_offset(start, simulation.particles(), {0.0, 0.0}) < 1e-12);
+}
+
+TEST_CASE("moving a wall refuses a bad index, velocity or table, naming the field", "[embedding]") {
+  mps::Simulation<2> simulation(paddle_tank(), single_thread());
+  auto field_of = [](auto&& call) -> std::string {
+    try {
+      call();
+    } catch (const mps::InputError& error) {
+      return error.field() + " = " + error.value();
+    }
+    return "no error";
+  };
+  CHECK(field_of([&] { simulation.drive_wall(1, {0.1, 0.0}); }) == "drive_wall.wall = 1");
+  CHECK(field_of([&] {
+          simulation.drive_wall(0, {0.1, std::nan("")});
+        }) == "drive_wall.velocity[1] = nan");
+  CHECK(field_of([&] {
+          simulation.drive_wall(0, {INFINITY, 0.0});
+        }) == "drive_wall.velocity[0] = inf");
+  CHECK(field_of([&] { simulation.wall_displacement(3); }) == "wall_displacement.wall = 3");
+  CHECK(field_of([&] { simulation.wall_velocity(1); }) == "wall_velocity.wall = 1");
+  CHECK(field_of([&] { simulation.set_wall_motion(2, {}); }) == "set_wall_motion.wall = 2");
+  mps::PrescribedMotion<2> backwards;
+  backwards.time = {0.1, 0.05};
+  backwards.displacement = {{0.0, 0.0}, {0.01, 0.0}};
+  backwards.velocity = {{0.0, 0.0}, {0.0, 0.0}};
+  CHECK(field_of([&] { simulation.set_wall_motion(0, backwards); }) ==
+        "set_wall_motion.motion.time[1] = 0.050000000000000003");
+  mps::PrescribedMotion<2> ragged = backwards;
+  ragged.time = {0.0, 0.1};
+  ragged.velocity.pop_back();
+  CHECK(field_of([&] { simulation.set_wall_motion(0, ragged); }) ==
+        "set_wall_motion.motion.displacement = 2 rows");
+  // A scene without moving walls has none to move.
+  mps::Simulation<2> dam_break(small_dam_break(), single_thread());
+  CHECK(dam_break.moving_wall_count() == 0);
+  CHECK(field_of([&] { dam_break.drive_wall(0, {0.1, 0.0}); }) == "drive_wall.wall = 0");
+  // Nothing moved after the refusals.
+  CHECK(simulation.wall_displacement(0)[0] == 0.0);
+  CHECK(simulation.wall_velocity(0)[0] == 0.0);
 }

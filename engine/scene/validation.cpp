@@ -66,8 +66,10 @@ void well_formed_polygon(const std::string& field, const std::vector<ProfilePoin
           "polygon area must not be zero");
 }
 
+}  // namespace
+
 template <int Dim>
-void valid_motion(const std::string& field, const PrescribedMotion<Dim>& motion) {
+void validate_motion(const std::string& field, const PrescribedMotion<Dim>& motion) {
   const std::size_t n = motion.time.size();
   if (motion.displacement.size() != n || motion.velocity.size() != n) {
     throw InputError(field + ".displacement", std::to_string(motion.displacement.size()) + " rows",
@@ -88,8 +90,6 @@ void valid_motion(const std::string& field, const PrescribedMotion<Dim>& motion)
     }
   }
 }
-
-}  // namespace
 
 template <int Dim>
 void validate(const Scene<Dim>& scene, const Options& options) {
@@ -115,7 +115,7 @@ void validate(const Scene<Dim>& scene, const Options& options) {
       require(wall.box.hi[d] <= scene.tank.hi[d] + 1e-9 * scene.l0, indexed(field + ".box.hi", d),
               wall.box.hi[d], "moving wall lies outside the tank");
     }
-    valid_motion<Dim>(field + ".motion", wall.motion);
+    validate_motion<Dim>(field + ".motion", wall.motion);
     if (wall.wave) {
       if (!wall.motion.time.empty()) {
         throw InputError(field + ".wave", "set",
@@ -191,6 +191,8 @@ void validate(const Scene<Dim>& scene, const Options& options) {
   positive("options.guard.max_courant", options.guard.max_courant);
 }
 
+template void validate_motion<2>(const std::string&, const PrescribedMotion<2>&);
+template void validate_motion<3>(const std::string&, const PrescribedMotion<3>&);
 template void validate<2>(const Scene<2>&, const Options&);
 template void validate<3>(const Scene<3>&, const Options&);
 

@@ -1,6 +1,8 @@
 /// @brief Checks of every scene and option value before any work starts.
 #pragma once
 
+#include <string>
+
 #include "mps/options.hpp"
 #include "mps/scene.hpp"
 
@@ -9,5 +11,11 @@ namespace mps {
 /// Throws InputError naming the first field whose value is out of range.
 template <int Dim>
 void validate(const Scene<Dim>& scene, const Options& options);
+
+/// Throws InputError naming `field`.time[k] (or .displacement, .velocity) of a motion table
+/// whose columns differ in length, whose times do not increase strictly or hold a non-finite
+/// value.
+template <int Dim>
+void validate_motion(const std::string& field, const PrescribedMotion<Dim>& motion);
 
 }  // namespace mps

@@ -73,6 +73,24 @@ class Simulation {
   /// Sink: removes the fluid particles whose centre lies in `sink`. Returns the count removed.
   std::size_t remove_fluid(const Box<Dim>& sink);
 
+  /// Moving walls (Scene::moving_walls, in that order) while the simulation runs. A wall's
+  /// particles are always where its motion has it at time(), with its velocity: each step puts
+  /// them at t + dt before the pressure solve (eq. (13) sees the wall where it will be).
+  std::size_t moving_wall_count() const noexcept;
+  /// Displacement of the wall from its box in the scene at time(), and its velocity. Throw
+  /// InputError for a wall index >= moving_wall_count().
+  Vec<Dim> wall_displacement(std::size_t wall) const;
+  Vec<Dim> wall_velocity(std::size_t wall) const;
+  /// Replaces the wall's motion by a table (PrescribedMotion; its times are absolute simulated
+  /// times). The wall goes at once to the table's displacement at time(): give a table that
+  /// starts from wall_displacement() for a motion without a jump. Throws InputError for a bad
+  /// index or a bad table (naming the field and value).
+  void set_wall_motion(std::size_t wall, PrescribedMotion<Dim> motion);
+  /// From time() on, the wall moves at this constant velocity from where it is, until the
+  /// next drive_wall or set_wall_motion (a zero velocity stops it: a mouse drag, released).
+  /// Throws InputError for a bad index or a non-finite velocity.
+  void drive_wall(std::size_t wall, const Vec<Dim>& velocity);
+
   double time() const noexcept;
   std::size_t step_count() const noexcept;
   ParticleView<Dim> particles() const;
