@@ -1,10 +1,11 @@
 /// @brief mps_viewer: runs a scene live in a window (GLFW + OpenGL + Dear ImGui): pause, single
-/// step, reset, colour by speed or pressure, steps per second. docs/viewer.md.
+/// step, reset, drag a paddle, colour by speed or pressure, steps per second. docs/viewer.md.
 #include <GLFW/glfw3.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl2.h>
 #include <imgui.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -14,6 +15,7 @@
 
 #include "mps/mps.hpp"
 #include "mps/scene_file.hpp"
+#include "paddle.hpp"
 #include "particle_painter.hpp"
 #include "screenshot.hpp"
 #include "viewer_options.hpp"
@@ -103,6 +105,13 @@ int run_viewer(const mps::SceneFile<Dim>& file, const ViewerOptions& viewer) {
   std::string error;
   StepRate rate;
   const auto counts = simulation->counts();
+  // The scene's first moving wall is the paddle the mouse drags (PADDLE).
+  const bool has_paddle = simulation->moving_wall_count() > 0;
+  const double paddle_half_width =
+      has_paddle ? 0.5 * (scene.moving_walls[0].box.hi[0] - scene.moving_walls[0].box.lo[0]) : 0;
+  const double paddle_centre = has_paddle ? scene.moving_walls[0].box.lo[0] + paddle_half_width : 0;
+  double frame_time = 0;  // simulated seconds the last frame advanced
+  bool was_dragging = false;
 
   for (int frame = 1; !glfwWindowShouldClose(window.get()); ++frame) {
     glfwPollEvents();
@@ -117,10 +126,35 @@ int run_viewer(const mps::SceneFile<Dim>& file, const ViewerOptions& viewer) {
     }
     const int steps = step_once ? 1 : (running && error.empty() ? steps_per_frame : 0);
     step_once = false;
+    // PADDLE: while the left button is held outside the panel, the paddle is driven towards
+    // the mouse's x (in the tank), at the velocity that gets it there in one frame (at most
+    // max_paddle_speed); released, it stops. Until the first drag a scene's own motion (a wave
+    // maker's stroke) runs. --drive-paddle replaces the mouse in scripts.
+    const bool dragging =
+        has_paddle && !io.WantCaptureMouse && ImGui::IsMouseDown(ImGuiMouseButton_Left);
+    if (has_paddle && (viewer.drive_paddle || dragging || was_dragging)) {
+      mps::Vec<Dim> velocity{};
+      if (viewer.drive_paddle) {
+        velocity[0] = *viewer.drive_paddle;
+      } else if (dragging) {
+        const double target =
+            std::clamp(painter.scene_x(io.MousePos.x, static_cast<int>(io.DisplaySize.x),
+                                       static_cast<int>(io.DisplaySize.y)),
+                       scene.tank.lo[0] + paddle_half_width, scene.tank.hi[0] - paddle_half_width);
+        const double current = paddle_centre + simulation->wall_displacement(0)[0];
+        // The next frame is expected to advance as far as the last one did.
+        velocity[0] = mps::viewer::drag_velocity(current, target, frame_time);
+      }
+      simulation->drive_wall(0, steps > 0 ? velocity : mps::Vec<Dim>{});
+    }
+    was_dragging = dragging;
+    const double time_before = simulation->time();
     try {
       for (int k = 0; k < steps; ++k)
         simulation->step();
       rate.add(static_cast<std::size_t>(steps));
+      if (steps > 0)
+        frame_time = simulation->time() - time_before;
     } catch (const mps::SimulationError& failure) {
       error = failure.what();  // the simulation keeps its last good state: show it
       running = false;
@@ -153,12 +187,12 @@ int run_viewer(const mps::SceneFile<Dim>& file, const ViewerOptions& viewer) {
     ImGui::RadioButton("pressure", &colour_by, 1);
     ImGui::Text("colour 0 .. %.3g %s", colour_by == 0 ? speed_range : pressure_range,
                 colour_by == 0 ? "m/s" : "Pa");
-    // PADDLE (issue 7 item 4): dragging a paddle with the mouse needs the embedding API's
-    // moving walls (change a wall's position while the simulation runs), which mps does not
-    // have yet. When it does: on ImGui::IsMouseDragging(ImGuiMouseButton_Left) outside this
-    // panel, map io.MousePos through the painter's projection to (x, up) and move the scene's
-    // moving wall there. Nothing here pretends to do it before then.
-    ImGui::TextDisabled("paddle drag: needs the moving-wall API (not in mps yet)");
+    if (has_paddle) {
+      ImGui::Text("paddle at %+.3f m, %+.2f m/s (drag: left mouse)",
+                  simulation->wall_displacement(0)[0], simulation->wall_velocity(0)[0]);
+    } else {
+      ImGui::TextDisabled("no paddle (--paddle adds one)");
+    }
     if (!error.empty())
       ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", error.c_str());
     ImGui::End();
@@ -175,6 +209,9 @@ int run_viewer(const mps::SceneFile<Dim>& file, const ViewerOptions& viewer) {
       std::cout << "mps_viewer: " << frame << " frames, " << simulation->step_count()
                 << " steps to t = " << simulation->time() << " s"
                 << (viewer.screenshot.empty() ? "" : ", screenshot " + viewer.screenshot) << "\n";
+      if (has_paddle)
+        std::cout << "mps_viewer: paddle displacement " << simulation->wall_displacement(0)[0]
+                  << " m\n";
       break;
     }
     glfwSwapBuffers(window.get());
@@ -217,10 +254,16 @@ int main(int argc, char** argv) {
       std::cout << mps::viewer::viewer_usage();
       return 0;
     }
-    const mps::AnySceneFile file = std::filesystem::path(viewer.scene).extension() == ".toml"
-                                       ? mps::load_scene_file(viewer.scene)
-                                       : builtin(viewer);
-    return std::visit([&](const auto& scene_file) { return run_viewer(scene_file, viewer); }, file);
+    mps::AnySceneFile file = std::filesystem::path(viewer.scene).extension() == ".toml"
+                                 ? mps::load_scene_file(viewer.scene)
+                                 : builtin(viewer);
+    return std::visit(
+        [&](auto& scene_file) {
+          if (viewer.paddle)
+            mps::viewer::add_paddle(scene_file.scene);
+          return run_viewer(scene_file, viewer);
+        },
+        file);
   } catch (const mps::InputError& error) {
     std::cerr << "mps_viewer: input error: " << error.what() << "\n";
     return 2;

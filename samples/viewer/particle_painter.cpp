@@ -17,14 +17,24 @@ template <int Dim>
 ParticlePainter<Dim>::ParticlePainter(const Scene<Dim>& scene) : scene_(scene) {}
 
 template <int Dim>
-void ParticlePainter<Dim>::draw(const ParticleView<Dim>& particles, ColourBy colour_by,
-                                double range, int width, int height) {
+typename ParticlePainter<Dim>::Fit ParticlePainter<Dim>::fit(int width, int height) const {
   // The tank with room for its wall and dummy layers (4 l0) on each side.
   const double margin = 4 * scene_.l0;
   const double x0 = scene_.tank.lo[0] - margin, x1 = scene_.tank.hi[0] + margin;
   const double y0 = scene_.tank.lo[Dim - 1] - margin, y1 = scene_.tank.hi[Dim - 1] + margin;
-  const double scale = std::min(width / (x1 - x0), height / (y1 - y0));  // pixels per metre
-  const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
+  return {0.5 * (x0 + x1), 0.5 * (y0 + y1), std::min(width / (x1 - x0), height / (y1 - y0))};
+}
+
+template <int Dim>
+double ParticlePainter<Dim>::scene_x(double pixel_x, int width, int height) const {
+  const Fit view = fit(width, height);
+  return view.cx + (pixel_x - 0.5 * width) / view.scale;
+}
+
+template <int Dim>
+void ParticlePainter<Dim>::draw(const ParticleView<Dim>& particles, ColourBy colour_by,
+                                double range, int width, int height) {
+  const auto [cx, cy, scale] = fit(width, height);  // scale: pixels per metre
   const double half_w = 0.5 * width / scale, half_h = 0.5 * height / scale;
 
   glViewport(0, 0, width, height);

@@ -30,8 +30,17 @@ class ParticlePainter {
   /// 0 to `range` span the colour map.
   void draw(const ParticleView<Dim>& particles, ColourBy colour_by, double range, int width,
             int height);
+  /// The scene's x under pixel column `pixel_x` of a viewport width x height pixels wide
+  /// (the inverse of draw's projection along x).
+  double scene_x(double pixel_x, int width, int height) const;
 
  private:
+  /// The tank with its wall layers fitted into the viewport: centre and pixels per metre.
+  struct Fit {
+    double cx, cy, scale;
+  };
+  Fit fit(int width, int height) const;
+
   Scene<Dim> scene_;
   std::vector<float> points_;
   std::vector<float> colours_;

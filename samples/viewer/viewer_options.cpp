@@ -1,6 +1,7 @@
 /// @brief Parsing of the viewer's command line.
 #include "viewer_options.hpp"
 
+#include <cmath>
 #include <cstdlib>
 
 #include "mps/error.hpp"
@@ -35,6 +36,10 @@ std::string viewer_usage() {
          "  --size WxH              window size in pixels (default 1024x768)\n"
          "  --frames N              render N frames, then exit (0: until the window closes)\n"
          "  --screenshot FILE.png   with --frames: save the last frame\n"
+         "  --paddle                add a paddle at 3/4 of the tank's width (drag it with the\n"
+         "                          left mouse button outside the panel)\n"
+         "  --drive-paddle VX       with --frames: drive the scene's first moving wall at VX m/s\n"
+         "                          along x instead of the mouse; prints where it went\n"
          "keys: space pause/run, s single step, r reset; the panel has the same controls\n";
 }
 
@@ -59,6 +64,13 @@ ViewerOptions parse_viewer_options(const std::vector<std::string>& arguments) {
       options.threads = whole(flag, value(), 0);
     } else if (flag == "--frames") {
       options.frames = whole(flag, value(), 0);
+    } else if (flag == "--paddle") {
+      options.paddle = true;
+    } else if (flag == "--drive-paddle") {
+      const std::string text = value();
+      options.drive_paddle = number(flag, text);
+      if (!std::isfinite(*options.drive_paddle))
+        throw InputError(flag, text, "must be a finite velocity in m/s");
     } else if (flag == "--screenshot") {
       options.screenshot = value();
     } else if (flag == "--size") {
@@ -74,6 +86,8 @@ ViewerOptions parse_viewer_options(const std::vector<std::string>& arguments) {
   }
   if (!options.screenshot.empty() && options.frames == 0)
     throw InputError("--screenshot", options.screenshot, "needs --frames N");
+  if (options.drive_paddle && options.frames == 0)
+    throw InputError("--drive-paddle", std::to_string(*options.drive_paddle), "needs --frames N");
   return options;
 }
 

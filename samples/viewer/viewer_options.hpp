@@ -1,6 +1,7 @@
 /// @brief Command line of the interactive viewer.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,8 @@ struct ViewerOptions {
   int width = 1024;
   int height = 768;
   int threads = 0;
+  bool paddle = false;                 ///< add a paddle to the scene (paddle.hpp)
+  std::optional<double> drive_paddle;  ///< scripted: drive the paddle at this x velocity [m/s]
   bool help = false;
 };
 
