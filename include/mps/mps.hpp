@@ -14,3 +14,5 @@
 #include "mps/simulation.hpp"
 #include "mps/types.hpp"
 #include "mps/vtk_writer.hpp"
+#include "mps/wave_maker.hpp"
+#include "mps/wave_probes.hpp"
