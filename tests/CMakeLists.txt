@@ -71,3 +71,15 @@ set_tests_properties("unit: README embedding example is the compiled sample"
   "unit: README embedding example runs" PROPERTIES LABELS unit)
 set_tests_properties("unit: README embedding example runs" PROPERTIES
   PASS_REGULAR_EXPRESSION "frame 4 t = .*steps; front at 0\\.[0-9]+ m")
+
+# The runner on a scene file: the shipped dam break runs briefly and writes its probe columns
+# and frames; a file with an unknown key is an input error naming the key and the line.
+if(TARGET mps_run)
+  add_test(NAME "unit: runner runs a scene file"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runner/run_scene_file_test.sh $<TARGET_FILE:mps_run>
+            ${PROJECT_SOURCE_DIR}/samples/scenes)
+  add_test(NAME "unit: runner rejects a bad scene file with key and line"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runner/run_bad_scene_file_test.sh $<TARGET_FILE:mps_run>)
+  set_tests_properties("unit: runner runs a scene file"
+    "unit: runner rejects a bad scene file with key and line" PROPERTIES LABELS unit TIMEOUT 60)
+endif()

@@ -43,6 +43,12 @@ void check_same_boxes(const std::vector<mps::Box<Dim>>& a, const std::vector<mps
     check_close(a[k], b[k]);
 }
 
+void check_same_profile(const mps::SolidProfile& a, const mps::SolidProfile& b) {
+  REQUIRE(a.vertices.size() == b.vertices.size());
+  for (std::size_t k = 0; k < a.vertices.size(); ++k)
+    check_close(a.vertices[k], b.vertices[k]);
+}
+
 /// Field by field; the wave-related lists must be empty in a built-in scene as in its file.
 template <int Dim>
 void check_same_scene(const mps::Scene<Dim>& file, const mps::Scene<Dim>& builtin) {
@@ -54,9 +60,36 @@ void check_same_scene(const mps::Scene<Dim>& file, const mps::Scene<Dim>& builti
   check_close(file.tank, builtin.tank);
   check_same_boxes(file.obstacles, builtin.obstacles);
   check_same_boxes(file.fluid_blocks, builtin.fluid_blocks);
-  CHECK(file.solids.size() == builtin.solids.size());
-  CHECK(file.moving_walls.size() == builtin.moving_walls.size());
-  CHECK(file.permeable_regions.size() == builtin.permeable_regions.size());
+  REQUIRE(file.solids.size() == builtin.solids.size());
+  for (std::size_t k = 0; k < file.solids.size(); ++k)
+    check_same_profile(file.solids[k], builtin.solids[k]);
+  REQUIRE(file.moving_walls.size() == builtin.moving_walls.size());
+  for (std::size_t k = 0; k < file.moving_walls.size(); ++k) {
+    const auto& wall = file.moving_walls[k];
+    const auto& expected = builtin.moving_walls[k];
+    CHECK(wall.name == expected.name);
+    check_close(wall.box, expected.box);
+    CHECK(wall.motion.time == expected.motion.time);
+    REQUIRE(wall.wave.has_value() == expected.wave.has_value());
+    if (wall.wave) {
+      CHECK(wall.wave->theory == expected.wave->theory);
+      CHECK(close(wall.wave->height, expected.wave->height));
+      CHECK(close(wall.wave->period, expected.wave->period));
+      CHECK(close(wall.wave->depth, expected.wave->depth));
+      CHECK(close(wall.wave->start_time, expected.wave->start_time));
+    }
+  }
+  REQUIRE(file.permeable_regions.size() == builtin.permeable_regions.size());
+  for (std::size_t k = 0; k < file.permeable_regions.size(); ++k) {
+    const auto& region = file.permeable_regions[k];
+    const auto& expected = builtin.permeable_regions[k];
+    CHECK(region.name == expected.name);
+    check_same_profile(region.region, expected.region);
+    CHECK(close(region.porosity, expected.porosity));
+    CHECK(close(region.grain_diameter, expected.grain_diameter));
+    CHECK(close(region.linear_coefficient, expected.linear_coefficient));
+    CHECK(close(region.quadratic_coefficient, expected.quadratic_coefficient));
+  }
   CHECK(file.end_time == builtin.end_time);
 }
 
@@ -93,6 +126,17 @@ TEST_CASE("Scene files: each shipped file gives its built-in scene", "[scene_fil
   check_same_scene(as<2>(still_2d).scene, mps::hydrostatic_scene<2>());
   const auto still_3d = mps::load_scene_file(scenes_dir / "hydrostatic_3d.toml");
   check_same_scene(as<3>(still_3d).scene, mps::hydrostatic_scene<3>());
+  const auto uniform = mps::load_scene_file(scenes_dir / "uniform_slope_2d.toml");
+  check_same_scene(as<2>(uniform).scene, mps::uniform_slope_scene());
+  const auto permeable = mps::load_scene_file(scenes_dir / "permeable_slope_2d.toml");
+  check_same_scene(as<2>(permeable).scene, mps::permeable_slope_scene());
+  // Their options are the library's defaults, as in the built-in runs: every option key,
+  // compared through the writer.
+  for (const auto* wave_file : {&uniform, &permeable}) {
+    auto with_defaults = as<2>(*wave_file);
+    with_defaults.options = mps::Options{};
+    CHECK(mps::write_scene_file(with_defaults) == mps::write_scene_file(as<2>(*wave_file)));
+  }
 
   // Every built-in name has its file.
   for (const auto& name : mps::builtin_scene_names())
@@ -150,6 +194,7 @@ TEST_CASE("Scene files: the all-keys reference reads every key", "[scene_file]")
   CHECK(scene.permeable_regions[0].grain_diameter == 0.01);
   CHECK(file.options.compressibility == 0.45e-9);
   CHECK(file.options.solver.preconditioner == mps::PreconditionerKind::automatic);
+  CHECK(file.options.solver.preconditioner_precision == mps::Precision::single_precision);
   CHECK(file.options.guard.policy == mps::GuardPolicy::retry_half_dt);
   REQUIRE(file.probes.size() == 7);
   const auto& force = std::get<mps::WallForceProbe<2>>(file.probes[2]);
@@ -187,6 +232,7 @@ TEST_CASE("Scene files: written files read back to the same values", "[scene_fil
   file.options.scheme = mps::SchemeOptions::seed();
   file.options.solver.preconditioner = mps::PreconditionerKind::chebyshev;
   file.options.solver.max_iterations = 123;
+  file.options.solver.preconditioner_precision = mps::Precision::single_precision;
   file.options.guard.policy = mps::GuardPolicy::stop;
   file.options.time_step.dt_max = 0.1 + 0.2;
   file.options.threads = 2;
@@ -214,6 +260,7 @@ TEST_CASE("Scene files: written files read back to the same values", "[scene_fil
   CHECK_FALSE(back.options.scheme.gradient_correction);
   CHECK(back.options.solver.preconditioner == mps::PreconditionerKind::chebyshev);
   CHECK(back.options.solver.max_iterations == 123);
+  CHECK(back.options.solver.preconditioner_precision == mps::Precision::single_precision);
   CHECK(back.options.guard.policy == mps::GuardPolicy::stop);
   CHECK(back.options.time_step.dt_max == 0.1 + 0.2);
   CHECK(back.options.threads == 2);
@@ -352,7 +399,7 @@ TEST_CASE("Scene files: the fuzz corpus and every regression parse or throw Inpu
       ++replayed;
     }
   }
-  CHECK(replayed >= 6);  // the five shipped scenes and at least one regression
+  CHECK(replayed >= 8);  // the seven shipped files and at least one regression
 }
 
 TEST_CASE("Scene files: probes give their columns and the initial state's known values",

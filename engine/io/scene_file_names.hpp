@@ -23,6 +23,11 @@ inline constexpr NameTable<PreconditionerKind, 6> preconditioner_names{{
     {"chebyshev", PreconditionerKind::chebyshev},
 }};
 
+inline constexpr NameTable<Precision, 2> precision_names{{
+    {"double", Precision::double_precision},
+    {"single", Precision::single_precision},
+}};
+
 inline constexpr NameTable<SourceTerm, 3> source_names{{
     {"number_density", SourceTerm::number_density},
     {"mixed", SourceTerm::mixed},

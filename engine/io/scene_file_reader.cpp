@@ -329,6 +329,7 @@ void read_solver(Fields& fields, SolverOptions& solver) {
   fields.read("max_iterations", solver.max_iterations);
   fields.read("warm_start", solver.warm_start);
   fields.read("cache_weights", solver.cache_weights);
+  fields.read("preconditioner_precision", solver.preconditioner_precision, precision_names);
 }
 
 void read_time_step(Fields& fields, TimeStepOptions& time_step) {

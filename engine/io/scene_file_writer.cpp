@@ -113,6 +113,8 @@ void write_options(Writer& w, const Options& o) {
   w.line("max_iterations", std::to_string(o.solver.max_iterations));
   w.line("warm_start", boolean(o.solver.warm_start));
   w.line("cache_weights", boolean(o.solver.cache_weights));
+  w.line("preconditioner_precision",
+         toml_string(name_of(precision_names, o.solver.preconditioner_precision)));
 
   w.header("options.time_step");
   w.line("dt_max", number(o.time_step.dt_max));

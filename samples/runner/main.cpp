@@ -1,4 +1,4 @@
-/// @brief mps_run: runs a built-in scene, writes VTK frames and a CSV of the surge front and
+/// @brief mps_run: runs a scene file (scene_file_run.cpp) or a built-in scene, writes VTK frames and a CSV of the surge front and
 /// residual column height (or, for the wave scenes, of gauges and run-up: breaker_run.cpp),
 /// shows progress and ends with a summary.
 #include <unistd.h>
@@ -12,6 +12,7 @@
 #include "breaker_run.hpp"
 #include "mps/mps.hpp"
 #include "run_options.hpp"
+#include "scene_file_run.hpp"
 #include "scheme_flags.hpp"
 
 namespace {
@@ -169,6 +170,8 @@ int main(int argc, char** argv) {
       std::cout << mps::runner::usage();
       return 0;
     }
+    if (mps::runner::is_scene_file(options.scene))
+      return mps::runner::run_scene_file(options);
     if (options.scene == "dam_break_2d")
       return run<2>(SceneKind::dam_break, options);
     if (options.scene == "dam_break_3d")
@@ -181,7 +184,7 @@ int main(int argc, char** argv) {
       return mps::runner::run_breaker(options);
     throw mps::InputError("--scene", options.scene,
                           "unknown scene (dam_break_2d, dam_break_3d, hydrostatic_2d, "
-                          "hydrostatic_3d, uniform_slope_2d, permeable_slope_2d)");
+                          "hydrostatic_3d, uniform_slope_2d, permeable_slope_2d, or a .toml scene file)");
   } catch (const mps::InputError& error) {
     std::cerr << "mps_run: input error: " << error.what() << "\n";
     return 2;

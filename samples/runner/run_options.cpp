@@ -20,13 +20,20 @@ double number(const std::string& flag, const std::string& text) {
 }  // namespace
 
 std::string usage() {
-  return "usage: mps_run [options]\n"
-         "  --scene NAME            dam_break_2d (default) or dam_break_3d\n"
+  return "usage: mps_run [SCENE] [options]\n"
+         "  SCENE, --scene SCENE    a built-in name (default dam_break_2d, list below) or a\n"
+         "                          scene file FILE.toml (docs/scene-format.md): its scene,\n"
+         "                          options, probes, output folder, frame interval and end\n"
+         "                          time; the flags below override them. A file fixes l0:\n"
+         "                          --resolution, --l0 and --solid-layer are refused for it.\n"
+         "                          Writes probes.csv: t,dt,cg_iterations,cg_converged,\n"
+         "                          cg_residual, then one column per probe of the file\n"
          "  --resolution R          column width over particle spacing, L / l0 (default 20)\n"
          "  --l0 METRES             particle spacing (L / l0 must be a whole number)\n"
-         "  --end-time SECONDS      simulated time (default: the scene's, 1 s)\n"
-         "  --output DIR            output folder (default out)\n"
-         "  --output-interval S     simulated seconds between VTK frames (default 0.02; 0: none)\n"
+         "  --end-time SECONDS      simulated time (default: the scene's or the file's end_time)\n"
+         "  --output DIR            output folder (default out, or the file's output.folder)\n"
+         "  --output-interval S     simulated seconds between VTK frames (default 0.02, or the\n"
+         "                          file's output.frame_interval; 0: none)\n"
          "  --threads N             worker threads (default: all)\n"
          "  --dt-max S              largest time step\n"
          "  --cfl C                 Courant number (0: fixed dt = dt-max)\n"
@@ -51,10 +58,20 @@ std::string usage() {
          "waves.csv and summary.csv: gauge, run-up, breaking point; docs/waves.md)\n";
 }
 
+bool is_scene_file(const std::string& scene) {
+  return scene.size() > 5 && scene.compare(scene.size() - 5, 5, ".toml") == 0;
+}
+
 RunOptions parse_run_options(const std::vector<std::string>& arguments) {
   RunOptions options;
   for (std::size_t k = 0; k < arguments.size(); ++k) {
     const std::string& flag = arguments[k];
+    if (k == 0 && !flag.empty() && flag[0] != '-') {
+      options.scene = flag;  // the scene (a built-in name or a .toml file) as first argument
+      options.given.insert("--scene");
+      continue;
+    }
+    options.given.insert(flag);
     auto value = [&]() -> const std::string& {
       if (k + 1 >= arguments.size())
         throw InputError(flag, "(missing)", "needs a value");

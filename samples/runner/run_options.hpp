@@ -1,12 +1,14 @@
 /// @brief Command-line options of the runner, parsed with errors that name the flag and value.
 #pragma once
 
+#include <set>
 #include <string>
 #include <vector>
 
 namespace mps::runner {
 
 struct RunOptions {
+  /// A built-in name, or a scene file (a path ending in .toml: scene_file_run.hpp).
   std::string scene = "dam_break_2d";
   double resolution = 20.0;       ///< L / l0 of the dam break
   double l0 = 0.0;                ///< if > 0, overrides resolution (L / l0 must be whole)
@@ -28,7 +30,15 @@ struct RunOptions {
   bool solid_layer = false;  ///< permeable_slope_2d: make the layer solid (the reference case)
   bool quiet = false;
   bool help = false;
+  /// The flags given on the command line ("--output", ...): a scene file's own values hold
+  /// unless the flag overrides them.
+  std::set<std::string> given;
+
+  bool is_given(const std::string& flag) const { return given.count(flag) > 0; }
 };
+
+/// True if `scene` names a scene file (ends in .toml) rather than a built-in scene.
+bool is_scene_file(const std::string& scene);
 
 /// Throws mps::InputError naming the flag and its value.
 RunOptions parse_run_options(const std::vector<std::string>& arguments);

@@ -22,7 +22,9 @@ inline void apply_scheme_flags(const RunOptions& run, Options& options) {
   auto& scheme = options.scheme;
   if (run.scheme == "seed") {
     scheme = SchemeOptions::seed();
-  } else if (!run.scheme.empty() && run.scheme != "default") {
+  } else if (run.scheme == "default") {
+    scheme = SchemeOptions{};  // also replaces a scene file's scheme
+  } else if (!run.scheme.empty()) {
     throw InputError("--scheme", run.scheme, "expected seed or default");
   }
   if (run.source == "nd") {

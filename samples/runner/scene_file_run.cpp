@@ -1,0 +1,129 @@
+/// @brief mps_run for a scene file: the file's scene, options, probes and outputs, with the
+/// command line on top.
+#include "scene_file_run.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <variant>
+
+#include "mps/mps.hpp"
+#include "mps/scene_file.hpp"
+#include "scheme_flags.hpp"
+
+namespace mps::runner {
+namespace {
+
+/// Flags that change the scene itself: a file fixes l0 and its solids, so these are refused
+/// rather than silently ignored.
+void refuse_scene_flags(const RunOptions& run_options) {
+  for (const char* flag : {"--resolution", "--l0", "--solid-layer"}) {
+    if (run_options.is_given(flag))
+      throw InputError(flag, run_options.scene,
+                       "does not apply to a scene file (edit its l0 and solids instead)");
+  }
+}
+
+/// The file's options with the command-line flags that were given on top.
+Options merged_options(Options options, const RunOptions& run_options) {
+  if (run_options.is_given("--threads"))
+    options.threads = run_options.threads;
+  if (run_options.dt_max > 0)
+    options.time_step.dt_max = run_options.dt_max;
+  if (run_options.cfl >= 0)
+    options.time_step.cfl = run_options.cfl;
+  if (run_options.resort_interval >= 0)
+    options.resort_interval = run_options.resort_interval;
+  apply_scheme_flags(run_options, options);
+  return options;
+}
+
+template <int Dim>
+int run(const SceneFile<Dim>& file, const RunOptions& run_options) {
+  const Scene<Dim>& scene = file.scene;
+  Simulation<Dim> simulation(scene, merged_options(file.options, run_options));
+  const double end_time = run_options.is_given("--end-time") ? run_options.end_time : scene.end_time;
+  const std::filesystem::path folder =
+      run_options.is_given("--output") ? run_options.output : file.output.folder;
+  const double frame_interval = run_options.is_given("--output-interval")
+                                    ? run_options.output_interval
+                                    : file.output.frame_interval;
+
+  std::filesystem::create_directories(folder);
+  AsyncFrameWriter<Dim> vtk(folder, "particles");
+  const auto csv_path = folder / "probes.csv";
+  std::ofstream csv(csv_path);
+  if (!csv)
+    throw InputError("output.folder", folder.string(), csv_path.string() + " could not be opened");
+  csv.precision(10);
+  csv << "t,dt,cg_iterations,cg_converged,cg_residual";
+  for (const auto& column : probe_columns(file.probes))
+    csv << ',' << column;
+  csv << '\n';
+  const double n0 = simulation.constants().n0_number_density;
+  auto record = [&](const StepReport* report) {
+    csv << simulation.time() << ',' << (report ? report->dt : 0.0) << ','
+        << (report ? report->solver.iterations : 0) << ','
+        << (report ? report->solver.converged : 1) << ','
+        << (report ? report->solver.relative_residual : 0.0);
+    for (const double value : probe_values(file.probes, simulation.particles(), scene, n0))
+      csv << ',' << value;
+    csv << '\n';
+  };
+
+  const auto counts = simulation.counts();
+  std::cerr << "mps_run: " << run_options.scene << " (" << scene.name << "), l0 = " << scene.l0
+            << " m, " << counts.fluid << " fluid + " << counts.wall << " wall + " << counts.dummy
+            << " dummy particles, " << end_time << " s simulated -> " << folder.string() << "/\n";
+  double next_frame = 0;
+  if (frame_interval > 0) {
+    vtk.submit(0.0, simulation.particles());
+    next_frame = frame_interval;
+  }
+  record(nullptr);
+  std::size_t iterations_total = 0;
+  std::size_t unconverged = 0;
+  int last_tenth = -1;
+  const auto start = std::chrono::steady_clock::now();
+  simulation.advance_to(end_time, [&](const StepReport& report) {
+    iterations_total += report.solver.iterations;
+    unconverged += report.solver.converged ? 0 : 1;
+    record(&report);
+    if (frame_interval > 0 && report.time >= next_frame - 1e-12) {
+      vtk.submit(report.time, simulation.particles());
+      while (next_frame <= report.time + 1e-12)
+        next_frame += frame_interval;
+    }
+    const int tenth = static_cast<int>(10 * report.time / std::max(end_time, 1e-300));
+    if (!run_options.quiet && tenth != last_tenth) {
+      last_tenth = tenth;
+      std::cerr << "t = " << report.time << " s, step " << report.step << ", CG "
+                << report.solver.iterations << "\n";
+    }
+  });
+  vtk.finish();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::size_t steps = simulation.step_count();
+  std::cout << "summary: " << scene.name << " (" << run_options.scene << ")\n"
+            << "  particles      " << counts.fluid << " fluid, " << counts.wall << " wall, "
+            << counts.dummy << " dummy (" << counts.total() << ")\n"
+            << "  steps          " << steps << " to t = " << simulation.time() << " s\n"
+            << "  wall time      " << wall << " s\n"
+            << "  CG iterations  mean " << (steps ? double(iterations_total) / steps : 0.0)
+            << ", unconverged steps " << unconverged << "\n"
+            << "  output         " << vtk.frames_written() << " frames in "
+            << vtk.collection_path().string() << ", probes in " << csv_path.string() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int run_scene_file(const RunOptions& run_options) {
+  refuse_scene_flags(run_options);
+  const AnySceneFile file = load_scene_file(run_options.scene);
+  return std::visit([&](const auto& loaded) { return run(loaded, run_options); }, file);
+}
+
+}  // namespace mps::runner
