@@ -1,6 +1,6 @@
-/// @brief mps_run: runs a scene file (scene_file_run.cpp) or a built-in scene, writes VTK frames and a CSV of the surge front and
-/// residual column height (or, for the wave scenes, of gauges and run-up: breaker_run.cpp),
-/// shows progress and ends with a summary.
+/// @brief mps_run: runs a scene file (scene_file_run.cpp) or a built-in scene, writes VTK frames
+/// and a CSV of the surge front and residual column height (or, for the wave scenes, of gauges and
+/// run-up: breaker_run.cpp), shows progress and ends with a summary.
 #include <unistd.h>
 
 #include <chrono>
@@ -182,9 +182,10 @@ int main(int argc, char** argv) {
       return run<3>(SceneKind::hydrostatic, options);
     if (options.scene == "uniform_slope_2d" || options.scene == "permeable_slope_2d")
       return mps::runner::run_breaker(options);
-    throw mps::InputError("--scene", options.scene,
-                          "unknown scene (dam_break_2d, dam_break_3d, hydrostatic_2d, "
-                          "hydrostatic_3d, uniform_slope_2d, permeable_slope_2d, or a .toml scene file)");
+    throw mps::InputError(
+        "--scene", options.scene,
+        "unknown scene (dam_break_2d, dam_break_3d, hydrostatic_2d, "
+        "hydrostatic_3d, uniform_slope_2d, permeable_slope_2d, or a .toml scene file)");
   } catch (const mps::InputError& error) {
     std::cerr << "mps_run: input error: " << error.what() << "\n";
     return 2;

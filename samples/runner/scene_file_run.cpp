@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <string>
+#include <utility>
 #include <variant>
 
 #include "mps/mps.hpp"
@@ -18,10 +20,15 @@ namespace {
 /// Flags that change the scene itself: a file fixes l0 and its solids, so these are refused
 /// rather than silently ignored.
 void refuse_scene_flags(const RunOptions& run_options) {
-  for (const char* flag : {"--resolution", "--l0", "--solid-layer"}) {
+  const std::pair<const char*, std::string> flags[] = {
+      {"--resolution", std::to_string(run_options.resolution)},
+      {"--l0", std::to_string(run_options.l0)},
+      {"--solid-layer", "(given)"}};
+  for (const auto& [flag, value] : flags) {
     if (run_options.is_given(flag))
-      throw InputError(flag, run_options.scene,
-                       "does not apply to a scene file (edit its l0 and solids instead)");
+      throw InputError(flag, value,
+                       "does not apply to a scene file (" + run_options.scene +
+                           " fixes l0 and the solids: edit the file instead)");
   }
 }
 
@@ -43,7 +50,8 @@ template <int Dim>
 int run(const SceneFile<Dim>& file, const RunOptions& run_options) {
   const Scene<Dim>& scene = file.scene;
   Simulation<Dim> simulation(scene, merged_options(file.options, run_options));
-  const double end_time = run_options.is_given("--end-time") ? run_options.end_time : scene.end_time;
+  const double end_time =
+      run_options.is_given("--end-time") ? run_options.end_time : scene.end_time;
   const std::filesystem::path folder =
       run_options.is_given("--output") ? run_options.output : file.output.folder;
   const double frame_interval = run_options.is_given("--output-interval")
