@@ -164,6 +164,25 @@ TEST_CASE("Scene files: a shipped file builds a simulation with the built-in's p
   CHECK(from_file.counts().dummy == builtin.counts().dummy);
 }
 
+TEST_CASE("Scene files: every shipped file builds a simulation", "[scene_file]") {
+  // The runner runs any of them (`mps_run FILE.toml`): every value in range, no fluid inside
+  // an obstacle or a moving wall, a cnoidal wave that exists.
+  std::size_t built = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(scenes_dir)) {
+    if (entry.path().extension() != ".toml")
+      continue;
+    INFO(entry.path().string());
+    std::visit(
+        [](const auto& file) {
+          const mps::Simulation simulation(file.scene, file.options);
+          CHECK(simulation.counts().fluid > 0);
+        },
+        mps::load_scene_file(entry.path()));
+    ++built;
+  }
+  CHECK(built == mps::builtin_scene_names().size() + 1);  // and the all-keys reference
+}
+
 TEST_CASE("Scene files: the all-keys reference reads every key", "[scene_file]") {
   const auto any = mps::load_scene_file(scenes_dir / "wave_flume_all_keys.toml");
   const auto file = as<2>(any);
