@@ -14,6 +14,7 @@
 
 #include <tbb/task_arena.h>
 
+#include "editing/fluid_edits.hpp"
 #include "editing/observer_set.hpp"
 #include "mps/error.hpp"
 #include "mps/simulation.hpp"
@@ -122,9 +123,14 @@ struct Simulation<Dim>::Impl {
   };
 
   /// The first failed check of the guard after a step of length dt; empty if all pass.
-  std::optional<Failure> check_step(const SolverReport& solver, Real dt) const {
+  /// Fills `escaped` with the fluid particles that flew out of the domain sideways above the
+  /// tank's walls (splash over the top of a wall: lost to the scene, not an instability).
+  std::optional<Failure> check_step(const SolverReport& solver, Real dt,
+                                    std::vector<std::uint32_t>& escaped) const {
+    escaped.clear();
     const auto kind = particles.kind();
     const auto id = particles.id();
+    constexpr int up = Dim - 1;
     for (std::size_t i = 0; i < particles.size(); ++i) {
       if (kind[i] != ParticleKind::fluid)
         continue;
@@ -137,11 +143,17 @@ struct Simulation<Dim>::Impl {
         }
         // The tank's top is open: splash above it is in free flight (the cell grid clamps it
         // into its top cells, still exact), so only the sides and the floor bound the domain.
-        const bool above_open_top = d == Dim - 1 && x > domain_hi[d];
+        const bool above_open_top = d == up && x > domain_hi[d];
         inside = inside && x >= domain_lo[d] && (x <= domain_hi[d] || above_open_top);
       }
-      if (!inside)
+      if (!inside) {
+        // Beyond a side but above the top of the walls: it went over a wall, not through it.
+        if (particles.position(up)[i] > scene.tank.hi[up]) {
+          escaped.push_back(static_cast<std::uint32_t>(i));
+          continue;
+        }
         return Failure{"domain", id[i], "left the domain through a side or the floor"};
+      }
     }
     // CFL: the fastest fluid particle after the step may move at most max_courant l0 per dt.
     long long fastest = -1;
@@ -229,10 +241,14 @@ struct Simulation<Dim>::Impl {
       report.seconds.checks += timer.lap();
       attempt(report, dt_cap);
       timer.lap();
-      const auto failure = check_step(report.solver, report.dt);
+      const auto failure = check_step(report.solver, report.dt, escaped);
       report.seconds.checks += timer.lap();
       if (!failure) {
         report.retries = retries;
+        if (!escaped.empty()) {
+          report.escaped_particles = remove_particles<Dim>(particles, escaped);
+          builds = 0;  // the lists describe the particle set before the removal
+        }
         time += report.dt;
         report.time = time;
         report.step = ++step_index;
@@ -275,6 +291,7 @@ struct Simulation<Dim>::Impl {
   std::size_t builds = 0;
   std::size_t step_index = 0;
   double time = 0;
+  std::vector<std::uint32_t> escaped;  ///< scratch of check_step
   ObserverSet<Simulation<Dim>> observers;
 };
 

@@ -122,25 +122,29 @@ void run_dam_break_to_two_seconds(double resolution) {
   options.guard.policy = mps::GuardPolicy::stop;
   mps::Simulation<2> simulation(scene, options);
   const std::size_t fluid = simulation.counts().fluid;
-  std::size_t retries = 0, unconverged = 0;
+  std::size_t retries = 0, unconverged = 0, escaped = 0;
   Containment contained;
   try {
     simulation.advance_to(parameters.end_time, [&](const mps::StepReport& report) {
       retries += std::size_t(report.retries);
       unconverged += !report.solver.converged;
+      escaped += report.escaped_particles;
       contained.add(simulation.particles(), scene.tank, scene.l0, lid);
     });
   } catch (const mps::SimulationError& error) {
     FAIL("L/" << resolution << ": the guard fired: " << error.what());
   }
   std::cout << "long run dam break L/" << resolution << " to 2 s: " << simulation.step_count()
-            << " steps, deepest reach past a wall face " << contained.deepest << " l0, "
-            << clock.seconds() << " s wall\n";
+            << " steps, deepest reach past a wall face " << contained.deepest << " l0, " << escaped
+            << " splash particles flew over a wall, " << clock.seconds() << " s wall\n";
   CHECK(retries == 0);
   CHECK(unconverged == 0);
   CHECK(contained.non_finite == 0);
   CHECK(contained.deepest < 0.5);
-  CHECK(simulation.counts().fluid == fluid);
+  // Splash thrown over the 3L walls of the open tank leaves the scene (the jet up the right
+  // wall reaches about twice its height): counted, and a small part of the water.
+  CHECK(simulation.counts().fluid + escaped == fluid);
+  CHECK(escaped <= fluid / 100);
   CHECK(simulation.time() >= parameters.end_time - 1e-9);
 }
 

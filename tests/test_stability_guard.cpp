@@ -3,10 +3,13 @@
 /// SimulationError that names the check, the particle and the time, keeping the last good state.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "mps/mps.hpp"
+#include "simulation_impl.hpp"
 
 namespace {
 
@@ -96,4 +99,51 @@ TEST_CASE("guard: a pressure solve that does not converge stops the run when che
   const auto report = unchecked.step();
   CHECK_FALSE(report.solver.converged);
   CHECK(unchecked.step_count() == 1);
+}
+
+TEST_CASE("guard: splash that flies over a wall is removed and counted, not an error",
+          "[unit][guard]") {
+  // The top-right fluid particle of the coarse column thrown up and to the right (3, 5) m/s:
+  // ballistic, it is above the right wall (3L = 0.44 m high) at about 0.9 m when it reaches it
+  // (t = 0.15 s) and leaves the domain sideways above it.
+  mps::Simulation<2> simulation(coarse_dam_break());
+  auto& particles = mps::SimulationAccess::state(simulation).particles;
+  std::size_t top = 0;
+  double best = -1e9;
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    const double score = particles.position(1)[i] + particles.position(0)[i];
+    if (particles.kind()[i] == mps::ParticleKind::fluid && score > best) {
+      best = score;
+      top = i;
+    }
+  }
+  const std::uint32_t thrown_id = particles.id()[top];
+  particles.velocity(0)[top] = 3.0;
+  particles.velocity(1)[top] = 5.0;
+  const std::size_t fluid = simulation.counts().fluid;
+  std::size_t escaped = 0;
+  simulation.advance_to(
+      0.4, [&](const mps::StepReport& report) { escaped += report.escaped_particles; });
+  CHECK(escaped == 1);
+  CHECK(simulation.counts().fluid == fluid - 1);
+  const auto ids = simulation.particles().id;
+  CHECK(std::find(ids.begin(), ids.end(), thrown_id) == ids.end());
+}
+
+TEST_CASE("guard: a particle below the floor is a domain failure", "[unit][guard]") {
+  mps::Options options;
+  options.guard.policy = mps::GuardPolicy::stop;
+  mps::Simulation<2> simulation(coarse_dam_break(), options);
+  auto& particles = mps::SimulationAccess::state(simulation).particles;
+  std::size_t fluid_index = 0;
+  while (particles.kind()[fluid_index] != mps::ParticleKind::fluid)
+    ++fluid_index;
+  particles.position(1)[fluid_index] = -1.0;  // far below the floor's wall layers
+  try {
+    simulation.step();
+    FAIL("expected a domain failure");
+  } catch (const mps::SimulationError& error) {
+    CHECK(error.check() == "domain");
+    CHECK(error.particle_id() == particles.id()[fluid_index]);
+  }
 }

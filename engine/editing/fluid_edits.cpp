@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <utility>
 #include <sstream>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "mps/error.hpp"
@@ -148,32 +148,47 @@ std::size_t add_fluid_particles(ParticleStore<Dim>& particles, const Scene<Dim>&
 }
 
 template <int Dim>
-std::size_t remove_fluid_particles(ParticleStore<Dim>& particles, const Box<Dim>& sink) {
-  require_box<Dim>("remove_fluid.sink", sink);
-  const std::size_t n = particles.size();
-  const auto kind = std::as_const(particles).kind();
+std::size_t remove_particles(ParticleStore<Dim>& particles,
+                             std::span<const std::uint32_t> indices) {
+  if (indices.empty())
+    return 0;
   // A stable partition as a permutation: kept particles first, in their order, then resize.
+  const std::size_t n = particles.size();
   std::vector<std::uint32_t> new_to_old;
   new_to_old.reserve(n);
-  std::vector<std::uint32_t> removed;
+  std::size_t next = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const bool remove =
-        kind[i] == ParticleKind::fluid && contains<Dim>(sink, particles.position_of(i));
-    (remove ? removed : new_to_old).push_back(static_cast<std::uint32_t>(i));
+    if (next < indices.size() && indices[next] == i) {
+      ++next;
+      continue;
+    }
+    new_to_old.push_back(static_cast<std::uint32_t>(i));
   }
-  if (removed.empty())
-    return 0;
   const std::size_t kept = new_to_old.size();
-  new_to_old.insert(new_to_old.end(), removed.begin(), removed.end());
+  new_to_old.insert(new_to_old.end(), indices.begin(), indices.end());
   particles.columns().permute(new_to_old);
   particles.columns().resize(kept);
-  return removed.size();
+  return indices.size();
+}
+
+template <int Dim>
+std::size_t remove_fluid_particles(ParticleStore<Dim>& particles, const Box<Dim>& sink) {
+  require_box<Dim>("remove_fluid.sink", sink);
+  const auto kind = std::as_const(particles).kind();
+  std::vector<std::uint32_t> removed;
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    if (kind[i] == ParticleKind::fluid && contains<Dim>(sink, particles.position_of(i)))
+      removed.push_back(static_cast<std::uint32_t>(i));
+  }
+  return remove_particles<Dim>(particles, removed);
 }
 
 template std::size_t add_fluid_particles<2>(ParticleStore<2>&, const Scene<2>&, const Box<2>&,
                                             const Vec<2>&, Real);
 template std::size_t add_fluid_particles<3>(ParticleStore<3>&, const Scene<3>&, const Box<3>&,
                                             const Vec<3>&, Real);
+template std::size_t remove_particles<2>(ParticleStore<2>&, std::span<const std::uint32_t>);
+template std::size_t remove_particles<3>(ParticleStore<3>&, std::span<const std::uint32_t>);
 template std::size_t remove_fluid_particles<2>(ParticleStore<2>&, const Box<2>&);
 template std::size_t remove_fluid_particles<3>(ParticleStore<3>&, const Box<3>&);
 

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <span>
 
 #include "mps/scene.hpp"
 #include "storage/particle_store.hpp"
@@ -23,5 +25,10 @@ std::size_t add_fluid_particles(ParticleStore<Dim>& particles, const Scene<Dim>&
 /// formed. Returns the count removed.
 template <int Dim>
 std::size_t remove_fluid_particles(ParticleStore<Dim>& particles, const Box<Dim>& sink);
+
+/// Removes the particles at the given indices (strictly increasing); the others keep their
+/// order and ids. Returns the count removed.
+template <int Dim>
+std::size_t remove_particles(ParticleStore<Dim>& particles, std::span<const std::uint32_t> indices);
 
 }  // namespace mps

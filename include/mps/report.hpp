@@ -51,7 +51,10 @@ struct StepReport {
   std::size_t neighbor_builds = 0;  ///< cell-list builds in this step
   bool resorted = false;            ///< storage re-sorted into Morton order in this step
   int retries = 0;                  ///< attempts the stability guard discarded
-  StageTimes seconds;               ///< where the step's wall time went
+  /// Fluid particles removed after the step because they flew over a wall of the tank and
+  /// out of the domain (splash lost to the scene; see docs/reliability.md).
+  std::size_t escaped_particles = 0;
+  StageTimes seconds;  ///< where the step's wall time went
 };
 
 }  // namespace mps
