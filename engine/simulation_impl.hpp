@@ -147,8 +147,9 @@ struct Simulation<Dim>::Impl {
         inside = inside && x >= domain_lo[d] && (x <= domain_hi[d] || above_open_top);
       }
       if (!inside) {
-        // Beyond a side but above the top of the walls: it went over a wall, not through it.
-        if (particles.position(up)[i] > scene.tank.hi[up]) {
+        // Beyond a side, and above the walls' top now or since it last was inside the tank:
+        // it went over a wall, not through it.
+        if (particles.position(up)[i] > scene.tank.hi[up] || particles.over_wall_top()[i]) {
           escaped.push_back(static_cast<std::uint32_t>(i));
           continue;
         }
@@ -230,6 +231,27 @@ struct Simulation<Dim>::Impl {
     });
   }
 
+  /// Fluid above the walls' top is marked; back inside the tank below it, unmarked.
+  void mark_over_wall_top() {
+    constexpr int up = Dim - 1;
+    const auto kind = std::as_const(particles).kind();
+    auto mark = particles.over_wall_top();
+    parallel::for_each_index(particles.size(), [&](std::size_t i) {
+      if (kind[i] != ParticleKind::fluid)
+        return;
+      const Real height = std::as_const(particles).position(up)[i];
+      bool inside_tank = height <= scene.tank.hi[up];
+      for (int d = 0; d < up; ++d) {
+        const Real x = std::as_const(particles).position(d)[i];
+        inside_tank = inside_tank && x >= scene.tank.lo[d] && x <= scene.tank.hi[d];
+      }
+      if (height > scene.tank.hi[up])
+        mark[i] = 1;
+      else if (inside_tank)
+        mark[i] = 0;
+    });
+  }
+
   /// A step guarded by check_step: a failed attempt is discarded (the state before the step
   /// comes back) and retried with half the dt, or reported, as GuardOptions say.
   StepReport step() {
@@ -249,6 +271,7 @@ struct Simulation<Dim>::Impl {
           report.escaped_particles = remove_particles<Dim>(particles, escaped);
           builds = 0;  // the lists describe the particle set before the removal
         }
+        mark_over_wall_top();
         time += report.dt;
         report.time = time;
         report.step = ++step_index;

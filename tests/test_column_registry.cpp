@@ -198,7 +198,8 @@ TEMPLATE_TEST_CASE_SIG("ParticleStore: append and view", "[storage]", ((int Dim)
   // Positions, velocities, pressure, number density, kind, condition, id, moving body.
   CHECK(store.columns().bytes_per_particle() ==
         2 * Dim * sizeof(mps::Real) + 2 * sizeof(mps::Real) + sizeof(mps::ParticleKind) +
-            sizeof(mps::PressureCondition) + sizeof(std::uint32_t) + sizeof(std::int32_t));
+            sizeof(mps::PressureCondition) + sizeof(std::uint32_t) + sizeof(std::int32_t) +
+            sizeof(std::uint8_t));
 
   const mps::ParticleKind kinds[] = {mps::ParticleKind::fluid, mps::ParticleKind::wall,
                                      mps::ParticleKind::dummy, mps::ParticleKind::fluid,

@@ -189,6 +189,7 @@ TEST_CASE("Scene files: the all-keys reference reads every key", "[scene_file]")
   const auto& scene = file.scene;
   CHECK(scene.name == "wave_flume_all_keys");
   CHECK(scene.l0 == 0.01);
+  CHECK(file.options.memory_budget_bytes == std::size_t{4} << 30);
   REQUIRE(scene.obstacles.size() == 1);
   CHECK(scene.obstacles[0].hi[0] == 1.6);
   REQUIRE(scene.solids.size() == 1);
@@ -255,6 +256,7 @@ TEST_CASE("Scene files: written files read back to the same values", "[scene_fil
   file.options.guard.policy = mps::GuardPolicy::stop;
   file.options.time_step.dt_max = 0.1 + 0.2;
   file.options.threads = 2;
+  file.options.memory_budget_bytes = std::size_t{3} << 30;
   file.probes.push_back(mps::WaterLevelProbe{"gauge", 0.25});
   file.probes.push_back(mps::PressureProbe<3>{"p", {0.1, 0.2, 0.0}, 0.01, true});
   file.probes.push_back(mps::WallForceProbe<3>{"f", {{0, 0, 0}, {1, 1, 1}}, {1, 0, 0}});
@@ -283,6 +285,7 @@ TEST_CASE("Scene files: written files read back to the same values", "[scene_fil
   CHECK(back.options.guard.policy == mps::GuardPolicy::stop);
   CHECK(back.options.time_step.dt_max == 0.1 + 0.2);
   CHECK(back.options.threads == 2);
+  CHECK(back.options.memory_budget_bytes == std::size_t{3} << 30);
   REQUIRE(back.probes.size() == 5);
   CHECK(std::get<mps::PressureProbe<3>>(back.probes[1]).point[1] == 0.2);
   CHECK(std::get<mps::FrontProbe>(back.probes[3]).max_gap == 3);

@@ -115,6 +115,15 @@ int integer(const toml::node& node, const std::string& path) {
   return static_cast<int>(value->get());
 }
 
+std::size_t byte_count(const toml::node& node, const std::string& path) {
+  const auto* value = node.as_integer();
+  if (!value)
+    fail(path, node, "expected an integer number of bytes");
+  if (value->get() <= 0)
+    fail(path, node, "must be a positive number of bytes");
+  return static_cast<std::size_t>(value->get());
+}
+
 bool boolean(const toml::node& node, const std::string& path) {
   const auto* value = node.as_boolean();
   if (!value)
@@ -215,6 +224,7 @@ class Fields {
   void read(std::string_view key, double& target) { read_with(key, target, number); }
   void read(std::string_view key, int& target) { read_with(key, target, integer); }
   void read(std::string_view key, bool& target) { read_with(key, target, boolean); }
+  void read(std::string_view key, std::size_t& target) { read_with(key, target, byte_count); }
   void read(std::string_view key, std::string& target) { read_with(key, target, text); }
   template <std::size_t N>
   void read(std::string_view key, std::array<double, N>& target) {
@@ -379,6 +389,7 @@ void read_options(Fields& fields, Options& options) {
   fields.read("neighbor_skin", options.neighbor_skin);
   fields.read("resort_interval", options.resort_interval);
   fields.read("threads", options.threads);
+  fields.read("memory_budget_bytes", options.memory_budget_bytes);
   sub_table(fields, "solver", [&](Fields& solver) { read_solver(solver, options.solver); });
   sub_table(fields, "time_step",
             [&](Fields& time_step) { read_time_step(time_step, options.time_step); });

@@ -105,6 +105,7 @@ void write_options(Writer& w, const Options& o) {
   w.line("neighbor_skin", number(o.neighbor_skin));
   w.line("resort_interval", std::to_string(o.resort_interval));
   w.line("threads", std::to_string(o.threads));
+  w.line("memory_budget_bytes", std::to_string(o.memory_budget_bytes));
 
   w.header("options.solver");
   w.line("preconditioner", toml_string(name_of(preconditioner_names, o.solver.preconditioner)));

@@ -27,6 +27,7 @@ class ParticleStore {
     condition_ = columns_.add<PressureCondition>("condition", PressureCondition::unknown);
     id_ = columns_.add<std::uint32_t>("id");
     body_ = columns_.add<std::int32_t>("body", no_body);
+    over_wall_top_ = columns_.add<std::uint8_t>("over_wall_top", 0);
   }
 
   /// The body column's value for particles that belong to no moving wall.
@@ -51,6 +52,10 @@ class ParticleStore {
   std::span<std::uint32_t> id() { return columns_.get(id_); }
   std::span<const std::uint32_t> id() const { return columns_.get(id_); }
   /// Index into Scene::moving_walls of the body a wall or dummy particle moves with, or no_body.
+  /// 1 for a fluid particle that rose above the tank's walls and has not come back inside the
+  /// tank since (the stability guard tells splash over a wall from a particle through one).
+  std::span<std::uint8_t> over_wall_top() { return columns_.get(over_wall_top_); }
+  std::span<const std::uint8_t> over_wall_top() const { return columns_.get(over_wall_top_); }
   std::span<std::int32_t> body() { return columns_.get(body_); }
   std::span<const std::int32_t> body() const { return columns_.get(body_); }
 
@@ -100,6 +105,7 @@ class ParticleStore {
   ColumnHandle<PressureCondition> condition_;
   ColumnHandle<std::uint32_t> id_;
   ColumnHandle<std::int32_t> body_;
+  ColumnHandle<std::uint8_t> over_wall_top_;
 };
 
 }  // namespace mps
