@@ -17,7 +17,7 @@ configure() {  # build folder, sanitizer flags
   # -O1 keeps the suite's simulations fast enough while stack traces stay readable. Samples and
   # benchmarks are not needed here.
   cmake -S "$root" -B "$1" -DCMAKE_BUILD_TYPE=None \
-    -DCMAKE_CXX_FLAGS="-O1 -g $2 -fno-omit-frame-pointer" \
+    -DCMAKE_CXX_FLAGS="-O1 -g1 $2 -fno-omit-frame-pointer" \
     -DCMAKE_EXE_LINKER_FLAGS="$2" -DCMAKE_SHARED_LINKER_FLAGS="$2" \
     -DMPS_BUILD_SAMPLES=OFF -DMPS_BUILD_BENCHMARKS=OFF >/dev/null
   cmake --build "$1" -j"$jobs" --target mps_tests

@@ -42,5 +42,6 @@ if [ "$mode" = run ]; then
   exec "$build/samples/mps_run" --output out/dam_break_2d "$@"
 else
   cd "$build"
-  exec ctest --output-on-failure "$@"
+  # Two tests at a time: most are simulations whose two threads overlap poorly (docs/performance.md).
+  exec ctest --output-on-failure -j"$(nproc)" "$@"
 fi
