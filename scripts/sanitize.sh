@@ -28,12 +28,14 @@ start=$SECONDS
 # inside oneTBB's headers; halt_on_error=1 still stops at any report not suppressed there.
 configure "$root/build-asan" \
   "-fsanitize=address,undefined -fno-sanitize-recover=all -fsanitize-recover=vptr"
-# The Catch2 unit suite (every test case not tagged [validation]), run by its own binary: the
-# CTest entries that drive samples (runner, viewer, README example) or the installed package
-# exercise programs this build leaves out, and say nothing more about memory safety.
+# The Catch2 unit suite (every test case not tagged [validation]), two at a time. Left out:
+# the installed-package test (it builds an outside program against the instrumented library
+# without the sanitizer runtime) and the README check (a text comparison); the tests that drive
+# samples (runner, viewer) are not registered in this build (MPS_BUILD_SAMPLES=OFF).
 ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1" \
 UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$root/scripts/ubsan_suppressions.txt" \
-  "$root/build-asan/tests/mps_tests" "~[validation]"
+  ctest --test-dir "$root/build-asan" -L unit -E "installed package|README" --output-on-failure \
+    -j"$jobs"
 echo "sanitize.sh: ASan+UBSan unit suite passed ($((SECONDS - start)) s)"
 
 if [[ $run_tsan == 1 ]]; then

@@ -78,11 +78,13 @@ endif()
 add_test(NAME "unit: README embedding example is the compiled sample"
   COMMAND ${MPS_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/readme/check_readme_example.py
           ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/samples/embedding/minimal.cpp)
-add_test(NAME "unit: README embedding example runs" COMMAND mps_embedding_minimal)
-set_tests_properties("unit: README embedding example is the compiled sample"
-  "unit: README embedding example runs" PROPERTIES LABELS unit)
-set_tests_properties("unit: README embedding example runs" PROPERTIES
-  PASS_REGULAR_EXPRESSION "frame 4 t = .*steps; front at 0\\.[0-9]+ m")
+set_tests_properties("unit: README embedding example is the compiled sample" PROPERTIES
+  LABELS unit)
+if(MPS_BUILD_SAMPLES)
+  add_test(NAME "unit: README embedding example runs" COMMAND mps_embedding_minimal)
+  set_tests_properties("unit: README embedding example runs" PROPERTIES LABELS unit
+    PASS_REGULAR_EXPRESSION "frame 4 t = .*steps; front at 0\\.[0-9]+ m")
+endif()
 
 # The runner on a scene file: the shipped dam break runs briefly and writes its probe columns
 # and frames; a file with an unknown key is an input error naming the key and the line.
