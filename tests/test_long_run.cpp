@@ -8,6 +8,8 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <span>
+#include <utility>
 
 #include "mps/mps.hpp"
 #include "simulation_impl.hpp"
@@ -36,11 +38,16 @@ class Stopwatch {
 struct Containment {
   std::size_t non_finite = 0;
   double deepest = -std::numeric_limits<double>::infinity();
+  /// `over_wall_top` (open tank): the engine's mark of splash that went over a wall; such a
+  /// particle falling outside the tank has not passed through the wall.
   void add(const mps::ParticleView<2>& view, const mps::Box<2>& tank, double l0,
-           double lid = std::numeric_limits<double>::infinity()) {
+           double lid = std::numeric_limits<double>::infinity(),
+           std::span<const std::uint8_t> over_wall_top = {}) {
     const double wall_top = std::isfinite(lid) ? lid : tank.hi[1];
     for (std::size_t i = 0; i < view.size(); ++i) {
       if (view.kind[i] != mps::ParticleKind::fluid)
+        continue;
+      if (!over_wall_top.empty() && over_wall_top[i])
         continue;
       const double x = view.position[0][i], y = view.position[1][i];
       if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(view.velocity[0][i]) ||
@@ -129,7 +136,9 @@ void run_dam_break_to_two_seconds(double resolution) {
       retries += std::size_t(report.retries);
       unconverged += !report.solver.converged;
       escaped += report.escaped_particles;
-      contained.add(simulation.particles(), scene.tank, scene.l0, lid);
+      contained.add(
+          simulation.particles(), scene.tank, scene.l0, lid,
+          std::as_const(mps::SimulationAccess::state(simulation).particles).over_wall_top());
     });
   } catch (const mps::SimulationError& error) {
     FAIL("L/" << resolution << ": the guard fired: " << error.what());
