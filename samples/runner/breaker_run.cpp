@@ -11,6 +11,7 @@
 #include "mps/mps.hpp"
 #include "mps/wave_maker.hpp"
 #include "mps/wave_probes.hpp"
+#include "periodic_schedule.hpp"
 #include "scheme_flags.hpp"
 
 namespace mps::runner {
@@ -82,25 +83,17 @@ int run_breaker(const RunOptions& run_options) {
             << " wall + " << counts.dummy << " dummy particles, " << end_time << " s simulated -> "
             << run_options.output << "/\n";
   const double probe_interval = 0.01;
-  double next_probe = probe_interval, next_frame = 0;
-  if (run_options.output_interval > 0) {
+  runner::PeriodicSchedule probe_rows(probe_interval), frames(run_options.output_interval);
+  if (run_options.output_interval > 0)
     vtk.submit(0.0, simulation.particles());
-    next_frame = run_options.output_interval;
-  }
   probe(nullptr);
   const auto start = std::chrono::steady_clock::now();
   int last_tenth = -1;
   simulation.advance_to(end_time, [&](const StepReport& report) {
-    if (report.time >= next_probe - 1e-12) {
+    if (probe_rows.due(report.time))
       probe(&report);
-      while (next_probe <= report.time + 1e-12)
-        next_probe += probe_interval;
-    }
-    if (run_options.output_interval > 0 && report.time >= next_frame - 1e-12) {
+    if (frames.due(report.time))
       vtk.submit(report.time, simulation.particles());
-      while (next_frame <= report.time + 1e-12)
-        next_frame += run_options.output_interval;
-    }
     const int tenth = static_cast<int>(10 * report.time / end_time);
     if (!run_options.quiet && tenth != last_tenth) {
       last_tenth = tenth;

@@ -11,6 +11,7 @@
 
 #include "breaker_run.hpp"
 #include "mps/mps.hpp"
+#include "periodic_schedule.hpp"
 #include "run_options.hpp"
 #include "scene_file_run.hpp"
 #include "scheme_flags.hpp"
@@ -104,11 +105,9 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
             << " fluid + " << counts.wall << " wall + " << counts.dummy << " dummy particles, "
             << end_time << " s simulated -> " << run_options.output << "/\n";
   const bool interactive = !run_options.quiet && isatty(STDERR_FILENO);
-  double next_frame = 0;
-  if (run_options.output_interval > 0) {
+  mps::runner::PeriodicSchedule frames(run_options.output_interval);
+  if (run_options.output_interval > 0)
     vtk.submit(0.0, simulation.particles());
-    next_frame = run_options.output_interval;
-  }
   record(nullptr);
   std::size_t iterations_total = 0;
   int iterations_max = 0;
@@ -120,11 +119,8 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
     iterations_max = std::max(iterations_max, report.solver.iterations);
     unconverged += report.solver.converged ? 0 : 1;
     record(&report);
-    if (run_options.output_interval > 0 && report.time >= next_frame - 1e-12) {
+    if (frames.due(report.time))
       vtk.submit(report.time, simulation.particles());
-      while (next_frame <= report.time + 1e-12)
-        next_frame += run_options.output_interval;
-    }
     const int percent = static_cast<int>(100 * std::min(1.0, report.time / end_time));
     if (run_options.quiet || percent == last_percent)
       return;

@@ -12,6 +12,7 @@
 
 #include "mps/mps.hpp"
 #include "mps/scene_file.hpp"
+#include "periodic_schedule.hpp"
 #include "scheme_flags.hpp"
 
 namespace mps::runner {
@@ -84,11 +85,9 @@ int run(const SceneFile<Dim>& file, const RunOptions& run_options) {
   std::cerr << "mps_run: " << run_options.scene << " (" << scene.name << "), l0 = " << scene.l0
             << " m, " << counts.fluid << " fluid + " << counts.wall << " wall + " << counts.dummy
             << " dummy particles, " << end_time << " s simulated -> " << folder.string() << "/\n";
-  double next_frame = 0;
-  if (frame_interval > 0) {
+  runner::PeriodicSchedule frames(frame_interval);
+  if (frame_interval > 0)
     vtk.submit(0.0, simulation.particles());
-    next_frame = frame_interval;
-  }
   record(nullptr);
   std::size_t iterations_total = 0;
   std::size_t unconverged = 0;
@@ -98,11 +97,8 @@ int run(const SceneFile<Dim>& file, const RunOptions& run_options) {
     iterations_total += report.solver.iterations;
     unconverged += report.solver.converged ? 0 : 1;
     record(&report);
-    if (frame_interval > 0 && report.time >= next_frame - 1e-12) {
+    if (frames.due(report.time))
       vtk.submit(report.time, simulation.particles());
-      while (next_frame <= report.time + 1e-12)
-        next_frame += frame_interval;
-    }
     const int tenth = static_cast<int>(10 * report.time / std::max(end_time, 1e-300));
     if (!run_options.quiet && tenth != last_tenth) {
       last_tenth = tenth;
