@@ -314,6 +314,55 @@ TEST_CASE("IC(0) keeps the pattern of A and shifts the diagonal of a matrix with
   check_symmetric_positive(shifted, rows.mask);
 }
 
+TEST_CASE("IC(0) in the block and separator order drops no coupling and solves in parallel",
+          "[solver][preconditioner]") {
+  // The blocks only reorder the unknowns (interiors block by block, separators last): IC(0) in
+  // that order keeps the whole pattern of A, so M = L L^T still equals A on it (Meijerink & van
+  // der Vorst) -- a block-Jacobi factor that dropped the couplings between blocks fails this.
+  const DenseRows a(grid_matrix(8, 2u), std::vector<std::uint8_t>(64, 1));
+  std::size_t lower = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (const auto j : a.row_columns(i))
+      lower += j < i;
+  for (const std::size_t blocks : {2, 3, 5}) {
+    INFO("blocks " << blocks);
+    const mps::IncompleteCholeskyPreconditioner ic(
+        a, {.method = mps::IncompleteCholeskyMethod::zero_fill, .blocks = blocks});
+    CHECK(ic.blocks() == blocks);
+    CHECK(ic.separators() > 0);
+    CHECK(ic.separators() < a.size());
+    CHECK(ic.factor_nonzeros() == lower + a.size());
+    Eigen::MatrixXd inverse(64, 64);
+    for (int j = 0; j < 64; ++j) {
+      Vector e(64, 0.0), z(64);
+      e[j] = 1;
+      ic.apply(e, z);
+      inverse.col(j) = to_eigen(z);
+    }
+    const Eigen::MatrixXd m = inverse.inverse();
+    double worst = 0;
+    for (int i = 0; i < 64; ++i)
+      for (int j = 0; j < 64; ++j)
+        if (a.matrix(i, j) != 0)
+          worst = std::max(worst, std::abs(m(i, j) - a.matrix(i, j)));
+    CHECK(worst <= 1e-10 * a.matrix.diagonal().maxCoeff());
+    check_symmetric_positive(ic, a.mask);
+  }
+  // A tridiagonal matrix cut into 4 ranges: the two ends of each of the 3 cuts are separators.
+  const int n = 40;
+  Eigen::MatrixXd t = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    t(i, i) = 2.5;
+    if (i + 1 < n)
+      t(i, i + 1) = t(i + 1, i) = -1.0;
+  }
+  const DenseRows tridiagonal(t, std::vector<std::uint8_t>(n, 1));
+  const mps::IncompleteCholeskyPreconditioner ic(
+      tridiagonal, {.method = mps::IncompleteCholeskyMethod::zero_fill, .blocks = 4});
+  check_symmetric_positive(ic, tridiagonal.mask);
+  CHECK(ic.separators() == 6);  // both ends of the three cuts
+}
+
 TEST_CASE("Multicolour SSOR is (D + wE) D^-1 (D + wE^T) / (w (2 - w)) in the colour order",
           "[solver][preconditioner]") {
   const DenseRows a(grid_matrix(9, 5u), mask_every(81, 10));
@@ -583,6 +632,28 @@ TEST_CASE(
     return mps::IncompleteCholeskyPreconditioner(
         a, {.method = mps::IncompleteCholeskyMethod::zero_fill});
   });
+  // The block and separator order keeps every coupling, so it costs few iterations over the
+  // natural order (measured 35 -> 36 with 2 blocks here); a block-Jacobi cut that dropped the
+  // couplings needed 46 (2 blocks) to 53 (32 blocks): docs/performance.md.
+  Vector natural;
+  const int natural_iterations = solve(mps::IncompleteCholeskyPreconditioner(
+                                           a, {.method = mps::IncompleteCholeskyMethod::zero_fill}),
+                                       natural)
+                                     .iterations;
+  for (const std::size_t blocks : {2, 4}) {
+    check("IC(0), " + std::to_string(blocks) + " blocks", [&] {
+      return mps::IncompleteCholeskyPreconditioner(
+          a, {.method = mps::IncompleteCholeskyMethod::zero_fill, .blocks = blocks});
+    });
+    Vector x;
+    const auto report =
+        solve(mps::IncompleteCholeskyPreconditioner(
+                  a, {.method = mps::IncompleteCholeskyMethod::zero_fill, .blocks = blocks}),
+              x);
+    INFO(blocks << " blocks: " << report.iterations << " iterations, natural order "
+                << natural_iterations);
+    CHECK(report.iterations <= natural_iterations * 1.15);
+  }
   check("multicolour SSOR w = 1", [&] { return mps::MulticolorSsorPreconditioner(a, 1.0); });
   check("multicolour SSOR w = 1.5", [&] { return mps::MulticolorSsorPreconditioner(a, 1.5); });
   check("block multicolour SSOR w = 1.2, blocks of 64",
@@ -701,6 +772,10 @@ TEST_CASE("Preconditioners give the same bits on 1 and 2 threads",
   check("IC(0)", [&] {
     return mps::IncompleteCholeskyPreconditioner(
         a, {.method = mps::IncompleteCholeskyMethod::zero_fill});
+  });
+  check("IC(0), 4 blocks and separators", [&] {
+    return mps::IncompleteCholeskyPreconditioner(
+        a, {.method = mps::IncompleteCholeskyMethod::zero_fill, .blocks = 4});
   });
   check("multicolour SSOR", [&] { return mps::MulticolorSsorPreconditioner(a, 1.2); });
   check("block multicolour SSOR",

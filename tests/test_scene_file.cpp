@@ -252,6 +252,7 @@ TEST_CASE("Scene files: written files read back to the same values", "[scene_fil
   file.options.scheme = mps::SchemeOptions::seed();
   file.options.solver.preconditioner = mps::PreconditionerKind::chebyshev;
   file.options.solver.max_iterations = 123;
+  file.options.solver.preconditioner_blocks = 7;
   file.options.solver.preconditioner_precision = mps::Precision::single_precision;
   file.options.guard.policy = mps::GuardPolicy::stop;
   file.options.time_step.dt_max = 0.1 + 0.2;
@@ -281,6 +282,7 @@ TEST_CASE("Scene files: written files read back to the same values", "[scene_fil
   CHECK_FALSE(back.options.scheme.gradient_correction);
   CHECK(back.options.solver.preconditioner == mps::PreconditionerKind::chebyshev);
   CHECK(back.options.solver.max_iterations == 123);
+  CHECK(back.options.solver.preconditioner_blocks == 7);
   CHECK(back.options.solver.preconditioner_precision == mps::Precision::single_precision);
   CHECK(back.options.guard.policy == mps::GuardPolicy::stop);
   CHECK(back.options.time_step.dt_max == 0.1 + 0.2);

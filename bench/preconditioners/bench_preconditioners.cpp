@@ -4,8 +4,11 @@
 ///
 /// Every benchmark iteration builds the preconditioner (as solve_pressure would, once per solve)
 /// and solves from x = 0. Counters: cg_iterations, setup_ms (building the preconditioner),
-/// solve_ms (the CG iterations), unknowns, colours (SSOR). The reported time is setup + solve.
+/// solve_ms (the CG iterations), unknowns, colours (SSOR). The reported time is setup + solve;
+/// apply_us: one application of the preconditioner alone. `--threads N` first sets oneTBB's thread
+/// count.
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <array>
@@ -118,9 +121,10 @@ void solve_benchmark(benchmark::State& state, double resolution, const Variant& 
   options.tolerance = 1e-8;
   options.max_iterations = 20000;
   std::vector<double> x(a.size());
-  double setup_seconds = 0, solve_seconds = 0;
+  double setup_seconds = 0, solve_seconds = 0, apply_seconds = 0;
+  constexpr int applications = 20;
   int iterations = 0;
-  std::size_t colours = 0;
+  std::size_t colours = 0, separators = 0;
   bool converged = true;
   for (auto _ : state) {
     std::fill(x.begin(), x.end(), 0.0);
@@ -134,8 +138,17 @@ void solve_benchmark(benchmark::State& state, double resolution, const Variant& 
       solve_seconds += std::chrono::duration<double>(Clock::now() - built).count();
       iterations = report.iterations;
       converged = converged && report.converged;
+      // The preconditioner alone: z = M^-1 r on the right-hand side, timed over a few calls.
+      std::vector<double> z(a.size());
+      const auto applied = Clock::now();
+      for (int k = 0; k < applications; ++k)
+        pre.apply(std::span<const double>(system.source), std::span<double>(z));
+      apply_seconds += std::chrono::duration<double>(Clock::now() - applied).count();
+      benchmark::DoNotOptimize(z.data());
       if constexpr (requires { pre.colour_count(); })
         colours = pre.colour_count();
+      if constexpr (requires { pre.separators(); })
+        separators = pre.separators();
     };
     switch (variant.kind) {
       case Kind::jacobi:
@@ -159,9 +172,12 @@ void solve_benchmark(benchmark::State& state, double resolution, const Variant& 
   state.counters["cg_iterations"] = iterations;
   state.counters["setup_ms"] = 1e3 * setup_seconds / runs;
   state.counters["solve_ms"] = 1e3 * solve_seconds / runs;
+  state.counters["apply_us"] = 1e6 * apply_seconds / (runs * applications);
   state.counters["unknowns"] = static_cast<double>(system.unknowns);
   if (colours > 0)
     state.counters["colours"] = static_cast<double>(colours);
+  if (separators > 0)
+    state.counters["separators"] = static_cast<double>(separators);
 }
 
 }  // namespace
@@ -172,14 +188,23 @@ int main(int argc, char** argv) {
   Variant ic_eigen{"ic_eigen", Kind::incomplete_cholesky, {}, {}, {}};
   Variant ic0{
       "ic0", Kind::incomplete_cholesky, {.method = IncompleteCholeskyMethod::zero_fill}, {}, {}};
+  std::vector<Variant> ic0_blocks;
+  for (const std::size_t blocks : {2, 4, 8, 16}) {
+    ic0_blocks.push_back({"ic0_blocks" + std::to_string(blocks),
+                          Kind::incomplete_cholesky,
+                          {.method = IncompleteCholeskyMethod::zero_fill, .blocks = blocks},
+                          {},
+                          {}});
+  }
   Variant ssor{"ssor_w1.0", Kind::ssor, {}, {.omega = 1.0, .block_size = 1}, {}};
   Variant ssor_over{"ssor_w1.2", Kind::ssor, {}, {.omega = 1.2, .block_size = 1}, {}};
   Variant ssor_block{"ssor_w1.2_block64", Kind::ssor, {}, {.omega = 1.2, .block_size = 64}, {}};
   Variant chebyshev2{"chebyshev_k2", Kind::chebyshev, {}, {}, {.degree = 2}};
   Variant chebyshev4{"chebyshev_k4", Kind::chebyshev, {}, {}, {.degree = 4}};
-  const std::vector<Variant> variants = {jacobi,    ic_eigen,   ic0,        ssor,
-                                         ssor_over, ssor_block, chebyshev2, chebyshev4};
-  for (const double resolution : {20.0, 40.0, 80.0}) {
+  std::vector<Variant> variants = {jacobi,    ic_eigen,   ic0,        ssor,
+                                   ssor_over, ssor_block, chebyshev2, chebyshev4};
+  variants.insert(variants.begin() + 3, ic0_blocks.begin(), ic0_blocks.end());
+  for (const double resolution : {20.0, 40.0, 80.0, 160.0}) {
     for (const auto& v : variants) {
       benchmark::RegisterBenchmark(
           ("pcg/2D/L_l0:" + std::to_string(int(resolution)) + "/" + v.name).c_str(),
@@ -193,6 +218,18 @@ int main(int argc, char** argv) {
           ("pcg/3D/L_l0:" + std::to_string(int(resolution)) + "/" + v.name).c_str(),
           [resolution, v](benchmark::State& s) { solve_benchmark<3>(s, resolution, v); })
           ->Unit(benchmark::kMillisecond);
+    }
+  }
+  // --threads N (before the benchmark flags): worker threads of oneTBB (default: all cores).
+  std::unique_ptr<tbb::global_control> threads;
+  for (int k = 1; k + 1 < argc; ++k) {
+    if (std::string(argv[k]) == "--threads") {
+      threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                      std::stoul(argv[k + 1]));
+      for (int m = k; m + 2 <= argc; ++m)
+        argv[m] = argv[m + 2];
+      argc -= 2;
+      break;
     }
   }
   benchmark::Initialize(&argc, argv);

@@ -125,6 +125,7 @@ std::uint64_t options_fingerprint(const Options& options) {
   f.add(solver.warm_start);
   f.add(solver.cache_weights);
   f.add(solver.preconditioner_precision);
+  f.add(solver.preconditioner_blocks);
   const TimeStepOptions& time_step = options.time_step;
   f.add(time_step.dt_max);
   f.add(time_step.cfl);

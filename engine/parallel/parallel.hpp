@@ -33,6 +33,35 @@ void for_each_index(std::size_t n, const Body& body) {
                     });
 }
 
+/// Calls task(t) for every t in [0, count), one task each (for a few coarse, independent pieces
+/// of work such as the blocks of a block preconditioner); serial for a single task.
+template <class Task>
+void for_each_task(std::size_t count, const Task& task) {
+  if (count <= 1) {
+    for (std::size_t t = 0; t < count; ++t)
+      task(t);
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t t = range.begin(); t != range.end(); ++t)
+                        task(t);
+                    });
+}
+
+/// Calls block(b) for the fixed reduction blocks b of [0, n): in parallel when n is above the
+/// threshold (the blocks, not the elements, are the tasks).
+template <class Block>
+void for_each_reduction_block(std::size_t n, const Block& block) {
+  const std::size_t blocks = (n + reduction_block - 1) / reduction_block;
+  if (n < serial_threshold) {
+    for (std::size_t b = 0; b < blocks; ++b)
+      block(b);
+    return;
+  }
+  for_each_task(blocks, block);
+}
+
 /// Sum of term(i) over [0, n) with a result that does not depend on the thread count: fixed
 /// blocks are summed serially, then the block sums are added in block order (as OpenVDB's
 /// DeterministicDotProductOp).
@@ -40,7 +69,7 @@ template <class Term>
 double deterministic_sum(std::size_t n, const Term& term) {
   const std::size_t blocks = (n + reduction_block - 1) / reduction_block;
   std::vector<double> partial(blocks, 0.0);
-  for_each_index(blocks, [&](std::size_t b) {
+  for_each_reduction_block(n, [&](std::size_t b) {
     const std::size_t end = std::min(n, (b + 1) * reduction_block);
     double sum = 0.0;
     for (std::size_t i = b * reduction_block; i < end; ++i)
@@ -59,7 +88,7 @@ template <class T, class Term>
 T maximum(std::size_t n, T lowest, const Term& term) {
   const std::size_t blocks = (n + reduction_block - 1) / reduction_block;
   std::vector<T> partial(blocks, lowest);
-  for_each_index(blocks, [&](std::size_t b) {
+  for_each_reduction_block(n, [&](std::size_t b) {
     const std::size_t end = std::min(n, (b + 1) * reduction_block);
     T best = lowest;
     for (std::size_t i = b * reduction_block; i < end; ++i)

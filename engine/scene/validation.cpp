@@ -178,6 +178,9 @@ void validate(const Scene<Dim>& scene, const Options& options) {
           "options.solver.tolerance", options.solver.tolerance, "must lie in (0, 1)");
   require(options.solver.max_iterations >= 1, "options.solver.max_iterations",
           options.solver.max_iterations, "must be at least 1");
+  require(options.solver.preconditioner_blocks >= 0 && options.solver.preconditioner_blocks <= 4096,
+          "options.solver.preconditioner_blocks", options.solver.preconditioner_blocks,
+          "must lie in [0, 4096] (0: automatic)");
   require(std::isfinite(options.solver.ssor_omega) && options.solver.ssor_omega > 0 &&
               options.solver.ssor_omega < 2,
           "options.solver.ssor_omega", options.solver.ssor_omega, "must lie in (0, 2)");

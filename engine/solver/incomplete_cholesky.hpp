@@ -36,6 +36,14 @@ struct IncompleteCholeskyOptions {
   /// zero_fill: factor entries rounded to float for the triangular solves (computed in double;
   /// the solves accumulate in double). Ignored by eigen.
   bool single_precision_factor = false;
+  /// zero_fill: the unknowns (in index order) are cut into this many contiguous ranges of equal
+  /// size; those with a neighbour in another range (the separators) are numbered last, the
+  /// others range by range (a one-level domain decomposition ordering, as in George 1973's
+  /// dissection). IC(0) in that order is exact IC(0) (nothing dropped), and the interiors are
+  /// independent: the factorisation and both triangular solves run one block per task, the
+  /// separator rows after (forward) or before (backward) them, serially. 1 = natural order.
+  /// The result depends on the block count, never on the thread count. Ignored by eigen.
+  std::size_t blocks = 1;
 };
 
 /// M = L L^T with L an incomplete Cholesky factor of A restricted to the unknowns, in their
@@ -66,7 +74,8 @@ class IncompleteCholeskyPreconditioner {
   void factorize(const Rows& a, const IncompleteCholeskyOptions& options = {}) {
     method_ = options.method;
     single_precision_ = options.single_precision_factor;
-    half_rows(a, options.method == IncompleteCholeskyMethod::zero_fill, rows_);
+    const bool zero_fill = options.method == IncompleteCholeskyMethod::zero_fill;
+    half_rows(a, zero_fill, zero_fill ? std::max<std::size_t>(options.blocks, 1) : 1, rows_);
     factorize_rows();
   }
 
@@ -76,6 +85,14 @@ class IncompleteCholeskyPreconditioner {
   std::size_t size() const noexcept { return rows_.compact.size(); }
   std::size_t unknowns() const noexcept { return rows_.unknowns.size(); }
   IncompleteCholeskyMethod method() const noexcept { return method_; }
+  /// Blocks of the factor (1 for eigen and for plain IC(0)).
+  std::size_t blocks() const noexcept {
+    return rows_.block_bounds.empty() ? 0 : rows_.block_bounds.size() - 1;
+  }
+  /// Unknowns numbered last because they couple two blocks (0 with one block).
+  std::size_t separators() const noexcept {
+    return rows_.block_bounds.empty() ? 0 : unknowns() - rows_.block_bounds.back();
+  }
   /// Entries of the factor L (diagonal included).
   std::size_t factor_nonzeros() const noexcept;
   /// zero_fill: the shift s of A + s diag(A) the factorisation needed (0 for an M-matrix).
@@ -88,8 +105,13 @@ class IncompleteCholeskyPreconditioner {
   /// One triangle of A on the unknowns in compressed rows of compact indices: row k holds the
   /// A_kc with c < k (lower) or c > k (upper), columns increasing; and the diagonal, and the
   /// particle <-> compact index maps. The upper rows are the columns of the lower triangle.
-  /// zero_fill keeps the lower rows: the pattern of L.
+  /// zero_fill keeps the lower rows: the pattern of L. With several blocks the compact order is
+  /// the interior of block 0, ..., of block B-1, then the separators: block b's interior is
+  /// [block_bounds[b], block_bounds[b + 1]), the separators [block_bounds[B], unknown count).
   struct HalfRows {
+    std::vector<std::size_t> block_bounds;
+    std::vector<std::uint8_t> separator;  // scratch: natural index -> has a foreign neighbour
+    std::vector<std::uint32_t> natural;   // scratch: natural index -> particle
     std::vector<std::uint32_t> compact;   // particle -> compact index (not_unknown if none)
     std::vector<std::uint32_t> unknowns;  // compact index -> particle
     std::vector<std::size_t> offsets;
@@ -98,7 +120,7 @@ class IncompleteCholeskyPreconditioner {
     std::vector<Real> diagonal;
   };
   template <AssembledRows Rows>
-  static void half_rows(const Rows& a, bool lower, HalfRows& rows);
+  static void half_rows(const Rows& a, bool lower, std::size_t blocks, HalfRows& rows);
   /// Factorises rows_ by method_.
   void factorize_rows();
   void transpose_factor();
@@ -127,10 +149,12 @@ class IncompleteCholeskyPreconditioner {
 };
 
 template <AssembledRows Rows>
-void IncompleteCholeskyPreconditioner::half_rows(const Rows& a, bool lower, HalfRows& rows) {
+void IncompleteCholeskyPreconditioner::half_rows(const Rows& a, bool lower, std::size_t blocks,
+                                                 HalfRows& rows) {
   const std::size_t n = a.size();
   const std::span<const std::uint8_t> is_unknown = a.is_unknown();
   const std::span<const Real> diagonal = a.diagonal();
+  // Natural order first: the unknowns in index order (compact holds the natural index).
   rows.compact.assign(n, not_unknown);
   rows.unknowns.clear();
   for (std::size_t i = 0; i < n; ++i) {
@@ -140,6 +164,42 @@ void IncompleteCholeskyPreconditioner::half_rows(const Rows& a, bool lower, Half
     rows.unknowns.push_back(static_cast<std::uint32_t>(i));
   }
   const std::size_t m = rows.unknowns.size();
+  blocks = std::clamp<std::size_t>(blocks, 1, std::max<std::size_t>(m, 1));
+  rows.block_bounds.assign(blocks + 1, 0);
+  if (blocks > 1) {
+    // Cut the natural order into `blocks` equal ranges; an unknown with a neighbour in another
+    // range is a separator. Renumber: the interior of block 0, of block 1, ..., then the
+    // separators, each group in natural order.
+    auto block_of = [&](std::size_t t) { return t * blocks / m; };
+    rows.separator.assign(m, 0);
+    parallel::for_each_index(m, [&](std::size_t t) {
+      const std::size_t b = block_of(t);
+      for (const std::uint32_t j : a.row_columns(rows.unknowns[t])) {
+        if (rows.compact[j] != not_unknown && block_of(rows.compact[j]) != b) {
+          rows.separator[t] = 1;
+          break;
+        }
+      }
+    });
+    rows.natural.assign(rows.unknowns.begin(), rows.unknowns.end());
+    std::size_t next = 0;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      rows.block_bounds[b] = next;
+      for (std::size_t t = b * m / blocks; t < (b + 1) * m / blocks; ++t) {
+        if (!rows.separator[t])
+          rows.unknowns[next++] = rows.natural[t];
+      }
+    }
+    rows.block_bounds[blocks] = next;
+    for (std::size_t t = 0; t < m; ++t) {
+      if (rows.separator[t])
+        rows.unknowns[next++] = rows.natural[t];
+    }
+    parallel::for_each_index(
+        m, [&](std::size_t k) { rows.compact[rows.unknowns[k]] = static_cast<std::uint32_t>(k); });
+  } else {
+    rows.block_bounds[1] = m;
+  }
   auto keep = [&](std::uint32_t c, std::size_t k) {
     return c != not_unknown && (lower ? c < k : c > k);
   };

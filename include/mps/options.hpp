@@ -41,6 +41,12 @@ struct SolverOptions {
   /// mixed-precision preconditioner; the solve still stops at `tolerance` in double
   /// (docs/performance.md, "Float against double").
   Precision preconditioner_precision = Precision::double_precision;
+  /// Blocks of the IC(0) ordering (incomplete_cholesky only): the unknowns are cut into this
+  /// many ranges of the Morton order, the rows coupling two ranges are numbered last, and the
+  /// ranges are factorised and solved in parallel (docs/performance.md, "Parallel IC(0)").
+  /// 0 = automatic: 1 below 2,048 unknowns, else 2. Results depend on this number, never on the
+  /// thread count.
+  int preconditioner_blocks = 0;
 };
 
 /// How the time step is chosen.
