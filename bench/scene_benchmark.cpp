@@ -41,6 +41,8 @@ struct Arguments {
   double output_interval = 0;  // 0: no output
   std::string output = "scene_bench_out";
   std::string csv;
+  double skin = -1;                // < 0: the default Options::neighbor_skin
+  int preconditioner_blocks = -1;  // < 0: the default SolverOptions::preconditioner_blocks
 };
 
 /// One run's measurements.
@@ -59,18 +61,23 @@ struct Result {
   std::size_t frames = 0;
   double cpu = 0;  // user + system CPU seconds of the process during the run
   double peak_mib = 0;
+  std::size_t neighbor_builds = 0;
 };
 
 const char* usage() {
   return "usage: mps_scene_bench [--case 2d|3d|all] [--threads N[,M...]] [--repeat K]\n"
          "                       [--end-time T] [--output-interval T [--output DIR]] [--csv FILE]\n"
+         "                       [--skin S] [--blocks B]\n"
          "  --case             reference case(s) to run (default all)\n"
          "  --threads          worker threads, a comma list runs each (default 0 = all cores)\n"
          "  --repeat           runs per case and thread count; the row is the median wall time\n"
          "  --end-time         simulated time [s] instead of the case's (2d 0.2 s, 3d 0.5 s)\n"
          "  --output-interval  write VTK frames every T simulated seconds (timed as output)\n"
          "  --output           folder of the VTK frames (default scene_bench_out)\n"
-         "  --csv              also write the table as CSV to FILE\n";
+         "  --csv              also write the table as CSV to FILE\n"
+         "  --skin             neighbour-list skin in l0 (default: Options::neighbor_skin)\n"
+         "  --blocks           IC(0) blocks (SolverOptions::preconditioner_blocks; 0 = "
+         "automatic)\n";
 }
 
 [[noreturn]] void fail(const std::string& message) {
@@ -130,6 +137,15 @@ Arguments parse(int argc, char** argv) {
       args.output = value;
     } else if (flag == "--csv") {
       args.csv = value;
+    } else if (flag == "--skin") {
+      args.skin = parse_number(flag, value);
+      if (!(args.skin >= 0))
+        fail("--skin: must not be negative");
+    } else if (flag == "--blocks") {
+      const double b = parse_number(flag, value);
+      if (b < 0 || b != static_cast<int>(b))
+        fail("--blocks: a whole number >= 0");
+      args.preconditioner_blocks = static_cast<int>(b);
     } else {
       fail("unknown option " + flag);
     }
@@ -192,6 +208,10 @@ template <int Dim>
 Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Arguments& args,
                 int threads) {
   options.threads = threads;
+  if (args.skin >= 0)
+    options.neighbor_skin = args.skin;
+  if (args.preconditioner_blocks >= 0)
+    options.solver.preconditioner_blocks = args.preconditioner_blocks;
   mps::Simulation<Dim> simulation(scene, options);
   Result result;
   result.name = scene.name;
@@ -220,6 +240,7 @@ Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Argume
     cg_total += static_cast<std::size_t>(report.solver.iterations);
     result.cg_max = std::max(result.cg_max, report.solver.iterations);
     result.unconverged += report.solver.converged ? 0 : 1;
+    result.neighbor_builds += report.neighbor_builds;
     const auto& s = report.seconds;
     result.stages.neighbors += s.neighbors;
     result.stages.explicit_forces += s.explicit_forces;
@@ -268,10 +289,11 @@ struct Column {
 };
 
 const Column columns[] = {
-    {"case", 4},    {"thr", 3},    {"fluid", 7},  {"wall", 6},  {"dummy", 7},   {"total", 7},
-    {"steps", 6},   {"sim_s", 6},  {"wall_s", 8}, {"cpu_s", 8}, {"pstep/s", 9}, {"wall/sim", 8},
-    {"cg_mean", 7}, {"cg_max", 6}, {"neigh%", 6}, {"expl%", 5}, {"coll%", 5},   {"ndens%", 6},
-    {"press%", 6},  {"corr%", 5},  {"check%", 6}, {"out%", 5},  {"other%", 6},  {"peak_MiB", 8},
+    {"case", 4},    {"thr", 3},      {"fluid", 7},   {"wall", 6},   {"dummy", 7},
+    {"total", 7},   {"steps", 6},    {"sim_s", 6},   {"wall_s", 8}, {"cpu_s", 8},
+    {"pstep/s", 9}, {"wall/sim", 8}, {"cg_mean", 7}, {"cg_max", 6}, {"builds", 6},
+    {"neigh%", 6},  {"expl%", 5},    {"coll%", 5},   {"ndens%", 6}, {"press%", 6},
+    {"corr%", 5},   {"check%", 6},   {"out%", 5},    {"other%", 6}, {"peak_MiB", 8},
 };
 
 std::vector<std::string> cells_of(const Result& r) {
@@ -302,6 +324,7 @@ std::vector<std::string> cells_of(const Result& r) {
           fixed(r.wall / std::max(r.simulated, 1e-300), 1),
           fixed(r.cg_mean, 1),
           std::to_string(r.cg_max),
+          std::to_string(r.neighbor_builds),
           share(r.stages.neighbors),
           share(r.stages.explicit_forces),
           share(r.stages.collision),
@@ -337,7 +360,8 @@ void write_csv(const std::vector<Result>& results, const std::string& file) {
   if (!out)
     fail("--csv: cannot write " + file);
   out << "case,threads,fluid,wall,dummy,total,steps,simulated_s,wall_s,cpu_s,particle_steps_per_s,"
-         "wall_s_per_simulated_s,cg_mean,cg_max,cg_unconverged_steps,neighbors_s,explicit_forces_s,"
+         "wall_s_per_simulated_s,cg_mean,cg_max,cg_unconverged_steps,neighbor_builds,neighbors_s,"
+         "explicit_forces_s,"
          "collision_s,number_density_s,pressure_solve_s,correction_s,checks_s,output_s,other_s,"
          "frames,peak_rss_mib\n";
   out.precision(9);
@@ -348,10 +372,10 @@ void write_csv(const std::vector<Result>& results, const std::string& file) {
         << r.wall << ',' << r.cpu << ','
         << double(r.steps) * double(r.counts.total()) / std::max(r.wall, 1e-300) << ','
         << r.wall / std::max(r.simulated, 1e-300) << ',' << r.cg_mean << ',' << r.cg_max << ','
-        << r.unconverged << ',' << r.stages.neighbors << ',' << r.stages.explicit_forces << ','
-        << r.stages.collision << ',' << r.stages.number_density << ',' << r.stages.pressure_solve
-        << ',' << r.stages.correction << ',' << r.stages.checks << ',' << r.output << ',' << other
-        << ',' << r.frames << ',' << r.peak_mib << '\n';
+        << r.unconverged << ',' << r.neighbor_builds << ',' << r.stages.neighbors << ','
+        << r.stages.explicit_forces << ',' << r.stages.collision << ',' << r.stages.number_density
+        << ',' << r.stages.pressure_solve << ',' << r.stages.correction << ',' << r.stages.checks
+        << ',' << r.output << ',' << other << ',' << r.frames << ',' << r.peak_mib << '\n';
   }
 }
 

@@ -115,6 +115,30 @@ struct Simulation<Dim>::Impl {
     build_neighbor_lists(x);
   }
 
+  /// Largest distance a particle has moved since the lists were built: the lists stay exact for
+  /// every query radius up to their radius minus twice this (Verlet 1967). Measured from the
+  /// recorded positions, so every mover (explicit step, walls, drag, collisions, correction,
+  /// edits) counts.
+  Real displacement_since_lists() const {
+    if (list_positions[0].size() != particles.size())
+      return std::numeric_limits<Real>::infinity();
+    return parallel::maximum(particles.size(), Real(0), [&](std::size_t i) {
+      Real s = 0;
+      for (int d = 0; d < Dim; ++d) {
+        const Real delta = std::as_const(particles).position(d)[i] - list_positions[d][i];
+        s += delta * delta;
+      }
+      return std::sqrt(s);
+    });
+  }
+
+  /// Rebuilds the lists unless they still cover the skin: 2 x displacement <= skin l0.
+  void rebuild_cells_if_stale(StepReport& report) {
+    displacement_since_build = displacement_since_lists();
+    if (builds == 0 || !(2 * displacement_since_build <= options.neighbor_skin * scene.l0))
+      rebuild_cells(report);
+  }
+
   /// A failed check of the stability guard.
   struct Failure {
     std::string check;
@@ -190,11 +214,10 @@ struct Simulation<Dim>::Impl {
     auto& seconds = report.seconds;
     StageTimer timer;
     arena.execute([&] {
-      // The list built at r* of the previous step serves eq. (9) too, unless the correction
-      // and collision moved particles by more than half the skin since.
-      if (builds == 0 || 2 * displacement_since_build > options.neighbor_skin * scene.l0) {
-        rebuild_cells(report);
-      }
+      // The lists are rebuilt only when particles have moved by more than half the skin since
+      // the last build (at the start, at r* after eqs. (9)-(10), after a collision): with
+      // small steps one build serves several stages and steps.
+      rebuild_cells_if_stale(report);
       seconds.neighbors += timer.lap();
       const auto ctx = context();
       TimeStepChoice choice = choose_time_step(ctx);
@@ -209,15 +232,13 @@ struct Simulation<Dim>::Impl {
       apply_permeable_drag<Dim>(ctx, scene.permeable_regions, choice.dt);
       move_walls<Dim>(ctx, wall_motions, time, time + choice.dt);  // walls at t + dt
       seconds.explicit_forces += timer.lap();
-      rebuild_cells(report);  // neighbours at r*
+      rebuild_cells_if_stale(report);  // neighbours at r*
       seconds.neighbors += timer.lap();
       const CollisionResult collision = collide(ctx, choice.dt);
       report.collisions = collision.pairs;
       seconds.collision += timer.lap();
-      if (2 * collision.max_displacement > options.neighbor_skin * scene.l0) {
-        rebuild_cells(report);  // a hard collision moved particles beyond what the skin covers
-        seconds.neighbors += timer.lap();
-      }
+      rebuild_cells_if_stale(report);  // a hard collision may have moved particles far
+      seconds.neighbors += timer.lap();
       compute_number_density(ctx);  // n*, eq. (4)
       report.free_surface_particles = set_pressure_conditions(ctx);
       seconds.number_density += timer.lap();
@@ -225,8 +246,7 @@ struct Simulation<Dim>::Impl {
       report.solver = pressure.solver;
       report.pressure_unknowns = pressure.unknowns;
       seconds.pressure_solve += timer.lap();
-      const Real correction = correct_with_pressure_gradient(ctx, choice.dt);  // eq. (12)
-      displacement_since_build = collision.max_displacement + correction;
+      correct_with_pressure_gradient(ctx, choice.dt);  // eq. (12)
       seconds.correction += timer.lap();
     });
   }

@@ -189,6 +189,47 @@ TEST_CASE("dam break gives the same bits on 1 and 2 threads", "[unit][dam_break]
   }
 }
 
+TEST_CASE("Verlet lists: rebuilt only past half the skin, the same flow as lists rebuilt always",
+          "[unit][dam_break][neighbors]") {
+  // With skin 0 every stage that follows a move rebuilds the lists (at the start of a step, at
+  // r*, after the collision); with the default skin they are reused while 2 max |x - x_build| <=
+  // skin l0 (Verlet 1967), so the stages visit the same pairs and the flow may differ only by
+  // the order of the sums (rounding). A list kept too long would miss pairs and move particles
+  // by far more than that.
+  const auto scene = dam_break<2>(20);
+  mps::Options always, reuse;
+  always.neighbor_skin = 0;
+  REQUIRE(reuse.neighbor_skin > 0);
+  mps::Simulation<2> a(scene, always), b(scene, reuse);
+  std::size_t builds_always = 0, builds_reuse = 0;
+  const int steps = 80;
+  for (int step = 0; step < steps; ++step) {
+    builds_always += a.step().neighbor_builds;
+    builds_reuse += b.step().neighbor_builds;
+  }
+  INFO("builds: " << builds_always << " always, " << builds_reuse << " with skin "
+                  << reuse.neighbor_skin);
+  CHECK(builds_always >= std::size_t(2 * steps));
+  CHECK(builds_reuse < std::size_t(steps));
+  // The CFL step follows the largest speed, so the clocks may differ by rounding too.
+  INFO("clocks differ by " << std::abs(a.time() - b.time()) << " s");
+  CHECK(std::abs(a.time() - b.time()) <= 1e-9 * a.time());
+  const auto pa = a.particles(), pb = b.particles();
+  REQUIRE(pa.size() == pb.size());
+  double worst = 0;
+  // Storage order differs (re-sorts follow builds): match particles by id.
+  std::vector<std::size_t> where(pb.size());
+  for (std::size_t i = 0; i < pb.size(); ++i)
+    where[pb.id[i]] = i;
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    const std::size_t j = where[pa.id[i]];
+    for (int d = 0; d < 2; ++d)
+      worst = std::max(worst, std::abs(pa.position[d][i] - pb.position[d][j]));
+  }
+  INFO("largest position difference " << worst << " m (l0 = " << scene.l0 << " m)");
+  CHECK(worst <= 1e-9);
+}
+
 TEST_CASE("collision step: approaching pairs keep momentum, rebound with e, counted once",
           "[unit][scheme]") {
   // Two fluid particles 0.3 l0 apart (closer than collision_distance = 0.5 l0) closing in, a

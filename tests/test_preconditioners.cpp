@@ -319,36 +319,44 @@ TEST_CASE("IC(0) in the block and separator order drops no coupling and solves i
   // The blocks only reorder the unknowns (interiors block by block, separators last): IC(0) in
   // that order keeps the whole pattern of A, so M = L L^T still equals A on it (Meijerink & van
   // der Vorst) -- a block-Jacobi factor that dropped the couplings between blocks fails this.
-  const DenseRows a(grid_matrix(8, 2u), std::vector<std::uint8_t>(64, 1));
-  std::size_t lower = 0;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    for (const auto j : a.row_columns(i))
-      lower += j < i;
-  for (const std::size_t blocks : {2, 3, 5}) {
-    INFO("blocks " << blocks);
+  auto check_order = [](const DenseRows& a, std::size_t blocks) {
+    INFO("blocks " << blocks << ", " << a.size() << " unknowns");
+    const std::size_t n = a.size();
+    std::size_t lower = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (const auto j : a.row_columns(i))
+        lower += j < i;
     const mps::IncompleteCholeskyPreconditioner ic(
         a, {.method = mps::IncompleteCholeskyMethod::zero_fill, .blocks = blocks});
     CHECK(ic.blocks() == blocks);
     CHECK(ic.separators() > 0);
-    CHECK(ic.separators() < a.size());
-    CHECK(ic.factor_nonzeros() == lower + a.size());
-    Eigen::MatrixXd inverse(64, 64);
-    for (int j = 0; j < 64; ++j) {
-      Vector e(64, 0.0), z(64);
-      e[j] = 1;
+    CHECK(ic.separators() < n);
+    CHECK(ic.factor_nonzeros() == lower + n);
+    const auto size = static_cast<Eigen::Index>(n);
+    Eigen::MatrixXd inverse(size, size);
+    for (Eigen::Index j = 0; j < size; ++j) {
+      Vector e(n, 0.0), z(n);
+      e[static_cast<std::size_t>(j)] = 1;
       ic.apply(e, z);
       inverse.col(j) = to_eigen(z);
     }
+    // M^-1 is symmetric to rounding (a separator misplaced in a block interior breaks this).
+    CHECK((inverse - inverse.transpose()).norm() <= 1e-12 * inverse.norm());
     const Eigen::MatrixXd m = inverse.inverse();
     double worst = 0;
-    for (int i = 0; i < 64; ++i)
-      for (int j = 0; j < 64; ++j)
+    for (Eigen::Index i = 0; i < size; ++i)
+      for (Eigen::Index j = 0; j < size; ++j)
         if (a.matrix(i, j) != 0)
           worst = std::max(worst, std::abs(m(i, j) - a.matrix(i, j)));
     CHECK(worst <= 1e-10 * a.matrix.diagonal().maxCoeff());
     check_symmetric_positive(ic, a.mask);
-  }
-  // A tridiagonal matrix cut into 4 ranges: the two ends of each of the 3 cuts are separators.
+    return ic.separators();
+  };
+  const DenseRows grid(grid_matrix(8, 2u), std::vector<std::uint8_t>(64, 1));
+  for (const std::size_t blocks : {2, 3, 5, 7})
+    check_order(grid, blocks);
+  // A chain of 40 unknowns in 3 ranges (40 / 3 is not whole: the ranges start at 0, 13, 26):
+  // the two ends of each cut are the separators.
   const int n = 40;
   Eigen::MatrixXd t = Eigen::MatrixXd::Zero(n, n);
   for (int i = 0; i < n; ++i) {
@@ -356,11 +364,19 @@ TEST_CASE("IC(0) in the block and separator order drops no coupling and solves i
     if (i + 1 < n)
       t(i, i + 1) = t(i + 1, i) = -1.0;
   }
-  const DenseRows tridiagonal(t, std::vector<std::uint8_t>(n, 1));
-  const mps::IncompleteCholeskyPreconditioner ic(
-      tridiagonal, {.method = mps::IncompleteCholeskyMethod::zero_fill, .blocks = 4});
-  check_symmetric_positive(ic, tridiagonal.mask);
-  CHECK(ic.separators() == 6);  // both ends of the three cuts
+  const DenseRows chain(t, std::vector<std::uint8_t>(n, 1));
+  CHECK(check_order(chain, 3) == 4);
+  CHECK(check_order(chain, 7) == 12);
+  // 5 unknowns in 2 ranges, [0, 2) and [2, 5): unknown 2 opens the second range and couples
+  // only to 0 and 1 in the first, so 0, 1 and 2 are separators. (Assigning 2 to the first range,
+  // as t B / m does, made none: then two interiors coupled and their tasks raced.)
+  Eigen::MatrixXd star = Eigen::MatrixXd::Identity(5, 5) * 3.0;
+  star(0, 1) = star(1, 0) = star(0, 2) = star(2, 0) = star(1, 2) = star(2, 1) = -1.0;
+  star(3, 4) = star(4, 3) = -1.0;
+  const mps::IncompleteCholeskyPreconditioner split(
+      DenseRows(star, std::vector<std::uint8_t>(5, 1)),
+      {.method = mps::IncompleteCholeskyMethod::zero_fill, .blocks = 2});
+  CHECK(split.separators() == 3);
 }
 
 TEST_CASE("Multicolour SSOR is (D + wE) D^-1 (D + wE^T) / (w (2 - w)) in the colour order",

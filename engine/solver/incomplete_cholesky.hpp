@@ -170,7 +170,9 @@ void IncompleteCholeskyPreconditioner::half_rows(const Rows& a, bool lower, std:
     // Cut the natural order into `blocks` equal ranges; an unknown with a neighbour in another
     // range is a separator. Renumber: the interior of block 0, of block 1, ..., then the
     // separators, each group in natural order.
-    auto block_of = [&](std::size_t t) { return t * blocks / m; };
+    // Range b is [floor(b m / B), floor((b + 1) m / B)): t lies in the largest b whose range
+    // starts at or before t.
+    auto block_of = [&](std::size_t t) { return ((t + 1) * blocks - 1) / m; };
     rows.separator.assign(m, 0);
     parallel::for_each_index(m, [&](std::size_t t) {
       const std::size_t b = block_of(t);

@@ -182,8 +182,10 @@ struct Options {
   /// Coefficient of restitution of the collision step (textbook: 0.2).
   double restitution = 0.2;
   /// Extra cell size beyond the largest radius (x l0) so that a cell list built at one set of
-  /// positions stays valid while particles move less than half of it.
-  double neighbor_skin = 0.2;
+  /// positions stays valid while particles move less than half of it: the lists are rebuilt
+  /// only then. 0.35 measured fastest of 0.2 / 0.35 / 0.5 on the 2D reference case (637 / 368 /
+  /// 257 builds in 1,000 steps; docs/performance.md, "Verlet lists").
+  double neighbor_skin = 0.35;
   /// Re-sort particle storage into Morton order every this many cell-list builds (0: never).
   int resort_interval = 10;
   /// Worker threads for this simulation (0: all available).
