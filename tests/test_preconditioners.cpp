@@ -800,3 +800,26 @@ TEST_CASE("Preconditioners give the same bits on 1 and 2 threads",
   check("Chebyshev, Lanczos",
         [&] { return mps::ChebyshevPreconditioner(a, {.degree = 3, .lanczos_steps = 10}); });
 }
+
+TEST_CASE("The fused product and dot of the PCG loop give the bits of the two calls",
+          "[solver][parallel]") {
+  // apply_and_dot sums x . y in deterministic_sum's blocks and order, so a fused iteration is
+  // bit-identical to y = A x followed by dot(x, y), on 1 and on 2 threads.
+  const LatticeSystem system(260);
+  const auto& a = *system.op;
+  const std::size_t n = a.size();
+  REQUIRE(n > mps::parallel::serial_threshold);
+  const Vector x = random_vector(n, 11u);
+  for (const int threads : {1, 2}) {
+    INFO(threads << " threads");
+    Vector separate(n), fused(n);
+    double separate_dot = 0, fused_dot = 0;
+    tbb::task_arena(threads).execute([&] {
+      a.apply(x, separate);
+      separate_dot = mps::dot(x, separate);
+      fused_dot = mps::apply_and_dot(a, x, fused);
+    });
+    CHECK(same_bits(separate, fused));
+    CHECK(std::memcmp(&separate_dot, &fused_dot, sizeof(double)) == 0);
+  }
+}

@@ -43,6 +43,18 @@ inline Real dot(std::span<const Real> a, std::span<const Real> b) {
   return parallel::deterministic_sum(a.size(), [&](std::size_t i) { return a[i] * b[i]; });
 }
 
+/// y = A x and x . y: in one pass where the operator offers it (apply_and_dot), with the same
+/// bits as the two calls.
+template <LinearOperator Op>
+Real apply_and_dot(const Op& A, std::span<const Real> x, std::span<Real> y) {
+  if constexpr (requires { A.apply_and_dot(x, y); }) {
+    return A.apply_and_dot(x, y);
+  } else {
+    A.apply(x, y);
+    return dot(x, y);
+  }
+}
+
 /// Solves A x = b from the initial guess in x. Stops when ||r|| <= tolerance ||b|| or at the
 /// iteration cap; reports {converged, iterations, relative residual}. b = 0 gives x = 0.
 template <LinearOperator Op, Preconditioner Pre>
@@ -70,16 +82,16 @@ SolverReport conjugate_gradient(const Op& A, const Pre& M, std::span<const Real>
   p = z;
   Real rz = dot(r, z);
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
-    A.apply(p, q);
-    const Real pq = dot(p, q);
+    const Real pq = apply_and_dot(A, p, q);
     if (!(pq > 0))
       break;  // not positive definite along p (or NaN): give up, report
     const Real alpha = rz / pq;
-    parallel::for_each_index(n, [&](std::size_t i) {
+    // The updates and r . r in one pass (deterministic_sum visits every i once, in its blocks).
+    r_norm = std::sqrt(parallel::deterministic_sum(n, [&](std::size_t i) {
       x[i] += alpha * p[i];
       r[i] -= alpha * q[i];
-    });
-    r_norm = std::sqrt(dot(r, r));
+      return r[i] * r[i];
+    }));
     report.iterations = iteration;
     if (r_norm <= target) {
       report.converged = true;

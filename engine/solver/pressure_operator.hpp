@@ -171,15 +171,29 @@ class CachedPressureOperator {
   /// scalar loop).
   template <std::size_t W = simd::engine_width>
   void apply(std::span<const Real> x, std::span<Real> y) const {
-    parallel::for_each_index(size(), [&](std::size_t i) {
-      const std::size_t begin = offsets_[i];
-      const Real off_diagonal = simd::row_dot<W>(weights_.data() + begin, columns_.data() + begin,
-                                                 offsets_[i + 1] - begin, x.data());
-      y[i] = is_unknown_[i] ? diagonal_[i] * x[i] - off_diagonal : Real(0);
+    parallel::for_each_index(size(), [&](std::size_t i) { y[i] = row_product<W>(i, x.data()); });
+  }
+
+  /// y = A x and returns x . y, in one pass: the dot product has the same blocks and order as
+  /// parallel::deterministic_sum, so it carries the same bits as a separate dot(x, y).
+  template <std::size_t W = simd::engine_width>
+  Real apply_and_dot(std::span<const Real> x, std::span<Real> y) const {
+    return parallel::deterministic_sum(size(), [&](std::size_t i) {
+      y[i] = row_product<W>(i, x.data());
+      return x[i] * y[i];
     });
   }
 
  private:
+  /// (A x)_i.
+  template <std::size_t W>
+  Real row_product(std::size_t i, const Real* x) const {
+    const std::size_t begin = offsets_[i];
+    const Real off_diagonal = simd::row_dot<W>(weights_.data() + begin, columns_.data() + begin,
+                                               offsets_[i + 1] - begin, x);
+    return is_unknown_[i] ? diagonal_[i] * x[i] - off_diagonal : Real(0);
+  }
+
   /// Two passes over the lists of the unknown rows: count the unknown neighbours within re, then
   /// store their columns and weights. pair(j, r2, row_sum) (or pair(r2)) returns the weight of (i,
   /// j) for every neighbour within re (unknown or not) and may add to row_sum; row_done(i, row_sum)
