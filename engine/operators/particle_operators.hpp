@@ -69,6 +69,28 @@ Vec<Dim> gradient_at(const Neighbors& cells, const PositionColumns<Dim>& x, std:
   return gradient;
 }
 
+/// The moment sum_j w r_ij r_ij^T / r^2 of one neighbourhood, accumulated pair by pair (so that
+/// a stage can gather it in the same pass as another sum over the same pairs).
+template <int Dim>
+void add_to_moment(Eigen::Matrix<Real, Dim, Dim>& moment, Real r2, const Vec<Dim>& delta, Real re) {
+  const Real scale = kernel_weight_squared(r2, re) / r2;
+  for (int a = 0; a < Dim; ++a) {
+    for (int b = 0; b < Dim; ++b)
+      moment(a, b) += scale * delta[a] * delta[b];
+  }
+}
+
+/// C_i from its moment sum (see corrective_matrix_at): (d/n0 moment)^-1, or the identity where
+/// that matrix is near singular (det < 0.25).
+template <int Dim>
+Eigen::Matrix<Real, Dim, Dim> corrective_matrix_from_moment(Eigen::Matrix<Real, Dim, Dim> moment,
+                                                            Real n0) {
+  moment *= Real(Dim) / n0;
+  if (moment.determinant() < Real(0.25))
+    return Eigen::Matrix<Real, Dim, Dim>::Identity();
+  return moment.inverse();
+}
+
 /// Corrective matrix C_i = (d/n0 sum w r_ij r_ij^T / r^2)^-1 over counted neighbours
 /// (Randles & Libersky 1996; Khayyer & Gotoh 2011): C_i <grad phi>_i is exact for linear
 /// fields on any distribution. The identity where the moment matrix is near singular
@@ -79,18 +101,10 @@ Eigen::Matrix<Real, Dim, Dim> corrective_matrix_at(const Neighbors& cells,
                                                    Real re, Real n0, const Counts& counts) {
   Eigen::Matrix<Real, Dim, Dim> moment = Eigen::Matrix<Real, Dim, Dim>::Zero();
   cells.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
-    if (!counts(j))
-      return;
-    const Real scale = kernel_weight_squared(r2, re) / r2;
-    for (int a = 0; a < Dim; ++a) {
-      for (int b = 0; b < Dim; ++b)
-        moment(a, b) += scale * delta[a] * delta[b];
-    }
+    if (counts(j))
+      add_to_moment<Dim>(moment, r2, delta, re);
   });
-  moment *= Real(Dim) / n0;
-  if (moment.determinant() < Real(0.25))
-    return Eigen::Matrix<Real, Dim, Dim>::Identity();
-  return moment.inverse();
+  return corrective_matrix_from_moment<Dim>(moment, n0);
 }
 
 }  // namespace mps

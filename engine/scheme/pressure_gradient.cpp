@@ -45,6 +45,9 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
     if (!is_fluid(kind[i]))
       return;
     Vec<Dim> gradient{};
+    // The corrective matrix's moment is gathered in the same pass over the pairs.
+    Eigen::Matrix<Real, Dim, Dim> moment = Eigen::Matrix<Real, Dim, Dim>::Zero();
+    const bool corrected_gradient = scheme.gradient_correction;
     context.neighbors.for_each_neighbor(
         x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
           if (!counts(j))
@@ -56,13 +59,14 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
           const Real scale = difference / r2 * kernel_weight_squared(r2, re);
           for (int d = 0; d < Dim; ++d)
             gradient[d] += scale * delta[d];
+          if (corrected_gradient)
+            add_to_moment<Dim>(moment, r2, delta, re);
         });
     for (int d = 0; d < Dim; ++d)
       gradient[d] *= Real(Dim) / context.constants.n0_number_density;
-    if (scheme.gradient_correction) {
+    if (corrected_gradient) {
       const Eigen::Matrix<Real, Dim, 1> corrected =
-          corrective_matrix_at<Dim>(context.neighbors, x, i, re,
-                                    context.constants.n0_number_density, counts) *
+          corrective_matrix_from_moment<Dim>(moment, context.constants.n0_number_density) *
           Eigen::Map<const Eigen::Matrix<Real, Dim, 1>>(gradient.data());
       for (int d = 0; d < Dim; ++d)
         gradient[d] = corrected[d];
