@@ -28,12 +28,7 @@ int run_breaker(const RunOptions& run_options) {
   const Scene<2> scene = permeable ? permeable_slope_scene(parameters) : uniform_slope_scene(wave);
   Options options;
   options.threads = run_options.threads;
-  if (run_options.dt_max > 0)
-    options.time_step.dt_max = run_options.dt_max;
-  if (run_options.cfl >= 0)
-    options.time_step.cfl = run_options.cfl;
-  if (run_options.resort_interval >= 0)
-    options.resort_interval = run_options.resort_interval;
+  apply_numeric_flags(run_options, options);
   apply_scheme_flags(run_options, options);
   Simulation<2> simulation(scene, options);
   const double end_time = run_options.end_time >= 0 ? run_options.end_time : scene.end_time;

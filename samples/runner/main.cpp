@@ -47,12 +47,7 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
       make_scene<Dim>(scene_kind, run_options, scene_kind == SceneKind::dam_break ? L : H);
   mps::Options options;
   options.threads = run_options.threads;
-  if (run_options.dt_max > 0)
-    options.time_step.dt_max = run_options.dt_max;
-  if (run_options.cfl >= 0)
-    options.time_step.cfl = run_options.cfl;
-  if (run_options.resort_interval >= 0)
-    options.resort_interval = run_options.resort_interval;
+  mps::runner::apply_numeric_flags(run_options, options);
   mps::runner::apply_scheme_flags(run_options, options);
   mps::Simulation<Dim> simulation(scene, options);
   const double end_time = run_options.end_time >= 0 ? run_options.end_time : scene.end_time;
@@ -112,12 +107,14 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
   std::size_t iterations_total = 0;
   int iterations_max = 0;
   std::size_t unconverged = 0;
+  std::size_t neighbor_builds = 0;
   int last_percent = -1;
   const auto start = Clock::now();
   simulation.advance_to(end_time, [&](const mps::StepReport& report) {
     iterations_total += report.solver.iterations;
     iterations_max = std::max(iterations_max, report.solver.iterations);
     unconverged += report.solver.converged ? 0 : 1;
+    neighbor_builds += report.neighbor_builds;
     record(&report);
     if (frames.due(report.time))
       vtk.submit(report.time, simulation.particles());
@@ -151,6 +148,7 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
             << "  particle-steps " << (steps * counts.total()) / std::max(wall, 1e-9) << " per s\n"
             << "  CG iterations  mean " << (steps ? double(iterations_total) / steps : 0.0)
             << ", max " << iterations_max << ", unconverged steps " << unconverged << "\n"
+            << "  neighbour lists built " << neighbor_builds << " times\n"
             << "  output         " << vtk.frames_written() << " frames in "
             << vtk.collection_path().string() << ", probes in " << csv_path.string() << "\n";
   return 0;

@@ -49,6 +49,8 @@ std::string usage() {
          "  --surface nd|count|distribution   free-surface detection\n"
          "  --preconditioner auto|jacobi|ic|eigen-ic|ssor|chebyshev   pressure PCG preconditioner\n"
          "  --resort-interval N     Morton re-sort every N cell-list builds (0: never)\n"
+         "  --neighbor-skin S       neighbour-list skin in l0 (lists rebuilt past half of it)\n"
+         "  --preconditioner-blocks B   IC(0) blocks (0: automatic; 1: best on one thread)\n"
          "  --solid-layer           permeable_slope_2d: the layer made solid (impermeable "
          "reference)\n"
          "  --quiet                 no progress line\n"
@@ -91,6 +93,17 @@ RunOptions parse_run_options(const std::vector<std::string>& arguments) {
       options.gradient = value();
     } else if (flag == "--resort-interval") {
       options.resort_interval = static_cast<int>(number(flag, value()));
+    } else if (flag == "--neighbor-skin") {
+      const std::string text = value();
+      options.neighbor_skin = number(flag, text);
+      if (!(options.neighbor_skin >= 0))
+        throw InputError(flag, text, "must not be negative");
+    } else if (flag == "--preconditioner-blocks") {
+      const std::string text = value();
+      const double blocks = number(flag, text);
+      if (!(blocks >= 0 && blocks <= 4096) || blocks != static_cast<int>(blocks))
+        throw InputError(flag, text, "expected a whole number in [0, 4096]");
+      options.preconditioner_blocks = static_cast<int>(blocks);
     } else if (flag == "--preconditioner") {
       options.preconditioner = value();
     } else if (flag == "--scheme") {

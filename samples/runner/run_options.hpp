@@ -27,6 +27,8 @@ struct RunOptions {
   std::string dummy_pressure = "";       ///< on | off
   std::string preconditioner = "";       ///< auto | jacobi | ic | eigen-ic | ssor | chebyshev
   int resort_interval = -1;              ///< >= 0 overrides Options::resort_interval
+  double neighbor_skin = -1.0;           ///< >= 0 overrides Options::neighbor_skin
+  int preconditioner_blocks = -1;        ///< >= 0 overrides SolverOptions::preconditioner_blocks
   bool solid_layer = false;  ///< permeable_slope_2d: make the layer solid (the reference case)
   bool quiet = false;
   bool help = false;

@@ -37,12 +37,7 @@ void refuse_scene_flags(const RunOptions& run_options) {
 Options merged_options(Options options, const RunOptions& run_options) {
   if (run_options.is_given("--threads"))
     options.threads = run_options.threads;
-  if (run_options.dt_max > 0)
-    options.time_step.dt_max = run_options.dt_max;
-  if (run_options.cfl >= 0)
-    options.time_step.cfl = run_options.cfl;
-  if (run_options.resort_interval >= 0)
-    options.resort_interval = run_options.resort_interval;
+  apply_numeric_flags(run_options, options);
   apply_scheme_flags(run_options, options);
   return options;
 }
@@ -91,11 +86,13 @@ int run(const SceneFile<Dim>& file, const RunOptions& run_options) {
   record(nullptr);
   std::size_t iterations_total = 0;
   std::size_t unconverged = 0;
+  std::size_t neighbor_builds = 0;
   int last_tenth = -1;
   const auto start = std::chrono::steady_clock::now();
   simulation.advance_to(end_time, [&](const StepReport& report) {
     iterations_total += report.solver.iterations;
     unconverged += report.solver.converged ? 0 : 1;
+    neighbor_builds += report.neighbor_builds;
     record(&report);
     if (frames.due(report.time))
       vtk.submit(report.time, simulation.particles());
@@ -117,6 +114,7 @@ int run(const SceneFile<Dim>& file, const RunOptions& run_options) {
             << "  wall time      " << wall << " s\n"
             << "  CG iterations  mean " << (steps ? double(iterations_total) / steps : 0.0)
             << ", unconverged steps " << unconverged << "\n"
+            << "  neighbour lists built " << neighbor_builds << " times\n"
             << "  output         " << vtk.frames_written() << " frames in "
             << vtk.collection_path().string() << ", probes in " << csv_path.string() << "\n";
   return 0;

@@ -18,6 +18,21 @@ inline void apply_switch(const char* flag, const std::string& value, bool& targe
   }
 }
 
+/// The numerical flags that override Options (time step, lists, preconditioner blocks); the
+/// scheme flags are applied by apply_scheme_flags.
+inline void apply_numeric_flags(const RunOptions& run, Options& options) {
+  if (run.dt_max > 0)
+    options.time_step.dt_max = run.dt_max;
+  if (run.cfl >= 0)
+    options.time_step.cfl = run.cfl;
+  if (run.resort_interval >= 0)
+    options.resort_interval = run.resort_interval;
+  if (run.neighbor_skin >= 0)
+    options.neighbor_skin = run.neighbor_skin;
+  if (run.preconditioner_blocks >= 0)
+    options.solver.preconditioner_blocks = run.preconditioner_blocks;
+}
+
 inline void apply_scheme_flags(const RunOptions& run, Options& options) {
   auto& scheme = options.scheme;
   if (run.scheme == "seed") {

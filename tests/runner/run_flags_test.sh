@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The runner's list and preconditioner flags: they take effect (skin 0 rebuilds the lists at
+# every stage, the default skin far less often; both runs finish) and a bad value exits 2 with a
+# message that names the flag and the value. Arguments: MPS_RUN.
+set -euo pipefail
+mps_run=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+run() { "$mps_run" --resolution 10 --end-time 0.05 --output-interval 0 --quiet "$@"; }
+
+builds() { sed -n 's/.*neighbour lists built \([0-9]*\) times.*/\1/p' "$1"; }
+run --output "$work/a" --neighbor-skin 0 --preconditioner-blocks 1 > "$work/skin0.txt"
+run --output "$work/b" --preconditioner-blocks 3 > "$work/default.txt"
+tight=$(builds "$work/skin0.txt")
+loose=$(builds "$work/default.txt")
+[[ -n $tight && -n $loose ]] || fail "the summary has no neighbour-build count"
+echo "builds: skin 0 -> $tight, default skin -> $loose"
+((tight > loose)) || fail "skin 0 did not rebuild more often ($tight against $loose)"
+
+expect_error() {  # flag value
+  set +e
+  run --output "$work/bad" "$1" "$2" > "$work/stdout.txt" 2> "$work/stderr.txt"
+  local code=$?
+  set -e
+  ((code == 2)) || fail "$1 $2: exit code $code, expected 2"
+  grep -q -- "$1" "$work/stderr.txt" || fail "$1 $2: the message does not name the flag"
+  grep -q -- "$2" "$work/stderr.txt" || fail "$1 $2: the message does not name the value"
+}
+expect_error --neighbor-skin -0.5
+expect_error --neighbor-skin abc
+expect_error --preconditioner-blocks -1
+expect_error --preconditioner-blocks 2.5
+expect_error --preconditioner-blocks 5000
+echo "ok"
