@@ -1,8 +1,9 @@
-/// @brief Per-particle neighbour lists in one flat CSR array, gathered once per step from the
-/// cell list: every stage of the step then visits true neighbours only (about a third of the
-/// 3^d cell candidates in 2D, a sixth in 3D).
+/// @brief Per-particle neighbour lists in one flat CSR array, gathered from the cell list when
+/// the particles have moved half the skin: every stage of the step then visits true neighbours only
+/// (about a third of the 3^d cell candidates in 2D, a sixth in 3D).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -46,6 +47,9 @@ class NeighborList {
   }
 
  private:
+  /// Entries per particle of the last build, plus one (64 before the first): the room each
+  /// chunk reserves.
+  std::size_t size_hint() const noexcept { return size() > 0 ? indices_.size() / size() + 1 : 64; }
   Real radius_ = 0;
   std::vector<std::size_t> offsets_;
   std::vector<std::uint32_t> indices_;
@@ -57,25 +61,60 @@ void NeighborList<Dim>::build(const CellList<Dim>& cells, const PositionColumns<
                               Real radius, const NeedsList& needs_list) {
   radius_ = radius;
   const std::size_t n = positions[0].size();
+  const std::size_t expected = size_hint();  // of the previous build
   offsets_.assign(n + 1, 0);
-  parallel::for_each_index(n, [&](std::size_t i) {
-    if (!needs_list(i))
-      return;
-    std::size_t count = 0;
-    cells.for_each_neighbor(positions, i, radius,
-                            [&](std::uint32_t, Real, const Vec<Dim>&) { ++count; });
-    offsets_[i + 1] = count;
-  });
-  for (std::size_t i = 0; i < n; ++i)
-    offsets_[i + 1] += offsets_[i];
-  indices_.resize(offsets_[n]);
-  parallel::for_each_index(n, [&](std::size_t i) {
-    if (!needs_list(i))
-      return;
-    std::size_t k = offsets_[i];
-    cells.for_each_neighbor(positions, i, radius,
-                            [&](std::uint32_t j, Real, const Vec<Dim>&) { indices_[k++] = j; });
-  });
+  if constexpr (Dim == 2) {
+    // 2D: one pass over the cell candidates. Each chunk of particles gathers its lists into a
+    // buffer of its own, then the offsets are summed and the buffers copied into place: the
+    // distances are computed once, not in a count pass and again in a fill pass (1.5x faster
+    // at N = 1e5, docs/performance.md). 3D keeps two passes: its lists are six times longer,
+    // and copying them through buffers cost as much as the second pass saved.
+    constexpr std::size_t chunk = 128;
+    const std::size_t chunks = (n + chunk - 1) / chunk;
+    std::vector<std::vector<std::uint32_t>> buffers(chunks);
+    parallel::for_each_task(chunks, [&](std::size_t c) {
+      auto& buffer = buffers[c];
+      const std::size_t first = c * chunk;
+      const std::size_t last = std::min(n, first + chunk);
+      buffer.reserve((last - first) * expected);
+      for (std::size_t i = first; i < last; ++i) {
+        if (!needs_list(i))
+          continue;
+        const std::size_t before = buffer.size();
+        cells.for_each_neighbor(positions, i, radius, [&](std::uint32_t j, Real, const Vec<Dim>&) {
+          buffer.push_back(j);
+        });
+        offsets_[i + 1] = buffer.size() - before;
+      }
+    });
+    for (std::size_t i = 0; i < n; ++i)
+      offsets_[i + 1] += offsets_[i];
+    indices_.resize(offsets_[n]);
+    parallel::for_each_task(chunks, [&](std::size_t c) {
+      std::copy(buffers[c].begin(), buffers[c].end(),
+                indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[c * chunk]));
+    });
+  } else {
+    // 3D: count, then fill (the lists and their order are the same either way).
+    parallel::for_each_index(n, [&](std::size_t i) {
+      if (!needs_list(i))
+        return;
+      std::size_t count = 0;
+      cells.for_each_neighbor(positions, i, radius,
+                              [&](std::uint32_t, Real, const Vec<Dim>&) { ++count; });
+      offsets_[i + 1] = count;
+    });
+    for (std::size_t i = 0; i < n; ++i)
+      offsets_[i + 1] += offsets_[i];
+    indices_.resize(offsets_[n]);
+    parallel::for_each_index(n, [&](std::size_t i) {
+      if (!needs_list(i))
+        return;
+      std::size_t k = offsets_[i];
+      cells.for_each_neighbor(positions, i, radius,
+                              [&](std::uint32_t j, Real, const Vec<Dim>&) { indices_[k++] = j; });
+    });
+  }
 }
 
 }  // namespace mps
