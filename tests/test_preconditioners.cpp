@@ -656,6 +656,16 @@ TEST_CASE(
                                            a, {.method = mps::IncompleteCholeskyMethod::zero_fill}),
                                        natural)
                                      .iterations;
+  // blocks = 0 picks the count from the unknowns: two here (above automatic_blocks_from), one
+  // for a small system.
+  REQUIRE(unknowns >= mps::automatic_blocks_from);
+  CHECK(mps::IncompleteCholeskyPreconditioner(
+            a, {.method = mps::IncompleteCholeskyMethod::zero_fill, .blocks = 0})
+            .blocks() == 2);
+  CHECK(mps::IncompleteCholeskyPreconditioner(
+            DenseRows(grid_matrix(8, 2u), std::vector<std::uint8_t>(64, 1)),
+            {.method = mps::IncompleteCholeskyMethod::zero_fill, .blocks = 0})
+            .blocks() == 1);
   for (const std::size_t blocks : {2, 4}) {
     check("IC(0), " + std::to_string(blocks) + " blocks", [&] {
       return mps::IncompleteCholeskyPreconditioner(

@@ -56,19 +56,6 @@ Real number_density_rate(const StepContext<Dim>& context, const PositionColumns<
   return sum;
 }
 
-/// Blocks of the IC(0) ordering: the option, or automatically 1 below 2,048 unknowns (too small
-/// to split) and 2 above (the measured best on 2 threads: docs/performance.md). Depends on the
-/// unknown count only, never on the thread count.
-std::size_t incomplete_cholesky_blocks(const SolverOptions& solver,
-                                       std::span<const std::uint8_t> is_unknown) {
-  if (solver.preconditioner_blocks > 0)
-    return static_cast<std::size_t>(solver.preconditioner_blocks);
-  std::size_t unknowns = 0;
-  for (const auto flag : is_unknown)
-    unknowns += flag;
-  return unknowns < 2048 ? 1 : 2;
-}
-
 }  // namespace
 
 template <int Dim>
@@ -156,7 +143,7 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
                         ? IncompleteCholeskyMethod::zero_fill
                         : IncompleteCholeskyMethod::eigen;
         ic.single_precision_factor = solver.preconditioner_precision == Precision::single_precision;
-        ic.blocks = incomplete_cholesky_blocks(solver, is_unknown);
+        ic.blocks = static_cast<std::size_t>(solver.preconditioner_blocks);  // 0: automatic
         auto& factor = context.workspace.incomplete_cholesky;
         factor.factorize(A, ic);
         result.solver = conjugate_gradient(A, factor, b, p, solver);

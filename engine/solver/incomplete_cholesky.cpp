@@ -77,15 +77,14 @@ void IncompleteCholeskyPreconditioner::factorize_rows() {
     // Block interiors share no entry: one task each; then the separators, which reference any
     // earlier row. A failed pivot anywhere restarts everything with the next shift, so the
     // factor does not depend on the order the blocks finish in.
+    auto factor_range = [&](std::size_t first, std::size_t last) -> std::uint8_t {
+      return !factor_zero_fill(first, last, rows_.offsets, rows_.columns, rows_.values,
+                               rows_.diagonal, shift_, lower_values_, inverse_pivot_, row_);
+    };
     auto factor_blocks = [&] {
-      parallel::for_each_task(blocks, [&](std::size_t b) {
-        failed[b] =
-            !factor_zero_fill(bounds[b], bounds[b + 1], rows_.offsets, rows_.columns, rows_.values,
-                              rows_.diagonal, shift_, lower_values_, inverse_pivot_, row_);
-      });
-      failed[blocks] =
-          !factor_zero_fill(bounds[blocks], m, rows_.offsets, rows_.columns, rows_.values,
-                            rows_.diagonal, shift_, lower_values_, inverse_pivot_, row_);
+      parallel::for_each_task(
+          blocks, [&](std::size_t b) { failed[b] = factor_range(bounds[b], bounds[b + 1]); });
+      failed[blocks] = factor_range(bounds[blocks], m);
       return std::find(failed.begin(), failed.end(), 1) == failed.end();
     };
     for (int attempt = 0; !factor_blocks(); ++attempt) {
@@ -168,9 +167,9 @@ template <class Value>
 void IncompleteCholeskyPreconditioner::solve_zero_fill(const Value* lower, const Value* upper,
                                                        std::span<const Real> r) const {
   // L y = r by rows of L, then L^T z = y by rows of L^T, both as row sums in batches
-  // (simd/interaction_kernels.hpp), in place in work_; sums in double whatever Value is.
-  // L y = r: the block interiors (independent) one task each, then the separator rows; L^T z =
-  // y: the separator rows first, then the interiors, one task each.
+  // (simd/interaction_kernels.hpp), in place in work_; sums in double whatever Value is. Forward:
+  // the block interiors (independent) one task each, then the separator rows; backward: the
+  // separator rows first, then the interiors, one task each.
   constexpr std::size_t W = simd::engine_width;
   const auto& offsets = rows_.offsets;
   const auto& bounds = rows_.block_bounds;

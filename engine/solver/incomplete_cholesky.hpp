@@ -41,10 +41,15 @@ struct IncompleteCholeskyOptions {
   /// others range by range (a one-level domain decomposition ordering, as in George 1973's
   /// dissection). IC(0) in that order is exact IC(0) (nothing dropped), and the interiors are
   /// independent: the factorisation and both triangular solves run one block per task, the
-  /// separator rows after (forward) or before (backward) them, serially. 1 = natural order.
-  /// The result depends on the block count, never on the thread count. Ignored by eigen.
+  /// separator rows after (forward) or before (backward) them, serially. 1 = natural order;
+  /// 0 = automatic: 1 below automatic_blocks_from unknowns (too small to split), else 2 (the
+  /// measured best on 2 threads: docs/performance.md). The result depends on the block count
+  /// (and so on the unknown count), never on the thread count. Ignored by eigen.
   std::size_t blocks = 1;
 };
+
+/// Unknown count from which IncompleteCholeskyOptions::blocks = 0 cuts the unknowns in two.
+inline constexpr std::size_t automatic_blocks_from = 2048;
 
 /// M = L L^T with L an incomplete Cholesky factor of A restricted to the unknowns, in their
 /// index order (the Morton order of the particle store). A fill-reducing (AMD) order is not
@@ -75,7 +80,7 @@ class IncompleteCholeskyPreconditioner {
     method_ = options.method;
     single_precision_ = options.single_precision_factor;
     const bool zero_fill = options.method == IncompleteCholeskyMethod::zero_fill;
-    half_rows(a, zero_fill, zero_fill ? std::max<std::size_t>(options.blocks, 1) : 1, rows_);
+    half_rows(a, zero_fill, zero_fill ? options.blocks : 1, rows_);
     factorize_rows();
   }
 
@@ -164,6 +169,8 @@ void IncompleteCholeskyPreconditioner::half_rows(const Rows& a, bool lower, std:
     rows.unknowns.push_back(static_cast<std::uint32_t>(i));
   }
   const std::size_t m = rows.unknowns.size();
+  if (blocks == 0)
+    blocks = m < automatic_blocks_from ? 1 : 2;
   blocks = std::clamp<std::size_t>(blocks, 1, std::max<std::size_t>(m, 1));
   rows.block_bounds.assign(blocks + 1, 0);
   if (blocks > 1) {
