@@ -15,6 +15,7 @@
 #include "run_options.hpp"
 #include "scene_file_run.hpp"
 #include "scheme_flags.hpp"
+#include "step_tally.hpp"
 
 namespace {
 
@@ -104,17 +105,11 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
   if (run_options.output_interval > 0)
     vtk.submit(0.0, simulation.particles());
   record(nullptr);
-  std::size_t iterations_total = 0;
-  int iterations_max = 0;
-  std::size_t unconverged = 0;
-  std::size_t neighbor_builds = 0;
+  mps::runner::StepTally tally;
   int last_percent = -1;
   const auto start = Clock::now();
   simulation.advance_to(end_time, [&](const mps::StepReport& report) {
-    iterations_total += report.solver.iterations;
-    iterations_max = std::max(iterations_max, report.solver.iterations);
-    unconverged += report.solver.converged ? 0 : 1;
-    neighbor_builds += report.neighbor_builds;
+    tally.add(report);
     record(&report);
     if (frames.due(report.time))
       vtk.submit(report.time, simulation.particles());
@@ -145,11 +140,9 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
             << counts.dummy << " dummy (" << counts.total() << ")\n"
             << "  steps          " << steps << " to t = " << simulation.time() << " s\n"
             << "  wall time      " << wall << " s\n"
-            << "  particle-steps " << (steps * counts.total()) / std::max(wall, 1e-9) << " per s\n"
-            << "  CG iterations  mean " << (steps ? double(iterations_total) / steps : 0.0)
-            << ", max " << iterations_max << ", unconverged steps " << unconverged << "\n"
-            << "  neighbour lists built " << neighbor_builds << " times\n"
-            << "  output         " << vtk.frames_written() << " frames in "
+            << "  particle-steps " << (steps * counts.total()) / std::max(wall, 1e-9) << " per s\n";
+  tally.write_summary(std::cout, steps);
+  std::cout << "  output         " << vtk.frames_written() << " frames in "
             << vtk.collection_path().string() << ", probes in " << csv_path.string() << "\n";
   return 0;
 }

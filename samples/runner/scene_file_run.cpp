@@ -14,6 +14,7 @@
 #include "mps/scene_file.hpp"
 #include "periodic_schedule.hpp"
 #include "scheme_flags.hpp"
+#include "step_tally.hpp"
 
 namespace mps::runner {
 namespace {
@@ -84,15 +85,11 @@ int run(const SceneFile<Dim>& file, const RunOptions& run_options) {
   if (frame_interval > 0)
     vtk.submit(0.0, simulation.particles());
   record(nullptr);
-  std::size_t iterations_total = 0;
-  std::size_t unconverged = 0;
-  std::size_t neighbor_builds = 0;
+  StepTally tally;
   int last_tenth = -1;
   const auto start = std::chrono::steady_clock::now();
   simulation.advance_to(end_time, [&](const StepReport& report) {
-    iterations_total += report.solver.iterations;
-    unconverged += report.solver.converged ? 0 : 1;
-    neighbor_builds += report.neighbor_builds;
+    tally.add(report);
     record(&report);
     if (frames.due(report.time))
       vtk.submit(report.time, simulation.particles());
@@ -111,11 +108,9 @@ int run(const SceneFile<Dim>& file, const RunOptions& run_options) {
             << "  particles      " << counts.fluid << " fluid, " << counts.wall << " wall, "
             << counts.dummy << " dummy (" << counts.total() << ")\n"
             << "  steps          " << steps << " to t = " << simulation.time() << " s\n"
-            << "  wall time      " << wall << " s\n"
-            << "  CG iterations  mean " << (steps ? double(iterations_total) / steps : 0.0)
-            << ", unconverged steps " << unconverged << "\n"
-            << "  neighbour lists built " << neighbor_builds << " times\n"
-            << "  output         " << vtk.frames_written() << " frames in "
+            << "  wall time      " << wall << " s\n";
+  tally.write_summary(std::cout, steps);
+  std::cout << "  output         " << vtk.frames_written() << " frames in "
             << vtk.collection_path().string() << ", probes in " << csv_path.string() << "\n";
   return 0;
 }
