@@ -4,6 +4,7 @@
 ///
 ///   mps_scene_bench [--case 2d|3d|all] [--threads N[,M...]] [--repeat K] [--end-time T]
 ///                   [--output-interval T [--output DIR]] [--csv FILE]
+///                   [--neighbor-skin S] [--preconditioner-blocks B]
 ///
 /// Reference cases (docs/performance.md):
 ///   2d  tank 1.0 x 0.6 m, water column 0.25 x 0.5 m at the left wall, l0 = 0.005 m, fixed
@@ -67,7 +68,7 @@ struct Result {
 const char* usage() {
   return "usage: mps_scene_bench [--case 2d|3d|all] [--threads N[,M...]] [--repeat K]\n"
          "                       [--end-time T] [--output-interval T [--output DIR]] [--csv FILE]\n"
-         "                       [--skin S] [--blocks B]\n"
+         "                       [--neighbor-skin S] [--preconditioner-blocks B]\n"
          "  --case             reference case(s) to run (default all)\n"
          "  --threads          worker threads, a comma list runs each (default 0 = all cores)\n"
          "  --repeat           runs per case and thread count; the row is the median wall time\n"
@@ -75,8 +76,8 @@ const char* usage() {
          "  --output-interval  write VTK frames every T simulated seconds (timed as output)\n"
          "  --output           folder of the VTK frames (default scene_bench_out)\n"
          "  --csv              also write the table as CSV to FILE\n"
-         "  --skin             neighbour-list skin in l0 (default: Options::neighbor_skin)\n"
-         "  --blocks           IC(0) blocks (SolverOptions::preconditioner_blocks; 0 = "
+         "  --neighbor-skin    neighbour-list skin in l0 (default: Options::neighbor_skin)\n"
+         "  --preconditioner-blocks  IC(0) blocks (SolverOptions::preconditioner_blocks; 0 = "
          "automatic)\n";
 }
 
@@ -137,14 +138,14 @@ Arguments parse(int argc, char** argv) {
       args.output = value;
     } else if (flag == "--csv") {
       args.csv = value;
-    } else if (flag == "--skin") {
+    } else if (flag == "--neighbor-skin") {
       args.skin = parse_number(flag, value);
       if (!(args.skin >= 0))
-        fail("--skin: must not be negative");
-    } else if (flag == "--blocks") {
+        fail("--neighbor-skin: must not be negative");
+    } else if (flag == "--preconditioner-blocks") {
       const double b = parse_number(flag, value);
       if (b < 0 || b != static_cast<int>(b))
-        fail("--blocks: a whole number >= 0");
+        fail("--preconditioner-blocks: a whole number >= 0");
       args.preconditioner_blocks = static_cast<int>(b);
     } else {
       fail("unknown option " + flag);
