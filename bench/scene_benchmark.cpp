@@ -94,6 +94,14 @@ double parse_number(const std::string& flag, const std::string& text) {
   return value;
 }
 
+/// A whole number of at least `lowest` (the message names the flag).
+int parse_whole(const std::string& flag, const std::string& text, int lowest) {
+  const double value = parse_number(flag, text);
+  if (value < lowest || value != static_cast<int>(value))
+    fail(flag + ": whole numbers >= " + std::to_string(lowest));
+  return static_cast<int>(value);
+}
+
 Arguments parse(int argc, char** argv) {
   Arguments args;
   for (int k = 1; k < argc; ++k) {
@@ -113,19 +121,12 @@ Arguments parse(int argc, char** argv) {
       args.threads.clear();
       std::stringstream list(value);
       std::string item;
-      while (std::getline(list, item, ',')) {
-        const double t = parse_number(flag, item);
-        if (t < 0 || t != static_cast<int>(t))
-          fail("--threads: whole numbers >= 0");
-        args.threads.push_back(static_cast<int>(t));
-      }
+      while (std::getline(list, item, ','))
+        args.threads.push_back(parse_whole(flag, item, 0));
       if (args.threads.empty())
         fail("--threads: empty list");
     } else if (flag == "--repeat") {
-      const double r = parse_number(flag, value);
-      if (r < 1 || r != static_cast<int>(r))
-        fail("--repeat: a whole number >= 1");
-      args.repeat = static_cast<int>(r);
+      args.repeat = parse_whole(flag, value, 1);
     } else if (flag == "--end-time") {
       args.end_time = parse_number(flag, value);
       if (!(args.end_time > 0))
@@ -143,10 +144,7 @@ Arguments parse(int argc, char** argv) {
       if (!(args.skin >= 0))
         fail("--neighbor-skin: must not be negative");
     } else if (flag == "--preconditioner-blocks") {
-      const double b = parse_number(flag, value);
-      if (b < 0 || b != static_cast<int>(b))
-        fail("--preconditioner-blocks: a whole number >= 0");
-      args.preconditioner_blocks = static_cast<int>(b);
+      args.preconditioner_blocks = parse_whole(flag, value, 0);
     } else {
       fail("unknown option " + flag);
     }

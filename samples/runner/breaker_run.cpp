@@ -83,18 +83,13 @@ int run_breaker(const RunOptions& run_options) {
     vtk.submit(0.0, simulation.particles());
   probe(nullptr);
   const auto start = std::chrono::steady_clock::now();
-  int last_tenth = -1;
+  TenthsProgress progress(end_time, run_options.quiet);
   simulation.advance_to(end_time, [&](const StepReport& report) {
     if (probe_rows.due(report.time))
       probe(&report);
     if (frames.due(report.time))
       vtk.submit(report.time, simulation.particles());
-    const int tenth = static_cast<int>(10 * report.time / end_time);
-    if (!run_options.quiet && tenth != last_tenth) {
-      last_tenth = tenth;
-      std::cerr << "t = " << report.time << " s, step " << report.step << ", CG "
-                << report.solver.iterations << "\n";
-    }
+    progress.step(report);
   });
   vtk.finish();
   const double wall =

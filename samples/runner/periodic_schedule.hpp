@@ -1,6 +1,12 @@
 /// @brief When the runner writes something every `interval` of simulated time (frames, probe
-/// rows): the next due time, advanced past the current time once it is reached.
+/// rows): the next due time, advanced past the current time once it is reached; and its
+/// progress line every tenth of the run.
 #pragma once
+
+#include <algorithm>
+#include <iostream>
+
+#include "mps/report.hpp"
 
 namespace mps::runner {
 
@@ -22,6 +28,27 @@ class PeriodicSchedule {
  private:
   double interval_;
   double next_;
+};
+
+/// The runner's plain progress line (scene files, wave scenes): one line on stderr each time the
+/// run passes another tenth of its end time, none when quiet.
+class TenthsProgress {
+ public:
+  TenthsProgress(double end_time, bool quiet) : end_time_(end_time), quiet_(quiet) {}
+
+  void step(const StepReport& report) {
+    const int tenth = static_cast<int>(10 * report.time / std::max(end_time_, 1e-300));
+    if (quiet_ || tenth == last_tenth_)
+      return;
+    last_tenth_ = tenth;
+    std::cerr << "t = " << report.time << " s, step " << report.step << ", CG "
+              << report.solver.iterations << "\n";
+  }
+
+ private:
+  double end_time_;
+  bool quiet_;
+  int last_tenth_ = -1;
 };
 
 }  // namespace mps::runner

@@ -86,19 +86,14 @@ int run(const SceneFile<Dim>& file, const RunOptions& run_options) {
     vtk.submit(0.0, simulation.particles());
   record(nullptr);
   StepTally tally;
-  int last_tenth = -1;
+  TenthsProgress progress(end_time, run_options.quiet);
   const auto start = std::chrono::steady_clock::now();
   simulation.advance_to(end_time, [&](const StepReport& report) {
     tally.add(report);
     record(&report);
     if (frames.due(report.time))
       vtk.submit(report.time, simulation.particles());
-    const int tenth = static_cast<int>(10 * report.time / std::max(end_time, 1e-300));
-    if (!run_options.quiet && tenth != last_tenth) {
-      last_tenth = tenth;
-      std::cerr << "t = " << report.time << " s, step " << report.step << ", CG "
-                << report.solver.iterations << "\n";
-    }
+    progress.step(report);
   });
   vtk.finish();
   const double wall =
