@@ -7,9 +7,10 @@ add_executable(bench_kernels bench_kernels.cpp)
 target_link_libraries(bench_kernels PRIVATE mps::mps mps::engine_internals benchmark::benchmark)
 target_compile_options(bench_kernels PRIVATE -Wall -Wextra -Wpedantic)
 
-# mps_scene_bench: the reference cases end to end through the public API.
+# mps_scene_bench: the reference cases end to end through the public API (the engine's
+# internals only for the scene-file names of its --preconditioner flag).
 add_executable(mps_scene_bench scene_benchmark.cpp)
-target_link_libraries(mps_scene_bench PRIVATE mps::mps)
+target_link_libraries(mps_scene_bench PRIVATE mps::mps mps::engine_internals)
 target_compile_options(mps_scene_bench PRIVATE -Wall -Wextra -Wpedantic)
 
 if(MPS_NATIVE)

@@ -4,7 +4,7 @@
 ///
 ///   mps_scene_bench [--case 2d|3d|all] [--threads N[,M...]] [--repeat K] [--end-time T]
 ///                   [--output-interval T [--output DIR]] [--csv FILE]
-///                   [--neighbor-skin S] [--preconditioner-blocks B]
+///                   [--neighbor-skin S] [--preconditioner NAME] [--preconditioner-blocks B]
 ///
 /// Reference cases (docs/performance.md):
 ///   2d  tank 1.0 x 0.6 m, water column 0.25 x 0.5 m at the left wall, l0 = 0.005 m, fixed
@@ -28,6 +28,7 @@
 #include <thread>
 #include <vector>
 
+#include "io/scene_file_names.hpp"
 #include "mps/mps.hpp"
 
 namespace {
@@ -44,6 +45,7 @@ struct Arguments {
   std::string csv;
   double skin = -1;                // < 0: the default Options::neighbor_skin
   int preconditioner_blocks = -1;  // < 0: the default SolverOptions::preconditioner_blocks
+  std::optional<mps::PreconditionerKind> preconditioner;  // empty: the case's default
 };
 
 /// One run's measurements.
@@ -68,7 +70,8 @@ struct Result {
 const char* usage() {
   return "usage: mps_scene_bench [--case 2d|3d|all] [--threads N[,M...]] [--repeat K]\n"
          "                       [--end-time T] [--output-interval T [--output DIR]] [--csv FILE]\n"
-         "                       [--neighbor-skin S] [--preconditioner-blocks B]\n"
+         "                       [--neighbor-skin S] [--preconditioner NAME]\n"
+         "                       [--preconditioner-blocks B]\n"
          "  --case             reference case(s) to run (default all)\n"
          "  --threads          worker threads, a comma list runs each (default 0 = all cores)\n"
          "  --repeat           runs per case and thread count; the row is the median wall time\n"
@@ -77,6 +80,8 @@ const char* usage() {
          "  --output           folder of the VTK frames (default scene_bench_out)\n"
          "  --csv              also write the table as CSV to FILE\n"
          "  --neighbor-skin    neighbour-list skin in l0 (default: Options::neighbor_skin)\n"
+         "  --preconditioner   pressure preconditioner, as named in scene files (automatic,\n"
+         "                     jacobi, incomplete_cholesky, ..., aggregation_multigrid)\n"
          "  --preconditioner-blocks  IC(0) blocks (SolverOptions::preconditioner_blocks; 0 = "
          "automatic)\n";
 }
@@ -143,6 +148,13 @@ Arguments parse(int argc, char** argv) {
       args.skin = parse_number(flag, value);
       if (!(args.skin >= 0))
         fail("--neighbor-skin: must not be negative");
+    } else if (flag == "--preconditioner") {
+      const auto& names = mps::scene_file::preconditioner_names;
+      const auto found = std::find_if(names.begin(), names.end(),
+                                      [&](const auto& entry) { return entry.first == value; });
+      if (found == names.end())
+        fail("--preconditioner: unknown name " + value);
+      args.preconditioner = found->second;
     } else if (flag == "--preconditioner-blocks") {
       args.preconditioner_blocks = parse_whole(flag, value, 0);
     } else {
@@ -211,6 +223,8 @@ Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Argume
     options.neighbor_skin = args.skin;
   if (args.preconditioner_blocks >= 0)
     options.solver.preconditioner_blocks = args.preconditioner_blocks;
+  if (args.preconditioner)
+    options.solver.preconditioner = *args.preconditioner;
   mps::Simulation<Dim> simulation(scene, options);
   Result result;
   result.name = scene.name;

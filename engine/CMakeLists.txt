@@ -5,6 +5,7 @@ add_library(mps
   scheme/stages.cpp
   solver/incomplete_cholesky.cpp
   solver/multicolor_ssor.cpp
+  solver/aggregation_multigrid.cpp
   scheme/free_surface.cpp
   scheme/pressure_solve.cpp
   scheme/pressure_gradient.cpp

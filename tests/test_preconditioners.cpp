@@ -1,6 +1,6 @@
 /// @brief Preconditioners of the pressure PCG beyond Jacobi: incomplete Cholesky (the seed's
-/// ICCG, section 3), multicolour SSOR and Chebyshev, on known small systems and on the pressure
-/// matrix eq. (13) of a dam break.
+/// ICCG, section 3), multicolour SSOR, Chebyshev and aggregation multigrid, on known small
+/// systems and on the pressure matrix eq. (13) of a dam break.
 #include <catch2/catch.hpp>
 
 #include <array>
@@ -20,6 +20,7 @@
 #include "neighbors/cell_list.hpp"
 #include "operators/kernel.hpp"
 #include "operators/lattice_constants.hpp"
+#include "solver/aggregation_multigrid.hpp"
 #include "solver/chebyshev.hpp"
 #include "solver/incomplete_cholesky.hpp"
 #include "solver/multicolor_ssor.hpp"
@@ -94,6 +95,8 @@ static_assert(mps::AssembledRows<mps::CachedPressureOperator<2>>);
 static_assert(mps::Preconditioner<mps::IncompleteCholeskyPreconditioner>);
 static_assert(mps::Preconditioner<mps::MulticolorSsorPreconditioner>);
 static_assert(mps::Preconditioner<mps::ChebyshevPreconditioner<mps::CachedPressureOperator<3>>>);
+static_assert(
+    mps::Preconditioner<mps::AggregationMultigridPreconditioner<mps::CachedPressureOperator<2>>>);
 
 Eigen::VectorXd to_eigen(const Vector& v) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
@@ -687,6 +690,11 @@ TEST_CASE(
   check("Chebyshev degree 4", [&] { return mps::ChebyshevPreconditioner(a, {.degree = 4}); });
   check("Chebyshev degree 4, Lanczos",
         [&] { return mps::ChebyshevPreconditioner(a, {.degree = 4, .lanczos_steps = 20}); });
+  check("aggregation multigrid", [&] { return mps::AggregationMultigridPreconditioner(a); });
+  check("aggregation multigrid, two sweeps, no over-correction", [&] {
+    return mps::AggregationMultigridPreconditioner(a,
+                                                   {.smoothing_steps = 2, .correction_scale = 1.0});
+  });
 }
 
 namespace {
@@ -809,6 +817,9 @@ TEST_CASE("Preconditioners give the same bits on 1 and 2 threads",
   check("Chebyshev", [&] { return mps::ChebyshevPreconditioner(a, {.degree = 3}); });
   check("Chebyshev, Lanczos",
         [&] { return mps::ChebyshevPreconditioner(a, {.degree = 3, .lanczos_steps = 10}); });
+  // 67,600 nodes: several aggregation ranges and parallel Galerkin chunks.
+  REQUIRE(n > 2 * mps::multigrid_detail::aggregation_block);
+  check("aggregation multigrid", [&] { return mps::AggregationMultigridPreconditioner(a); });
 }
 
 TEST_CASE("The fused product and dot of the PCG loop give the bits of the two calls",
@@ -832,4 +843,180 @@ TEST_CASE("The fused product and dot of the PCG loop give the bits of the two ca
     CHECK(same_bits(separate, fused));
     CHECK(std::memcmp(&separate_dot, &fused_dot, sizeof(double)) == 0);
   }
+}
+
+namespace {
+
+/// The rows of DenseRows as aggregate_nodes and galerkin_product read them.
+auto dense_row(const DenseRows& a) {
+  return [&a](std::size_t i) { return std::pair{a.row_columns(i), a.row_weights(i)}; };
+}
+
+}  // namespace
+
+TEST_CASE("Aggregation: every unknown in one compact aggregate; the coarse matrix is P^T A P",
+          "[solver][preconditioner][multigrid]") {
+  const int side = 12;
+  const Eigen::MatrixXd dense = grid_matrix(side, 5u);
+  const auto mask = mask_every(side * side, 7);
+  const DenseRows a(dense, mask);
+  const std::size_t n = a.size();
+  mps::multigrid_detail::Level fine, coarse;
+  const std::size_t count = mps::multigrid_detail::aggregate_nodes(
+      n, dense_row(a), [&](std::size_t i) { return mask[i] != 0; }, 4, fine);
+  std::size_t unknowns = 0;
+  for (const auto m : mask)
+    unknowns += m;
+  // The 9-point grid is coarsened by about 4 (never more than 4 per aggregate seed, plus the
+  // nodes left over that join a neighbour's).
+  CHECK(count * 5 >= unknowns);
+  CHECK(count * 2 <= unknowns);
+  Eigen::MatrixXd p =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(count));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!mask[i]) {
+      CHECK(fine.aggregate[i] == mps::multigrid_detail::no_aggregate);
+      continue;
+    }
+    REQUIRE(fine.aggregate[i] < count);
+    p(static_cast<Eigen::Index>(i), fine.aggregate[i]) = 1;
+  }
+  for (std::size_t c = 0; c < count; ++c) {
+    const std::size_t size = fine.member_offsets[c + 1] - fine.member_offsets[c];
+    CHECK(size >= 1);
+    CHECK(size <= 9);  // a seed with 3 neighbours, and the leftovers of its 9-point stencil
+    // Compact: every member of a multi-node aggregate couples to another member.
+    for (std::size_t m = fine.member_offsets[c]; m < fine.member_offsets[c + 1] && size > 1; ++m) {
+      const std::uint32_t i = fine.members[m];
+      REQUIRE(fine.aggregate[i] == c);
+      bool coupled = false;
+      for (const std::uint32_t j : a.row_columns(i))
+        coupled = coupled || fine.aggregate[j] == c;
+      CHECK(coupled);
+    }
+  }
+  mps::multigrid_detail::galerkin_product(
+      dense_row(a), [&](std::size_t i) { return a.diagonal()[i]; }, fine, count, coarse);
+  const Eigen::MatrixXd masked = a.masked();
+  Eigen::MatrixXd restricted =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j)
+      if (mask[i] && mask[j])
+        restricted(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+            masked(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+  const Eigen::MatrixXd expected = p.transpose() * restricted * p;
+  Eigen::MatrixXd got =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(count), static_cast<Eigen::Index>(count));
+  for (std::size_t c = 0; c < count; ++c) {
+    got(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(c)) = coarse.diagonal[c];
+    for (std::size_t k = coarse.offsets[c]; k < coarse.offsets[c + 1]; ++k) {
+      CHECK(coarse.columns[k] != c);
+      CHECK(coarse.weights[k] > 0);  // an M-matrix again
+      got(static_cast<Eigen::Index>(c), coarse.columns[k]) -= coarse.weights[k];
+    }
+  }
+  CHECK((got - expected).norm() <= 1e-12 * expected.norm());
+}
+
+TEST_CASE("The two-level cycle is smoothing, exact coarse correction, smoothing",
+          "[solver][preconditioner][multigrid]") {
+  // With the coarsest level right below the fine one, M^-1 r must equal the dense formula:
+  // z1 = w D^-1 r, z2 = z1 + s P Ac^-1 P^T (r - A z1), z = z2 + w D^-1 (r - A z2).
+  const int side = 10;
+  const auto mask = mask_every(side * side, 9);
+  const DenseRows a(grid_matrix(side, 8u), mask);
+  const mps::AggregationMultigridOptions options{
+      .aggregate_size = 4, .jacobi_weight = 0.7, .correction_scale = 1.5, .coarsest_nodes = 1000};
+  const mps::AggregationMultigridPreconditioner multigrid(a, options);
+  REQUIRE(multigrid.levels() == 2);
+  mps::multigrid_detail::Level fine;
+  const std::size_t count = mps::multigrid_detail::aggregate_nodes(
+      a.size(), dense_row(a), [&](std::size_t i) { return mask[i] != 0; }, 4, fine);
+  REQUIRE(multigrid.level_size(1) == count);
+  const auto n = static_cast<Eigen::Index>(a.size());
+  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(n, static_cast<Eigen::Index>(count));
+  Eigen::VectorXd damped = Eigen::VectorXd::Zero(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (mask[static_cast<std::size_t>(i)]) {
+      p(i, fine.aggregate[static_cast<std::size_t>(i)]) = 1;
+      damped[i] = options.jacobi_weight / a.diagonal()[static_cast<std::size_t>(i)];
+    }
+  }
+  Eigen::MatrixXd am = a.masked();
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!mask[static_cast<std::size_t>(i)])
+      am(i, i) = 0;  // the operator's y_i = 0 off the unknowns
+  const Eigen::MatrixXd coarse = p.transpose() * am * p;
+  const Vector r = random_rhs(mask, 21u);
+  const Eigen::VectorXd rv = to_eigen(r);
+  const Eigen::VectorXd z1 = damped.cwiseProduct(rv);
+  const Eigen::VectorXd z2 =
+      z1 + options.correction_scale * p * coarse.ldlt().solve(p.transpose() * (rv - am * z1));
+  Eigen::VectorXd expected = z2 + damped.cwiseProduct(rv - am * z2);
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!mask[static_cast<std::size_t>(i)])
+      expected[i] = rv[i];  // pass-through
+  Vector z(a.size());
+  multigrid.apply(r, z);
+  CHECK((to_eigen(z) - expected).norm() <= 1e-12 * expected.norm());
+  check_symmetric_positive(multigrid, mask);
+}
+
+TEST_CASE("Aggregation multigrid rejects options that would break M = M^T > 0",
+          "[solver][preconditioner][multigrid]") {
+  const DenseRows a(grid_matrix(6, 1u), std::vector<std::uint8_t>(36, 1));
+  using Options = mps::AggregationMultigridOptions;
+  auto rejects = [&](const Options& options, const std::string& field) {
+    INFO(field);
+    try {
+      mps::AggregationMultigridPreconditioner multigrid(a, options);
+      FAIL("accepted");
+    } catch (const std::invalid_argument& error) {
+      CHECK(std::string(error.what()).find(field) != std::string::npos);
+    }
+  };
+  rejects(Options{.aggregate_size = 1}, "aggregate_size");
+  rejects(Options{.smoothing_steps = 0}, "smoothing_steps");
+  rejects(Options{.jacobi_weight = 1.0}, "jacobi_weight");
+  rejects(Options{.jacobi_weight = 0.0}, "jacobi_weight");
+  rejects(Options{.correction_scale = 2.0}, "correction_scale");
+  // No unknowns at all: a pass-through.
+  const DenseRows none(grid_matrix(4, 1u), std::vector<std::uint8_t>(16, 0));
+  const mps::AggregationMultigridPreconditioner empty(none);
+  CHECK(empty.levels() == 0);
+  const Vector r = random_vector(16, 3u);
+  Vector z(16);
+  empty.apply(r, z);
+  CHECK(same_bits(r, z));
+}
+
+TEST_CASE("Aggregation multigrid: CG iterations grow slowly with the resolution, IC(0)'s do not",
+          "[solver][preconditioner][multigrid]") {
+  // The dam-break pressure systems at L / l0 = 20, 40, 80 (4x the unknowns per step). Measured
+  // (docs/performance.md): multigrid 11 / 13 / 20 iterations, IC(0) 19 / 35 / 66.
+  mps::SolverOptions options;
+  options.tolerance = 1e-8;
+  options.max_iterations = 5000;
+  std::vector<int> multigrid, ic0;
+  for (const double resolution : {20.0, 40.0, 80.0}) {
+    const auto system = dam_break_system<2>(resolution, 20);
+    const auto& a = *system->op;
+    auto solve = [&](const auto& pre) {
+      Vector x(a.size(), 0.0);
+      const auto report = mps::conjugate_gradient(a, pre, std::span<const double>(system->source),
+                                                  std::span<double>(x), options);
+      CHECK(report.converged);
+      return report.iterations;
+    };
+    multigrid.push_back(solve(mps::AggregationMultigridPreconditioner(a)));
+    ic0.push_back(solve(mps::IncompleteCholeskyPreconditioner(
+        a, {.method = mps::IncompleteCholeskyMethod::zero_fill})));
+  }
+  INFO("multigrid " << multigrid[0] << " / " << multigrid[1] << " / " << multigrid[2] << ", IC(0) "
+                    << ic0[0] << " / " << ic0[1] << " / " << ic0[2]);
+  // 16x the unknowns: IC(0) about N^0.47 (x3.5), multigrid at most N^0.25 (x2).
+  CHECK(ic0[2] >= 3 * ic0[0]);
+  CHECK(multigrid[2] <= 2 * multigrid[0]);
+  CHECK(2 * multigrid[2] <= ic0[2]);
 }

@@ -24,6 +24,7 @@
 #include "mps/mps.hpp"
 #include "neighbors/cell_list.hpp"
 #include "operators/kernel.hpp"
+#include "solver/aggregation_multigrid.hpp"
 #include "solver/chebyshev.hpp"
 #include "solver/incomplete_cholesky.hpp"
 #include "solver/multicolor_ssor.hpp"
@@ -103,7 +104,7 @@ const PressureSystem<Dim>& dam_break_system(double resolution) {
   return *slot;
 }
 
-enum class Kind { jacobi, incomplete_cholesky, ssor, chebyshev };
+enum class Kind { jacobi, incomplete_cholesky, ssor, chebyshev, multigrid };
 
 struct Variant {
   std::string name;
@@ -111,6 +112,8 @@ struct Variant {
   mps::IncompleteCholeskyOptions ic;
   mps::MulticolorSsorOptions ssor;
   mps::ChebyshevOptions chebyshev;
+  /// aggregate_size 0: 2^Dim.
+  mps::AggregationMultigridOptions multigrid{.aggregate_size = 0};
 };
 
 template <int Dim>
@@ -124,7 +127,7 @@ void solve_benchmark(benchmark::State& state, double resolution, const Variant& 
   double setup_seconds = 0, solve_seconds = 0, apply_seconds = 0;
   constexpr int applications = 20;
   int iterations = 0;
-  std::size_t colours = 0, separators = 0;
+  std::size_t colours = 0, separators = 0, levels = 0, coarse_nonzeros = 0, bytes = 0;
   bool converged = true;
   for (auto _ : state) {
     std::fill(x.begin(), x.end(), 0.0);
@@ -149,6 +152,12 @@ void solve_benchmark(benchmark::State& state, double resolution, const Variant& 
         colours = pre.colour_count();
       if constexpr (requires { pre.separators(); })
         separators = pre.separators();
+      if constexpr (requires { pre.levels(); })
+        levels = pre.levels();
+      if constexpr (requires { pre.coarse_nonzeros(); })
+        coarse_nonzeros = pre.coarse_nonzeros();
+      if constexpr (requires { pre.bytes(); })
+        bytes = pre.bytes();
     };
     switch (variant.kind) {
       case Kind::jacobi:
@@ -163,6 +172,13 @@ void solve_benchmark(benchmark::State& state, double resolution, const Variant& 
       case Kind::chebyshev:
         solve([&] { return mps::ChebyshevPreconditioner(a, variant.chebyshev); });
         break;
+      case Kind::multigrid: {
+        auto multigrid = variant.multigrid;
+        if (multigrid.aggregate_size == 0)
+          multigrid.aggregate_size = std::size_t{1} << Dim;
+        solve([&] { return mps::AggregationMultigridPreconditioner(a, multigrid); });
+        break;
+      }
     }
     benchmark::DoNotOptimize(x.data());
   }
@@ -178,6 +194,15 @@ void solve_benchmark(benchmark::State& state, double resolution, const Variant& 
     state.counters["colours"] = static_cast<double>(colours);
   if (separators > 0)
     state.counters["separators"] = static_cast<double>(separators);
+  if (levels > 0) {
+    state.counters["levels"] = static_cast<double>(levels);
+    // Stored entries of all levels over those of the fine one.
+    state.counters["complexity"] =
+        1.0 + static_cast<double>(coarse_nonzeros) / static_cast<double>(a.pair_count());
+  }
+  if (bytes > 0)  // held by the preconditioner, per particle of the system
+    state.counters["bytes_per_particle"] =
+        static_cast<double>(bytes) / static_cast<double>(a.size());
 }
 
 }  // namespace
@@ -203,6 +228,14 @@ int main(int argc, char** argv) {
   Variant chebyshev4{"chebyshev_k4", Kind::chebyshev, {}, {}, {.degree = 4}};
   std::vector<Variant> variants = {jacobi,    ic_eigen,   ic0,        ssor,
                                    ssor_over, ssor_block, chebyshev2, chebyshev4};
+  // The default (one sweep, over-correction 1.8, omega 0.95), two sweeps, and no over-correction.
+  Variant multigrid{"amg", Kind::multigrid, {}, {}, {}};
+  Variant multigrid_two_sweeps = multigrid, multigrid_plain = multigrid;
+  multigrid_two_sweeps.name = "amg_s2";
+  multigrid_two_sweeps.multigrid.smoothing_steps = 2;
+  multigrid_plain.name = "amg_a1";
+  multigrid_plain.multigrid.correction_scale = 1.0;
+  variants.insert(variants.end(), {multigrid, multigrid_two_sweeps, multigrid_plain});
   variants.insert(variants.begin() + 3, ic0_blocks.begin(), ic0_blocks.end());
   for (const double resolution : {20.0, 40.0, 80.0, 160.0}) {
     for (const auto& v : variants) {

@@ -14,13 +14,14 @@ namespace mps::scene_file {
 template <class Enum, std::size_t N>
 using NameTable = std::array<std::pair<std::string_view, Enum>, N>;
 
-inline constexpr NameTable<PreconditionerKind, 6> preconditioner_names{{
+inline constexpr NameTable<PreconditionerKind, 7> preconditioner_names{{
     {"automatic", PreconditionerKind::automatic},
     {"jacobi", PreconditionerKind::jacobi},
     {"incomplete_cholesky", PreconditionerKind::incomplete_cholesky},
     {"eigen_incomplete_cholesky", PreconditionerKind::eigen_incomplete_cholesky},
     {"multicolor_ssor", PreconditionerKind::multicolor_ssor},
     {"chebyshev", PreconditionerKind::chebyshev},
+    {"aggregation_multigrid", PreconditionerKind::aggregation_multigrid},
 }};
 
 inline constexpr NameTable<Precision, 2> precision_names{{

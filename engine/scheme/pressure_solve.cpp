@@ -8,6 +8,7 @@
 #include "parallel/parallel.hpp"
 #include "scheme/stage_helpers.hpp"
 #include "scheme/stages.hpp"
+#include "solver/aggregation_multigrid.hpp"
 #include "solver/chebyshev.hpp"
 #include "solver/incomplete_cholesky.hpp"
 #include "solver/multicolor_ssor.hpp"
@@ -126,9 +127,8 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
   const std::span<const Real> b(source);
   const std::span<Real> p(solution);
   PreconditionerKind choice = solver.preconditioner;
-  if (choice == PreconditionerKind::automatic) {
-    choice = Dim == 2 ? PreconditionerKind::incomplete_cholesky : PreconditionerKind::jacobi;
-  }
+  if (choice == PreconditionerKind::automatic)
+    choice = PreconditionerKind::aggregation_multigrid;
   if (!solver.cache_weights)
     choice = PreconditionerKind::jacobi;  // the others need assembled rows
   if (solver.cache_weights) {
@@ -156,6 +156,13 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
       case PreconditionerKind::chebyshev:
         result.solver = conjugate_gradient(A, ChebyshevPreconditioner(A), b, p, solver);
         break;
+      case PreconditionerKind::aggregation_multigrid: {
+        AggregationMultigridOptions multigrid;
+        multigrid.aggregate_size = std::size_t{1} << Dim;  // 2 x 2 (x 2) particles
+        result.solver =
+            conjugate_gradient(A, AggregationMultigridPreconditioner(A, multigrid), b, p, solver);
+        break;
+      }
       default:
         result.solver = conjugate_gradient(A, JacobiPreconditioner(diagonal), b, p, solver);
         break;

@@ -174,6 +174,13 @@ class CachedPressureOperator {
     parallel::for_each_index(size(), [&](std::size_t i) { y[i] = row_product<W>(i, x.data()); });
   }
 
+  /// r = b - A x in one pass (the same bits as apply() and a subtraction).
+  template <std::size_t W = simd::engine_width>
+  void residual(std::span<const Real> b, std::span<const Real> x, std::span<Real> r) const {
+    parallel::for_each_index(size(),
+                             [&](std::size_t i) { r[i] = b[i] - row_product<W>(i, x.data()); });
+  }
+
   /// y = A x and returns x . y, in one pass: the dot product has the same blocks and order as
   /// parallel::deterministic_sum, so it carries the same bits as a separate dot(x, y).
   template <std::size_t W = simd::engine_width>

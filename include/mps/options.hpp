@@ -7,13 +7,15 @@ namespace mps {
 
 /// Preconditioner of the pressure PCG (docs/performance.md has the measured table).
 enum class PreconditionerKind {
-  /// IC(0) in 2D, Jacobi in 3D: the fastest of each at equal tolerance in our measurements.
+  /// Aggregation multigrid: the fastest at equal tolerance in 2D and 3D in our measurements
+  /// (docs/performance.md, "Aggregation multigrid").
   automatic,
   jacobi,               ///< M = diag(A)
   incomplete_cholesky,  ///< IC(0) on the pattern of A (Meijerink & van der Vorst 1977), serial
   eigen_incomplete_cholesky,  ///< Eigen's IncompleteCholesky (Lin & More 1999): the reference ICCG
   multicolor_ssor,            ///< symmetric Gauss-Seidel, multicolour ordering, parallel per colour
-  chebyshev                   ///< degree-4 Chebyshev polynomial in D^-1 A (Gershgorin bounds)
+  chebyshev,                  ///< degree-4 Chebyshev polynomial in D^-1 A (Gershgorin bounds)
+  aggregation_multigrid  ///< one V-cycle of unsmoothed aggregation multigrid (2^Dim per aggregate)
 };
 
 /// Floating-point precision of a stored quantity.

@@ -25,7 +25,7 @@ struct RunOptions {
   std::string scheme = "";     ///< seed | default (empty: default): the base the flags modify
   std::string gradient_correction = "";  ///< on | off
   std::string dummy_pressure = "";       ///< on | off
-  std::string preconditioner = "";       ///< auto | jacobi | ic | eigen-ic | ssor | chebyshev
+  std::string preconditioner = "";       ///< auto | jacobi | ic | eigen-ic | ssor | chebyshev | amg
   int resort_interval = -1;              ///< >= 0 overrides Options::resort_interval
   double neighbor_skin = -1.0;           ///< >= 0 overrides Options::neighbor_skin
   int preconditioner_blocks = -1;        ///< >= 0 overrides SolverOptions::preconditioner_blocks

@@ -78,9 +78,11 @@ inline void apply_scheme_flags(const RunOptions& run, Options& options) {
     kind = PreconditionerKind::multicolor_ssor;
   } else if (run.preconditioner == "chebyshev") {
     kind = PreconditionerKind::chebyshev;
+  } else if (run.preconditioner == "amg") {
+    kind = PreconditionerKind::aggregation_multigrid;
   } else if (!run.preconditioner.empty()) {
     throw InputError("--preconditioner", run.preconditioner,
-                     "expected auto, jacobi, ic, eigen-ic, ssor or chebyshev");
+                     "expected auto, jacobi, ic, eigen-ic, ssor, chebyshev or amg");
   }
   apply_switch("--gradient-correction", run.gradient_correction, scheme.gradient_correction);
   apply_switch("--dummy-pressure", run.dummy_pressure, scheme.dummy_pressure);

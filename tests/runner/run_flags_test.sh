@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The runner's list and preconditioner flags: they take effect (skin 0 rebuilds the lists at
-# every stage, the default skin far less often; both runs finish) and a bad value exits 2 with a
+# every stage, the default skin far less often; both runs finish; multigrid takes fewer CG
+# iterations than Jacobi) and a bad value exits 2 with a
 # message that names the flag and the value. Arguments: MPS_RUN.
 set -euo pipefail
 mps_run=$1
@@ -18,6 +19,16 @@ loose=$(builds "$work/default.txt")
 echo "builds: skin 0 -> $tight, default skin -> $loose"
 ((tight > loose)) || fail "skin 0 did not rebuild more often ($tight against $loose)"
 
+# The preconditioner flag: multigrid (the default) needs fewer CG iterations than Jacobi.
+cg_mean() { sed -n 's/.*CG iterations  mean \([0-9.]*\).*/\1/p' "$1"; }
+run --output "$work/c" --preconditioner jacobi > "$work/jacobi.txt"
+run --output "$work/d" --preconditioner amg > "$work/amg.txt"
+jacobi=$(cg_mean "$work/jacobi.txt")
+amg=$(cg_mean "$work/amg.txt")
+[[ -n $jacobi && -n $amg ]] || fail "the summary has no CG mean"
+echo "CG mean: jacobi $jacobi, amg $amg"
+awk -v j="$jacobi" -v a="$amg" 'BEGIN { exit !(a < j) }' || fail "amg did not take fewer CG iterations"
+
 expect_error() {  # flag value
   set +e
   run --output "$work/bad" "$1" "$2" > "$work/stdout.txt" 2> "$work/stderr.txt"
@@ -32,4 +43,5 @@ expect_error --neighbor-skin abc
 expect_error --preconditioner-blocks -1
 expect_error --preconditioner-blocks 2.5
 expect_error --preconditioner-blocks 5000
+expect_error --preconditioner amgx
 echo "ok"

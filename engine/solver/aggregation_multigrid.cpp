@@ -1,0 +1,101 @@
+/// @brief The coarse levels of AggregationMultigridPreconditioner: sweeps, transfers and the
+/// dense coarsest solve.
+#include "solver/aggregation_multigrid.hpp"
+
+#include <Eigen/Dense>
+
+namespace mps::multigrid_detail {
+
+struct DenseSolver::Factor {
+  Eigen::LDLT<Eigen::MatrixXd> ldlt;
+};
+
+DenseSolver::DenseSolver() = default;
+DenseSolver::~DenseSolver() = default;
+DenseSolver::DenseSolver(DenseSolver&&) noexcept = default;
+DenseSolver& DenseSolver::operator=(DenseSolver&&) noexcept = default;
+
+void DenseSolver::factorize(const Level& level) {
+  const auto n = static_cast<Eigen::Index>(level.size());
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    dense(i, i) = level.diagonal[static_cast<std::size_t>(i)];
+    for (std::size_t k = level.offsets[static_cast<std::size_t>(i)];
+         k < level.offsets[static_cast<std::size_t>(i) + 1]; ++k) {
+      dense(i, level.columns[k]) = -level.weights[k];
+    }
+  }
+  if (!factor_)
+    factor_ = std::make_unique<Factor>();
+  factor_->ldlt.compute(dense);
+  if (factor_->ldlt.info() != Eigen::Success)
+    throw std::runtime_error("AggregationMultigridPreconditioner: coarsest factorisation failed");
+}
+
+void DenseSolver::solve(const Level& level) const {
+  const auto n = static_cast<Eigen::Index>(level.size());
+  const Eigen::Map<const Eigen::VectorXd> b(level.b.data(), n);
+  Eigen::Map<Eigen::VectorXd> x(level.x.data(), n);
+  x = factor_->ldlt.solve(b);
+}
+
+void prepare_level(Level& level, double jacobi_weight) {
+  const std::size_t n = level.size();
+  level.damped_inverse_diagonal.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    level.damped_inverse_diagonal[i] = jacobi_weight / level.diagonal[i];
+  level.b.assign(n, 0);
+  level.x.assign(n, 0);
+  level.r.assign(n, 0);
+}
+
+namespace {
+
+/// level.r = level.b - A level.x.
+void residual(const Level& level) {
+  parallel::for_each_index(level.size(), [&](std::size_t i) {
+    Real sum = level.diagonal[i] * level.x[i];
+    for (std::size_t k = level.offsets[i], end = level.offsets[i + 1]; k < end; ++k)
+      sum -= level.weights[k] * level.x[level.columns[k]];
+    level.r[i] = level.b[i] - sum;
+  });
+}
+
+/// level.x += omega D^-1 (level.b - A level.x).
+void sweep(const Level& level) {
+  residual(level);
+  parallel::for_each_index(level.size(), [&](std::size_t i) {
+    level.x[i] += level.damped_inverse_diagonal[i] * level.r[i];
+  });
+}
+
+}  // namespace
+
+void coarse_cycle(std::span<const Level> levels, const DenseSolver& coarsest, std::size_t at,
+                  int smoothing_steps, Real correction_scale) {
+  const Level& level = levels[at];
+  if (at + 1 == levels.size()) {
+    coarsest.solve(level);
+    return;
+  }
+  const std::size_t n = level.size();
+  parallel::for_each_index(
+      n, [&](std::size_t i) { level.x[i] = level.damped_inverse_diagonal[i] * level.b[i]; });
+  for (int s = 1; s < smoothing_steps; ++s)
+    sweep(level);
+  residual(level);
+  const Level& coarse = levels[at + 1];
+  parallel::for_each_index(coarse.size(), [&](std::size_t c) {
+    Real sum = 0;
+    for (std::size_t m = level.member_offsets[c]; m < level.member_offsets[c + 1]; ++m)
+      sum += level.r[level.members[m]];
+    coarse.b[c] = sum;
+  });
+  coarse_cycle(levels, coarsest, at + 1, smoothing_steps, correction_scale);
+  parallel::for_each_index(
+      n, [&](std::size_t i) { level.x[i] += correction_scale * coarse.x[level.aggregate[i]]; });
+  for (int s = 0; s < smoothing_steps; ++s)
+    sweep(level);
+}
+
+}  // namespace mps::multigrid_detail
