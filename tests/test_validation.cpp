@@ -24,12 +24,14 @@ struct HydrostaticResult {
   std::size_t unconverged = 0;
 };
 
-HydrostaticResult run_hydrostatic(double resolution, const mps::SchemeOptions& scheme) {
+HydrostaticResult run_hydrostatic(double resolution, const mps::SchemeOptions& scheme,
+                                  const mps::SolverOptions& solver = {}) {
   mps::HydrostaticParameters parameters;
   parameters.resolution = resolution;
   const auto scene = mps::hydrostatic_scene<2>(parameters);
   mps::Options options;
   options.scheme = scheme;
+  options.solver = solver;
   mps::Simulation<2> simulation(scene, options);
   const double H = parameters.depth, W = scene.tank.hi[0] - scene.tank.lo[0];
   const double rho_g_H = scene.fluid.density * gravity * H;
@@ -66,7 +68,8 @@ HydrostaticResult run_hydrostatic(double resolution, const mps::SchemeOptions& s
     if (!inside)
       ++result.lost;
   }
-  std::cout << "hydrostatic H/l0 = " << resolution
+  std::cout << "hydrostatic H/l0 = " << resolution << " (preconditioner "
+            << static_cast<int>(solver.preconditioner) << ", tolerance " << solver.tolerance << ")"
             << ": mean p_bottom / (rho g H) = " << result.mean_ratio << ", noise "
             << 100 * result.noise << " %, max kinetic energy " << result.max_kinetic << " J/m ("
             << 100 * result.max_kinetic / result.potential_scale << " % of rho g W H^2 / 2)\n";
@@ -129,13 +132,28 @@ constexpr double gate_shift = 0.175;  // see the csv header and docs/validation.
 
 TEST_CASE("hydrostatic tank, H/l0 = 20, 5 s: stable, nothing lost, energy bounded",
           "[validation][hydrostatic]") {
-  const auto result = run_hydrostatic(20, mps::SchemeOptions{});
-  CHECK(result.lost == 0);
-  CHECK(result.unconverged == 0);
-  // Bounded kinetic energy: below 0.1 % of the fluid's potential energy over the floor (the
-  // seed's scheme reaches about 0.4 % here: docs/validation.md).
-  CHECK(result.max_kinetic < 1e-3 * result.potential_scale);
-  CHECK(std::isfinite(result.mean_ratio));
+  // The largest kinetic energy of one 5 s run is a chaotic statistic: round-off differences of
+  // the pressure solve grow into different trajectories of the spurious motion. So the claim is
+  // checked on six solves that are all exact to their tolerance: the default preconditioner
+  // (multigrid), IC(0) and Jacobi, each to 1e-8 and to 1e-11. Measured: 0.079 to 0.117 % of
+  // the potential energy (docs/validation.md); a bound of 0.1 %, set on the IC(0) run alone
+  // (0.094 %), held for three of the six. The seed's scheme reaches about 1.4 % (17 J/m).
+  for (const auto kind :
+       {mps::PreconditionerKind::automatic, mps::PreconditionerKind::incomplete_cholesky,
+        mps::PreconditionerKind::jacobi}) {
+    for (const double tolerance : {1e-8, 1e-11}) {
+      mps::SolverOptions solver;
+      solver.preconditioner = kind;
+      solver.tolerance = tolerance;
+      INFO("preconditioner " << static_cast<int>(kind) << ", tolerance " << tolerance);
+      const auto result = run_hydrostatic(20, mps::SchemeOptions{}, solver);
+      CHECK(result.lost == 0);
+      CHECK(result.unconverged == 0);
+      // Bounded kinetic energy: below 0.15 % of the fluid's potential energy over the floor.
+      CHECK(result.max_kinetic < 1.5e-3 * result.potential_scale);
+      CHECK(std::isfinite(result.mean_ratio));
+    }
+  }
 }
 
 TEST_CASE("hydrostatic tank, H/l0 = 40, 5 s: bottom pressure within 2 % of rho g H, noise <= 5 %",
