@@ -1,5 +1,5 @@
 /// @brief Aggregation multigrid preconditioner of the pressure matrix eq. (13): unsmoothed
-/// aggregation (Braess, Numer. Math. 1995; Notay, ETNA 37, 2010), the Galerkin coarse matrices
+/// aggregation (Braess, Computing 55, 1995; Notay, ETNA 37, 2010), the Galerkin coarse matrices
 /// P^T A P, damped-Jacobi smoothing and a dense factorisation of the coarsest matrix. One V-cycle
 /// per application. Its CG iterations barely grow with the unknown count (IC(0)'s grow as
 /// N^0.47 on the dam-break systems: docs/performance.md).
@@ -33,8 +33,8 @@ struct AggregationMultigridOptions {
   /// definite.
   double jacobi_weight = 0.95;
   /// The coarse correction is added times this factor on every level. Piecewise-constant
-  /// prolongation makes the coarse problem too stiff by about the aggregate diameter, and an
-  /// over-correction of 1.5-2 compensates (Braess 1995; Blatt & Bastian's AMG in DUNE). Below 2
+  /// prolongation makes the coarse problem too stiff, and an over-correction of 1.5-2
+  /// compensates (Braess 1995; measured: docs/performance.md). Below 2
   /// the corrected error propagator stays an A-norm contraction, so M stays positive definite.
   double correction_scale = 1.8;
   /// Coarsening stops once a level has at most this many nodes; that level is factorised.
