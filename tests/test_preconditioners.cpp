@@ -1020,3 +1020,44 @@ TEST_CASE("Aggregation multigrid: CG iterations grow slowly with the resolution,
   CHECK(multigrid[2] <= 2 * multigrid[0]);
   CHECK(2 * multigrid[2] <= ic0[2]);
 }
+
+TEST_CASE("Aggregation in several ranges: every unknown in one aggregate of its own range",
+          "[solver][preconditioner][multigrid]") {
+  const LatticeSystem system(260);  // 67,600 nodes: five ranges of aggregation_block
+  const auto& a = *system.op;
+  const std::size_t n = a.size();
+  const std::size_t block = mps::multigrid_detail::aggregation_block;
+  REQUIRE(n > 4 * block);
+  mps::multigrid_detail::Level fine;
+  const auto row = [&](std::size_t i) { return std::pair{a.row_columns(i), a.row_weights(i)}; };
+  const auto active = [&](std::size_t i) { return system.is_unknown[i] != 0; };
+  std::size_t count = 0;
+  tbb::task_arena(2).execute(
+      [&] { count = mps::multigrid_detail::aggregate_nodes(n, row, active, 4, fine); });
+  REQUIRE(fine.member_offsets.size() == count + 1);
+  CHECK(fine.member_offsets.front() == 0);
+  std::size_t unknowns = 0, listed = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    unknowns += system.is_unknown[i];
+  CHECK(fine.member_offsets.back() == unknowns);
+  for (std::size_t c = 0; c < count; ++c) {
+    REQUIRE(fine.member_offsets[c] < fine.member_offsets[c + 1]);
+    const std::uint32_t first = fine.members[fine.member_offsets[c]];
+    for (std::size_t m = fine.member_offsets[c]; m < fine.member_offsets[c + 1]; ++m) {
+      const std::uint32_t i = fine.members[m];
+      CHECK(fine.aggregate[i] == c);
+      CHECK(i / block == first / block);  // never across a range boundary
+      if (m > fine.member_offsets[c])
+        CHECK(fine.members[m - 1] < i);  // increasing node order
+      ++listed;
+    }
+  }
+  CHECK(listed == unknowns);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!system.is_unknown[i])
+      CHECK(fine.aggregate[i] == mps::multigrid_detail::no_aggregate);
+  }
+  // 2 x 2 aggregates of a jittered lattice: about a quarter as many aggregates as unknowns.
+  CHECK(count * 5 >= unknowns);
+  CHECK(count * 3 <= unknowns);
+}

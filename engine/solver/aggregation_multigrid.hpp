@@ -90,7 +90,8 @@ std::size_t aggregate_nodes(std::size_t n, const Row& row, const Active& active,
   auto& aggregate = level.aggregate;
   aggregate.assign(n, no_aggregate);
   const std::size_t blocks = (n + aggregation_block - 1) / aggregation_block;
-  std::vector<std::uint32_t> block_count(blocks + 1, 0);
+  std::vector<std::uint32_t> block_count(blocks + 1, 0);  // aggregates, then their prefix sums
+  std::vector<std::size_t> block_members(blocks + 1, 0);  // aggregated nodes, likewise
   parallel::for_each_task(blocks, [&](std::size_t block) {
     const std::size_t begin = block * aggregation_block;
     const std::size_t end = std::min(n, begin + aggregation_block);
@@ -150,28 +151,44 @@ std::size_t aggregate_nodes(std::size_t n, const Row& row, const Active& active,
         aggregate[i] = count++;
     }
     block_count[block + 1] = count;
+    std::size_t members = 0;
+    for (std::size_t i = begin; i < end; ++i)
+      members += aggregate[i] != no_aggregate;
+    block_members[block + 1] = members;
   });
-  for (std::size_t block = 0; block < blocks; ++block)
+  for (std::size_t block = 0; block < blocks; ++block) {
     block_count[block + 1] += block_count[block];
+    block_members[block + 1] += block_members[block];
+  }
   const std::uint32_t count = block_count[blocks];
-  parallel::for_each_index(n, [&](std::size_t i) {
-    if (aggregate[i] != no_aggregate)
-      aggregate[i] += block_count[i / aggregation_block];
-  });
-  // Members of every aggregate, in increasing node order.
+  // Members of every aggregate, in increasing node order. A block's aggregates hold only its
+  // own nodes, so each block numbers its aggregates and lists their members on its own.
   level.member_offsets.assign(count + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (aggregate[i] != no_aggregate)
-      ++level.member_offsets[aggregate[i] + 1];
-  }
-  for (std::size_t c = 0; c < count; ++c)
-    level.member_offsets[c + 1] += level.member_offsets[c];
-  level.members.resize(level.member_offsets[count]);
-  std::vector<std::size_t> next(level.member_offsets.begin(), level.member_offsets.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (aggregate[i] != no_aggregate)
-      level.members[next[aggregate[i]]++] = static_cast<std::uint32_t>(i);
-  }
+  level.members.resize(block_members[blocks]);
+  parallel::for_each_task(blocks, [&](std::size_t block) {
+    const std::size_t begin = block * aggregation_block;
+    const std::size_t end = std::min(n, begin + aggregation_block);
+    const std::uint32_t first = block_count[block], last = block_count[block + 1];
+    // next[c - first]: where the next member of aggregate c goes (this block writes only the
+    // offsets [first, last) and its own range of members).
+    std::vector<std::size_t> next(last - first + 1, 0);
+    for (std::size_t i = begin; i < end; ++i) {
+      if (aggregate[i] == no_aggregate)
+        continue;
+      aggregate[i] += first;
+      ++next[aggregate[i] - first + 1];
+    }
+    next[0] = block_members[block];
+    for (std::uint32_t c = first; c < last; ++c) {
+      next[c - first + 1] += next[c - first];
+      level.member_offsets[c] = next[c - first];
+    }
+    for (std::size_t i = begin; i < end; ++i) {
+      if (aggregate[i] != no_aggregate)
+        level.members[next[aggregate[i] - first]++] = static_cast<std::uint32_t>(i);
+    }
+  });
+  level.member_offsets[count] = block_members[blocks];
   return count;
 }
 
