@@ -47,6 +47,7 @@ void prepare_level(Level& level, double jacobi_weight) {
   level.b.assign(n, 0);
   level.x.assign(n, 0);
   level.r.assign(n, 0);
+  level.first.assign(n, 0);
 }
 
 namespace {
@@ -71,13 +72,14 @@ void sweep(const Level& level) {
 
 }  // namespace
 
-void coarse_cycle(std::span<const Level> levels, const DenseSolver& coarsest, std::size_t at,
-                  int smoothing_steps, Real correction_scale) {
+namespace {
+
+/// One cycle on level `at` (not the coarsest): level.x ~ A^-1 level.b from x = 0.
+void cycle(std::span<const Level> levels, const DenseSolver& coarsest, std::size_t at,
+           const CycleShape& shape) {
   const Level& level = levels[at];
-  if (at + 1 == levels.size()) {
-    coarsest.solve(level);
-    return;
-  }
+  const int smoothing_steps = shape.smoothing_steps;
+  const Real correction_scale = shape.correction_scale;
   const std::size_t n = level.size();
   parallel::for_each_index(
       n, [&](std::size_t i) { level.x[i] = level.damped_inverse_diagonal[i] * level.b[i]; });
@@ -91,11 +93,31 @@ void coarse_cycle(std::span<const Level> levels, const DenseSolver& coarsest, st
       sum += level.r[level.members[m]];
     coarse.b[c] = sum;
   });
-  coarse_cycle(levels, coarsest, at + 1, smoothing_steps, correction_scale);
+  coarse_solve(levels, coarsest, at + 1, shape);
   parallel::for_each_index(
       n, [&](std::size_t i) { level.x[i] += correction_scale * coarse.x[level.aggregate[i]]; });
   for (int s = 0; s < smoothing_steps; ++s)
     sweep(level);
+}
+
+}  // namespace
+
+void coarse_solve(std::span<const Level> levels, const DenseSolver& coarsest, std::size_t at,
+                  const CycleShape& shape) {
+  const Level& level = levels[at];
+  if (at + 1 == levels.size()) {
+    coarsest.solve(level);
+    return;
+  }
+  cycle(levels, coarsest, at, shape);
+  for (int again = 1; again < shape.cycles_per_level; ++again) {
+    // x = x_first + cycle(b - A x_first); the right-hand side is not needed afterwards.
+    residual(level);
+    level.first.swap(level.x);
+    level.b.swap(level.r);
+    cycle(levels, coarsest, at, shape);
+    parallel::for_each_index(level.size(), [&](std::size_t i) { level.x[i] += level.first[i]; });
+  }
 }
 
 }  // namespace mps::multigrid_detail

@@ -1,8 +1,8 @@
 /// @brief Aggregation multigrid preconditioner of the pressure matrix eq. (13): unsmoothed
 /// aggregation (Braess, Computing 55, 1995; Notay, ETNA 37, 2010), the Galerkin coarse matrices
-/// P^T A P, damped-Jacobi smoothing and a dense factorisation of the coarsest matrix. One V-cycle
-/// per application. Its CG iterations barely grow with the unknown count (IC(0)'s grow as
-/// N^0.47 on the dam-break systems: docs/performance.md).
+/// P^T A P, damped-Jacobi smoothing and a dense factorisation of the coarsest matrix. One W-cycle
+/// (or V-cycle) per application. Its CG iterations barely grow with the unknown count (IC(0)'s grow
+/// as N^0.47 on the dam-break systems: docs/performance.md).
 #pragma once
 
 #include <algorithm>
@@ -37,6 +37,12 @@ struct AggregationMultigridOptions {
   /// compensates (Braess 1995; measured: docs/performance.md). Below 2
   /// the corrected error propagator stays an A-norm contraction, so M stays positive definite.
   double correction_scale = 1.8;
+  /// Coarse solves per level: 1 is a V-cycle, 2 a W-cycle (the second solve corrects the first
+  /// with its residual). With unsmoothed aggregation the V-cycle's convergence degrades with
+  /// the number of levels, the W-cycle's hardly (Braess 1995, Notay 2010): on the dam-break
+  /// systems CG takes 9-11 iterations from 800 to 51,000 unknowns against the V-cycle's 11-27,
+  /// and the W-cycle is faster at every size (docs/performance.md).
+  int cycles_per_level = 2;
   /// Coarsening stops once a level has at most this many nodes; that level is factorised.
   std::size_t coarsest_nodes = 96;
   /// At most this many levels (the fine one included).
@@ -57,8 +63,9 @@ struct Level {
   std::vector<std::uint32_t> aggregate;
   std::vector<std::size_t> member_offsets;
   std::vector<std::uint32_t> members;
-  // Scratch of one application: the right-hand side, the iterate and the residual.
-  mutable std::vector<Real> b, x, r;
+  // Scratch of one application: the right-hand side, the iterate, the residual, and the first
+  // solve's iterate of a W-cycle.
+  mutable std::vector<Real> b, x, r, first;
   std::size_t size() const noexcept { return diagonal.size(); }
   /// Bytes of every array (capacities).
   std::size_t bytes() const noexcept {
@@ -67,7 +74,7 @@ struct Level {
                (columns.capacity() + aggregate.capacity() + members.capacity()) +
            sizeof(Real) *
                (weights.capacity() + diagonal.capacity() + damped_inverse_diagonal.capacity() +
-                b.capacity() + x.capacity() + r.capacity());
+                b.capacity() + x.capacity() + r.capacity() + first.capacity());
   }
 };
 
@@ -289,20 +296,29 @@ class DenseSolver {
   std::unique_ptr<Factor> factor_;
 };
 
-/// Everything below the fine level: the V-cycle on level.b -> level.x from x = 0, level by
-/// level, and the coarsest solve.
-void coarse_cycle(std::span<const Level> levels, const DenseSolver& coarsest, std::size_t at,
-                  int smoothing_steps, Real correction_scale);
+/// How the cycle below the fine level runs.
+struct CycleShape {
+  int smoothing_steps;
+  Real correction_scale;
+  int cycles_per_level;
+};
+
+/// Everything below the fine level: levels[at].x ~ A_at^-1 levels[at].b by cycles_per_level
+/// cycles (each from the residual of the last), each one smoothing, the same solve one level
+/// down, smoothing; exact on the coarsest level.
+void coarse_solve(std::span<const Level> levels, const DenseSolver& coarsest, std::size_t at,
+                  const CycleShape& shape);
 
 /// Fills damped_inverse_diagonal and sizes the scratch vectors of a coarse level.
 void prepare_level(Level& level, double jacobi_weight);
 
 }  // namespace multigrid_detail
 
-/// M^-1 r = one V-cycle for A z = r from z = 0: on each level `smoothing_steps` damped-Jacobi
-/// sweeps, the residual restricted to the next level (sums over aggregates), the coarse
-/// correction prolonged back (piecewise constant), the same sweeps again; the coarsest level is
-/// solved exactly. Pre- and post-smoothing are the same symmetric sweeps, so M is symmetric, and
+/// M^-1 r = one multigrid cycle for A z = r from z = 0: on each level `smoothing_steps`
+/// damped-Jacobi sweeps, the residual restricted to the next level (sums over aggregates), the
+/// next level solved by `cycles_per_level` cycles (a W-cycle by default), the coarse correction
+/// prolonged back (piecewise constant), the same sweeps again; the coarsest level is solved
+/// exactly. Pre- and post-smoothing are the same symmetric sweeps, so M is symmetric, and
 /// positive definite (the damped Jacobi sweeps converge in the A-norm and the exact coarse
 /// correction is an A-orthogonal projection). Non-unknown entries pass through (z_i = r_i).
 /// The fine level is the operator itself (its apply() and rows); the operator must outlive the
@@ -315,9 +331,7 @@ class AggregationMultigridPreconditioner {
  public:
   explicit AggregationMultigridPreconditioner(const Op& a,
                                               const AggregationMultigridOptions& options = {})
-      : a_(a),
-        smoothing_steps_(options.smoothing_steps),
-        correction_scale_(options.correction_scale) {
+      : a_(a), shape_{options.smoothing_steps, options.correction_scale, options.cycles_per_level} {
     const auto reject = [](const char* field, double value, const char* expected) {
       throw std::invalid_argument(std::string("AggregationMultigridPreconditioner: ") + field +
                                   " = " + std::to_string(value) + ", expected " + expected);
@@ -330,6 +344,8 @@ class AggregationMultigridPreconditioner {
       reject("jacobi_weight", options.jacobi_weight, "a value in (0, 1)");
     if (!(options.correction_scale > 0 && options.correction_scale < 2))
       reject("correction_scale", options.correction_scale, "a value in (0, 2)");
+    if (options.cycles_per_level < 1 || options.cycles_per_level > 2)
+      reject("cycles_per_level", options.cycles_per_level, "1 (V-cycle) or 2 (W-cycle)");
     const std::size_t n = a.size();
     const auto is_unknown = a.is_unknown();
     const auto diagonal = a.diagonal();
@@ -389,7 +405,7 @@ class AggregationMultigridPreconditioner {
     const std::span<Real> residual(residual_);
     // Pre-smoothing from z = 0: the first sweep is z = omega D^-1 r.
     parallel::for_each_index(n, [&](std::size_t i) { z[i] = damped_inverse_diagonal_[i] * r[i]; });
-    for (int sweep = 1; sweep < smoothing_steps_; ++sweep)
+    for (int sweep = 1; sweep < shape_.smoothing_steps; ++sweep)
       fine_sweep(r, z);
     fine_residual(r, z);
     const auto& fine = levels_[0];
@@ -400,12 +416,12 @@ class AggregationMultigridPreconditioner {
         sum += residual[fine.members[m]];
       coarse.b[c] = sum;
     });
-    multigrid_detail::coarse_cycle(levels_, coarsest_, 1, smoothing_steps_, correction_scale_);
+    multigrid_detail::coarse_solve(levels_, coarsest_, 1, shape_);
     parallel::for_each_index(n, [&](std::size_t i) {
       if (is_unknown[i])
-        z[i] += correction_scale_ * coarse.x[fine.aggregate[i]];
+        z[i] += shape_.correction_scale * coarse.x[fine.aggregate[i]];
     });
-    for (int sweep = 1; sweep < smoothing_steps_; ++sweep)
+    for (int sweep = 1; sweep < shape_.smoothing_steps; ++sweep)
       fine_sweep(r, z);
     // The last sweep, and the pass-through of the non-unknowns, in one loop.
     fine_residual(r, z);
@@ -455,8 +471,7 @@ class AggregationMultigridPreconditioner {
   }
 
   const Op& a_;
-  int smoothing_steps_;
-  Real correction_scale_;
+  multigrid_detail::CycleShape shape_;
   std::vector<Real> damped_inverse_diagonal_;
   mutable std::vector<Real> residual_;
   std::vector<multigrid_detail::Level> levels_;
