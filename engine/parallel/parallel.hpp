@@ -18,6 +18,23 @@ inline constexpr std::size_t reduction_block = 1024;
 /// Grain of parallel loops over particles.
 inline constexpr std::size_t loop_grain = 512;
 
+/// Calls body(i) for every i in [0, n), in parallel from `parallel_from` indices on, in pieces
+/// of at least `grain` (for loops whose every index is much more work than a vector update,
+/// such as the rows of a coarse multigrid level).
+template <class Body>
+void for_each_index(std::size_t n, std::size_t parallel_from, std::size_t grain, const Body& body) {
+  if (n < parallel_from) {
+    for (std::size_t i = 0; i < n; ++i)
+      body(i);
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t i = range.begin(); i != range.end(); ++i)
+                        body(i);
+                    });
+}
+
 /// Calls body(i) for every i in [0, n), in parallel above the threshold.
 template <class Body>
 void for_each_index(std::size_t n, const Body& body) {

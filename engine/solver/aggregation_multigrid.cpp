@@ -52,9 +52,19 @@ void prepare_level(Level& level, double jacobi_weight) {
 
 namespace {
 
+/// Coarse rows hold tens of entries, so their loops pay off in parallel from far fewer rows than
+/// a vector update: from this many rows, in pieces of coarse_grain.
+constexpr std::size_t coarse_parallel_from = 512;
+constexpr std::size_t coarse_grain = 128;
+
+template <class Body>
+void for_each_row(const Level& level, const Body& body) {
+  parallel::for_each_index(level.size(), coarse_parallel_from, coarse_grain, body);
+}
+
 /// level.r = level.b - A level.x.
 void residual(const Level& level) {
-  parallel::for_each_index(level.size(), [&](std::size_t i) {
+  for_each_row(level, [&](std::size_t i) {
     Real sum = level.diagonal[i] * level.x[i];
     for (std::size_t k = level.offsets[i], end = level.offsets[i + 1]; k < end; ++k)
       sum -= level.weights[k] * level.x[level.columns[k]];
@@ -65,9 +75,8 @@ void residual(const Level& level) {
 /// level.x += omega D^-1 (level.b - A level.x).
 void sweep(const Level& level) {
   residual(level);
-  parallel::for_each_index(level.size(), [&](std::size_t i) {
-    level.x[i] += level.damped_inverse_diagonal[i] * level.r[i];
-  });
+  for_each_row(level,
+               [&](std::size_t i) { level.x[i] += level.damped_inverse_diagonal[i] * level.r[i]; });
 }
 
 }  // namespace
