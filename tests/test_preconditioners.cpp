@@ -691,8 +691,8 @@ TEST_CASE(
   check("Chebyshev degree 4, Lanczos",
         [&] { return mps::ChebyshevPreconditioner(a, {.degree = 4, .lanczos_steps = 20}); });
   check("aggregation multigrid", [&] { return mps::AggregationMultigridPreconditioner(a); });
-  check("aggregation multigrid, V-cycle",
-        [&] { return mps::AggregationMultigridPreconditioner(a, {.cycles_per_level = 1}); });
+  check("aggregation multigrid, W-cycle",
+        [&] { return mps::AggregationMultigridPreconditioner(a, {.cycles_per_level = 2}); });
   check("aggregation multigrid, two sweeps, no over-correction", [&] {
     return mps::AggregationMultigridPreconditioner(a,
                                                    {.smoothing_steps = 2, .correction_scale = 1.0});
@@ -822,8 +822,8 @@ TEST_CASE("Preconditioners give the same bits on 1 and 2 threads",
   // 67,600 nodes: several aggregation ranges and parallel Galerkin chunks.
   REQUIRE(n > 2 * mps::multigrid_detail::aggregation_block);
   check("aggregation multigrid", [&] { return mps::AggregationMultigridPreconditioner(a); });
-  check("aggregation multigrid, V-cycle",
-        [&] { return mps::AggregationMultigridPreconditioner(a, {.cycles_per_level = 1}); });
+  check("aggregation multigrid, W-cycle",
+        [&] { return mps::AggregationMultigridPreconditioner(a, {.cycles_per_level = 2}); });
 }
 
 TEST_CASE("The fused product and dot of the PCG loop give the bits of the two calls",
@@ -999,12 +999,12 @@ TEST_CASE("Aggregation multigrid rejects options that would break M = M^T > 0",
 TEST_CASE("Aggregation multigrid: CG iterations grow slowly with the resolution, IC(0)'s do not",
           "[solver][preconditioner][multigrid]") {
   // The dam-break pressure systems at L / l0 = 20, 40, 80 (4x the unknowns per step). Measured
-  // (docs/performance.md): multigrid (W-cycle) 9 / 10 / 10 iterations, V-cycle 11 / 13 / 20,
-  // IC(0) 19 / 35 / 66.
+  // (docs/performance.md): multigrid (the default V-cycle) 11 / 13 / 20 iterations, W-cycle
+  // 9 / 10 / 10, IC(0) 19 / 35 / 66.
   mps::SolverOptions options;
   options.tolerance = 1e-8;
   options.max_iterations = 5000;
-  std::vector<int> multigrid, v_cycle, ic0;
+  std::vector<int> v_cycle, w_cycle, ic0;
   for (const double resolution : {20.0, 40.0, 80.0}) {
     const auto system = dam_break_system<2>(resolution, 20);
     const auto& a = *system->op;
@@ -1015,20 +1015,20 @@ TEST_CASE("Aggregation multigrid: CG iterations grow slowly with the resolution,
       CHECK(report.converged);
       return report.iterations;
     };
-    multigrid.push_back(solve(mps::AggregationMultigridPreconditioner(a)));
-    v_cycle.push_back(solve(mps::AggregationMultigridPreconditioner(a, {.cycles_per_level = 1})));
+    v_cycle.push_back(solve(mps::AggregationMultigridPreconditioner(a)));
+    w_cycle.push_back(solve(mps::AggregationMultigridPreconditioner(a, {.cycles_per_level = 2})));
     ic0.push_back(solve(mps::IncompleteCholeskyPreconditioner(
         a, {.method = mps::IncompleteCholeskyMethod::zero_fill})));
   }
-  INFO("multigrid " << multigrid[0] << " / " << multigrid[1] << " / " << multigrid[2]
-                    << ", V-cycle " << v_cycle[0] << " / " << v_cycle[1] << " / " << v_cycle[2]
-                    << ", IC(0) " << ic0[0] << " / " << ic0[1] << " / " << ic0[2]);
+  INFO("V-cycle " << v_cycle[0] << " / " << v_cycle[1] << " / " << v_cycle[2] << ", W-cycle "
+                  << w_cycle[0] << " / " << w_cycle[1] << " / " << w_cycle[2] << ", IC(0) "
+                  << ic0[0] << " / " << ic0[1] << " / " << ic0[2]);
   // 16x the unknowns: IC(0) about N^0.47 (x3.5), the V-cycle at most N^0.25 (x2), the W-cycle
   // at most N^0.1 (x1.3).
   CHECK(ic0[2] >= 3 * ic0[0]);
   CHECK(v_cycle[2] <= 2 * v_cycle[0]);
-  CHECK(multigrid[2] * 10 <= multigrid[0] * 13);
-  CHECK(multigrid[2] <= v_cycle[2]);
+  CHECK(w_cycle[2] * 10 <= w_cycle[0] * 13);
+  CHECK(w_cycle[2] <= v_cycle[2]);
   CHECK(2 * v_cycle[2] <= ic0[2]);
 }
 

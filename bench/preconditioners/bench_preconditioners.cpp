@@ -228,18 +228,18 @@ int main(int argc, char** argv) {
   Variant chebyshev4{"chebyshev_k4", Kind::chebyshev, {}, {}, {.degree = 4}};
   std::vector<Variant> variants = {jacobi,    ic_eigen,   ic0,        ssor,
                                    ssor_over, ssor_block, chebyshev2, chebyshev4};
-  // The default (a W-cycle, one sweep, over-correction 1.8, omega 0.95), two sweeps, no
-  // over-correction, and a V-cycle.
+  // The default (a V-cycle, one sweep, over-correction 1.8, omega 0.95), two sweeps, no
+  // over-correction, and a W-cycle.
   Variant multigrid{"amg", Kind::multigrid, {}, {}, {}};
   Variant multigrid_two_sweeps = multigrid, multigrid_plain = multigrid;
   multigrid_two_sweeps.name = "amg_s2";
   multigrid_two_sweeps.multigrid.smoothing_steps = 2;
   multigrid_plain.name = "amg_a1";
   multigrid_plain.multigrid.correction_scale = 1.0;
-  Variant multigrid_v = multigrid;
-  multigrid_v.name = "amg_v";
-  multigrid_v.multigrid.cycles_per_level = 1;
-  variants.insert(variants.end(), {multigrid, multigrid_two_sweeps, multigrid_plain, multigrid_v});
+  Variant multigrid_w = multigrid;
+  multigrid_w.name = "amg_w";
+  multigrid_w.multigrid.cycles_per_level = 2;
+  variants.insert(variants.end(), {multigrid, multigrid_two_sweeps, multigrid_plain, multigrid_w});
   variants.insert(variants.begin() + 3, ic0_blocks.begin(), ic0_blocks.end());
   for (const double resolution : {20.0, 40.0, 80.0, 160.0}) {
     for (const auto& v : variants) {

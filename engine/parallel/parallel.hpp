@@ -38,16 +38,7 @@ void for_each_index(std::size_t n, std::size_t parallel_from, std::size_t grain,
 /// Calls body(i) for every i in [0, n), in parallel above the threshold.
 template <class Body>
 void for_each_index(std::size_t n, const Body& body) {
-  if (n < serial_threshold) {
-    for (std::size_t i = 0; i < n; ++i)
-      body(i);
-    return;
-  }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, loop_grain),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t i = range.begin(); i != range.end(); ++i)
-                        body(i);
-                    });
+  for_each_index(n, serial_threshold, loop_grain, body);
 }
 
 /// Calls task(t) for every t in [0, count), one task each (for a few coarse, independent pieces

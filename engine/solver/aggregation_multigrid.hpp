@@ -1,7 +1,7 @@
 /// @brief Aggregation multigrid preconditioner of the pressure matrix eq. (13): unsmoothed
 /// aggregation (Braess, Computing 55, 1995; Notay, ETNA 37, 2010), the Galerkin coarse matrices
-/// P^T A P, damped-Jacobi smoothing and a dense factorisation of the coarsest matrix. One W-cycle
-/// (or V-cycle) per application. Its CG iterations barely grow with the unknown count (IC(0)'s grow
+/// P^T A P, damped-Jacobi smoothing and a dense factorisation of the coarsest matrix. One V-cycle
+/// (or W-cycle) per application. Its CG iterations barely grow with the unknown count (IC(0)'s grow
 /// as N^0.47 on the dam-break systems: docs/performance.md).
 #pragma once
 
@@ -41,8 +41,11 @@ struct AggregationMultigridOptions {
   /// with its residual). With unsmoothed aggregation the V-cycle's convergence degrades with
   /// the number of levels, the W-cycle's hardly (Braess 1995, Notay 2010): on the dam-break
   /// systems CG takes 9-11 iterations from 800 to 51,000 unknowns against the V-cycle's 11-27,
-  /// and the W-cycle is faster at every size (docs/performance.md).
-  int cycles_per_level = 2;
+  /// and the W-cycle is faster at every size (docs/performance.md). The default stays the
+  /// V-cycle: with the W-cycle at the default tolerance the 2 s L/40 dam break of the validation
+  /// suite threw one splash particle past the CFL bound (the guard fired at t = 0.94 s), which
+  /// no V-cycle run did (docs/performance.md, "Why the default is the V-cycle").
+  int cycles_per_level = 1;
   /// Coarsening stops once a level has at most this many nodes; that level is factorised.
   std::size_t coarsest_nodes = 96;
   /// At most this many levels (the fine one included).
@@ -316,7 +319,7 @@ void prepare_level(Level& level, double jacobi_weight);
 
 /// M^-1 r = one multigrid cycle for A z = r from z = 0: on each level `smoothing_steps`
 /// damped-Jacobi sweeps, the residual restricted to the next level (sums over aggregates), the
-/// next level solved by `cycles_per_level` cycles (a W-cycle by default), the coarse correction
+/// next level solved by `cycles_per_level` cycles (a V-cycle by default), the coarse correction
 /// prolonged back (piecewise constant), the same sweeps again; the coarsest level is solved
 /// exactly. Pre- and post-smoothing are the same symmetric sweeps, so M is symmetric, and
 /// positive definite (the damped Jacobi sweeps converge in the A-norm and the exact coarse
