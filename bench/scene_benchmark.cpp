@@ -149,12 +149,9 @@ Arguments parse(int argc, char** argv) {
       if (!(args.skin >= 0))
         fail("--neighbor-skin: must not be negative");
     } else if (flag == "--preconditioner") {
-      const auto& names = mps::scene_file::preconditioner_names;
-      const auto found = std::find_if(names.begin(), names.end(),
-                                      [&](const auto& entry) { return entry.first == value; });
-      if (found == names.end())
+      args.preconditioner = mps::scene_file::value_of(mps::scene_file::preconditioner_names, value);
+      if (!args.preconditioner)
         fail("--preconditioner: unknown name " + value);
-      args.preconditioner = found->second;
     } else if (flag == "--preconditioner-blocks") {
       args.preconditioner_blocks = parse_whole(flag, value, 0);
     } else {

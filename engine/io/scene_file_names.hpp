@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string_view>
 #include <utility>
 
@@ -75,6 +76,16 @@ inline constexpr NameTable<FluidProbe::Quantity, 2> fluid_probe_types{{
     {"energies", FluidProbe::Quantity::energies},
     {"volume_drift", FluidProbe::Quantity::volume_drift},
 }};
+
+/// The enumerator named `name` in `table`, if any.
+template <class Enum, std::size_t N>
+constexpr std::optional<Enum> value_of(const NameTable<Enum, N>& table, std::string_view name) {
+  for (const auto& [candidate, value] : table) {
+    if (candidate == name)
+      return value;
+  }
+  return std::nullopt;
+}
 
 /// The name of `value` in `table` (every enumerator is listed, so one always matches).
 template <class Enum, std::size_t N>

@@ -141,12 +141,11 @@ std::string text(const toml::node& node, const std::string& path) {
 template <class Enum, std::size_t N>
 Enum choice(const toml::node& node, const std::string& path, const NameTable<Enum, N>& names) {
   const std::string name = text(node, path);
+  if (const auto value = value_of(names, name))
+    return *value;
   std::string allowed;
-  for (const auto& [candidate, value] : names) {
-    if (candidate == name)
-      return value;
-    allowed += (allowed.empty() ? "" : ", ") + std::string(candidate);
-  }
+  for (const auto& entry : names)
+    allowed += (allowed.empty() ? "" : ", ") + std::string(entry.first);
   fail(path, node, "expected one of " + allowed);
 }
 

@@ -39,15 +39,34 @@ void DenseSolver::solve(const Level& level) const {
   x = factor_->ldlt.solve(b);
 }
 
-void prepare_level(Level& level, double jacobi_weight) {
+void prepare_level(Level& level, const AggregationMultigridOptions& options) {
   const std::size_t n = level.size();
   level.damped_inverse_diagonal.resize(n);
   for (std::size_t i = 0; i < n; ++i)
-    level.damped_inverse_diagonal[i] = jacobi_weight / level.diagonal[i];
+    level.damped_inverse_diagonal[i] = options.jacobi_weight / level.diagonal[i];
   level.b.assign(n, 0);
   level.x.assign(n, 0);
   level.r.assign(n, 0);
-  level.first.assign(n, 0);
+  if (options.cycles_per_level > 1)
+    level.first.assign(n, 0);
+}
+
+void restrict_to_coarse(const Level& fine, std::span<const Real> residual,
+                        std::span<Real> coarse_b) {
+  parallel::for_each_index(coarse_b.size(), [&](std::size_t c) {
+    Real sum = 0;
+    for (std::size_t m = fine.member_offsets[c]; m < fine.member_offsets[c + 1]; ++m)
+      sum += residual[fine.members[m]];
+    coarse_b[c] = sum;
+  });
+}
+
+void prolong_and_add(const Level& fine, Real scale, std::span<const Real> coarse_x,
+                     std::span<Real> x) {
+  parallel::for_each_index(x.size(), [&](std::size_t i) {
+    if (fine.aggregate[i] != no_aggregate)
+      x[i] += scale * coarse_x[fine.aggregate[i]];
+  });
 }
 
 namespace {
@@ -79,10 +98,6 @@ void sweep(const Level& level) {
                [&](std::size_t i) { level.x[i] += level.damped_inverse_diagonal[i] * level.r[i]; });
 }
 
-}  // namespace
-
-namespace {
-
 /// One cycle on level `at` (not the coarsest): level.x ~ A^-1 level.b from x = 0.
 void cycle(std::span<const Level> levels, const DenseSolver& coarsest, std::size_t at,
            const CycleShape& shape) {
@@ -96,15 +111,9 @@ void cycle(std::span<const Level> levels, const DenseSolver& coarsest, std::size
     sweep(level);
   residual(level);
   const Level& coarse = levels[at + 1];
-  parallel::for_each_index(coarse.size(), [&](std::size_t c) {
-    Real sum = 0;
-    for (std::size_t m = level.member_offsets[c]; m < level.member_offsets[c + 1]; ++m)
-      sum += level.r[level.members[m]];
-    coarse.b[c] = sum;
-  });
+  restrict_to_coarse(level, level.r, coarse.b);
   coarse_solve(levels, coarsest, at + 1, shape);
-  parallel::for_each_index(
-      n, [&](std::size_t i) { level.x[i] += correction_scale * coarse.x[level.aggregate[i]]; });
+  prolong_and_add(level, correction_scale, coarse.x, level.x);
   for (int s = 0; s < smoothing_steps; ++s)
     sweep(level);
 }

@@ -312,8 +312,17 @@ struct CycleShape {
 void coarse_solve(std::span<const Level> levels, const DenseSolver& coarsest, std::size_t at,
                   const CycleShape& shape);
 
-/// Fills damped_inverse_diagonal and sizes the scratch vectors of a coarse level.
-void prepare_level(Level& level, double jacobi_weight);
+/// Fills damped_inverse_diagonal and sizes the scratch vectors of a coarse level (`first` only
+/// for a W-cycle).
+void prepare_level(Level& level, const AggregationMultigridOptions& options);
+
+/// coarse_b[c] = sum of residual over the members of aggregate c of `fine`.
+void restrict_to_coarse(const Level& fine, std::span<const Real> residual,
+                        std::span<Real> coarse_b);
+
+/// x[i] += scale coarse_x[aggregate of i], for every node of `fine` in an aggregate.
+void prolong_and_add(const Level& fine, Real scale, std::span<const Real> coarse_x,
+                     std::span<Real> x);
 
 }  // namespace multigrid_detail
 
@@ -358,11 +367,6 @@ class AggregationMultigridPreconditioner {
         damped_inverse_diagonal_[i] = options.jacobi_weight / diagonal[i];
     });
     residual_.assign(n, 0);
-    std::size_t unknowns = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      unknowns += is_unknown[i];
-    if (unknowns == 0)
-      return;
     // Level 0 is the operator; levels_[0] holds only its aggregation into levels_[1].
     levels_.emplace_back();
     const auto fine_row = [&](std::size_t i) {
@@ -371,10 +375,14 @@ class AggregationMultigridPreconditioner {
     std::size_t count = multigrid_detail::aggregate_nodes(
         n, fine_row, [&](std::size_t i) { return is_unknown[i] != 0; }, options.aggregate_size,
         levels_[0]);
+    if (count == 0) {  // no unknowns: apply() passes everything through
+      levels_.clear();
+      return;
+    }
     levels_.emplace_back();
     multigrid_detail::galerkin_product(
         fine_row, [&](std::size_t i) { return diagonal[i]; }, levels_[0], count, levels_[1]);
-    multigrid_detail::prepare_level(levels_[1], options.jacobi_weight);
+    multigrid_detail::prepare_level(levels_[1], options);
     while (levels_.back().size() > options.coarsest_nodes &&
            static_cast<int>(levels_.size()) < options.max_levels) {
       auto& fine = levels_.back();
@@ -390,7 +398,7 @@ class AggregationMultigridPreconditioner {
       multigrid_detail::Level coarse;
       multigrid_detail::galerkin_product(
           row, [&](std::size_t i) { return fine.diagonal[i]; }, fine, count, coarse);
-      multigrid_detail::prepare_level(coarse, options.jacobi_weight);
+      multigrid_detail::prepare_level(coarse, options);
       levels_.push_back(std::move(coarse));
     }
     levels_.back().aggregate.clear();
@@ -411,19 +419,10 @@ class AggregationMultigridPreconditioner {
     for (int sweep = 1; sweep < shape_.smoothing_steps; ++sweep)
       fine_sweep(r, z);
     fine_residual(r, z);
-    const auto& fine = levels_[0];
-    auto& coarse = levels_[1];
-    parallel::for_each_index(coarse.size(), [&](std::size_t c) {
-      Real sum = 0;
-      for (std::size_t m = fine.member_offsets[c]; m < fine.member_offsets[c + 1]; ++m)
-        sum += residual[fine.members[m]];
-      coarse.b[c] = sum;
-    });
+    const auto& coarse = levels_[1];
+    multigrid_detail::restrict_to_coarse(levels_[0], residual, coarse.b);
     multigrid_detail::coarse_solve(levels_, coarsest_, 1, shape_);
-    parallel::for_each_index(n, [&](std::size_t i) {
-      if (is_unknown[i])
-        z[i] += shape_.correction_scale * coarse.x[fine.aggregate[i]];
-    });
+    multigrid_detail::prolong_and_add(levels_[0], shape_.correction_scale, coarse.x, z);
     for (int sweep = 1; sweep < shape_.smoothing_steps; ++sweep)
       fine_sweep(r, z);
     // The last sweep, and the pass-through of the non-unknowns, in one loop.
