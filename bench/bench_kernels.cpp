@@ -221,9 +221,10 @@ struct Lattice {
   double cells_bpp() const { return double(cells.bytes()) / double(n); }
   double neighbors_bpp() const { return double(neighbors.bytes()) / double(n); }
   /// Cached operator: row offsets (size_t), columns (uint32) and weights (double) per pair.
-  static double cached_operator_bpp(std::size_t pairs, std::size_t rows) {
+  static double cached_operator_bpp(std::size_t pairs, std::size_t rows,
+                                    std::size_t weight_bytes = sizeof(Real)) {
     return double(sizeof(std::size_t) * (rows + 1) +
-                  (sizeof(std::uint32_t) + sizeof(Real)) * pairs) /
+                  (sizeof(std::uint32_t) + weight_bytes) * pairs) /
            double(rows);
   }
   /// The pressure system: is_unknown (1 byte) and diagonal.
@@ -497,12 +498,17 @@ void BM_pcg(benchmark::State& state) {
 /// Pairs are estimated from the lattice: the 2 x candidates of each neighbour build, the
 /// Dim + 3 passes over fluid rows (viscosity per axis, collision, gradient twice), number
 /// density, 3 passes over unknown rows (diagonal, cached set-up) and one cached product per
-/// CG iteration (+1).
-template <int Dim>
+/// CG iteration (+1). OperatorPrecision: of the cached operator's stored weights
+/// (SolverOptions::operator_precision: the default single in BM_step, double in
+/// BM_step_double_operator).
+template <int Dim, mps::Precision OperatorPrecision = mps::SolverOptions{}.operator_precision>
 void BM_step(benchmark::State& state) {
   auto& lat = lattice<Dim>(static_cast<std::size_t>(state.range(0)));
   mps::Options options;
   options.threads = g_threads;
+  options.solver.operator_precision = OperatorPrecision;
+  constexpr std::size_t weight_bytes =
+      OperatorPrecision == mps::Precision::single_precision ? sizeof(float) : sizeof(Real);
   mps::Simulation<Dim> simulation(lat.scene, options);
   simulation.step();
   const double cached_pairs = double(lat.cached_pairs);
@@ -527,10 +533,11 @@ void BM_step(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(pairs));
   // Held during the solve: the registry and its saved copy, cell and neighbour lists, the
   // cached operator, is_unknown, diagonal, source, solution and the CG vectors r, z, p, q.
-  common_counters(
-      state, lat,
-      2 * lat.registry_bpp() + lat.cells_bpp() + lat.neighbors_bpp() + lat.system_bpp() +
-          Lattice<Dim>::cached_operator_bpp(lat.cached_pairs, lat.n) + 6 * sizeof(Real));
+  common_counters(state, lat,
+                  2 * lat.registry_bpp() + lat.cells_bpp() + lat.neighbors_bpp() +
+                      lat.system_bpp() +
+                      Lattice<Dim>::cached_operator_bpp(lat.cached_pairs, lat.n, weight_bytes) +
+                      6 * sizeof(Real));
   state.counters["particle_steps_per_s"] =
       benchmark::Counter(double(lat.n) * steps, benchmark::Counter::kIsRate);
   state.counters["cg_iterations"] = cg_iterations / steps;
@@ -797,6 +804,8 @@ void register_all() {
       {"BM_gradient", BM_gradient<2>, BM_gradient<3>, 5, 2},
       {"BM_pcg", BM_pcg<2>, BM_pcg<3>, 1, 1},
       {"BM_step", BM_step<2>, BM_step<3>, 1, 1},
+      {"BM_step_double_operator", BM_step<2, mps::Precision::double_precision>,
+       BM_step<3, mps::Precision::double_precision>, 1, 1},
   };
   for (const auto& c : cases) {
     for (int dim : {2, 3}) {

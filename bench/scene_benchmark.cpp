@@ -5,6 +5,7 @@
 ///   mps_scene_bench [--case 2d|3d|all] [--threads N[,M...]] [--repeat K] [--end-time T]
 ///                   [--output-interval T [--output DIR]] [--csv FILE]
 ///                   [--neighbor-skin S] [--preconditioner NAME] [--preconditioner-blocks B]
+///                   [--operator-precision double|single]
 ///
 /// Reference cases (docs/performance.md):
 ///   2d  tank 1.0 x 0.6 m, water column 0.25 x 0.5 m at the left wall, l0 = 0.005 m, fixed
@@ -46,6 +47,7 @@ struct Arguments {
   double skin = -1;                // < 0: the default Options::neighbor_skin
   int preconditioner_blocks = -1;  // < 0: the default SolverOptions::preconditioner_blocks
   std::optional<mps::PreconditionerKind> preconditioner;  // empty: the case's default
+  std::optional<mps::Precision> operator_precision;       // empty: the default
 };
 
 /// One run's measurements.
@@ -71,7 +73,7 @@ const char* usage() {
   return "usage: mps_scene_bench [--case 2d|3d|all] [--threads N[,M...]] [--repeat K]\n"
          "                       [--end-time T] [--output-interval T [--output DIR]] [--csv FILE]\n"
          "                       [--neighbor-skin S] [--preconditioner NAME]\n"
-         "                       [--preconditioner-blocks B]\n"
+         "                       [--preconditioner-blocks B] [--operator-precision P]\n"
          "  --case             reference case(s) to run (default all)\n"
          "  --threads          worker threads, a comma list runs each (default 0 = all cores)\n"
          "  --repeat           runs per case and thread count; the row is the median wall time\n"
@@ -83,7 +85,9 @@ const char* usage() {
          "  --preconditioner   pressure preconditioner, as named in scene files (automatic,\n"
          "                     jacobi, incomplete_cholesky, ..., aggregation_multigrid)\n"
          "  --preconditioner-blocks  IC(0) blocks (SolverOptions::preconditioner_blocks; 0 = "
-         "automatic)\n";
+         "automatic)\n"
+         "  --operator-precision  double or single: the cached operator's stored pair weights\n"
+         "                     (SolverOptions::operator_precision)\n";
 }
 
 [[noreturn]] void fail(const std::string& message) {
@@ -152,6 +156,10 @@ Arguments parse(int argc, char** argv) {
       args.preconditioner = mps::scene_file::value_of(mps::scene_file::preconditioner_names, value);
       if (!args.preconditioner)
         fail("--preconditioner: unknown name " + value);
+    } else if (flag == "--operator-precision") {
+      args.operator_precision = mps::scene_file::value_of(mps::scene_file::precision_names, value);
+      if (!args.operator_precision)
+        fail("--operator-precision: unknown name " + value + " (double or single)");
     } else if (flag == "--preconditioner-blocks") {
       args.preconditioner_blocks = parse_whole(flag, value, 0);
     } else {
@@ -222,6 +230,8 @@ Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Argume
     options.solver.preconditioner_blocks = args.preconditioner_blocks;
   if (args.preconditioner)
     options.solver.preconditioner = *args.preconditioner;
+  if (args.operator_precision)
+    options.solver.operator_precision = *args.operator_precision;
   mps::Simulation<Dim> simulation(scene, options);
   Result result;
   result.name = scene.name;

@@ -24,6 +24,7 @@ add_executable(mps_tests
   test_waves.cpp
   test_simd.cpp
   test_mixed_precision.cpp
+  test_float_operator.cpp
   test_checkpoint.cpp
   test_determinism.cpp
   test_long_run.cpp

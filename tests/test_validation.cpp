@@ -84,12 +84,15 @@ struct DamBreakCurves {
 };
 
 template <int Dim>
-DamBreakCurves run_dam_break(double resolution, double T_end) {
+DamBreakCurves run_dam_break(double resolution, double T_end,
+                             const mps::SolverOptions& solver = {}) {
   mps::DamBreakParameters parameters;
   parameters.resolution = resolution;
   const auto scene = mps::dam_break_scene<Dim>(parameters);
   const double L = parameters.column_width;
-  mps::Simulation<Dim> simulation(scene);
+  mps::Options options;
+  options.solver = solver;
+  mps::Simulation<Dim> simulation(scene, options);
   mps::FrontProbeOptions where;
   where.l0 = scene.l0;
   DamBreakCurves curves;
@@ -203,4 +206,42 @@ TEST_CASE("3D dam break, L/10, default scheme: front against Martin & Moyce (195
     INFO("T = " << T << ": measured " << measured << ", simulated (shifted) " << simulated);
     CHECK(std::abs(simulated - measured) <= 0.15 * measured);
   }
+}
+
+TEST_CASE("Float operator weights cost no accuracy: dam break L/40 and hydrostatic H/l0 = 40",
+          "[validation][precision]") {
+  // SolverOptions::operator_precision = single rounds the cached operator's pair weights to float
+  // (docs/performance.md, "Float operator weights"). The same published-data bounds as the double
+  // runs above (Martin & Moyce 1952; rho g H), and the figures of both side by side.
+  const auto front = mps::testing::read_reference(mps::testing::martin_moyce_file(), "front");
+  const auto height = mps::testing::read_reference(mps::testing::martin_moyce_file(), "height");
+  double front_rms[2] = {}, height_rms[2] = {}, ratio[2] = {}, noise[2] = {};
+  for (const auto precision :
+       {mps::Precision::double_precision, mps::Precision::single_precision}) {
+    const int k = precision == mps::Precision::single_precision ? 1 : 0;
+    INFO("operator precision " << (k == 1 ? "single" : "double"));
+    mps::SolverOptions solver;
+    solver.operator_precision = precision;
+    const auto curves = run_dam_break<2>(40, 3.2, solver);
+    CHECK(curves.unconverged == 0);
+    front_rms[k] = rms_error(front, curves.front, 3.0, gate_shift);
+    height_rms[k] = rms_error(height, curves.height, 3.0 / std::sqrt(2.0), 0.0);
+    CHECK(height_rms[k] <= 0.05);
+    for (const double T : {1.0, 1.5, 2.0, 2.5}) {
+      const double measured = mps::testing::interpolate(front, T);
+      const double simulated = mps::testing::interpolate(curves.front, T - gate_shift);
+      CHECK(std::abs(simulated - measured) <= 0.15 * measured);
+    }
+    const auto tank = run_hydrostatic(40, mps::SchemeOptions{}, solver);
+    CHECK(tank.lost == 0);
+    CHECK(tank.unconverged == 0);
+    CHECK(tank.mean_ratio == Approx(1.0).epsilon(0.02));
+    CHECK(tank.noise <= 0.05);
+    ratio[k] = tank.mean_ratio;
+    noise[k] = tank.noise;
+  }
+  std::cout << "operator weights double / single: dam break L/40 front RMS (gate shift) "
+            << front_rms[0] << " / " << front_rms[1] << ", height RMS " << height_rms[0] << " / "
+            << height_rms[1] << "; hydrostatic H/l0 = 40 mean p / (rho g H) " << ratio[0] << " / "
+            << ratio[1] << ", noise " << 100 * noise[0] << " / " << 100 * noise[1] << " %\n";
 }

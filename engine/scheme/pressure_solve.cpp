@@ -57,6 +57,64 @@ Real number_density_rate(const StepContext<Dim>& context, const PositionColumns<
   return sum;
 }
 
+/// What the cached operator is gathered from.
+template <int Dim>
+struct CachedSystem {
+  const NeighborList<Dim>& neighbors;
+  const PositionColumns<Dim>& x;
+  std::span<const std::uint8_t> is_unknown;
+  std::span<Real> diagonal;
+  Real re;
+  Real shift;  ///< the compressibility term on the diagonal
+};
+
+/// Gathers the cached operator with Weight-precision pair weights (filling the diagonal), solves
+/// A p = b by PCG with the chosen preconditioner, and hands the operator's arrays back.
+template <int Dim, class Weight, class PairWeight, class InDiagonal>
+SolverReport solve_cached(const CachedSystem<Dim>& system, const PairWeight& weight,
+                          const InDiagonal& in_diagonal, PreconditionerKind choice,
+                          std::span<const Real> b, std::span<Real> p, const SolverOptions& solver,
+                          CachedOperatorStorage<Weight>& storage,
+                          IncompleteCholeskyPreconditioner& factor) {
+  CachedPressureOperator<Dim, Weight> A(system.neighbors, system.x, system.is_unknown,
+                                        system.diagonal, system.re, weight, in_diagonal,
+                                        system.shift, std::move(storage));
+  SolverReport report;
+  switch (choice) {
+    case PreconditionerKind::incomplete_cholesky:
+    case PreconditionerKind::eigen_incomplete_cholesky: {
+      IncompleteCholeskyOptions ic;
+      ic.method = choice == PreconditionerKind::incomplete_cholesky
+                      ? IncompleteCholeskyMethod::zero_fill
+                      : IncompleteCholeskyMethod::eigen;
+      ic.single_precision_factor = solver.preconditioner_precision == Precision::single_precision;
+      ic.blocks = static_cast<std::size_t>(solver.preconditioner_blocks);  // 0: automatic
+      factor.factorize(A, ic);
+      report = conjugate_gradient(A, factor, b, p, solver);
+      break;
+    }
+    case PreconditionerKind::multicolor_ssor:
+      report =
+          conjugate_gradient(A, MulticolorSsorPreconditioner(A, solver.ssor_omega), b, p, solver);
+      break;
+    case PreconditionerKind::chebyshev:
+      report = conjugate_gradient(A, ChebyshevPreconditioner(A), b, p, solver);
+      break;
+    case PreconditionerKind::aggregation_multigrid: {
+      AggregationMultigridOptions multigrid;
+      multigrid.aggregate_size = std::size_t{1} << Dim;  // 2 x 2 (x 2) particles
+      report =
+          conjugate_gradient(A, AggregationMultigridPreconditioner(A, multigrid), b, p, solver);
+      break;
+    }
+    default:
+      report = conjugate_gradient(A, JacobiPreconditioner(system.diagonal), b, p, solver);
+      break;
+  }
+  storage = A.release_storage();
+  return report;
+}
+
 }  // namespace
 
 template <int Dim>
@@ -132,42 +190,15 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
   if (!solver.cache_weights)
     choice = PreconditionerKind::jacobi;  // the others need assembled rows
   if (solver.cache_weights) {
-    CachedPressureOperator<Dim> A(context.neighbors, x, is_unknown, std::span<Real>(diagonal), re,
-                                  weight, in_diagonal, compressibility,
-                                  std::move(context.workspace.pressure_operator));
-    switch (choice) {
-      case PreconditionerKind::incomplete_cholesky:
-      case PreconditionerKind::eigen_incomplete_cholesky: {
-        IncompleteCholeskyOptions ic;
-        ic.method = choice == PreconditionerKind::incomplete_cholesky
-                        ? IncompleteCholeskyMethod::zero_fill
-                        : IncompleteCholeskyMethod::eigen;
-        ic.single_precision_factor = solver.preconditioner_precision == Precision::single_precision;
-        ic.blocks = static_cast<std::size_t>(solver.preconditioner_blocks);  // 0: automatic
-        auto& factor = context.workspace.incomplete_cholesky;
-        factor.factorize(A, ic);
-        result.solver = conjugate_gradient(A, factor, b, p, solver);
-        break;
-      }
-      case PreconditionerKind::multicolor_ssor:
-        result.solver =
-            conjugate_gradient(A, MulticolorSsorPreconditioner(A, solver.ssor_omega), b, p, solver);
-        break;
-      case PreconditionerKind::chebyshev:
-        result.solver = conjugate_gradient(A, ChebyshevPreconditioner(A), b, p, solver);
-        break;
-      case PreconditionerKind::aggregation_multigrid: {
-        AggregationMultigridOptions multigrid;
-        multigrid.aggregate_size = std::size_t{1} << Dim;  // 2 x 2 (x 2) particles
-        result.solver =
-            conjugate_gradient(A, AggregationMultigridPreconditioner(A, multigrid), b, p, solver);
-        break;
-      }
-      default:
-        result.solver = conjugate_gradient(A, JacobiPreconditioner(diagonal), b, p, solver);
-        break;
-    }
-    context.workspace.pressure_operator = A.release_storage();
+    const CachedSystem<Dim> system{context.neighbors, x, is_unknown, diagonal, re, compressibility};
+    if (solver.operator_precision == Precision::single_precision)
+      result.solver = solve_cached(system, weight, in_diagonal, choice, b, p, solver,
+                                   context.workspace.pressure_operator_single,
+                                   context.workspace.incomplete_cholesky);
+    else
+      result.solver =
+          solve_cached(system, weight, in_diagonal, choice, b, p, solver,
+                       context.workspace.pressure_operator, context.workspace.incomplete_cholesky);
   } else {
     const JacobiPreconditioner M(diagonal);
     const PressureOperator<Dim, NeighborList<Dim>, LaplacianPairWeight> A(

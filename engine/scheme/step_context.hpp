@@ -16,7 +16,8 @@ namespace mps {
 /// Memory a stage keeps from one step to the next (never state: contents are rebuilt each
 /// step, only the allocations are reused). Owned by the Simulation.
 struct StepWorkspace {
-  CachedOperatorStorage pressure_operator;
+  CachedOperatorStorage<double> pressure_operator;
+  CachedOperatorStorage<float> pressure_operator_single;  ///< SolverOptions::operator_precision
   IncompleteCholeskyPreconditioner incomplete_cholesky;
 };
 

@@ -21,7 +21,8 @@ concept AssembledRows = requires(const Rows& a, std::size_t i) {
   { a.diagonal() } -> std::convertible_to<std::span<const Real>>;
   { a.is_unknown() } -> std::convertible_to<std::span<const std::uint8_t>>;
   { a.row_columns(i) } -> std::convertible_to<std::span<const std::uint32_t>>;
-  { a.row_weights(i) } -> std::convertible_to<std::span<const Real>>;
+  { a.row_weights(i).size() } -> std::convertible_to<std::size_t>;
+  { a.row_weights(i)[0] } -> std::convertible_to<Real>;  // double, or float (8 B per pair)
 };
 
 }  // namespace mps

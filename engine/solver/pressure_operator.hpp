@@ -87,15 +87,23 @@ class PressureOperator {
 /// not move during a solve, so both operators give the same products (to rounding).
 /// The arrays of a CachedPressureOperator, kept between solves so that each step reuses the
 /// memory of the last (a fresh allocation is page-faulted in on every step otherwise).
+template <class Weight = Real>
 struct CachedOperatorStorage {
   std::vector<std::size_t> offsets;
   std::vector<std::uint32_t> columns;
-  std::vector<Real> weights;
+  std::vector<Weight> weights;
 };
 
-template <int Dim>
+/// Weight = float stores each pair weight rounded to float (8 bytes per stored pair instead of
+/// 12; SolverOptions::operator_precision): the diagonal then sums the rounded weights, so A
+/// stays the exact Laplacian of its stored weights (symmetric, rows consistent); x, y and every
+/// sum stay double.
+template <int Dim, class Weight = Real>
 class CachedPressureOperator {
+  static_assert(std::is_same_v<Weight, double> || std::is_same_v<Weight, float>);
+
  public:
+  using weight_type = Weight;
   /// Weights a w_ij of eq. (7), a = coefficient.
   template <class Neighbors>
   CachedPressureOperator(const Neighbors& neighbors, const PositionColumns<Dim>& positions,
@@ -111,7 +119,7 @@ class CachedPressureOperator {
   requires std::is_invocable_r_v<Real, PairWeight, Real> CachedPressureOperator(
       const Neighbors& neighbors, const PositionColumns<Dim>& positions,
       std::span<const std::uint8_t> is_unknown, std::span<const Real> diagonal, Real re,
-      const PairWeight& weight, CachedOperatorStorage storage = {})
+      const PairWeight& weight, CachedOperatorStorage<Weight> storage = {})
       : is_unknown_(is_unknown),
         diagonal_(diagonal),
         offsets_(std::move(storage.offsets)),
@@ -129,7 +137,7 @@ class CachedPressureOperator {
       const Neighbors& neighbors, const PositionColumns<Dim>& positions,
       std::span<const std::uint8_t> is_unknown, std::span<Real> diagonal, Real re,
       const PairWeight& weight, const InDiagonal& in_diagonal, Real shift,
-      CachedOperatorStorage storage)
+      CachedOperatorStorage<Weight> storage)
       : is_unknown_(is_unknown),
         diagonal_(diagonal),
         offsets_(std::move(storage.offsets)),
@@ -138,7 +146,7 @@ class CachedPressureOperator {
     gather_rows(
         neighbors, positions, re,
         [&](std::uint32_t j, Real r2, Real& sum) {
-          const Real c = weight(r2);
+          const Real c = stored(weight(r2));
           if (in_diagonal(j))
             sum += c;
           return c;
@@ -152,17 +160,18 @@ class CachedPressureOperator {
   /// Bytes held by the cached rows.
   std::size_t bytes() const noexcept {
     return sizeof(std::size_t) * offsets_.capacity() + sizeof(std::uint32_t) * columns_.capacity() +
-           sizeof(Real) * weights_.capacity();
+           sizeof(Weight) * weights_.capacity();
   }
   /// Hands the arrays back for the next operator; this one is empty afterwards.
-  CachedOperatorStorage release_storage() {
-    return CachedOperatorStorage{std::move(offsets_), std::move(columns_), std::move(weights_)};
+  CachedOperatorStorage<Weight> release_storage() {
+    return CachedOperatorStorage<Weight>{std::move(offsets_), std::move(columns_),
+                                         std::move(weights_)};
   }
   /// Row i of the off-diagonal part: A_ij = -weights[k] for j = columns[k] (unknown i only).
   std::span<const std::uint32_t> row_columns(std::size_t i) const {
     return {columns_.data() + offsets_[i], columns_.data() + offsets_[i + 1]};
   }
-  std::span<const Real> row_weights(std::size_t i) const {
+  std::span<const Weight> row_weights(std::size_t i) const {
     return {weights_.data() + offsets_[i], weights_.data() + offsets_[i + 1]};
   }
   std::span<const std::uint8_t> is_unknown() const noexcept { return is_unknown_; }
@@ -192,6 +201,9 @@ class CachedPressureOperator {
   }
 
  private:
+  /// A pair weight as the operator stores it (rounded to Weight) and sums it into the diagonal.
+  static Real stored(Real c) noexcept { return static_cast<Real>(static_cast<Weight>(c)); }
+
   /// (A x)_i.
   template <std::size_t W>
   Real row_product(std::size_t i, const Real* x) const {
@@ -234,14 +246,14 @@ class CachedPressureOperator {
           if (!is_unknown[j])
             return;
           columns_[k] = j;
-          weights_[k] = pair(r2);
+          weights_[k] = static_cast<Weight>(pair(r2));
           ++k;
         } else {
           const Real c = pair(j, r2, row_sum);
           if (!is_unknown[j])
             return;
           columns_[k] = j;
-          weights_[k] = c;
+          weights_[k] = static_cast<Weight>(c);
           ++k;
         }
       });
@@ -254,7 +266,7 @@ class CachedPressureOperator {
   std::span<const Real> diagonal_;
   std::vector<std::size_t> offsets_;
   std::vector<std::uint32_t> columns_;
-  std::vector<Real> weights_;
+  std::vector<Weight> weights_;
 };
 
 }  // namespace mps

@@ -43,6 +43,12 @@ struct SolverOptions {
   /// mixed-precision preconditioner; the solve still stops at `tolerance` in double
   /// (docs/performance.md, "Float against double").
   Precision preconditioner_precision = Precision::double_precision;
+  /// Precision of the cached operator's stored pair weights (cache_weights only): single rounds
+  /// each a w_ij to float (8 bytes per stored pair instead of 12) and sums the rounded weights
+  /// into the diagonal; positions, the right-hand side, CG and every sum stay double. Single is
+  /// the default: the dam break against Martin & Moyce and the hydrostatic tank give the same
+  /// figures as with double weights (docs/performance.md, "Float operator weights").
+  Precision operator_precision = Precision::single_precision;
   /// Blocks of the IC(0) ordering (incomplete_cholesky only): the unknowns are cut into this
   /// many ranges of the Morton order, the rows coupling two ranges are numbered last, and the
   /// ranges are factorised and solved in parallel (docs/performance.md, "Parallel IC(0)").
