@@ -5,7 +5,7 @@
 ///   mps_scene_bench [--case 2d|3d|all] [--threads N[,M...]] [--repeat K] [--end-time T]
 ///                   [--output-interval T [--output DIR]] [--csv FILE]
 ///                   [--neighbor-skin S] [--preconditioner NAME] [--preconditioner-blocks B]
-///                   [--operator-precision double|single]
+///                   [--operator-precision double|single] [--multigrid-cycle v_cycle|w_cycle]
 ///
 /// Reference cases (docs/performance.md):
 ///   2d  tank 1.0 x 0.6 m, water column 0.25 x 0.5 m at the left wall, l0 = 0.005 m, fixed
@@ -48,6 +48,7 @@ struct Arguments {
   int preconditioner_blocks = -1;  // < 0: the default SolverOptions::preconditioner_blocks
   std::optional<mps::PreconditionerKind> preconditioner;  // empty: the case's default
   std::optional<mps::Precision> operator_precision;       // empty: the default
+  std::optional<mps::MultigridCycle> multigrid_cycle;     // empty: the default
 };
 
 /// One run's measurements.
@@ -74,6 +75,7 @@ const char* usage() {
          "                       [--end-time T] [--output-interval T [--output DIR]] [--csv FILE]\n"
          "                       [--neighbor-skin S] [--preconditioner NAME]\n"
          "                       [--preconditioner-blocks B] [--operator-precision P]\n"
+         "                       [--multigrid-cycle C]\n"
          "  --case             reference case(s) to run (default all)\n"
          "  --threads          worker threads, a comma list runs each (default 0 = all cores)\n"
          "  --repeat           runs per case and thread count; the row is the median wall time\n"
@@ -87,7 +89,8 @@ const char* usage() {
          "  --preconditioner-blocks  IC(0) blocks (SolverOptions::preconditioner_blocks; 0 = "
          "automatic)\n"
          "  --operator-precision  double or single: the cached operator's stored pair weights\n"
-         "                     (SolverOptions::operator_precision)\n";
+         "                     (SolverOptions::operator_precision)\n"
+         "  --multigrid-cycle  v_cycle or w_cycle (SolverOptions::multigrid_cycle)\n";
 }
 
 [[noreturn]] void fail(const std::string& message) {
@@ -160,6 +163,11 @@ Arguments parse(int argc, char** argv) {
       args.operator_precision = mps::scene_file::value_of(mps::scene_file::precision_names, value);
       if (!args.operator_precision)
         fail("--operator-precision: unknown name " + value + " (double or single)");
+    } else if (flag == "--multigrid-cycle") {
+      args.multigrid_cycle =
+          mps::scene_file::value_of(mps::scene_file::multigrid_cycle_names, value);
+      if (!args.multigrid_cycle)
+        fail("--multigrid-cycle: unknown name " + value + " (v_cycle or w_cycle)");
     } else if (flag == "--preconditioner-blocks") {
       args.preconditioner_blocks = parse_whole(flag, value, 0);
     } else {
@@ -232,6 +240,8 @@ Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Argume
     options.solver.preconditioner = *args.preconditioner;
   if (args.operator_precision)
     options.solver.operator_precision = *args.operator_precision;
+  if (args.multigrid_cycle)
+    options.solver.multigrid_cycle = *args.multigrid_cycle;
   mps::Simulation<Dim> simulation(scene, options);
   Result result;
   result.name = scene.name;

@@ -1072,3 +1072,26 @@ TEST_CASE("Aggregation in several ranges: every unknown in one aggregate of its 
   CHECK(count * 5 >= unknowns);
   CHECK(count * 3 <= unknowns);
 }
+
+TEST_CASE("SolverOptions::multigrid_cycle = w_cycle reaches the multigrid: fewer CG iterations",
+          "[unit][solver]") {
+  // The same 2D dam break (L/20, the default preconditioner) for 30 steps with each cycle: the
+  // W-cycle's second coarse solve per level cuts the CG iterations (1.4x on the reference case,
+  // docs/performance.md), so a W-cycle option that never reached the solver would fail here.
+  mps::DamBreakParameters parameters;
+  parameters.resolution = 20;
+  const auto scene = mps::dam_break_scene<2>(parameters);
+  long long iterations[2] = {};
+  for (const auto cycle : {mps::MultigridCycle::v_cycle, mps::MultigridCycle::w_cycle}) {
+    mps::Options options;
+    options.solver.multigrid_cycle = cycle;
+    mps::Simulation<2> simulation(scene, options);
+    for (int step = 0; step < 30; ++step) {
+      const auto report = simulation.step();
+      REQUIRE(report.solver.converged);
+      iterations[cycle == mps::MultigridCycle::w_cycle ? 1 : 0] += report.solver.iterations;
+    }
+  }
+  INFO("CG iterations over 30 steps: V-cycle " << iterations[0] << ", W-cycle " << iterations[1]);
+  CHECK(iterations[1] < iterations[0]);
+}

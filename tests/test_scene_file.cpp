@@ -216,6 +216,7 @@ TEST_CASE("Scene files: the all-keys reference reads every key", "[scene_file]")
   CHECK(file.options.solver.preconditioner == mps::PreconditionerKind::automatic);
   CHECK(file.options.solver.preconditioner_precision == mps::Precision::single_precision);
   CHECK(file.options.solver.operator_precision == mps::Precision::double_precision);
+  CHECK(file.options.solver.multigrid_cycle == mps::MultigridCycle::w_cycle);
   CHECK(file.options.guard.policy == mps::GuardPolicy::retry_half_dt);
   REQUIRE(file.probes.size() == 7);
   const auto& force = std::get<mps::WallForceProbe<2>>(file.probes[2]);
@@ -256,6 +257,7 @@ TEST_CASE("Scene files: written files read back to the same values", "[scene_fil
   file.options.solver.preconditioner_blocks = 7;
   file.options.solver.preconditioner_precision = mps::Precision::single_precision;
   file.options.solver.operator_precision = mps::Precision::double_precision;
+  file.options.solver.multigrid_cycle = mps::MultigridCycle::w_cycle;
   file.options.guard.policy = mps::GuardPolicy::stop;
   file.options.time_step.dt_max = 0.1 + 0.2;
   file.options.threads = 2;
@@ -287,6 +289,7 @@ TEST_CASE("Scene files: written files read back to the same values", "[scene_fil
   CHECK(back.options.solver.preconditioner_blocks == 7);
   CHECK(back.options.solver.preconditioner_precision == mps::Precision::single_precision);
   CHECK(back.options.solver.operator_precision == mps::Precision::double_precision);
+  CHECK(back.options.solver.multigrid_cycle == mps::MultigridCycle::w_cycle);
   CHECK(back.options.guard.policy == mps::GuardPolicy::stop);
   CHECK(back.options.time_step.dt_max == 0.1 + 0.2);
   CHECK(back.options.threads == 2);

@@ -127,6 +127,7 @@ std::uint64_t options_fingerprint(const Options& options) {
   f.add(solver.preconditioner_precision);
   f.add(solver.preconditioner_blocks);
   f.add(solver.operator_precision);
+  f.add(solver.multigrid_cycle);
   const TimeStepOptions& time_step = options.time_step;
   f.add(time_step.dt_max);
   f.add(time_step.cfl);

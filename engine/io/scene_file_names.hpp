@@ -25,6 +25,11 @@ inline constexpr NameTable<PreconditionerKind, 7> preconditioner_names{{
     {"aggregation_multigrid", PreconditionerKind::aggregation_multigrid},
 }};
 
+inline constexpr NameTable<MultigridCycle, 2> multigrid_cycle_names{{
+    {"v_cycle", MultigridCycle::v_cycle},
+    {"w_cycle", MultigridCycle::w_cycle},
+}};
+
 inline constexpr NameTable<Precision, 2> precision_names{{
     {"double", Precision::double_precision},
     {"single", Precision::single_precision},

@@ -103,6 +103,7 @@ SolverReport solve_cached(const CachedSystem<Dim>& system, const PairWeight& wei
     case PreconditionerKind::aggregation_multigrid: {
       AggregationMultigridOptions multigrid;
       multigrid.aggregate_size = std::size_t{1} << Dim;  // 2 x 2 (x 2) particles
+      multigrid.cycles_per_level = solver.multigrid_cycle == MultigridCycle::w_cycle ? 2 : 1;
       report =
           conjugate_gradient(A, AggregationMultigridPreconditioner(A, multigrid), b, p, solver);
       break;

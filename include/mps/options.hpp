@@ -18,6 +18,17 @@ enum class PreconditionerKind {
   aggregation_multigrid  ///< one V-cycle of unsmoothed aggregation multigrid (2^Dim per aggregate)
 };
 
+/// Cycle of the aggregation multigrid preconditioner.
+enum class MultigridCycle {
+  /// One coarse solve per level: the default (the whole validation suite passes with it).
+  v_cycle,
+  /// Two coarse solves per level: fewer CG iterations that barely grow with N (9-11 against the
+  /// V-cycle's 11-27 from 800 to 51,000 unknowns) and faster at every size measured, but not the
+  /// default: one 2 s L/40 dam break with it threw a splash particle past the guard's CFL bound
+  /// (docs/performance.md, "Why the default is the V-cycle").
+  w_cycle
+};
+
 /// Floating-point precision of a stored quantity.
 enum class Precision {
   double_precision,  ///< 8-byte IEEE double
@@ -55,6 +66,8 @@ struct SolverOptions {
   /// 0 = automatic: 1 below 2,048 unknowns, else 2. Results depend on this number, never on the
   /// thread count.
   int preconditioner_blocks = 0;
+  /// Cycle of the aggregation multigrid (aggregation_multigrid and automatic only).
+  MultigridCycle multigrid_cycle = MultigridCycle::v_cycle;
 };
 
 /// How the time step is chosen.
