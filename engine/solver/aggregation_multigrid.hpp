@@ -418,8 +418,9 @@ class AggregationMultigridPreconditioner {
     parallel::for_each_index(n, [&](std::size_t i) { z[i] = damped_inverse_diagonal_[i] * r[i]; });
     for (int sweep = 1; sweep < shape_.smoothing_steps; ++sweep)
       fine_sweep(r, z);
+    fine_residual(r, z);
     const auto& coarse = levels_[1];
-    restrict_fine_residual(r, z, coarse.b);
+    multigrid_detail::restrict_to_coarse(levels_[0], residual, coarse.b);
     multigrid_detail::coarse_solve(levels_, coarsest_, 1, shape_);
     multigrid_detail::prolong_and_add(levels_[0], shape_.correction_scale, coarse.x, z);
     for (int sweep = 1; sweep < shape_.smoothing_steps; ++sweep)
@@ -454,24 +455,6 @@ class AggregationMultigridPreconditioner {
   }
 
  private:
-  /// coarse_b = P^T (r - A z). Where the operator gives single rows of the residual, they are
-  /// summed per aggregate as they come (one pass, no fine residual stored: the same bits as
-  /// restricting a stored one, members in the same order).
-  void restrict_fine_residual(std::span<const Real> r, std::span<const Real> z,
-                              std::span<Real> coarse_b) const {
-    const auto& fine = levels_[0];
-    if constexpr (requires { a_.row_residual(std::size_t{0}, r, z); }) {
-      parallel::for_each_index(coarse_b.size(), [&](std::size_t c) {
-        Real sum = 0;
-        for (std::size_t m = fine.member_offsets[c]; m < fine.member_offsets[c + 1]; ++m)
-          sum += a_.row_residual(fine.members[m], r, z);
-        coarse_b[c] = sum;
-      });
-    } else {
-      fine_residual(r, z);
-      multigrid_detail::restrict_to_coarse(fine, residual_, coarse_b);
-    }
-  }
   /// residual = r - A z (in the operator's own pass where it offers one).
   void fine_residual(std::span<const Real> r, std::span<const Real> z) const {
     const std::span<Real> residual(residual_);

@@ -190,13 +190,6 @@ class CachedPressureOperator {
                              [&](std::size_t i) { r[i] = b[i] - row_product<W>(i, x.data()); });
   }
 
-  /// b_i - (A x)_i of one row: the same bits as residual() gives there (for passes that consume
-  /// the residual at once, such as the multigrid restriction).
-  template <std::size_t W = simd::engine_width>
-  Real row_residual(std::size_t i, std::span<const Real> b, std::span<const Real> x) const {
-    return b[i] - row_product<W>(i, x.data());
-  }
-
   /// y = A x and returns x . y, in one pass: the dot product has the same blocks and order as
   /// parallel::deterministic_sum, so it carries the same bits as a separate dot(x, y).
   template <std::size_t W = simd::engine_width>
