@@ -31,6 +31,7 @@
 
 #include "io/scene_file_names.hpp"
 #include "mps/mps.hpp"
+#include "simulation_impl.hpp"
 
 namespace {
 
@@ -68,6 +69,7 @@ struct Result {
   double cpu = 0;  // user + system CPU seconds of the process during the run
   double peak_mib = 0;
   std::size_t neighbor_builds = 0;
+  std::size_t walls_listed = 0;  // wall particles holding a neighbour list at the end
 };
 
 const char* usage() {
@@ -292,6 +294,11 @@ Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Argume
   result.cg_mean = result.steps ? double(cg_total) / double(result.steps) : 0.0;
   result.frames = vtk ? vtk->frames() : 0;
   result.peak_mib = peak_mib();
+  const auto& state = mps::SimulationAccess::state(simulation);
+  const auto view = simulation.particles();
+  for (std::size_t i = 0; i < view.size(); ++i)
+    if (view.kind[i] == mps::ParticleKind::wall && !state.neighbors.neighbors(i).empty())
+      ++result.walls_listed;
   return result;
 }
 
@@ -319,11 +326,12 @@ struct Column {
 };
 
 const Column columns[] = {
-    {"case", 4},    {"thr", 3},      {"fluid", 7},   {"wall", 6},   {"dummy", 7},
-    {"total", 7},   {"steps", 6},    {"sim_s", 6},   {"wall_s", 8}, {"cpu_s", 8},
-    {"pstep/s", 9}, {"wall/sim", 8}, {"cg_mean", 7}, {"cg_max", 6}, {"builds", 6},
-    {"neigh%", 6},  {"expl%", 5},    {"coll%", 5},   {"ndens%", 6}, {"press%", 6},
-    {"corr%", 5},   {"check%", 6},   {"out%", 5},    {"other%", 6}, {"peak_MiB", 8},
+    {"case", 4},        {"thr", 3},      {"fluid", 7},   {"wall", 6},   {"dummy", 7},
+    {"total", 7},       {"steps", 6},    {"sim_s", 6},   {"wall_s", 8}, {"cpu_s", 8},
+    {"pstep/s", 9},     {"wall/sim", 8}, {"cg_mean", 7}, {"cg_max", 6}, {"builds", 6},
+    {"neigh%", 6},      {"expl%", 5},    {"coll%", 5},   {"ndens%", 6}, {"press%", 6},
+    {"corr%", 5},       {"check%", 6},   {"out%", 5},    {"other%", 6}, {"peak_MiB", 8},
+    {"wall_lists", 10},
 };
 
 std::vector<std::string> cells_of(const Result& r) {
@@ -364,7 +372,8 @@ std::vector<std::string> cells_of(const Result& r) {
           share(r.stages.checks),
           share(r.output),
           share(other),
-          fixed(r.peak_mib, 0)};
+          fixed(r.peak_mib, 0),
+          std::to_string(r.walls_listed)};
 }
 
 /// One line of right-aligned cells, each padded to its column's width.
@@ -393,7 +402,7 @@ void write_csv(const std::vector<Result>& results, const std::string& file) {
          "wall_s_per_simulated_s,cg_mean,cg_max,cg_unconverged_steps,neighbor_builds,neighbors_s,"
          "explicit_forces_s,"
          "collision_s,number_density_s,pressure_solve_s,correction_s,checks_s,output_s,other_s,"
-         "frames,peak_rss_mib\n";
+         "frames,peak_rss_mib,walls_listed\n";
   out.precision(9);
   for (const auto& r : results) {
     const double other = r.wall - r.stages.total() - r.output;
@@ -405,7 +414,8 @@ void write_csv(const std::vector<Result>& results, const std::string& file) {
         << r.unconverged << ',' << r.neighbor_builds << ',' << r.stages.neighbors << ','
         << r.stages.explicit_forces << ',' << r.stages.collision << ',' << r.stages.number_density
         << ',' << r.stages.pressure_solve << ',' << r.stages.correction << ',' << r.stages.checks
-        << ',' << r.output << ',' << other << ',' << r.frames << ',' << r.peak_mib << '\n';
+        << ',' << r.output << ',' << other << ',' << r.frames << ',' << r.peak_mib << ','
+        << r.walls_listed << '\n';
   }
 }
 

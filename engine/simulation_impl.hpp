@@ -94,14 +94,65 @@ struct Simulation<Dim>::Impl {
     build_neighbor_lists(x);
   }
 
-  /// Neighbour lists from the cell list and the positions it was built at.
+  /// Neighbour lists from the cell list and the positions it was built at. A dry wall (no
+  /// fluid in the 3^Dim cells around it) that was seen dry and free surface once
+  /// (record_dry_surface_walls) gets no list: until the next build no fluid comes within the
+  /// list radius, less twice the displacement, of it, so its list would feed only its own
+  /// number density, free-surface test and pressure row; with static walls those see the same
+  /// walls and dummies whenever it is dry, so it is free surface again (P = 0) and its list
+  /// changes nothing. Its n* reads 0 instead. In the 3D reference case most of the tank is dry.
   void build_neighbor_lists(const PositionColumns<Dim>& x) {
     const auto kind = std::as_const(particles).kind();
+    const auto id = std::as_const(particles).id();
     // Dummies need lists only when they take a pressure from their wall neighbours.
     const bool dummies_need_lists = options.scheme.dummy_pressure;
+    const std::vector<std::uint8_t> fluid_cells =
+        dry_surface_wall_by_id.empty() ? std::vector<std::uint8_t>{} : fluid_cells_of_build();
     neighbors.build(cells, x, cell_size, [&](std::size_t i) {
-      return dummies_need_lists || kind[i] != ParticleKind::dummy;
+      switch (kind[i]) {
+        case ParticleKind::fluid:
+          return true;
+        case ParticleKind::wall:
+          return !is_dry_surface_wall(id[i]) || cells.near_flagged_cell(i, fluid_cells);
+        case ParticleKind::dummy:
+          return dummies_need_lists;
+      }
+      return true;
     });
+  }
+
+  /// Cells of the current cell list that hold fluid.
+  std::vector<std::uint8_t> fluid_cells_of_build() const {
+    const auto kind = particles.kind();
+    return cells.cells_holding([&](std::size_t j) { return kind[j] == ParticleKind::fluid; });
+  }
+
+  bool is_dry_surface_wall(std::uint32_t id) const {
+    return id < dry_surface_wall_by_id.size() && dry_surface_wall_by_id[id] != 0;
+  }
+
+  /// Once, after the first free-surface test (every wall had its list): marks each wall that
+  /// was dry (no fluid in the cells around it at the build) and free surface. Not with moving
+  /// walls, whose particles change the neighbourhood of a dry wall.
+  void record_dry_surface_walls() {
+    if (dry_walls_recorded)
+      return;
+    dry_walls_recorded = true;
+    if (!wall_motions.empty())
+      return;
+    const auto kind = std::as_const(particles).kind();
+    const auto id = std::as_const(particles).id();
+    const auto condition = std::as_const(particles).condition();
+    const std::vector<std::uint8_t> fluid_cells = fluid_cells_of_build();
+    std::uint32_t largest = 0;
+    for (const auto value : id)
+      largest = std::max(largest, value);
+    dry_surface_wall_by_id.assign(std::size_t{largest} + 1, 0);
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+      if (kind[i] == ParticleKind::wall && condition[i] == PressureCondition::free_surface &&
+          !cells.near_flagged_cell(i, fluid_cells))
+        dry_surface_wall_by_id[id[i]] = 1;
+    }
   }
 
   /// Rebuilds the cell and neighbour lists exactly as the last rebuild_cells made them, from the
@@ -241,6 +292,7 @@ struct Simulation<Dim>::Impl {
       seconds.neighbors += timer.lap();
       compute_number_density(ctx);  // n*, eq. (4)
       report.free_surface_particles = set_pressure_conditions(ctx);
+      record_dry_surface_walls();
       seconds.number_density += timer.lap();
       const PressureSolveResult pressure = solve_pressure(ctx, choice.dt);  // eq. (13)
       report.solver = pressure.solver;
@@ -332,6 +384,10 @@ struct Simulation<Dim>::Impl {
   std::array<std::vector<Real>, Dim> list_positions;
   Real displacement_since_build = 0;
   std::size_t builds = 0;
+  /// By particle id: walls seen dry and free surface (build_neighbor_lists gives them no list
+  /// while they stay dry); empty until record_dry_surface_walls ran.
+  std::vector<std::uint8_t> dry_surface_wall_by_id;
+  bool dry_walls_recorded = false;
   std::size_t step_index = 0;
   double time = 0;
   std::vector<std::uint32_t> escaped;  ///< scratch of check_step

@@ -25,6 +25,7 @@ add_executable(mps_tests
   test_simd.cpp
   test_mixed_precision.cpp
   test_float_operator.cpp
+  test_dry_walls.cpp
   test_checkpoint.cpp
   test_determinism.cpp
   test_long_run.cpp

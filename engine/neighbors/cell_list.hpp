@@ -97,6 +97,41 @@ class CellList {
   /// Calls f(j) for every particle j != i in the 3^Dim cells around the cell i was binned in.
   template <class F>
   void for_each_candidate(std::size_t i, const F& f) const {
+    for_each_adjacent_cell(i, [&](std::size_t c) {
+      for (std::uint32_t k = cell_begin_[c], end = cell_end_[c]; k < end; ++k) {
+        const std::uint32_t j = order_[k];
+        if (j != i)
+          f(j);
+      }
+      return true;
+    });
+  }
+
+  /// One flag per linear cell: 1 where the cell holds a particle j with marked(j).
+  template <class Marked>
+  std::vector<std::uint8_t> cells_holding(const Marked& marked) const {
+    std::vector<std::uint8_t> flags(cell_begin_.size(), 0);
+    for (std::size_t j = 0; j < particle_cell_.size(); ++j)
+      if (marked(j))
+        flags[particle_cell_[j]] = 1;
+    return flags;
+  }
+
+  /// Whether one of the 3^Dim cells around particle i's cell is flagged (cells_holding): if
+  /// not, no marked particle lies within one cell size of i at the positions of the build.
+  bool near_flagged_cell(std::size_t i, std::span<const std::uint8_t> flags) const {
+    bool found = false;
+    for_each_adjacent_cell(i, [&](std::size_t c) {
+      found = flags[c] != 0;
+      return !found;
+    });
+    return found;
+  }
+
+  /// Calls visit(c) for the linear index c of every cell in the 3^Dim block around particle i's
+  /// cell (clipped at the grid's border) while visit returns true.
+  template <class Visit>
+  void for_each_adjacent_cell(std::size_t i, const Visit& visit) const {
     const auto centre = grid_.unlinear(particle_cell_[i]);
     std::array<std::int32_t, Dim> lo, hi;
     for (int d = 0; d < Dim; ++d) {
@@ -105,12 +140,8 @@ class CellList {
     }
     std::array<std::int32_t, Dim> cell = lo;
     while (true) {
-      const std::size_t c = grid_.linear(cell);
-      for (std::uint32_t k = cell_begin_[c], end = cell_end_[c]; k < end; ++k) {
-        const std::uint32_t j = order_[k];
-        if (j != i)
-          f(j);
-      }
+      if (!visit(grid_.linear(cell)))
+        return;
       int d = 0;
       for (; d < Dim; ++d) {
         if (++cell[d] <= hi[d])
