@@ -18,6 +18,7 @@
 #include "solver/aggregation_multigrid.hpp"
 #include "solver/pcg.hpp"
 #include "solver/pressure_operator.hpp"
+#include "support/coarse_dam_break.hpp"
 
 namespace {
 
@@ -27,20 +28,7 @@ template <int Dim>
 struct JitteredSystem {
   explicit JitteredSystem(int per_axis) {
     std::mt19937_64 random(2026);
-    std::uniform_real_distribution<double> jitter(-0.2 * l0, 0.2 * l0);
-    std::array<int, Dim> cell{};
-    while (true) {
-      for (int d = 0; d < Dim; ++d)
-        x[d].push_back(cell[d] * l0 + jitter(random));
-      int d = 0;
-      for (; d < Dim; ++d) {
-        if (++cell[d] < per_axis)
-          break;
-        cell[d] = 0;
-      }
-      if (d == Dim)
-        break;
-    }
+    x = mps::testing::jittered_lattice<Dim>(per_axis, l0, 0.2 * l0, random);
     mps::Vec<Dim> lo, hi;
     for (int d = 0; d < Dim; ++d) {
       positions[d] = x[d];
@@ -171,22 +159,6 @@ void check_float_operator(int per_axis) {
   CHECK(difference <= 1e-7 * largest);
 }
 
-double front_of_coarse_dam_break(mps::Precision precision, std::size_t& unconverged) {
-  mps::DamBreakParameters parameters;
-  parameters.resolution = 10;
-  const auto scene = mps::dam_break_scene<2>(parameters);
-  mps::Options options;
-  options.solver.operator_precision = precision;
-  mps::Simulation<2> simulation(scene, options);
-  simulation.advance_to(0.3, [&](const mps::StepReport& report) {
-    if (!report.solver.converged)
-      ++unconverged;
-  });
-  mps::FrontProbeOptions where;
-  where.l0 = scene.l0;
-  return mps::surge_front(simulation.particles(), where);
-}
-
 }  // namespace
 
 TEST_CASE("Float operator weights: rounded, symmetric, consistent diagonal, same solve",
@@ -200,15 +172,8 @@ TEST_CASE("Float operator weights: rounded, symmetric, consistent diagonal, same
 }
 
 TEST_CASE("Float operator weights give the same coarse dam break", "[unit][solver]") {
-  std::size_t unconverged_double = 0, unconverged_single = 0;
-  const double front_double =
-      front_of_coarse_dam_break(mps::Precision::double_precision, unconverged_double);
-  const double front_single =
-      front_of_coarse_dam_break(mps::Precision::single_precision, unconverged_single);
-  REQUIRE(unconverged_double == 0);
-  REQUIRE(unconverged_single == 0);
-  // Every solve meets the same 1e-8 relative residual: the fronts agree to a particle spacing
-  // (the bound of the float IC(0) factor's test in test_mixed_precision.cpp).
-  const double l0 = 0.146 / 10;
-  CHECK(std::abs(front_single - front_double) <= l0);
+  mps::Options double_weights, float_weights;
+  double_weights.solver.operator_precision = mps::Precision::double_precision;
+  float_weights.solver.operator_precision = mps::Precision::single_precision;
+  mps::testing::check_same_coarse_front(double_weights, float_weights);
 }

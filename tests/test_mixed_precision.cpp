@@ -11,6 +11,7 @@
 #include "mps/mps.hpp"
 #include "solver/incomplete_cholesky.hpp"
 #include "solver/pcg.hpp"
+#include "support/coarse_dam_break.hpp"
 
 namespace {
 
@@ -62,23 +63,6 @@ struct GridLaplacian {
   std::vector<double> weights;
 };
 
-double front_of_coarse_dam_break(mps::Precision precision, std::size_t& unconverged) {
-  mps::DamBreakParameters parameters;
-  parameters.resolution = 10;
-  const auto scene = mps::dam_break_scene<2>(parameters);
-  mps::Options options;
-  options.solver.preconditioner = mps::PreconditionerKind::incomplete_cholesky;
-  options.solver.preconditioner_precision = precision;
-  mps::Simulation<2> simulation(scene, options);
-  simulation.advance_to(0.3, [&](const mps::StepReport& report) {
-    if (!report.solver.converged)
-      ++unconverged;
-  });
-  mps::FrontProbeOptions where;
-  where.l0 = scene.l0;
-  return mps::surge_front(simulation.particles(), where);
-}
-
 }  // namespace
 
 TEST_CASE("A float IC(0) factor in double CG meets the same relative residual", "[unit][solver]") {
@@ -111,15 +95,9 @@ TEST_CASE("A float IC(0) factor in double CG meets the same relative residual", 
 }
 
 TEST_CASE("The float IC(0) factor gives the same coarse dam break", "[unit][solver]") {
-  std::size_t unconverged_double = 0, unconverged_single = 0;
-  const double front_double =
-      front_of_coarse_dam_break(mps::Precision::double_precision, unconverged_double);
-  const double front_single =
-      front_of_coarse_dam_break(mps::Precision::single_precision, unconverged_single);
-  REQUIRE(unconverged_double == 0);
-  REQUIRE(unconverged_single == 0);
-  // Both meet the same 1e-8 relative residual in every step: the fronts agree to a particle
-  // spacing (the bound of the preconditioner comparison in test_scheme_variants.cpp).
-  const double l0 = 0.146 / 10;
-  CHECK(std::abs(front_single - front_double) <= l0);
+  mps::Options double_factor;
+  double_factor.solver.preconditioner = mps::PreconditionerKind::incomplete_cholesky;
+  mps::Options float_factor = double_factor;
+  float_factor.solver.preconditioner_precision = mps::Precision::single_precision;
+  mps::testing::check_same_coarse_front(double_factor, float_factor);
 }

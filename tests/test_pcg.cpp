@@ -20,6 +20,7 @@
 #include "parallel/parallel.hpp"
 #include "solver/pcg.hpp"
 #include "solver/pressure_operator.hpp"
+#include "support/coarse_dam_break.hpp"
 
 namespace {
 
@@ -255,21 +256,7 @@ TEMPLATE_TEST_CASE_SIG("PressureOperator of eq. (13) is symmetric", "[solver]", 
   const double l0 = 0.01, re = 3.1 * l0;
   const int per_axis = Dim == 2 ? 12 : 6;
   std::mt19937_64 random(77);
-  std::uniform_real_distribution<double> jitter(-0.2 * l0, 0.2 * l0);
-  std::array<std::vector<double>, Dim> x;
-  std::array<int, Dim> cell{};
-  while (true) {
-    for (int d = 0; d < Dim; ++d)
-      x[d].push_back(cell[d] * l0 + jitter(random));
-    int d = 0;
-    for (; d < Dim; ++d) {
-      if (++cell[d] < per_axis)
-        break;
-      cell[d] = 0;
-    }
-    if (d == Dim)
-      break;
-  }
+  const auto x = mps::testing::jittered_lattice<Dim>(per_axis, l0, 0.2 * l0, random);
   const std::size_t n = x[0].size();
   mps::PositionColumns<Dim> columns;
   mps::Vec<Dim> lo, hi;
