@@ -65,6 +65,7 @@ struct Simulation<Dim>::Impl {
     grid = CellGrid<Dim>::covering(domain.lo, domain.hi, cell_size);
     wall_motions = resolve_wall_motions(scene);
     place_walls<Dim>(particles, wall_motions, time);
+    arena.execute([&] { record_dry_surface_walls(); });
   }
 
   StepContext<Dim> context() {
@@ -95,7 +96,7 @@ struct Simulation<Dim>::Impl {
   }
 
   /// Neighbour lists from the cell list and the positions it was built at. A dry wall (no
-  /// fluid in the 3^Dim cells around it) that was seen dry and free surface once
+  /// fluid in the 3^Dim cells around it) that was seen dry and free surface at the start
   /// (record_dry_surface_walls) gets no list: until the next build no fluid comes within the
   /// list radius, less twice the displacement, of it, so its list would feed only its own
   /// number density, free-surface test and pressure row; with static walls those see the same
@@ -131,15 +132,27 @@ struct Simulation<Dim>::Impl {
     return id < dry_surface_wall_by_id.size() && dry_surface_wall_by_id[id] != 0;
   }
 
-  /// Once, after the first free-surface test (every wall had its list): marks each wall that
-  /// was dry (no fluid in the cells around it at the build) and free surface. Not with moving
-  /// walls, whose particles change the neighbourhood of a dry wall.
+  /// At construction, so that a simulation restored from a checkpoint (built from the same
+  /// scene) records the same: with every wall listed, the number density and free-surface test
+  /// at the initial positions mark each wall that is dry (no fluid in the cells around it) and
+  /// free surface. The number density and conditions it computes are put back as they were, and
+  /// the first step builds the lists afresh. Not with moving walls, whose particles change the
+  /// neighbourhood of a dry wall.
   void record_dry_surface_walls() {
-    if (dry_walls_recorded)
-      return;
-    dry_walls_recorded = true;
     if (!wall_motions.empty())
       return;
+    PositionColumns<Dim> x;
+    for (int d = 0; d < Dim; ++d)
+      x[d] = std::as_const(particles).position(d);
+    cells.build(x, grid);
+    build_neighbor_lists(x);  // every wall listed: nothing is recorded yet
+    const std::vector<Real> number_density(particles.number_density().begin(),
+                                           particles.number_density().end());
+    const std::vector<PressureCondition> conditions(particles.condition().begin(),
+                                                    particles.condition().end());
+    const auto ctx = context();
+    compute_number_density(ctx);
+    set_pressure_conditions(ctx);
     const auto kind = std::as_const(particles).kind();
     const auto id = std::as_const(particles).id();
     const auto condition = std::as_const(particles).condition();
@@ -153,6 +166,8 @@ struct Simulation<Dim>::Impl {
           !cells.near_flagged_cell(i, fluid_cells))
         dry_surface_wall_by_id[id[i]] = 1;
     }
+    std::copy(number_density.begin(), number_density.end(), particles.number_density().begin());
+    std::copy(conditions.begin(), conditions.end(), particles.condition().begin());
   }
 
   /// Rebuilds the cell and neighbour lists exactly as the last rebuild_cells made them, from the
@@ -292,7 +307,6 @@ struct Simulation<Dim>::Impl {
       seconds.neighbors += timer.lap();
       compute_number_density(ctx);  // n*, eq. (4)
       report.free_surface_particles = set_pressure_conditions(ctx);
-      record_dry_surface_walls();
       seconds.number_density += timer.lap();
       const PressureSolveResult pressure = solve_pressure(ctx, choice.dt);  // eq. (13)
       report.solver = pressure.solver;
@@ -384,10 +398,9 @@ struct Simulation<Dim>::Impl {
   std::array<std::vector<Real>, Dim> list_positions;
   Real displacement_since_build = 0;
   std::size_t builds = 0;
-  /// By particle id: walls seen dry and free surface (build_neighbor_lists gives them no list
-  /// while they stay dry); empty until record_dry_surface_walls ran.
+  /// By particle id: walls seen dry and free surface at the start (build_neighbor_lists gives
+  /// them no list while they stay dry); empty with moving walls.
   std::vector<std::uint8_t> dry_surface_wall_by_id;
-  bool dry_walls_recorded = false;
   std::size_t step_index = 0;
   double time = 0;
   std::vector<std::uint32_t> escaped;  ///< scratch of check_step
