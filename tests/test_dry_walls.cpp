@@ -28,7 +28,7 @@ bool fluid_within(const mps::ParticleView<Dim>& view, std::size_t i, double radi
 
 }  // namespace
 
-TEST_CASE("Dry free-surface walls hold no list; wet walls and moving-wall scenes keep theirs",
+TEST_CASE("Dry free-surface walls hold no list, wet walls and moving-wall scenes keep theirs",
           "[unit][neighbors]") {
   SECTION("3D dam break: most of the tank is dry") {
     mps::DamBreakParameters parameters;

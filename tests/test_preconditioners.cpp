@@ -858,7 +858,7 @@ auto dense_row(const DenseRows& a) {
 
 }  // namespace
 
-TEST_CASE("Aggregation: every unknown in one compact aggregate; the coarse matrix is P^T A P",
+TEST_CASE("Aggregation: every unknown in one compact aggregate, the coarse matrix is P^T A P",
           "[solver][preconditioner][multigrid]") {
   const int side = 12;
   const Eigen::MatrixXd dense = grid_matrix(side, 5u);
