@@ -69,7 +69,10 @@ HydrostaticResult run_hydrostatic(double resolution, const mps::SchemeOptions& s
       ++result.lost;
   }
   std::cout << "hydrostatic H/l0 = " << resolution << " (preconditioner "
-            << static_cast<int>(solver.preconditioner) << ", tolerance " << solver.tolerance << ")"
+            << static_cast<int>(solver.preconditioner) << ", tolerance " << solver.tolerance
+            << ", operator weights "
+            << (solver.operator_precision == mps::Precision::single_precision ? "float" : "double")
+            << ")"
             << ": mean p_bottom / (rho g H) = " << result.mean_ratio << ", noise "
             << 100 * result.noise << " %, max kinetic energy " << result.max_kinetic << " J/m ("
             << 100 * result.max_kinetic / result.potential_scale << " % of rho g W H^2 / 2)\n";
@@ -159,9 +162,11 @@ TEST_CASE("hydrostatic tank, H/l0 = 20, 5 s: stable, nothing lost, energy bounde
   }
 }
 
-TEST_CASE("hydrostatic tank, H/l0 = 40, 5 s: bottom pressure within 2 % of rho g H, noise <= 5 %",
-          "[validation][hydrostatic]") {
-  const auto result = run_hydrostatic(40, mps::SchemeOptions{});
+namespace {
+
+/// The H/l0 = 40 tank's claims: nothing lost, every solve converged, kinetic energy below 0.1 %
+/// of rho g W H^2 / 2, bottom pressure within 2 % of rho g H, noise at most 5 %.
+void check_hydrostatic_40(const HydrostaticResult& result) {
   CHECK(result.lost == 0);
   CHECK(result.unconverged == 0);
   CHECK(result.max_kinetic < 1e-3 * result.potential_scale);
@@ -169,28 +174,47 @@ TEST_CASE("hydrostatic tank, H/l0 = 40, 5 s: bottom pressure within 2 % of rho g
   CHECK(result.noise <= 0.05);
 }
 
-TEST_CASE("2D dam break, L/40, default scheme, against Martin & Moyce (1952)",
-          "[validation][dam_break]") {
-  const auto front = mps::testing::read_reference(mps::testing::martin_moyce_file(), "front");
-  const auto height = mps::testing::read_reference(mps::testing::martin_moyce_file(), "height");
-  const auto curves = run_dam_break<2>(40, 3.2);
-  CHECK(curves.unconverged == 0);
-  // Table points with T <= 3.0; for the height, T = sqrt(2) tau <= 3.0.
-  const double front_raw = rms_error(front, curves.front, 3.0, 0.0);
-  const double front_shifted = rms_error(front, curves.front, 3.0, gate_shift);
-  const double height_rms = rms_error(height, curves.height, 3.0 / std::sqrt(2.0), 0.0);
-  std::cout << "dam break L/40: front RMS error raw " << front_raw << ", with the gate shift "
-            << front_shifted
-            << " (targets 0.25 and 0.10: see docs/validation.md), residual height RMS "
-            << height_rms << "\n";
-  CHECK(height_rms <= 0.05);
-  // The front, with the gate-release shift, within 15 % at the core issue's points.
+/// The front, with the gate-release shift, within 15 % of Martin & Moyce at the core issue's
+/// points T = 1.0, 1.5, 2.0, 2.5.
+void check_front_points(const std::vector<std::pair<double, double>>& front,
+                        const DamBreakCurves& curves) {
   for (const double T : {1.0, 1.5, 2.0, 2.5}) {
     const double measured = mps::testing::interpolate(front, T);
     const double simulated = mps::testing::interpolate(curves.front, T - gate_shift);
     INFO("T = " << T << ": measured " << measured << ", simulated (shifted) " << simulated);
     CHECK(std::abs(simulated - measured) <= 0.15 * measured);
   }
+}
+
+/// The 2D dam break at L/40 with these solver options against Martin & Moyce (1952): every
+/// solve converged, residual height RMS at most 0.05, the front points; prints the RMS errors
+/// (table points with T <= 3.0; for the height, T = sqrt(2) tau <= 3.0).
+void check_dam_break_l40(const mps::SolverOptions& solver, const char* label) {
+  const auto front = mps::testing::read_reference(mps::testing::martin_moyce_file(), "front");
+  const auto height = mps::testing::read_reference(mps::testing::martin_moyce_file(), "height");
+  const auto curves = run_dam_break<2>(40, 3.2, solver);
+  CHECK(curves.unconverged == 0);
+  const double front_raw = rms_error(front, curves.front, 3.0, 0.0);
+  const double front_shifted = rms_error(front, curves.front, 3.0, gate_shift);
+  const double height_rms = rms_error(height, curves.height, 3.0 / std::sqrt(2.0), 0.0);
+  std::cout << "dam break L/40 (" << label << "): front RMS error raw " << front_raw
+            << ", with the gate shift " << front_shifted
+            << " (targets 0.25 and 0.10: see docs/validation.md), residual height RMS "
+            << height_rms << "\n";
+  CHECK(height_rms <= 0.05);
+  check_front_points(front, curves);
+}
+
+}  // namespace
+
+TEST_CASE("hydrostatic tank, H/l0 = 40, 5 s: bottom pressure within 2 % of rho g H, noise <= 5 %",
+          "[validation][hydrostatic]") {
+  check_hydrostatic_40(run_hydrostatic(40, mps::SchemeOptions{}));
+}
+
+TEST_CASE("2D dam break, L/40, default scheme, against Martin & Moyce (1952)",
+          "[validation][dam_break]") {
+  check_dam_break_l40(mps::SolverOptions{}, "default options: float operator weights");
 }
 
 TEST_CASE("3D dam break, L/10, default scheme: front against Martin & Moyce (1952)",
@@ -200,48 +224,18 @@ TEST_CASE("3D dam break, L/10, default scheme: front against Martin & Moyce (195
   CHECK(curves.unconverged == 0);
   std::cout << "3D dam break L/10: front RMS error raw " << rms_error(front, curves.front, 2.6, 0.0)
             << ", with the gate shift " << rms_error(front, curves.front, 2.6, gate_shift) << "\n";
-  for (const double T : {1.0, 1.5, 2.0, 2.5}) {
-    const double measured = mps::testing::interpolate(front, T);
-    const double simulated = mps::testing::interpolate(curves.front, T - gate_shift);
-    INFO("T = " << T << ": measured " << measured << ", simulated (shifted) " << simulated);
-    CHECK(std::abs(simulated - measured) <= 0.15 * measured);
-  }
+  check_front_points(front, curves);
 }
 
-TEST_CASE("Float operator weights cost no accuracy: dam break L/40 and hydrostatic H/l0 = 40",
+TEST_CASE("Double operator weights meet the bounds of the default float ones: L/40, H/l0 = 40",
           "[validation][precision]") {
-  // SolverOptions::operator_precision = single rounds the cached operator's pair weights to float
-  // (docs/performance.md, "Float operator weights"). The same published-data bounds as the double
-  // runs above (Martin & Moyce 1952; rho g H), and the figures of both side by side.
-  const auto front = mps::testing::read_reference(mps::testing::martin_moyce_file(), "front");
-  const auto height = mps::testing::read_reference(mps::testing::martin_moyce_file(), "height");
-  double front_rms[2] = {}, height_rms[2] = {}, ratio[2] = {}, noise[2] = {};
-  for (const auto precision :
-       {mps::Precision::double_precision, mps::Precision::single_precision}) {
-    const int k = precision == mps::Precision::single_precision ? 1 : 0;
-    INFO("operator precision " << (k == 1 ? "single" : "double"));
-    mps::SolverOptions solver;
-    solver.operator_precision = precision;
-    const auto curves = run_dam_break<2>(40, 3.2, solver);
-    CHECK(curves.unconverged == 0);
-    front_rms[k] = rms_error(front, curves.front, 3.0, gate_shift);
-    height_rms[k] = rms_error(height, curves.height, 3.0 / std::sqrt(2.0), 0.0);
-    CHECK(height_rms[k] <= 0.05);
-    for (const double T : {1.0, 1.5, 2.0, 2.5}) {
-      const double measured = mps::testing::interpolate(front, T);
-      const double simulated = mps::testing::interpolate(curves.front, T - gate_shift);
-      CHECK(std::abs(simulated - measured) <= 0.15 * measured);
-    }
-    const auto tank = run_hydrostatic(40, mps::SchemeOptions{}, solver);
-    CHECK(tank.lost == 0);
-    CHECK(tank.unconverged == 0);
-    CHECK(tank.mean_ratio == Approx(1.0).epsilon(0.02));
-    CHECK(tank.noise <= 0.05);
-    ratio[k] = tank.mean_ratio;
-    noise[k] = tank.noise;
-  }
-  std::cout << "operator weights double / single: dam break L/40 front RMS (gate shift) "
-            << front_rms[0] << " / " << front_rms[1] << ", height RMS " << height_rms[0] << " / "
-            << height_rms[1] << "; hydrostatic H/l0 = 40 mean p / (rho g H) " << ratio[0] << " / "
-            << ratio[1] << ", noise " << 100 * noise[0] << " / " << 100 * noise[1] << " %\n";
+  // The default SolverOptions::operator_precision = single rounds the cached operator's pair
+  // weights to float (docs/performance.md, "Float operator weights"); the two tests above check
+  // it against the published data (Martin & Moyce 1952) and rho g H. The same claims with double
+  // weights, and their figures printed beside those of the default runs.
+  mps::SolverOptions solver;
+  solver.operator_precision = mps::Precision::double_precision;
+  check_dam_break_l40(solver, "double operator weights");
+  const auto tank = run_hydrostatic(40, mps::SchemeOptions{}, solver);
+  check_hydrostatic_40(tank);
 }
