@@ -141,9 +141,7 @@ struct Simulation<Dim>::Impl {
   void record_dry_surface_walls() {
     if (!wall_motions.empty())
       return;
-    PositionColumns<Dim> x;
-    for (int d = 0; d < Dim; ++d)
-      x[d] = std::as_const(particles).position(d);
+    const PositionColumns<Dim> x = context().positions();
     cells.build(x, grid);
     build_neighbor_lists(x);  // every wall listed: nothing is recorded yet
     const std::vector<Real> number_density(particles.number_density().begin(),

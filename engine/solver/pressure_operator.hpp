@@ -81,10 +81,6 @@ class PressureOperator {
       weight_{};
 };
 
-/// The same operator with the off-diagonal weights a w_ij of the unknown neighbours gathered
-/// once per solve into rows aligned with the neighbour list: each product is then a gather and
-/// a multiply-add per pair instead of a distance, a square root and a division. Positions do
-/// not move during a solve, so both operators give the same products (to rounding).
 /// The arrays of a CachedPressureOperator, kept between solves so that each step reuses the
 /// memory of the last (a fresh allocation is page-faulted in on every step otherwise).
 template <class Weight = Real>
@@ -94,10 +90,15 @@ struct CachedOperatorStorage {
   std::vector<Weight> weights;
 };
 
+/// The same operator with the off-diagonal weights a w_ij of the unknown neighbours gathered
+/// once per solve into rows aligned with the neighbour list: each product is then a gather and
+/// a multiply-add per pair instead of a distance, a square root and a division. Positions do
+/// not move during a solve, so both operators give the same products (to rounding).
 /// Weight = float stores each pair weight rounded to float (8 bytes per stored pair instead of
-/// 12; SolverOptions::operator_precision): the diagonal then sums the rounded weights, so A
-/// stays the exact Laplacian of its stored weights (symmetric, rows consistent); x, y and every
-/// sum stay double.
+/// 12; SolverOptions::operator_precision). The constructor that fills the diagonal then sums the
+/// rounded weights, so A stays the exact Laplacian of its stored weights (symmetric, rows
+/// consistent); with a diagonal given by the caller, the caller decides. x, y and every sum stay
+/// double.
 template <int Dim, class Weight = Real>
 class CachedPressureOperator {
   static_assert(std::is_same_v<Weight, double> || std::is_same_v<Weight, float>);
