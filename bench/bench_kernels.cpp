@@ -122,7 +122,7 @@ struct Lattice {
     // The grid of the Simulation: tank, wall layers and room for splash above.
     const auto domain = mps::scene_domain(scene, options);
     cell_size = domain.cell_size;
-    grid = mps::CellGrid<Dim>::covering(domain.lo, domain.hi, cell_size);
+    grid = mps::cell_grid(domain);
 
     // Morton re-sort as the Simulation's first build does, then the neighbour lists at r.
     cells.build(positions(), grid);
@@ -180,7 +180,7 @@ struct Lattice {
       if (is_unknown[i])
         unknown_row_pairs += row;
       if (kind[i] != mps::ParticleKind::dummy) {
-        cells.for_each_candidate(i, [&](std::uint32_t) { ++candidates; });
+        cells.for_each_candidate(x, i, cell_size, [&](std::uint32_t) { ++candidates; });
       }
       if (is_unknown[i]) {
         neighbors.for_each_neighbor(x, i, re_lap, [&](std::uint32_t j, Real, const mps::Vec<Dim>&) {
@@ -326,17 +326,21 @@ void BM_morton_permute(benchmark::State& state) {
   common_counters(state, lat, lat.registry_bpp() + lat.cells_bpp());
 }
 
-/// CSR neighbour lists within the cell size (3.3 l0) of every fluid and wall particle: two
-/// passes (count, fill) over the 3^d candidate cells.
+/// CSR neighbour lists within the list radius (3.45 l0) of every fluid and wall particle: in 2D
+/// one pass over the 3^2 cells around each particle, in 3D two passes (count, fill) over the
+/// half-size cells within the radius (scene_domain's cell_reach). Items: candidates visited.
 template <int Dim>
 void BM_neighbor_list(benchmark::State& state) {
   auto& lat = lattice<Dim>(static_cast<std::size_t>(state.range(0)));
   mps::NeighborList<Dim> list;
   const auto x = lat.positions();
   const auto kind = std::as_const(lat.store).kind();
+  const auto needs_list = [&](std::size_t i) { return kind[i] != mps::ParticleKind::dummy; };
+  // One build before timing, so that the timed ones reuse its memory as a simulation's
+  // rebuilds do (a first build's page faults cost about a quarter of it in 3D).
+  list.build(lat.cells, x, lat.cell_size, needs_list);
   for (auto _ : state) {
-    list.build(lat.cells, x, lat.cell_size,
-               [&](std::size_t i) { return kind[i] != mps::ParticleKind::dummy; });
+    list.build(lat.cells, x, lat.cell_size, needs_list);
     benchmark::DoNotOptimize(list.pair_count());
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * 2 * lat.candidates));

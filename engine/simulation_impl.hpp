@@ -62,7 +62,7 @@ struct Simulation<Dim>::Impl {
     cell_size = domain.cell_size;
     domain_lo = domain.lo;
     domain_hi = domain.hi;
-    grid = CellGrid<Dim>::covering(domain.lo, domain.hi, cell_size);
+    grid = cell_grid(domain);
     wall_motions = resolve_wall_motions(scene);
     place_walls<Dim>(particles, wall_motions, time);
     arena.execute([&] { record_dry_surface_walls(); });
@@ -96,8 +96,8 @@ struct Simulation<Dim>::Impl {
   }
 
   /// Neighbour lists from the cell list and the positions it was built at. A dry wall (no
-  /// fluid in the 3^Dim cells around it) that was seen dry and free surface at the start
-  /// (record_dry_surface_walls) gets no list: until the next build no fluid comes within the
+  /// fluid in the cells within the list radius around it) that was seen dry and free surface at the
+  /// start (record_dry_surface_walls) gets no list: until the next build no fluid comes within the
   /// list radius, less twice the displacement, of it, so its list would feed only its own
   /// number density, free-surface test and pressure row; with static walls those see the same
   /// walls and dummies whenever it is dry, so it is free surface again (P = 0) and its list

@@ -169,8 +169,9 @@ std::size_t check_all(const Points<Dim>& points, const mps::CellGrid<Dim>& grid,
   std::size_t pairs = 0;
   std::vector<std::vector<std::vector<std::uint32_t>>> expected_by_radius;
   for (const mps::Real radius : radii) {
-    INFO("radius = " << radius << ", cell size = " << grid.cell_size << ", n = " << n);
-    REQUIRE(radius <= grid.cell_size);
+    INFO("radius = " << radius << ", cell size = " << grid.cell_size << ", reach = " << grid.reach
+                     << ", n = " << n);
+    REQUIRE(radius <= grid.query_radius());
     std::size_t bad_reports = 0;
     expected_by_radius.push_back(brute_force<Dim>(x, radius));
     const auto& expected = expected_by_radius.back();
@@ -343,23 +344,39 @@ TEST_CASE("CellGrid: covering and clamping", "[neighbors]") {
     CHECK(grid.linear(grid.unlinear(c)) == c);
   CHECK_THROWS(mps::CellGrid<2>::covering({0.0, 0.0}, {1.0, 1.0}, 0.0));
   CHECK_THROWS(mps::CellGrid<3>::covering({0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}, -1.0));
+  // Cells radius / reach wide; a reach the query window has no room for is refused.
+  const auto fine = mps::CellGrid<2>::covering_radius({0.0, -1.0}, {2.0, 0.5}, 0.5, 2);
+  CHECK(fine.cell_size == 0.25);
+  CHECK(fine.reach == 2);
+  CHECK(fine.query_radius() == 0.5);
+  CHECK(fine.dims[0] == 9);
+  const auto thirds = mps::CellGrid<3>::covering_radius({0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}, 0.1, 3);
+  CHECK(thirds.query_radius() >= 0.1);
+  CHECK_THROWS(mps::CellGrid<2>::covering_radius({0.0, 0.0}, {1.0, 1.0}, 0.5, 0));
+  CHECK_THROWS(mps::CellGrid<2>::covering_radius({0.0, 0.0}, {1.0, 1.0}, 0.5, 4));
+  CHECK_THROWS(mps::CellGrid<2>::covering_radius({0.0, 0.0}, {1.0, 1.0}, 0.0, 2));
 }
 
 TEMPLATE_TEST_CASE_SIG("CellList: random points match brute force", "[neighbors]", ((int Dim), Dim),
                        2, 3) {
   // The grid covers [lo, hi] = 10 cells per axis; points go 1.5 cells beyond it on every side.
+  // Reach 1: cells of the query radius h; reach 2 and 3: cells of h / 2 and h / 3, of which the
+  // query skips those wholly beyond its radius.
   for (const mps::Real h : {0.25, 0.3}) {  // a binary-exact cell size and one that is not
     mps::Vec<Dim> lo, hi;
     for (int d = 0; d < Dim; ++d) {
       lo[d] = -1.0 + 0.1 * d;
       hi[d] = lo[d] + 10 * h;
     }
-    const auto grid = mps::CellGrid<Dim>::covering(lo, hi, h);
     const std::size_t n = Dim == 2 ? 1200 : 2400;
     const auto points = random_points<Dim>(lo, hi, h, n, 1000u + Dim);
-    // Every radius finds pairs in a random set this dense (the test must exercise something).
-    for (const mps::Real radius : {h, 0.7 * h, 0.31 * h})
-      CHECK(check_all<Dim>(points, grid, {radius}) > 0);
+    for (const std::int32_t reach : {1, 2, 3}) {
+      const auto grid = mps::CellGrid<Dim>::covering_radius(lo, hi, h, reach);
+      CHECK(grid.query_radius() >= h);
+      // Every radius finds pairs in a random set this dense (the test must exercise something).
+      for (const mps::Real radius : {h, 0.7 * h, 0.31 * h})
+        CHECK(check_all<Dim>(points, grid, {radius}) > 0);
+    }
   }
 }
 
@@ -373,18 +390,19 @@ TEMPLATE_TEST_CASE_SIG("CellList: lattice points match brute force", "[neighbors
     lo[d] = 0.0;
     hi[d] = (Dim == 2 ? 6 : 4) * h;
   }
-  const auto grid = mps::CellGrid<Dim>::covering(lo, hi, h);
-  for (const mps::Real spacing : {h / 3, h / 2, h, 0.7 * h}) {
-    const int per_axis = static_cast<int>((Dim == 2 ? 8 : 6.5) * h / spacing) + 1;
-    const auto points = lattice_points<Dim>(lo, spacing, per_axis);
-    // Radii: the cell size (hit exactly by lattice pairs for spacings h/3, h/2 and h: pairs at
-    // |r| == radius are not neighbours), a radius equal to a lattice distance, and a smaller one.
-    INFO("lattice spacing = " << spacing);
-    const std::size_t pairs =
-        check_all<Dim>(points, grid, {h, 2 * spacing <= h ? 2 * spacing : spacing, 0.5 * h});
-    if (spacing < h)
-      CHECK(pairs > 0);
-  }
+  for (const std::int32_t reach : {1, 2})
+    for (const mps::Real spacing : {h / 3, h / 2, h, 0.7 * h}) {
+      const auto grid = mps::CellGrid<Dim>::covering_radius(lo, hi, h, reach);
+      const int per_axis = static_cast<int>((Dim == 2 ? 8 : 6.5) * h / spacing) + 1;
+      const auto points = lattice_points<Dim>(lo, spacing, per_axis);
+      // Radii: the cell size (hit exactly by lattice pairs for spacings h/3, h/2 and h: pairs at
+      // |r| == radius are not neighbours), a radius equal to a lattice distance, and a smaller one.
+      INFO("lattice spacing = " << spacing << ", reach = " << reach);
+      const std::size_t pairs =
+          check_all<Dim>(points, grid, {h, 2 * spacing <= h ? 2 * spacing : spacing, 0.5 * h});
+      if (spacing < h)
+        CHECK(pairs > 0);
+    }
 }
 
 TEMPLATE_TEST_CASE_SIG("CellList: all points outside the grid are still exact", "[neighbors]",
@@ -395,7 +413,6 @@ TEMPLATE_TEST_CASE_SIG("CellList: all points outside the grid are still exact", 
     lo[d] = 0.0;
     hi[d] = 1.0;
   }
-  const auto grid = mps::CellGrid<Dim>::covering(lo, hi, 0.5);
   std::mt19937_64 random(99);
   std::uniform_real_distribution<mps::Real> u(-3.0, 4.0);
   Points<Dim> points;
@@ -405,7 +422,53 @@ TEMPLATE_TEST_CASE_SIG("CellList: all points outside the grid are still exact", 
       p[d] = u(random);
     push<Dim>(points, p);
   }
-  CHECK(check_all<Dim>(points, grid, {0.5, 0.2}) > 0);
+  for (const std::int32_t reach : {1, 2})
+    CHECK(check_all<Dim>(points, mps::CellGrid<Dim>::covering_radius(lo, hi, 0.5, reach),
+                         {0.5, 0.2}) > 0);
+}
+
+TEMPLATE_TEST_CASE_SIG("CellList: queries at moved positions skip no cell that holds a neighbour",
+                       "[neighbors]", ((int Dim), Dim), 2, 3) {
+  // The contract of build: queries of radius r stay exact while every point has moved by at
+  // most (query radius - r) / 2 since the build. The cells skipped are those at least
+  // (r + query radius) / 2 from the query point; points moved by exactly that bound, in random
+  // directions, test the edge of it.
+  const mps::Real h = 0.3;
+  mps::Vec<Dim> lo, hi;
+  for (int d = 0; d < Dim; ++d) {
+    lo[d] = 0.0;
+    hi[d] = 8 * h;
+  }
+  const auto built_at = random_points<Dim>(lo, hi, h, Dim == 2 ? 1500 : 3000, 77u);
+  const std::size_t n = built_at[0].size();
+  for (const std::int32_t reach : {1, 2, 3}) {
+    const auto grid = mps::CellGrid<Dim>::covering_radius(lo, hi, h, reach);
+    mps::CellList<Dim> cells;
+    cells.build(columns_of<Dim>(built_at), grid);
+    for (const mps::Real radius : {0.6 * h, 0.85 * h}) {
+      const mps::Real moved = 0.5 * (grid.query_radius() - radius);
+      std::mt19937_64 random(5u + static_cast<unsigned>(reach));
+      std::normal_distribution<mps::Real> gauss;
+      Points<Dim> now = built_at;
+      for (std::size_t i = 0; i < n; ++i) {
+        mps::Vec<Dim> direction;
+        mps::Real norm = 0;
+        for (int d = 0; d < Dim; ++d) {
+          direction[d] = gauss(random);
+          norm += direction[d] * direction[d];
+        }
+        norm = std::sqrt(norm);
+        for (int d = 0; d < Dim; ++d)
+          now[d][i] += 0.999999 * moved * direction[d] / norm;
+      }
+      const auto x = columns_of<Dim>(now);
+      INFO("reach = " << reach << ", radius = " << radius);
+      std::size_t bad_reports = 0;
+      const auto found = from_cell_list<Dim>(cells, x, radius, bad_reports);
+      CHECK(bad_reports == 0);
+      CHECK(found == brute_force<Dim>(x, radius));
+    }
+  }
 }
 
 TEMPLATE_TEST_CASE_SIG("CellList: permuting by order() and adopt_own_order keeps neighbours",

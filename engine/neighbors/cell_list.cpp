@@ -1,8 +1,10 @@
 /// @brief Cell-list build: Morton keys, deterministic parallel sort, cell ranges.
 #include "neighbors/cell_list.hpp"
 
+#include <limits>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include <tbb/parallel_sort.h>
@@ -33,8 +35,31 @@ CellGrid<Dim> CellGrid<Dim>::covering(const Vec<Dim>& lo, const Vec<Dim>& hi, Re
 }
 
 template <int Dim>
+CellGrid<Dim> CellGrid<Dim>::covering_radius(const Vec<Dim>& lo, const Vec<Dim>& hi, Real radius,
+                                             std::int32_t reach) {
+  if (reach < 1 || reach > max_reach)
+    throw std::invalid_argument("CellGrid: reach must be 1 to " + std::to_string(max_reach) +
+                                ", got " + std::to_string(reach));
+  if (!(radius > 0) || !std::isfinite(radius))
+    throw std::invalid_argument("CellGrid: radius must be positive and finite, got " +
+                                std::to_string(radius));
+  Real cell_size = radius / Real(reach);
+  while (cell_size * Real(reach) < radius)  // radius / 3 may round down
+    cell_size = std::nextafter(cell_size, radius);
+  CellGrid grid = covering(lo, hi, cell_size);
+  grid.reach = reach;
+  return grid;
+}
+
+template <int Dim>
 void CellList<Dim>::build(const PositionColumns<Dim>& positions, const CellGrid<Dim>& grid) {
   grid_ = grid;
+  // Cell faces origin + c h and the binning floor((x - origin) / h) each round by at most a few
+  // ulps of the grid's largest coordinate: a generous bound, far below any particle spacing.
+  Real extent = grid_.query_radius();
+  for (int d = 0; d < Dim; ++d)
+    extent = std::fmax(extent, std::fabs(grid_.origin[d]) + Real(grid_.dims[d]) * grid_.cell_size);
+  gap_slack_ = 64 * std::numeric_limits<Real>::epsilon() * extent;
   const std::size_t n = positions[0].size();
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n);
   particle_cell_.resize(n);

@@ -3,6 +3,7 @@
 /// per-particle or per-cell vectors).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -19,15 +20,28 @@ using PositionColumns = std::array<std::span<const Real>, Dim>;
 
 /// A uniform grid of cubic cells covering [origin, origin + dims * cell_size]. Points outside
 /// are clamped into the border cells: clamping is monotone and 1-Lipschitz, so two points
-/// within one cell size still land in the same or adjacent cells and no pair is lost.
+/// within `reach` cell sizes still land in cells at most `reach` apart and no pair is lost.
 template <int Dim>
 struct CellGrid {
+  /// Largest reach: a query visits at most (2 max_reach + 1)^Dim cells.
+  static constexpr std::int32_t max_reach = 3;
+
   Vec<Dim> origin{};
   Real cell_size = 1.0;
   std::array<std::int32_t, Dim> dims{};
+  /// Cells a query visits on each side of a particle's cell: queries may reach up to
+  /// query_radius() = reach * cell_size.
+  std::int32_t reach = 1;
 
-  /// Grid over the box [lo, hi] with the given cell size.
+  /// Grid over the box [lo, hi] with the given cell size (reach 1).
   static CellGrid covering(const Vec<Dim>& lo, const Vec<Dim>& hi, Real cell_size);
+  /// Grid over [lo, hi] for queries up to `radius`, in cells radius / reach wide: with reach 2
+  /// the cells around a particle span (5/2)^Dim radius^Dim instead of 3^Dim, and the cells
+  /// that lie wholly beyond the radius are skipped (CellList::for_each_candidate).
+  static CellGrid covering_radius(const Vec<Dim>& lo, const Vec<Dim>& hi, Real radius,
+                                  std::int32_t reach);
+
+  Real query_radius() const noexcept { return cell_size * Real(reach); }
 
   std::array<std::int32_t, Dim> cell_of(const Vec<Dim>& point) const {
     std::array<std::int32_t, Dim> cell;
@@ -79,8 +93,8 @@ template <int Dim>
 class CellList {
  public:
   /// Bins the points into the grid and sorts them by the Morton code of their cell (ties by
-  /// index, so the order is deterministic). The grid's cell size must be at least the largest
-  /// radius queried, plus twice any displacement since the build.
+  /// index, so the order is deterministic). The grid's query radius must be at least the
+  /// largest radius queried, plus twice any displacement since the build.
   void build(const PositionColumns<Dim>& positions, const CellGrid<Dim>& grid);
 
   /// After the particle store was permuted by order() (new = old[order[k]]), the particles
@@ -94,16 +108,24 @@ class CellList {
   /// Bytes held by the cell list.
   std::size_t bytes() const;
 
-  /// Calls f(j) for every particle j != i in the 3^Dim cells around the cell i was binned in.
+  /// Calls f(j) for every particle j != i in the cells around i's cell (reach on each side)
+  /// that may hold a particle within `radius` of x_i: a cell whose box lies at least
+  /// (radius + query_radius) / 2 from x_i is skipped, which is exact for positions moved by up
+  /// to (query_radius - radius) / 2 since the build (the contract of build). Cells are visited
+  /// in linear order (x fastest), each cell's particles in storage order.
   template <class F>
-  void for_each_candidate(std::size_t i, const F& f) const {
-    for_each_adjacent_cell(i, [&](std::size_t c) {
+  void for_each_candidate(const PositionColumns<Dim>& positions, std::size_t i, Real radius,
+                          const F& f) const {
+    Vec<Dim> xi;
+    for (int d = 0; d < Dim; ++d)
+      xi[d] = positions[d][i];
+    const CellWindow window = window_around(i, xi, radius);
+    visit_window<Dim - 1>(window, 0, Real(0), [&](std::size_t c) {
       for (std::uint32_t k = cell_begin_[c], end = cell_end_[c]; k < end; ++k) {
         const std::uint32_t j = order_[k];
         if (j != i)
           f(j);
       }
-      return true;
     });
   }
 
@@ -117,8 +139,9 @@ class CellList {
     return flags;
   }
 
-  /// Whether one of the 3^Dim cells around particle i's cell is flagged (cells_holding): if
-  /// not, no marked particle lies within one cell size of i at the positions of the build.
+  /// Whether one of the (2 reach + 1)^Dim cells around particle i's cell is flagged
+  /// (cells_holding): if not, no marked particle lies within the query radius of i at the
+  /// positions of the build.
   bool near_flagged_cell(std::size_t i, std::span<const std::uint8_t> flags) const {
     bool found = false;
     for_each_adjacent_cell(i, [&](std::size_t c) {
@@ -128,15 +151,15 @@ class CellList {
     return found;
   }
 
-  /// Calls visit(c) for the linear index c of every cell in the 3^Dim block around particle i's
-  /// cell (clipped at the grid's border) while visit returns true.
+  /// Calls visit(c) for the linear index c of every cell in the (2 reach + 1)^Dim block around
+  /// particle i's cell (clipped at the grid's border) while visit returns true.
   template <class Visit>
   void for_each_adjacent_cell(std::size_t i, const Visit& visit) const {
     const auto centre = grid_.unlinear(particle_cell_[i]);
     std::array<std::int32_t, Dim> lo, hi;
     for (int d = 0; d < Dim; ++d) {
-      lo[d] = centre[d] > 0 ? centre[d] - 1 : 0;
-      hi[d] = centre[d] + 1 < grid_.dims[d] ? centre[d] + 1 : grid_.dims[d] - 1;
+      lo[d] = std::max(centre[d] - grid_.reach, 0);
+      hi[d] = std::min(centre[d] + grid_.reach, grid_.dims[d] - 1);
     }
     std::array<std::int32_t, Dim> cell = lo;
     while (true) {
@@ -163,8 +186,62 @@ class CellList {
     Vec<Dim> xi;
     for (int d = 0; d < Dim; ++d)
       xi[d] = positions[d][i];
-    for_each_candidate(
-        i, [&](std::uint32_t j) { visit_if_within<Dim>(positions, xi, j, radius2, f); });
+    for_each_candidate(positions, i, radius, [&](std::uint32_t j) {
+      visit_if_within<Dim>(positions, xi, j, radius2, f);
+    });
+  }
+
+ private:
+  static constexpr std::size_t window_width = 2 * CellGrid<Dim>::max_reach + 1;
+  /// The cells around one particle: per axis the range of cell coordinates and the squared gap
+  /// from the particle to each cell's near face (0 for its own coordinate).
+  struct CellWindow {
+    std::array<std::int32_t, Dim> lo, hi;
+    std::array<std::array<Real, window_width>, Dim> gap2;
+    Real skip2;  ///< cells with a summed gap2 at least this are skipped
+  };
+
+  CellWindow window_around(std::size_t i, const Vec<Dim>& xi, Real radius) const {
+    CellWindow window;
+    const auto centre = grid_.unlinear(particle_cell_[i]);
+    const Real h = grid_.cell_size;
+    for (int d = 0; d < Dim; ++d) {
+      window.lo[d] = std::max(centre[d] - grid_.reach, 0);
+      window.hi[d] = std::min(centre[d] + grid_.reach, grid_.dims[d] - 1);
+      for (std::int32_t c = window.lo[d]; c <= window.hi[d]; ++c) {
+        // A particle binned into cell c lies above its lower face and below its upper one
+        // (clamping moves points only into the border cells, beyond their outer faces).
+        Real gap = 0;
+        if (c < centre[d])
+          gap = xi[d] - (grid_.origin[d] + Real(c + 1) * h);
+        else if (c > centre[d])
+          gap = grid_.origin[d] + Real(c) * h - xi[d];
+        gap -= gap_slack_;  // the rounding of the faces and of the binning
+        window.gap2[d][static_cast<std::size_t>(c - window.lo[d])] = gap > 0 ? gap * gap : 0;
+      }
+    }
+    const Real skip = Real(0.5) * (radius + grid_.query_radius());
+    window.skip2 = skip * skip;
+    return window;
+  }
+
+  /// Visits the cells of the window whose gap is below the skip distance, axis Dim - 1
+  /// outermost (the linear order); `prefix` is the linear index of the outer axes' cell.
+  template <int Axis, class Visit>
+  void visit_window(const CellWindow& window, std::size_t prefix, Real gap2,
+                    const Visit& visit) const {
+    for (std::int32_t c = window.lo[Axis]; c <= window.hi[Axis]; ++c) {
+      const Real cell_gap2 =
+          gap2 + window.gap2[Axis][static_cast<std::size_t>(c - window.lo[Axis])];
+      if (cell_gap2 >= window.skip2)
+        continue;
+      const std::size_t linear =
+          prefix * static_cast<std::size_t>(grid_.dims[Axis]) + static_cast<std::size_t>(c);
+      if constexpr (Axis == 0)
+        visit(linear);
+      else
+        visit_window<Axis - 1>(window, linear, cell_gap2, visit);
+    }
   }
 
  private:
@@ -173,6 +250,7 @@ class CellList {
   std::vector<std::uint32_t> particle_cell_;  // linear cell of each particle at build time
   std::vector<std::uint32_t> cell_begin_;     // per linear cell: range into order_
   std::vector<std::uint32_t> cell_end_;
+  Real gap_slack_ = 0;  // bound on the rounding of a cell face, subtracted from every gap
 };
 
 extern template class CellList<2>;

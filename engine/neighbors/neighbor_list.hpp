@@ -1,6 +1,7 @@
 /// @brief Per-particle neighbour lists in one flat CSR array, gathered from the cell list when
 /// the particles have moved half the skin: every stage of the step then visits true neighbours only
-/// (about a third of the 3^d cell candidates in 2D, a sixth in 3D).
+/// (about a third of the 3^2 cell candidates in 2D, a third of the pruned half-size-cell ones
+/// in 3D).
 #pragma once
 
 #include <algorithm>

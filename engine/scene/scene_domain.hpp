@@ -5,6 +5,7 @@
 
 #include "mps/options.hpp"
 #include "mps/scene.hpp"
+#include "neighbors/cell_list.hpp"
 #include "scene/particle_builder.hpp"
 
 namespace mps {
@@ -14,7 +15,16 @@ struct SceneDomain {
   Vec<Dim> lo{};
   Vec<Dim> hi{};
   Real cell_size = 0;  ///< the largest effective radius plus the neighbour skin
+  /// Cells of the grid per cell_size (CellGrid::covering_radius): the neighbour-list build then
+  /// scans the cells within cell_size of each particle, not the whole 3^Dim block.
+  std::int32_t cell_reach = Dim == 3 ? 2 : 1;
 };
+
+/// The cell grid of a domain: cells cell_size / cell_reach wide.
+template <int Dim>
+CellGrid<Dim> cell_grid(const SceneDomain<Dim>& domain) {
+  return CellGrid<Dim>::covering_radius(domain.lo, domain.hi, domain.cell_size, domain.cell_reach);
+}
 
 /// The tank widened by its wall and dummy layers plus one spacing, and one tank height of room
 /// above; particles beyond it are clamped into the border cells of the grid (still exact).
