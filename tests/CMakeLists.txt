@@ -47,10 +47,12 @@ add_dependencies(mps_tests mps_checkpoint_child)
 target_compile_definitions(mps_tests PRIVATE
   MPS_CHECKPOINT_CHILD="$<TARGET_FILE:mps_checkpoint_child>")
 
+# --warn NoTests: a test whose name CTest cannot pass back to Catch (a ';' in it splits the
+# filter) matches nothing and would count as passed; with it, it fails.
 catch_discover_tests(mps_tests TEST_SPEC "~[validation]" TEST_PREFIX "unit: "
-  PROPERTIES LABELS unit)
+  EXTRA_ARGS --warn NoTests PROPERTIES LABELS unit)
 catch_discover_tests(mps_tests TEST_SPEC "[validation]" TEST_PREFIX "validation: "
-  PROPERTIES LABELS validation TIMEOUT 1800)
+  EXTRA_ARGS --warn NoTests PROPERTIES LABELS validation TIMEOUT 1800)
 
 # The installed CMake package serves an outside project (find_package + mps::mps).
 add_test(NAME "unit: installed package builds an outside consumer"
