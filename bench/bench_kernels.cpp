@@ -180,7 +180,7 @@ struct Lattice {
       if (is_unknown[i])
         unknown_row_pairs += row;
       if (kind[i] != mps::ParticleKind::dummy) {
-        cells.for_each_candidate(x, i, cell_size, [&](std::uint32_t) { ++candidates; });
+        cells.for_each_candidate(x, i, cell_size, 0.0, [&](std::uint32_t) { ++candidates; });
       }
       if (is_unknown[i]) {
         neighbors.for_each_neighbor(x, i, re_lap, [&](std::uint32_t j, Real, const mps::Vec<Dim>&) {

@@ -105,20 +105,26 @@ struct Simulation<Dim>::Impl {
   void build_neighbor_lists(const PositionColumns<Dim>& x) {
     const auto kind = std::as_const(particles).kind();
     const auto id = std::as_const(particles).id();
-    // Dummies need lists only when they take a pressure from their wall neighbours.
-    const bool dummies_need_lists = options.scheme.dummy_pressure;
+    // Dummies need lists only when they take a pressure from their wall neighbours, and then
+    // only within re_number_density (their pressure and the gradient's neighbourhood minimum,
+    // eq. (6)) plus the skin: about a third of the full list in 3D, with the same bits.
+    const Real dummy_radius =
+        options.scheme.dummy_pressure
+            ? std::min(cell_size, (options.re_number_density + options.neighbor_skin) * scene.l0)
+            : Real(0);
     const std::vector<std::uint8_t> fluid_cells =
         dry_surface_wall_by_id.empty() ? std::vector<std::uint8_t>{} : fluid_cells_of_build();
-    neighbors.build(cells, x, cell_size, [&](std::size_t i) {
+    neighbors.build_with_radii(cells, x, cell_size, [&](std::size_t i) {
       switch (kind[i]) {
         case ParticleKind::fluid:
-          return true;
+          return cell_size;
         case ParticleKind::wall:
-          return !is_dry_surface_wall(id[i]) || cells.near_flagged_cell(i, fluid_cells);
+          return !is_dry_surface_wall(id[i]) || cells.near_flagged_cell(i, fluid_cells) ? cell_size
+                                                                                        : Real(0);
         case ParticleKind::dummy:
-          return dummies_need_lists;
+          return dummy_radius;
       }
-      return true;
+      return cell_size;
     });
   }
 

@@ -109,17 +109,17 @@ class CellList {
   std::size_t bytes() const;
 
   /// Calls f(j) for every particle j != i in the cells around i's cell (reach on each side)
-  /// that may hold a particle within `radius` of x_i: a cell whose box lies at least
-  /// (radius + query_radius) / 2 from x_i is skipped, which is exact for positions moved by up
-  /// to (query_radius - radius) / 2 since the build (the contract of build). Cells are visited
-  /// in linear order (x fastest), each cell's particles in storage order.
+  /// that may hold a particle within `radius` of x_i, given that no position has moved by more
+  /// than `moved` since the build: a cell whose box lies at least radius + moved from x_i is
+  /// skipped. Cells are visited in linear order (x fastest), each cell's particles in storage
+  /// order, so a smaller radius visits a subsequence of a larger one's candidates.
   template <class F>
   void for_each_candidate(const PositionColumns<Dim>& positions, std::size_t i, Real radius,
-                          const F& f) const {
+                          Real moved, const F& f) const {
     Vec<Dim> xi;
     for (int d = 0; d < Dim; ++d)
       xi[d] = positions[d][i];
-    const CellWindow window = window_around(i, xi, radius);
+    const CellWindow window = window_around(i, xi, radius + moved);
     visit_window<Dim - 1>(window, 0, Real(0), [&](std::size_t c) {
       for (std::uint32_t k = cell_begin_[c], end = cell_end_[c]; k < end; ++k) {
         const std::uint32_t j = order_[k];
@@ -178,17 +178,21 @@ class CellList {
 
   /// Calls f(j, r2, delta) for every j != i with 0 < |x_j - x_i|^2 < radius^2 (current
   /// positions; delta = x_j - x_i). A particle at exactly the same place is no neighbour: no
-  /// interaction model can give it a direction, and w(0) = 0 in eq. (4).
+  /// interaction model can give it a direction, and w(0) = 0 in eq. (4). Exact for positions
+  /// moved by up to (query_radius - radius) / 2 since the build (the contract of build).
   template <class F>
   void for_each_neighbor(const PositionColumns<Dim>& positions, std::size_t i, Real radius,
                          const F& f) const {
-    const Real radius2 = radius * radius;
-    Vec<Dim> xi;
-    for (int d = 0; d < Dim; ++d)
-      xi[d] = positions[d][i];
-    for_each_candidate(positions, i, radius, [&](std::uint32_t j) {
-      visit_if_within<Dim>(positions, xi, j, radius2, f);
-    });
+    const Real moved = std::fmax(Real(0.5) * (grid_.query_radius() - radius), Real(0));
+    for_each_neighbor_moved(positions, i, radius, moved, f);
+  }
+
+  /// The same at the positions of the build itself (moved = 0: only the cells within the
+  /// radius are visited), as the neighbour-list build queries.
+  template <class F>
+  void for_each_neighbor_at_build(const PositionColumns<Dim>& positions, std::size_t i, Real radius,
+                                  const F& f) const {
+    for_each_neighbor_moved(positions, i, radius, Real(0), f);
   }
 
  private:
@@ -201,7 +205,7 @@ class CellList {
     Real skip2;  ///< cells with a summed gap2 at least this are skipped
   };
 
-  CellWindow window_around(std::size_t i, const Vec<Dim>& xi, Real radius) const {
+  CellWindow window_around(std::size_t i, const Vec<Dim>& xi, Real skip) const {
     CellWindow window;
     const auto centre = grid_.unlinear(particle_cell_[i]);
     const Real h = grid_.cell_size;
@@ -220,9 +224,20 @@ class CellList {
         window.gap2[d][static_cast<std::size_t>(c - window.lo[d])] = gap > 0 ? gap * gap : 0;
       }
     }
-    const Real skip = Real(0.5) * (radius + grid_.query_radius());
     window.skip2 = skip * skip;
     return window;
+  }
+
+  template <class F>
+  void for_each_neighbor_moved(const PositionColumns<Dim>& positions, std::size_t i, Real radius,
+                               Real moved, const F& f) const {
+    const Real radius2 = radius * radius;
+    Vec<Dim> xi;
+    for (int d = 0; d < Dim; ++d)
+      xi[d] = positions[d][i];
+    for_each_candidate(positions, i, radius, moved, [&](std::uint32_t j) {
+      visit_if_within<Dim>(positions, xi, j, radius2, f);
+    });
   }
 
   /// Visits the cells of the window whose gap is below the skip distance, axis Dim - 1

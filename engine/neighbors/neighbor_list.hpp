@@ -18,11 +18,23 @@ template <int Dim>
 class NeighborList {
  public:
   /// Lists, for every particle with needs_list(i), the j != i with |x_j - x_i| < radius at the
-  /// given positions. Stages may query any radius up to `radius` minus twice the largest
-  /// displacement since the build.
+  /// given positions (those the cell list was built at). Stages may query any radius up to
+  /// `radius` minus twice the largest displacement since the build.
   template <class NeedsList>
   void build(const CellList<Dim>& cells, const PositionColumns<Dim>& positions, Real radius,
-             const NeedsList& needs_list);
+             const NeedsList& needs_list) {
+    build_with_radii(cells, positions, radius,
+                     [&](std::size_t i) { return needs_list(i) ? radius : Real(0); });
+  }
+
+  /// The same with a radius of each particle's own: list_radius(i) in [0, radius], 0 for no
+  /// list. Particle i's list holds its neighbours within list_radius(i), in the order a list of
+  /// the full radius would hold them (a subsequence of it), so that every sum over a shorter
+  /// list has the bits of the same sum over the longer one. Queries of i may reach
+  /// list_radius(i) minus twice the largest displacement.
+  template <class ListRadius>
+  void build_with_radii(const CellList<Dim>& cells, const PositionColumns<Dim>& positions,
+                        Real radius, const ListRadius& list_radius);
 
   Real radius() const noexcept { return radius_; }
   std::size_t size() const noexcept { return offsets_.empty() ? 0 : offsets_.size() - 1; }
@@ -57,9 +69,10 @@ class NeighborList {
 };
 
 template <int Dim>
-template <class NeedsList>
-void NeighborList<Dim>::build(const CellList<Dim>& cells, const PositionColumns<Dim>& positions,
-                              Real radius, const NeedsList& needs_list) {
+template <class ListRadius>
+void NeighborList<Dim>::build_with_radii(const CellList<Dim>& cells,
+                                         const PositionColumns<Dim>& positions, Real radius,
+                                         const ListRadius& list_radius) {
   radius_ = radius;
   const std::size_t n = positions[0].size();
   const std::size_t expected = size_hint();  // of the previous build
@@ -79,12 +92,13 @@ void NeighborList<Dim>::build(const CellList<Dim>& cells, const PositionColumns<
       const std::size_t last = std::min(n, first + chunk);
       buffer.reserve((last - first) * expected);
       for (std::size_t i = first; i < last; ++i) {
-        if (!needs_list(i))
+        const Real own_radius = list_radius(i);
+        if (!(own_radius > 0))
           continue;
         const std::size_t before = buffer.size();
-        cells.for_each_neighbor(positions, i, radius, [&](std::uint32_t j, Real, const Vec<Dim>&) {
-          buffer.push_back(j);
-        });
+        cells.for_each_neighbor_at_build(
+            positions, i, own_radius,
+            [&](std::uint32_t j, Real, const Vec<Dim>&) { buffer.push_back(j); });
         offsets_[i + 1] = buffer.size() - before;
       }
     });
@@ -97,23 +111,26 @@ void NeighborList<Dim>::build(const CellList<Dim>& cells, const PositionColumns<
     });
   } else {
     // 3D: count, then fill (the lists and their order are the same either way).
+    std::vector<Real> radii(n);
     parallel::for_each_index(n, [&](std::size_t i) {
-      if (!needs_list(i))
+      radii[i] = list_radius(i);
+      if (!(radii[i] > 0))
         return;
       std::size_t count = 0;
-      cells.for_each_neighbor(positions, i, radius,
-                              [&](std::uint32_t, Real, const Vec<Dim>&) { ++count; });
+      cells.for_each_neighbor_at_build(positions, i, radii[i],
+                                       [&](std::uint32_t, Real, const Vec<Dim>&) { ++count; });
       offsets_[i + 1] = count;
     });
     for (std::size_t i = 0; i < n; ++i)
       offsets_[i + 1] += offsets_[i];
     indices_.resize(offsets_[n]);
     parallel::for_each_index(n, [&](std::size_t i) {
-      if (!needs_list(i))
+      if (!(radii[i] > 0))
         return;
       std::size_t k = offsets_[i];
-      cells.for_each_neighbor(positions, i, radius,
-                              [&](std::uint32_t j, Real, const Vec<Dim>&) { indices_[k++] = j; });
+      cells.for_each_neighbor_at_build(
+          positions, i, radii[i],
+          [&](std::uint32_t j, Real, const Vec<Dim>&) { indices_[k++] = j; });
     });
   }
 }
