@@ -107,13 +107,16 @@ struct Simulation<Dim>::Impl {
     const auto id = std::as_const(particles).id();
     // Dummies need lists only when they take a pressure from their wall neighbours, and then
     // only within re_number_density (their pressure and the gradient's neighbourhood minimum,
-    // eq. (6)) plus the skin: about a third of the full list in 3D, with the same bits.
+    // eq. (6)) plus the skin: about a third of the full list in 3D, with the same bits. A dry
+    // dummy (no fluid within the list radius) gets none: until the next build no fluid comes
+    // within re_number_density of it, so no gradient reads its pressure, which reads 0 instead.
     const Real dummy_radius =
         options.scheme.dummy_pressure
             ? std::min(cell_size, (options.re_number_density + options.neighbor_skin) * scene.l0)
             : Real(0);
+    const bool needs_fluid_cells = !dry_surface_wall_by_id.empty() || dummy_radius > 0;
     const std::vector<std::uint8_t> fluid_cells =
-        dry_surface_wall_by_id.empty() ? std::vector<std::uint8_t>{} : fluid_cells_of_build();
+        needs_fluid_cells ? fluid_cells_of_build() : std::vector<std::uint8_t>{};
     neighbors.build_with_radii(cells, x, cell_size, [&](std::size_t i) {
       switch (kind[i]) {
         case ParticleKind::fluid:
@@ -122,7 +125,8 @@ struct Simulation<Dim>::Impl {
           return !is_dry_surface_wall(id[i]) || cells.near_flagged_cell(i, fluid_cells) ? cell_size
                                                                                         : Real(0);
         case ParticleKind::dummy:
-          return dummy_radius;
+          return dummy_radius > 0 && cells.near_flagged_cell(i, fluid_cells) ? dummy_radius
+                                                                             : Real(0);
       }
       return cell_size;
     });

@@ -573,6 +573,61 @@ TEMPLATE_TEST_CASE_SIG("NeighborList: only particles that need a list get one", 
   CHECK(pairs > 0);
 }
 
+TEMPLATE_TEST_CASE_SIG(
+    "NeighborList: a radius per particle gives each list in the full list's order", "[neighbors]",
+    ((int Dim), Dim), 2, 3) {
+  // Like the dummies' short lists: each particle's list holds its neighbours within its own
+  // radius (none for radius 0), in the order they hold in the list of the full radius, so that
+  // sums over either list add the same terms in the same order.
+  const mps::Real h = 0.25;
+  mps::Vec<Dim> lo, hi;
+  for (int d = 0; d < Dim; ++d) {
+    lo[d] = 0.0;
+    hi[d] = 6 * h;
+  }
+  const auto points = random_points<Dim>(lo, hi, h, Dim == 2 ? 700 : 1400, 57u);
+  const auto x = columns_of<Dim>(points);
+  const std::size_t n = x[0].size();
+  const auto own_radius = [&](std::size_t i) {
+    return i % 3 == 0 ? h : i % 3 == 1 ? 0.6 * h : mps::Real(0);
+  };
+  const auto full_expected = brute_force<Dim>(x, h);
+  const auto short_expected = brute_force<Dim>(x, 0.6 * h);
+  for (const std::int32_t reach : {1, 2}) {
+    INFO("reach = " << reach);
+    mps::CellList<Dim> cells;
+    cells.build(x, mps::CellGrid<Dim>::covering_radius(lo, hi, h, reach));
+    mps::NeighborList<Dim> full, own;
+    full.build(cells, x, h, [](std::size_t) { return true; });
+    own.build_with_radii(cells, x, h, own_radius);
+    std::size_t wrong_sets = 0, wrong_order = 0, short_pairs = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto list = own.neighbors(i);
+      std::vector<std::uint32_t> sorted(list.begin(), list.end());
+      std::sort(sorted.begin(), sorted.end());
+      const auto& expected = i % 3 == 0   ? full_expected[i]
+                             : i % 3 == 1 ? short_expected[i]
+                                          : decltype(sorted){};
+      if (sorted != expected)
+        ++wrong_sets;
+      if (i % 3 == 1)
+        short_pairs += list.size();
+      // The full list filtered to the particle's radius, in its order.
+      std::vector<std::uint32_t> filtered;
+      full.for_each_neighbor(
+          x, i, own_radius(i),
+          [&](std::uint32_t j, mps::Real, const mps::Vec<Dim>&) { filtered.push_back(j); });
+      if (own_radius(i) > 0 &&
+          !std::equal(list.begin(), list.end(), filtered.begin(), filtered.end()))
+        ++wrong_order;
+    }
+    CHECK(wrong_sets == 0);
+    CHECK(wrong_order == 0);
+    CHECK(short_pairs > 0);
+    CHECK(own.pair_count() < full.pair_count());
+  }
+}
+
 TEST_CASE("CellList: empty and single-point sets", "[neighbors]") {
   const auto grid = mps::CellGrid<2>::covering({0.0, 0.0}, {1.0, 1.0}, 0.5);
   mps::CellList<2> cells;

@@ -116,17 +116,27 @@ class CellList {
   template <class F>
   void for_each_candidate(const PositionColumns<Dim>& positions, std::size_t i, Real radius,
                           Real moved, const F& f) const {
+    for_each_candidate_range(positions, i, radius, moved,
+                             [&](std::uint32_t first, std::uint32_t last) {
+                               for (std::uint32_t k = first; k < last; ++k) {
+                                 const std::uint32_t j = order_[k];
+                                 if (j != i)
+                                   f(j);
+                               }
+                             });
+  }
+
+  /// The same cells as ranges: visit(first, last) for the particles order()[first, last) of
+  /// each (i itself among them in its own cell).
+  template <class Visit>
+  void for_each_candidate_range(const PositionColumns<Dim>& positions, std::size_t i, Real radius,
+                                Real moved, const Visit& visit) const {
     Vec<Dim> xi;
     for (int d = 0; d < Dim; ++d)
       xi[d] = positions[d][i];
     const CellWindow window = window_around(i, xi, radius + moved);
-    visit_window<Dim - 1>(window, 0, Real(0), [&](std::size_t c) {
-      for (std::uint32_t k = cell_begin_[c], end = cell_end_[c]; k < end; ++k) {
-        const std::uint32_t j = order_[k];
-        if (j != i)
-          f(j);
-      }
-    });
+    visit_window<Dim - 1>(window, 0, Real(0),
+                          [&](std::size_t c) { visit(cell_begin_[c], cell_end_[c]); });
   }
 
   /// One flag per linear cell: 1 where the cell holds a particle j with marked(j).

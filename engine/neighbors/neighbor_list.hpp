@@ -63,6 +63,37 @@ class NeighborList {
   /// Entries per particle of the last build, plus one (64 before the first): the room each
   /// chunk reserves.
   std::size_t size_hint() const noexcept { return size() > 0 ? indices_.size() / size() + 1 : 64; }
+
+  /// Appends to `row` the j != i with 0 < |x_j - x_i|^2 < radius^2 at the build positions, in
+  /// candidate order, without a branch on the test: every candidate is written at the end,
+  /// which moves past it only if it passes. In an irregular flow about 40 % of the candidates
+  /// pass, and a branch on that mispredicts on every other one (the branching build ran 2.8x
+  /// slower per candidate in the 3D dam break than on a regular lattice).
+  static void append_row(const CellList<Dim>& cells, const PositionColumns<Dim>& positions,
+                         std::size_t i, Real radius, std::vector<std::uint32_t>& row) {
+    Vec<Dim> xi;
+    for (int d = 0; d < Dim; ++d)
+      xi[d] = positions[d][i];
+    const Real radius2 = radius * radius;
+    const auto order = cells.order();
+    std::size_t size = row.size();
+    cells.for_each_candidate_range(
+        positions, i, radius, Real(0), [&](std::uint32_t first, std::uint32_t last) {
+          row.resize(size + (last - first));
+          std::uint32_t* out = row.data();
+          for (std::uint32_t k = first; k < last; ++k) {
+            const std::uint32_t j = order[k];
+            Real r2 = 0;  // summed as visit_if_within sums it: pairs at the radius agree
+            for (int d = 0; d < Dim; ++d) {
+              const Real delta = positions[d][j] - xi[d];
+              r2 += delta * delta;
+            }
+            out[size] = j;  // i itself has r2 = 0 and is overwritten
+            size += static_cast<std::size_t>((r2 < radius2) & (r2 > 0));
+          }
+        });
+    row.resize(size);
+  }
   Real radius_ = 0;
   std::vector<std::size_t> offsets_;
   std::vector<std::uint32_t> indices_;
@@ -96,9 +127,7 @@ void NeighborList<Dim>::build_with_radii(const CellList<Dim>& cells,
         if (!(own_radius > 0))
           continue;
         const std::size_t before = buffer.size();
-        cells.for_each_neighbor_at_build(
-            positions, i, own_radius,
-            [&](std::uint32_t j, Real, const Vec<Dim>&) { buffer.push_back(j); });
+        append_row(cells, positions, i, own_radius, buffer);
         offsets_[i + 1] = buffer.size() - before;
       }
     });
@@ -110,27 +139,37 @@ void NeighborList<Dim>::build_with_radii(const CellList<Dim>& cells,
                 indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[c * chunk]));
     });
   } else {
-    // 3D: count, then fill (the lists and their order are the same either way).
+    // 3D: count, then fill (the lists and their order are the same either way); each chunk
+    // gathers a row into scratch memory of its own and copies it into place.
+    constexpr std::size_t chunk = 256;
+    const std::size_t chunks = (n + chunk - 1) / chunk;
     std::vector<Real> radii(n);
-    parallel::for_each_index(n, [&](std::size_t i) {
-      radii[i] = list_radius(i);
-      if (!(radii[i] > 0))
-        return;
-      std::size_t count = 0;
-      cells.for_each_neighbor_at_build(positions, i, radii[i],
-                                       [&](std::uint32_t, Real, const Vec<Dim>&) { ++count; });
-      offsets_[i + 1] = count;
+    parallel::for_each_task(chunks, [&](std::size_t c) {
+      std::vector<std::uint32_t> row;
+      row.reserve(4 * expected);
+      for (std::size_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) {
+        radii[i] = list_radius(i);
+        if (!(radii[i] > 0))
+          continue;
+        row.clear();
+        append_row(cells, positions, i, radii[i], row);
+        offsets_[i + 1] = row.size();
+      }
     });
     for (std::size_t i = 0; i < n; ++i)
       offsets_[i + 1] += offsets_[i];
     indices_.resize(offsets_[n]);
-    parallel::for_each_index(n, [&](std::size_t i) {
-      if (!(radii[i] > 0))
-        return;
-      std::size_t k = offsets_[i];
-      cells.for_each_neighbor_at_build(
-          positions, i, radii[i],
-          [&](std::uint32_t j, Real, const Vec<Dim>&) { indices_[k++] = j; });
+    parallel::for_each_task(chunks, [&](std::size_t c) {
+      std::vector<std::uint32_t> row;
+      row.reserve(4 * expected);
+      for (std::size_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) {
+        if (!(radii[i] > 0))
+          continue;
+        row.clear();
+        append_row(cells, positions, i, radii[i], row);
+        std::copy(row.begin(), row.end(),
+                  indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[i]));
+      }
     });
   }
 }
