@@ -204,6 +204,15 @@ std::size_t check_all(const Points<Dim>& points, const mps::CellGrid<Dim>& grid,
   return pairs;
 }
 
+/// The box [0, side] on every axis, as (lo, hi).
+template <int Dim>
+std::array<mps::Vec<Dim>, 2> cube(mps::Real side) {
+  std::array<mps::Vec<Dim>, 2> box{};
+  for (int d = 0; d < Dim; ++d)
+    box[1][d] = side;
+  return box;
+}
+
 /// Random points: most inside the grid box, some outside it (clamped into the border cells),
 /// plus points exactly on cell borders (multiples of the cell size) and on the domain edge.
 template <int Dim>
@@ -434,11 +443,7 @@ TEMPLATE_TEST_CASE_SIG("CellList: queries at moved positions skip no cell that h
   // (r + query radius) / 2 from the query point; points moved by exactly that bound, in random
   // directions, test the edge of it.
   const mps::Real h = 0.3;
-  mps::Vec<Dim> lo, hi;
-  for (int d = 0; d < Dim; ++d) {
-    lo[d] = 0.0;
-    hi[d] = 8 * h;
-  }
+  const auto [lo, hi] = cube<Dim>(8 * h);
   const auto built_at = random_points<Dim>(lo, hi, h, Dim == 2 ? 1500 : 3000, 77u);
   const std::size_t n = built_at[0].size();
   for (const std::int32_t reach : {1, 2, 3}) {
@@ -580,11 +585,7 @@ TEMPLATE_TEST_CASE_SIG(
   // radius (none for radius 0), in the order they hold in the list of the full radius, so that
   // sums over either list add the same terms in the same order.
   const mps::Real h = 0.25;
-  mps::Vec<Dim> lo, hi;
-  for (int d = 0; d < Dim; ++d) {
-    lo[d] = 0.0;
-    hi[d] = 6 * h;
-  }
+  const auto [lo, hi] = cube<Dim>(6 * h);
   const auto points = random_points<Dim>(lo, hi, h, Dim == 2 ? 700 : 1400, 57u);
   const auto x = columns_of<Dim>(points);
   const std::size_t n = x[0].size();
