@@ -165,12 +165,8 @@ class CellList {
   /// particle i's cell (clipped at the grid's border) while visit returns true.
   template <class Visit>
   void for_each_adjacent_cell(std::size_t i, const Visit& visit) const {
-    const auto centre = grid_.unlinear(particle_cell_[i]);
     std::array<std::int32_t, Dim> lo, hi;
-    for (int d = 0; d < Dim; ++d) {
-      lo[d] = std::max(centre[d] - grid_.reach, 0);
-      hi[d] = std::min(centre[d] + grid_.reach, grid_.dims[d] - 1);
-    }
+    block_around(grid_.unlinear(particle_cell_[i]), lo, hi);
     std::array<std::int32_t, Dim> cell = lo;
     while (true) {
       if (!visit(grid_.linear(cell)))
@@ -194,18 +190,25 @@ class CellList {
   void for_each_neighbor(const PositionColumns<Dim>& positions, std::size_t i, Real radius,
                          const F& f) const {
     const Real moved = std::fmax(Real(0.5) * (grid_.query_radius() - radius), Real(0));
-    for_each_neighbor_moved(positions, i, radius, moved, f);
-  }
-
-  /// The same at the positions of the build itself (moved = 0: only the cells within the
-  /// radius are visited), as the neighbour-list build queries.
-  template <class F>
-  void for_each_neighbor_at_build(const PositionColumns<Dim>& positions, std::size_t i, Real radius,
-                                  const F& f) const {
-    for_each_neighbor_moved(positions, i, radius, Real(0), f);
+    const Real radius2 = radius * radius;
+    Vec<Dim> xi;
+    for (int d = 0; d < Dim; ++d)
+      xi[d] = positions[d][i];
+    for_each_candidate(positions, i, radius, moved, [&](std::uint32_t j) {
+      visit_if_within<Dim>(positions, xi, j, radius2, f);
+    });
   }
 
  private:
+  /// The cell coordinates within reach of `centre` on each axis, clipped at the grid's border.
+  void block_around(const std::array<std::int32_t, Dim>& centre, std::array<std::int32_t, Dim>& lo,
+                    std::array<std::int32_t, Dim>& hi) const {
+    for (int d = 0; d < Dim; ++d) {
+      lo[d] = std::max(centre[d] - grid_.reach, 0);
+      hi[d] = std::min(centre[d] + grid_.reach, grid_.dims[d] - 1);
+    }
+  }
+
   static constexpr std::size_t window_width = 2 * CellGrid<Dim>::max_reach + 1;
   /// The cells around one particle: per axis the range of cell coordinates and the squared gap
   /// from the particle to each cell's near face (0 for its own coordinate).
@@ -218,10 +221,9 @@ class CellList {
   CellWindow window_around(std::size_t i, const Vec<Dim>& xi, Real skip) const {
     CellWindow window;
     const auto centre = grid_.unlinear(particle_cell_[i]);
+    block_around(centre, window.lo, window.hi);
     const Real h = grid_.cell_size;
     for (int d = 0; d < Dim; ++d) {
-      window.lo[d] = std::max(centre[d] - grid_.reach, 0);
-      window.hi[d] = std::min(centre[d] + grid_.reach, grid_.dims[d] - 1);
       for (std::int32_t c = window.lo[d]; c <= window.hi[d]; ++c) {
         // A particle binned into cell c lies above its lower face and below its upper one
         // (clamping moves points only into the border cells, beyond their outer faces).
@@ -236,18 +238,6 @@ class CellList {
     }
     window.skip2 = skip * skip;
     return window;
-  }
-
-  template <class F>
-  void for_each_neighbor_moved(const PositionColumns<Dim>& positions, std::size_t i, Real radius,
-                               Real moved, const F& f) const {
-    const Real radius2 = radius * radius;
-    Vec<Dim> xi;
-    for (int d = 0; d < Dim; ++d)
-      xi[d] = positions[d][i];
-    for_each_candidate(positions, i, radius, moved, [&](std::uint32_t j) {
-      visit_if_within<Dim>(positions, xi, j, radius2, f);
-    });
   }
 
   /// Visits the cells of the window whose gap is below the skip distance, axis Dim - 1

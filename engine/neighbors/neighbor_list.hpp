@@ -140,36 +140,33 @@ void NeighborList<Dim>::build_with_radii(const CellList<Dim>& cells,
     });
   } else {
     // 3D: count, then fill (the lists and their order are the same either way); each chunk
-    // gathers a row into scratch memory of its own and copies it into place.
+    // gathers a row into scratch memory of its own, which take(i, row) counts or copies.
+    std::vector<Real> radii(n);
+    parallel::for_each_index(n, [&](std::size_t i) { radii[i] = list_radius(i); });
     constexpr std::size_t chunk = 256;
     const std::size_t chunks = (n + chunk - 1) / chunk;
-    std::vector<Real> radii(n);
-    parallel::for_each_task(chunks, [&](std::size_t c) {
-      std::vector<std::uint32_t> row;
-      row.reserve(4 * expected);
-      for (std::size_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) {
-        radii[i] = list_radius(i);
-        if (!(radii[i] > 0))
-          continue;
-        row.clear();
-        append_row(cells, positions, i, radii[i], row);
-        offsets_[i + 1] = row.size();
-      }
+    const auto for_each_row = [&](const auto& take) {
+      parallel::for_each_task(chunks, [&](std::size_t c) {
+        std::vector<std::uint32_t> row;
+        row.reserve(4 * expected);
+        for (std::size_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) {
+          if (!(radii[i] > 0))
+            continue;
+          row.clear();
+          append_row(cells, positions, i, radii[i], row);
+          take(i, row);
+        }
+      });
+    };
+    for_each_row([&](std::size_t i, const std::vector<std::uint32_t>& row) {
+      offsets_[i + 1] = row.size();
     });
     for (std::size_t i = 0; i < n; ++i)
       offsets_[i + 1] += offsets_[i];
     indices_.resize(offsets_[n]);
-    parallel::for_each_task(chunks, [&](std::size_t c) {
-      std::vector<std::uint32_t> row;
-      row.reserve(4 * expected);
-      for (std::size_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) {
-        if (!(radii[i] > 0))
-          continue;
-        row.clear();
-        append_row(cells, positions, i, radii[i], row);
-        std::copy(row.begin(), row.end(),
-                  indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[i]));
-      }
+    for_each_row([&](std::size_t i, const std::vector<std::uint32_t>& row) {
+      std::copy(row.begin(), row.end(),
+                indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[i]));
     });
   }
 }
