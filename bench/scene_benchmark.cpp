@@ -6,6 +6,7 @@
 ///                   [--output-interval T [--output DIR]] [--csv FILE]
 ///                   [--neighbor-skin S] [--preconditioner NAME] [--preconditioner-blocks B]
 ///                   [--operator-precision double|single] [--multigrid-cycle v_cycle|w_cycle]
+///                   [--smoothing-radius R]
 ///
 /// Reference cases (docs/performance.md):
 ///   2d  tank 1.0 x 0.6 m, water column 0.25 x 0.5 m at the left wall, l0 = 0.005 m, fixed
@@ -50,6 +51,7 @@ struct Arguments {
   std::optional<mps::PreconditionerKind> preconditioner;  // empty: the case's default
   std::optional<mps::Precision> operator_precision;       // empty: the default
   std::optional<mps::MultigridCycle> multigrid_cycle;     // empty: the default
+  std::optional<double> smoothing_radius;                 // empty: the default
 };
 
 /// One run's measurements.
@@ -77,7 +79,7 @@ const char* usage() {
          "                       [--end-time T] [--output-interval T [--output DIR]] [--csv FILE]\n"
          "                       [--neighbor-skin S] [--preconditioner NAME]\n"
          "                       [--preconditioner-blocks B] [--operator-precision P]\n"
-         "                       [--multigrid-cycle C]\n"
+         "                       [--multigrid-cycle C] [--smoothing-radius R]\n"
          "  --case             reference case(s) to run (default all)\n"
          "  --threads          worker threads, a comma list runs each (default 0 = all cores)\n"
          "  --repeat           runs per case and thread count; the row is the median wall time\n"
@@ -92,7 +94,9 @@ const char* usage() {
          "automatic)\n"
          "  --operator-precision  double or single: the cached operator's stored pair weights\n"
          "                     (SolverOptions::operator_precision)\n"
-         "  --multigrid-cycle  v_cycle or w_cycle (SolverOptions::multigrid_cycle)\n";
+         "  --multigrid-cycle  v_cycle or w_cycle (SolverOptions::multigrid_cycle)\n"
+         "  --smoothing-radius  multigrid smoothing stencil in l0, 0 = the whole operator\n"
+         "                     (SolverOptions::multigrid_smoothing_radius)\n";
 }
 
 [[noreturn]] void fail(const std::string& message) {
@@ -170,6 +174,8 @@ Arguments parse(int argc, char** argv) {
           mps::scene_file::value_of(mps::scene_file::multigrid_cycle_names, value);
       if (!args.multigrid_cycle)
         fail("--multigrid-cycle: unknown name " + value + " (v_cycle or w_cycle)");
+    } else if (flag == "--smoothing-radius") {
+      args.smoothing_radius = parse_number(flag, value);
     } else if (flag == "--preconditioner-blocks") {
       args.preconditioner_blocks = parse_whole(flag, value, 0);
     } else {
@@ -244,6 +250,8 @@ Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Argume
     options.solver.operator_precision = *args.operator_precision;
   if (args.multigrid_cycle)
     options.solver.multigrid_cycle = *args.multigrid_cycle;
+  if (args.smoothing_radius)
+    options.solver.multigrid_smoothing_radius = *args.smoothing_radius;
   mps::Simulation<Dim> simulation(scene, options);
   Result result;
   result.name = scene.name;

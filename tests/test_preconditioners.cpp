@@ -3,6 +3,7 @@
 /// systems and on the pressure matrix eq. (13) of a dam break.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -568,7 +569,26 @@ struct PressureSystem {
     }
     op = std::make_unique<mps::CachedPressureOperator<Dim>>(cells, columns, is_unknown, diagonal,
                                                             re, coefficient);
+    kind.assign(view.kind.begin(), view.kind.end());
+    laplacian_radius = re;
+    weight_coefficient = coefficient;
+    shift = sim.options().compressibility * rho / (dt * dt);
+    spacing = l0;
   }
+  /// The same operator gathered as solve_pressure gathers it (the diagonal in the same pass, into
+  /// `filled`), with the pairs within strong_radius_l0 l0 first in each row (0: no strong part).
+  std::unique_ptr<mps::CachedPressureOperator<Dim>> gathered(double strong_radius_l0,
+                                                             Vector& filled) const {
+    filled.assign(is_unknown.size(), 0.0);
+    const double re = laplacian_radius, c = weight_coefficient;
+    return std::make_unique<mps::CachedPressureOperator<Dim>>(
+        cells, columns, is_unknown, std::span<double>(filled), re,
+        [re, c](double r2) { return c * mps::kernel_weight_squared(r2, re); },
+        [this](std::uint32_t j) { return kind[j] != mps::ParticleKind::dummy; }, shift,
+        mps::CachedOperatorStorage<double>{}, strong_radius_l0 * spacing);
+  }
+  std::vector<mps::ParticleKind> kind;
+  double laplacian_radius = 0, weight_coefficient = 0, shift = 0, spacing = 0;
   std::array<Vector, Dim> positions;
   mps::PositionColumns<Dim> columns;
   mps::CellList<Dim> cells;
@@ -1094,4 +1114,186 @@ TEST_CASE("SolverOptions::multigrid_cycle = w_cycle reaches the multigrid: fewer
   }
   INFO("CG iterations over 30 steps: V-cycle " << iterations[0] << ", W-cycle " << iterations[1]);
   CHECK(iterations[1] < iterations[0]);
+}
+
+namespace {
+
+/// Squared distance of particles i and j of a system.
+template <int Dim>
+double distance2(const PressureSystem<Dim>& system, std::size_t i, std::size_t j) {
+  double r2 = 0;
+  for (int d = 0; d < Dim; ++d) {
+    const double delta = system.positions[d][j] - system.positions[d][i];
+    r2 += delta * delta;
+  }
+  return r2;
+}
+
+template <int Dim>
+void check_strong_couplings(const PressureSystem<Dim>& system) {
+  constexpr double radius_l0 = 1.9;
+  Vector whole_diagonal, split_diagonal;
+  const auto whole = system.gathered(0, whole_diagonal);
+  const auto split = system.gathered(radius_l0, split_diagonal);
+  REQUIRE_FALSE(whole->has_strong_part());
+  REQUIRE(split->has_strong_part());
+  // The diagonal is summed in list order either way: the same bits; and it is the system's
+  // (which sums the kernel weights before the coefficient: the same to rounding).
+  CHECK(same_bits(whole_diagonal, split_diagonal));
+  for (std::size_t i = 0; i < whole_diagonal.size(); ++i)
+    CHECK(whole_diagonal[i] == Approx(system.diagonal[i]).epsilon(1e-12));
+  const auto strong = split->strong_part();
+  const double radius2 = radius_l0 * radius_l0 * system.spacing * system.spacing;
+  const std::size_t n = whole->size();
+  std::size_t strong_pairs = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    // The same pairs with the same weights in each row, only reordered.
+    using Entry = std::pair<std::uint32_t, double>;
+    std::vector<Entry> a, b;
+    for (std::size_t k = 0; k < whole->row_columns(i).size(); ++k)
+      a.emplace_back(whole->row_columns(i)[k], whole->row_weights(i)[k]);
+    for (std::size_t k = 0; k < split->row_columns(i).size(); ++k)
+      b.emplace_back(split->row_columns(i)[k], split->row_weights(i)[k]);
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    REQUIRE(a == b);
+    // The strong prefix holds exactly the pairs within the radius; the diagonal loses the rest.
+    const auto columns = strong.row_columns(i);
+    REQUIRE(columns.size() <= b.size());
+    double dropped = 0;
+    for (std::size_t k = 0; k < split->row_columns(i).size(); ++k) {
+      const std::uint32_t j = split->row_columns(i)[k];
+      if (k < columns.size()) {
+        CHECK(distance2(system, i, j) <= radius2);
+      } else {
+        CHECK(distance2(system, i, j) > radius2);
+        dropped += split->row_weights(i)[k];
+      }
+    }
+    strong_pairs += columns.size();
+    if (system.is_unknown[i]) {
+      CHECK(strong.diagonal()[i] == Approx(whole_diagonal[i] - dropped).epsilon(1e-13));
+      CHECK(strong.diagonal()[i] > 0);
+    }
+  }
+  CHECK(strong.pair_count() == strong_pairs);
+  CHECK(strong_pairs * 2 < whole->pair_count());  // a short stencil
+  CHECK(strong_pairs > 0);
+  // Symmetric: every kept pair is kept from both sides with the same weight.
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto columns = strong.row_columns(i);
+    for (std::size_t k = 0; k < columns.size(); ++k) {
+      const auto back = strong.row_columns(columns[k]);
+      const auto at = std::find(back.begin(), back.end(), static_cast<std::uint32_t>(i));
+      REQUIRE(at != back.end());
+      CHECK(strong.row_weights(columns[k])[static_cast<std::size_t>(at - back.begin())] ==
+            strong.row_weights(i)[k]);
+    }
+  }
+  // Both operators give the same products (to the rounding of the reordered sums), and the
+  // strong part's product is that of its rows.
+  const Vector x = random_vector(n, 7);
+  Vector y_whole(n), y_split(n), y_strong(n);
+  whole->apply(x, y_whole);
+  split->apply(x, y_split);
+  strong.apply(x, y_strong);
+  for (std::size_t i = 0; i < n; ++i) {
+    CHECK(y_split[i] == Approx(y_whole[i]).margin(1e-12 * std::abs(whole_diagonal[i])));
+    if (!system.is_unknown[i]) {
+      CHECK(y_strong[i] == 0);
+      continue;
+    }
+    double expected = strong.diagonal()[i] * x[i];
+    for (std::size_t k = 0; k < strong.row_columns(i).size(); ++k)
+      expected -= strong.row_weights(i)[k] * x[strong.row_columns(i)[k]];
+    CHECK(y_strong[i] == Approx(expected).margin(1e-12 * std::abs(whole_diagonal[i])));
+  }
+}
+
+}  // namespace
+
+TEST_CASE("Strong couplings: the pairs within the radius first, rows keep their sums, symmetric",
+          "[unit][solver][multigrid]") {
+  SECTION("2D dam break, L/40") {
+    check_strong_couplings(*dam_break_system<2>(40, 20));
+  }
+  SECTION("3D dam break, L/10") {
+    check_strong_couplings(*dam_break_system<3>(10, 10));
+  }
+}
+
+TEST_CASE("Multigrid on the strong couplings: M = M^T > 0, CG reaches the same pressure",
+          "[unit][solver][multigrid]") {
+  // Smoothing and coarsening on the pairs within 1.9 l0 (SolverOptions::
+  // multigrid_smoothing_radius): measured 14.5 CG iterations per step on the 2D reference case
+  // against 13.6 with the whole operator, 13 against 15 in 3D (docs/performance.md, "Session 7").
+  const auto system = dam_break_system<2>(40, 20);
+  Vector filled;
+  const auto a = system->gathered(1.9, filled);
+  const auto strong = a->strong_part();
+  const std::size_t n = a->size();
+  mps::SolverOptions options;
+  options.tolerance = 1e-10;
+  options.max_iterations = 5000;
+  auto solve = [&](const auto& pre, Vector& x) {
+    x.assign(n, 0.0);
+    return mps::conjugate_gradient(*a, pre, std::span<const double>(system->source),
+                                   std::span<double>(x), options);
+  };
+  const mps::AggregationMultigridPreconditioner on_strong(strong);
+  const mps::AggregationMultigridPreconditioner on_whole(*a);
+  check_symmetric_positive(on_strong, system->is_unknown);
+  Vector x_strong, x_whole;
+  const auto report_strong = solve(on_strong, x_strong);
+  const auto report_whole = solve(on_whole, x_whole);
+  REQUIRE(report_strong.converged);
+  REQUIRE(report_whole.converged);
+  INFO("CG iterations: strong couplings " << report_strong.iterations << ", whole operator "
+                                          << report_whole.iterations);
+  // The preconditioner only steers CG: the same solution to the tolerance.
+  double difference = 0, norm = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    difference = std::max(difference, std::abs(x_strong[i] - x_whole[i]));
+    norm = std::max(norm, std::abs(x_whole[i]));
+  }
+  CHECK(difference <= 1e-7 * norm);
+  // A coarse hierarchy that still works: no more than 25 % more iterations than the whole
+  // operator's (Jacobi alone takes about ten times as many).
+  CHECK(4 * report_strong.iterations <= 5 * report_whole.iterations);
+}
+
+TEST_CASE("SolverOptions::multigrid_smoothing_radius reaches the solver and is validated",
+          "[unit][solver]") {
+  mps::DamBreakParameters parameters;
+  parameters.resolution = 20;
+  const auto scene = mps::dam_break_scene<2>(parameters);
+  // Different smoothing stencils steer CG differently: a radius that never reached the
+  // multigrid would give the same iteration counts.
+  long long iterations[2] = {};
+  for (const int which : {0, 1}) {
+    mps::Options options;
+    options.solver.multigrid_smoothing_radius = which == 0 ? 0.0 : 1.9;
+    mps::Simulation<2> simulation(scene, options);
+    for (int step = 0; step < 20; ++step) {
+      const auto report = simulation.step();
+      REQUIRE(report.solver.converged);
+      iterations[which] += report.solver.iterations;
+    }
+  }
+  INFO("CG iterations over 20 steps: whole operator " << iterations[0] << ", 1.9 l0 "
+                                                      << iterations[1]);
+  CHECK(iterations[0] != iterations[1]);
+  for (const double bad : {-1.0, 1.0, 3.5, std::nan("")}) {
+    mps::Options options;
+    options.solver.multigrid_smoothing_radius = bad;
+    INFO("multigrid_smoothing_radius = " << bad);
+    std::string field;
+    try {
+      mps::Simulation<2> simulation(scene, options);
+    } catch (const mps::InputError& error) {
+      field = error.field();
+      CHECK(std::string(error.what()).find(field) != std::string::npos);
+    }
+    CHECK(field == "options.solver.multigrid_smoothing_radius");
+  }
 }

@@ -12,8 +12,8 @@ namespace {
 
 // A field added to one of these structs must be added to the fingerprint below (or named in
 // the comment of scene_fingerprint as left out on purpose), and the size here updated.
-static_assert(sizeof(Options) == 232, "Options changed: update checkpoint_fingerprint.cpp");
-static_assert(sizeof(SolverOptions) == 48, "SolverOptions changed: update the fingerprint");
+static_assert(sizeof(Options) == 240, "Options changed: update checkpoint_fingerprint.cpp");
+static_assert(sizeof(SolverOptions) == 56, "SolverOptions changed: update the fingerprint");
 static_assert(sizeof(TimeStepOptions) == 24, "TimeStepOptions changed: update the fingerprint");
 static_assert(sizeof(SchemeOptions) == 48, "SchemeOptions changed: update the fingerprint");
 static_assert(sizeof(GuardOptions) == 24, "GuardOptions changed: update the fingerprint");
@@ -128,6 +128,7 @@ std::uint64_t options_fingerprint(const Options& options) {
   f.add(solver.preconditioner_blocks);
   f.add(solver.operator_precision);
   f.add(solver.multigrid_cycle);
+  f.add(solver.multigrid_smoothing_radius);
   const TimeStepOptions& time_step = options.time_step;
   f.add(time_step.dt_max);
   f.add(time_step.cfl);

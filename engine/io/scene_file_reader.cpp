@@ -342,6 +342,7 @@ void read_solver(Fields& fields, SolverOptions& solver) {
   fields.read("preconditioner_blocks", solver.preconditioner_blocks);
   fields.read("operator_precision", solver.operator_precision, precision_names);
   fields.read("multigrid_cycle", solver.multigrid_cycle, multigrid_cycle_names);
+  fields.read("multigrid_smoothing_radius", solver.multigrid_smoothing_radius);
 }
 
 void read_time_step(Fields& fields, TimeStepOptions& time_step) {

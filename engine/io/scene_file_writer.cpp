@@ -119,6 +119,7 @@ void write_options(Writer& w, const Options& o) {
   w.line("preconditioner_blocks", std::to_string(o.solver.preconditioner_blocks));
   w.line("operator_precision", toml_string(name_of(precision_names, o.solver.operator_precision)));
   w.line("multigrid_cycle", toml_string(name_of(multigrid_cycle_names, o.solver.multigrid_cycle)));
+  w.line("multigrid_smoothing_radius", number(o.solver.multigrid_smoothing_radius));
 
   w.header("options.time_step");
   w.line("dt_max", number(o.time_step.dt_max));

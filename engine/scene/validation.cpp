@@ -184,6 +184,15 @@ void validate(const Scene<Dim>& scene, const Options& options) {
   require(std::isfinite(options.solver.ssor_omega) && options.solver.ssor_omega > 0 &&
               options.solver.ssor_omega < 2,
           "options.solver.ssor_omega", options.solver.ssor_omega, "must lie in (0, 2)");
+  {
+    // Below 1.5 l0 the stencil loses the lattice's diagonal neighbours and the aggregation
+    // stalls (singletons); beyond re_laplacian it is the whole operator.
+    const double radius = options.solver.multigrid_smoothing_radius;
+    require(
+        std::isfinite(radius) && (radius == 0 || (radius >= 1.5 && radius <= options.re_laplacian)),
+        "options.solver.multigrid_smoothing_radius", radius,
+        "must be 0 (the whole operator) or lie in [1.5, re_laplacian]");
+  }
   positive("options.time_step.dt_max", options.time_step.dt_max);
   require(std::isfinite(options.time_step.cfl) && options.time_step.cfl >= 0 &&
               options.time_step.cfl <= 1,

@@ -66,6 +66,8 @@ struct CachedSystem {
   std::span<Real> diagonal;
   Real re;
   Real shift;  ///< the compressibility term on the diagonal
+  /// Pairs within this radius form the multigrid's smoothing operator (0: the whole operator).
+  Real strong_radius;
 };
 
 /// Gathers the cached operator with Weight-precision pair weights (filling the diagonal), solves
@@ -76,9 +78,10 @@ SolverReport solve_cached(const CachedSystem<Dim>& system, const PairWeight& wei
                           std::span<const Real> b, std::span<Real> p, const SolverOptions& solver,
                           CachedOperatorStorage<Weight>& storage,
                           IncompleteCholeskyPreconditioner& factor) {
-  CachedPressureOperator<Dim, Weight> A(system.neighbors, system.x, system.is_unknown,
-                                        system.diagonal, system.re, weight, in_diagonal,
-                                        system.shift, std::move(storage));
+  CachedPressureOperator<Dim, Weight> A(
+      system.neighbors, system.x, system.is_unknown, system.diagonal, system.re, weight,
+      in_diagonal, system.shift, std::move(storage),
+      choice == PreconditionerKind::aggregation_multigrid ? system.strong_radius : Real(0));
   SolverReport report;
   switch (choice) {
     case PreconditionerKind::incomplete_cholesky:
@@ -104,8 +107,16 @@ SolverReport solve_cached(const CachedSystem<Dim>& system, const PairWeight& wei
       AggregationMultigridOptions multigrid;
       multigrid.aggregate_size = std::size_t{1} << Dim;  // 2 x 2 (x 2) particles
       multigrid.cycles_per_level = solver.multigrid_cycle == MultigridCycle::w_cycle ? 2 : 1;
-      report =
-          conjugate_gradient(A, AggregationMultigridPreconditioner(A, multigrid), b, p, solver);
+      if (A.has_strong_part()) {
+        // Smoothing and coarsening on the short-range pairs (SolverOptions::
+        // multigrid_smoothing_radius); CG on the whole operator.
+        const auto smoothing = A.strong_part();
+        report = conjugate_gradient(A, AggregationMultigridPreconditioner(smoothing, multigrid), b,
+                                    p, solver);
+      } else {
+        report =
+            conjugate_gradient(A, AggregationMultigridPreconditioner(A, multigrid), b, p, solver);
+      }
       break;
     }
     default:
@@ -191,7 +202,13 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
   if (!solver.cache_weights)
     choice = PreconditionerKind::jacobi;  // the others need assembled rows
   if (solver.cache_weights) {
-    const CachedSystem<Dim> system{context.neighbors, x, is_unknown, diagonal, re, compressibility};
+    const CachedSystem<Dim> system{context.neighbors,
+                                   x,
+                                   is_unknown,
+                                   diagonal,
+                                   re,
+                                   compressibility,
+                                   solver.multigrid_smoothing_radius * context.l0};
     if (solver.operator_precision == Precision::single_precision)
       result.solver = solve_cached(system, weight, in_diagonal, choice, b, p, solver,
                                    context.workspace.pressure_operator_single,

@@ -88,6 +88,61 @@ struct CachedOperatorStorage {
   std::vector<std::size_t> offsets;
   std::vector<std::uint32_t> columns;
   std::vector<Weight> weights;
+  std::vector<std::uint32_t> strong_counts;
+  std::vector<Real> strong_diagonal;
+};
+
+template <int Dim, class Weight = Real>
+class CachedPressureOperator;
+
+/// The short-range part of a CachedPressureOperator gathered with a strong radius: the pairs
+/// within that radius, and on the diagonal A_ii less the weights of the dropped (longer) unknown
+/// pairs, so that every row keeps its sum (a Laplacian of the short stencil with the same
+/// free-surface and compressibility terms). Symmetric (a pair is kept or dropped by its r_ij on
+/// both sides) and diagonally dominant with a positive diagonal, hence positive definite. The
+/// multigrid smooths and coarsens on it (docs/performance.md, "Session 7"); CG still iterates on
+/// the whole operator. A view: the operator must outlive it.
+template <int Dim, class Weight>
+class StrongCouplings {
+ public:
+  using weight_type = Weight;
+  explicit StrongCouplings(const CachedPressureOperator<Dim, Weight>& a) : a_(a) {}
+  std::size_t size() const noexcept { return a_.size(); }
+  std::span<const Real> diagonal() const noexcept { return a_.strong_diagonal_; }
+  std::span<const std::uint8_t> is_unknown() const noexcept { return a_.is_unknown(); }
+  std::span<const std::uint32_t> row_columns(std::size_t i) const {
+    return {a_.columns_.data() + a_.offsets_[i], a_.strong_counts_[i]};
+  }
+  std::span<const Weight> row_weights(std::size_t i) const {
+    return {a_.weights_.data() + a_.offsets_[i], a_.strong_counts_[i]};
+  }
+  /// Stored pairs of the short-range part.
+  std::size_t pair_count() const noexcept {
+    std::size_t sum = 0;
+    for (const auto count : a_.strong_counts_)
+      sum += count;
+    return sum;
+  }
+  template <std::size_t W = simd::engine_width>
+  void apply(std::span<const Real> x, std::span<Real> y) const {
+    parallel::for_each_index(size(), [&](std::size_t i) { y[i] = row_product<W>(i, x.data()); });
+  }
+  /// r = b - A_strong x in one pass.
+  template <std::size_t W = simd::engine_width>
+  void residual(std::span<const Real> b, std::span<const Real> x, std::span<Real> r) const {
+    parallel::for_each_index(size(),
+                             [&](std::size_t i) { r[i] = b[i] - row_product<W>(i, x.data()); });
+  }
+
+ private:
+  template <std::size_t W>
+  Real row_product(std::size_t i, const Real* x) const {
+    const std::size_t begin = a_.offsets_[i];
+    const Real off_diagonal = simd::row_dot<W>(a_.weights_.data() + begin,
+                                               a_.columns_.data() + begin, a_.strong_counts_[i], x);
+    return a_.is_unknown_[i] ? a_.strong_diagonal_[i] * x[i] - off_diagonal : Real(0);
+  }
+  const CachedPressureOperator<Dim, Weight>& a_;
 };
 
 /// The same operator with the off-diagonal weights a w_ij of the unknown neighbours gathered
@@ -99,7 +154,7 @@ struct CachedOperatorStorage {
 /// rounded weights, so A stays the exact Laplacian of its stored weights (symmetric, rows
 /// consistent); with a diagonal given by the caller, the caller decides. x, y and every sum stay
 /// double.
-template <int Dim, class Weight = Real>
+template <int Dim, class Weight>
 class CachedPressureOperator {
   static_assert(std::is_same_v<Weight, double> || std::is_same_v<Weight, float>);
 
@@ -138,12 +193,15 @@ class CachedPressureOperator {
       const Neighbors& neighbors, const PositionColumns<Dim>& positions,
       std::span<const std::uint8_t> is_unknown, std::span<Real> diagonal, Real re,
       const PairWeight& weight, const InDiagonal& in_diagonal, Real shift,
-      CachedOperatorStorage<Weight> storage)
+      CachedOperatorStorage<Weight> storage, Real strong_radius = 0)
       : is_unknown_(is_unknown),
         diagonal_(diagonal),
         offsets_(std::move(storage.offsets)),
         columns_(std::move(storage.columns)),
-        weights_(std::move(storage.weights)) {
+        weights_(std::move(storage.weights)),
+        strong_counts_(std::move(storage.strong_counts)),
+        strong_diagonal_(std::move(storage.strong_diagonal)),
+        strong_r2_(strong_radius * strong_radius) {
     gather_rows(
         neighbors, positions, re,
         [&](std::uint32_t j, Real r2, Real& sum) {
@@ -161,13 +219,20 @@ class CachedPressureOperator {
   /// Bytes held by the cached rows.
   std::size_t bytes() const noexcept {
     return sizeof(std::size_t) * offsets_.capacity() + sizeof(std::uint32_t) * columns_.capacity() +
-           sizeof(Weight) * weights_.capacity();
+           sizeof(Weight) * weights_.capacity() +
+           sizeof(std::uint32_t) * strong_counts_.capacity() +
+           sizeof(Real) * strong_diagonal_.capacity();
   }
   /// Hands the arrays back for the next operator; this one is empty afterwards.
   CachedOperatorStorage<Weight> release_storage() {
     return CachedOperatorStorage<Weight>{std::move(offsets_), std::move(columns_),
-                                         std::move(weights_)};
+                                         std::move(weights_), std::move(strong_counts_),
+                                         std::move(strong_diagonal_)};
   }
+  /// Whether the rows were gathered with a strong radius (strong_part() is then available).
+  bool has_strong_part() const noexcept { return strong_r2_ > 0; }
+  /// The pairs within the strong radius, with row sums kept (StrongCouplings).
+  StrongCouplings<Dim, Weight> strong_part() const { return StrongCouplings<Dim, Weight>(*this); }
   /// Row i of the off-diagonal part: A_ij = -weights[k] for j = columns[k] (unknown i only).
   std::span<const std::uint32_t> row_columns(std::size_t i) const {
     return {columns_.data() + offsets_[i], columns_.data() + offsets_[i + 1]};
@@ -217,7 +282,9 @@ class CachedPressureOperator {
   /// Two passes over the lists of the unknown rows: count the unknown neighbours within re, then
   /// store their columns and weights. pair(j, r2, row_sum) (or pair(r2)) returns the weight of (i,
   /// j) for every neighbour within re (unknown or not) and may add to row_sum; row_done(i, row_sum)
-  /// receives the sum after the row.
+  /// receives the sum after the row. With a strong radius each row stores its pairs within that
+  /// radius first (in list order), then the others (from the row's end backwards), and the
+  /// strong part's diagonal is A_ii less the stored weights of the others.
   template <class Neighbors, class Pair, class RowDone>
   void gather_rows(const Neighbors& neighbors, const PositionColumns<Dim>& positions, Real re,
                    const Pair& pair, const RowDone& row_done) {
@@ -237,30 +304,54 @@ class CachedPressureOperator {
       offsets_[i + 1] += offsets_[i];
     columns_.resize(offsets_[n]);
     weights_.resize(offsets_[n]);
+    const bool split = strong_r2_ > 0;
+    if (split) {
+      strong_counts_.assign(n, 0);
+      strong_diagonal_.assign(n, 0);
+    } else {
+      strong_counts_.clear();
+      strong_diagonal_.clear();
+    }
     parallel::for_each_index(n, [&](std::size_t i) {
       if (!is_unknown[i])
         return;
       std::size_t k = offsets_[i];
+      std::size_t weak = offsets_[i + 1];  // the other pairs fill the row from its end
       Real row_sum = 0;
-      neighbors.for_each_neighbor(positions, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
-        if constexpr (std::is_invocable_v<Pair, Real>) {
-          if (!is_unknown[j])
-            return;
-          columns_[k] = j;
-          weights_[k] = static_cast<Weight>(pair(r2));
-          ++k;
-        } else {
-          const Real c = pair(j, r2, row_sum);
-          if (!is_unknown[j])
-            return;
+      const auto store = [&](std::uint32_t j, Real r2, Real c) {
+        if (!split || r2 <= strong_r2_) {
           columns_[k] = j;
           weights_[k] = static_cast<Weight>(c);
           ++k;
+        } else {
+          --weak;
+          columns_[weak] = j;
+          weights_[weak] = static_cast<Weight>(c);
+        }
+      };
+      neighbors.for_each_neighbor(positions, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
+        if constexpr (std::is_invocable_v<Pair, Real>) {
+          if (is_unknown[j])
+            store(j, r2, pair(r2));
+        } else {
+          const Real c = pair(j, r2, row_sum);
+          if (is_unknown[j])
+            store(j, r2, c);
         }
       });
       row_done(i, row_sum);
+      if (split) {
+        strong_counts_[i] = static_cast<std::uint32_t>(k - offsets_[i]);
+        Real dropped = 0;
+        for (std::size_t m = k; m < offsets_[i + 1]; ++m)
+          dropped += static_cast<Real>(weights_[m]);
+        strong_diagonal_[i] = diagonal_[i] - dropped;
+      }
     });
   }
+
+  template <int, class>
+  friend class StrongCouplings;
 
  private:
   std::span<const std::uint8_t> is_unknown_;
@@ -268,6 +359,9 @@ class CachedPressureOperator {
   std::vector<std::size_t> offsets_;
   std::vector<std::uint32_t> columns_;
   std::vector<Weight> weights_;
+  std::vector<std::uint32_t> strong_counts_;  // pairs within the strong radius, per row
+  std::vector<Real> strong_diagonal_;         // A_ii less the weights beyond it
+  Real strong_r2_ = 0;                        // 0: no strong part
 };
 
 }  // namespace mps

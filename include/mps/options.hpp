@@ -68,6 +68,13 @@ struct SolverOptions {
   int preconditioner_blocks = 0;
   /// Cycle of the aggregation multigrid (aggregation_multigrid and automatic only).
   MultigridCycle multigrid_cycle = MultigridCycle::v_cycle;
+  /// Radius [x l0] of the pairs the aggregation multigrid smooths and coarsens on: the pressure
+  /// operator's pairs within it, each row keeping its sum (the longer pairs' weights move to the
+  /// diagonal). CG still iterates on the whole operator, so the solution and its tolerance are
+  /// unchanged; the 3 x 3 (x 3) stencil of 1.9 l0 makes each smoothing product 3-5x cheaper and
+  /// took no more CG iterations than the whole operator (docs/performance.md, "Session 7").
+  /// 0 = smooth on the whole operator; otherwise in [1.5, re_laplacian].
+  double multigrid_smoothing_radius = 1.9;
 };
 
 /// How the time step is chosen.
