@@ -117,19 +117,31 @@ struct Simulation<Dim>::Impl {
     const bool needs_fluid_cells = !dry_surface_wall_by_id.empty() || dummy_radius > 0;
     const std::vector<std::uint8_t> fluid_cells =
         needs_fluid_cells ? fluid_cells_of_build() : std::vector<std::uint8_t>{};
-    neighbors.build_with_radii(cells, x, cell_size, [&](std::size_t i) {
-      switch (kind[i]) {
-        case ParticleKind::fluid:
+    // Each row holds first its neighbours within re_number_density + skin: the number density,
+    // gradient, divergence and collision stages visit only that prefix (NeighborList::NearPrefix).
+    const Real near_query_radius = options.re_number_density * scene.l0;
+    const Real near_list_radius = (options.re_number_density + options.neighbor_skin) * scene.l0;
+    const typename NeighborList<Dim>::NearPrefix near =
+        near_list_radius < cell_size
+            ? typename NeighborList<Dim>::NearPrefix{near_list_radius, near_query_radius}
+            : typename NeighborList<Dim>::NearPrefix{};
+    neighbors.build_with_radii(
+        cells, x, cell_size,
+        [&](std::size_t i) {
+          switch (kind[i]) {
+            case ParticleKind::fluid:
+              return cell_size;
+            case ParticleKind::wall:
+              return !is_dry_surface_wall(id[i]) || cells.near_flagged_cell(i, fluid_cells)
+                         ? cell_size
+                         : Real(0);
+            case ParticleKind::dummy:
+              return dummy_radius > 0 && cells.near_flagged_cell(i, fluid_cells) ? dummy_radius
+                                                                                 : Real(0);
+          }
           return cell_size;
-        case ParticleKind::wall:
-          return !is_dry_surface_wall(id[i]) || cells.near_flagged_cell(i, fluid_cells) ? cell_size
-                                                                                        : Real(0);
-        case ParticleKind::dummy:
-          return dummy_radius > 0 && cells.near_flagged_cell(i, fluid_cells) ? dummy_radius
-                                                                             : Real(0);
-      }
-      return cell_size;
-    });
+        },
+        near);
   }
 
   /// Cells of the current cell list that hold fluid.

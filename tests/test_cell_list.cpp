@@ -629,6 +629,72 @@ TEMPLATE_TEST_CASE_SIG(
   }
 }
 
+TEMPLATE_TEST_CASE_SIG(
+    "NeighborList: the near prefix holds the short list, the rest follows in the row's order",
+    "[neighbors]", ((int Dim), Dim), 2, 3) {
+  // Rows built with a near prefix (as the engine builds them for its number-density radius):
+  // first the neighbours within the near radius, in the order of the full list, then the
+  // others, in that order too. Queries up to the prefix's query radius visit only the prefix
+  // and see what the full list gives them, in the same order; longer queries see every pair.
+  const mps::Real h = 0.25, near_radius = 0.6 * h, near_query = 0.5 * h;
+  const auto [lo, hi] = cube<Dim>(6 * h);
+  const auto points = random_points<Dim>(lo, hi, h, Dim == 2 ? 700 : 1400, 91u);
+  const auto x = columns_of<Dim>(points);
+  const std::size_t n = x[0].size();
+  // A third of the particles list only within the near radius (like dummies), a third none.
+  const auto own_radius = [&](std::size_t i) {
+    return i % 3 == 0 ? h : i % 3 == 1 ? near_radius : mps::Real(0);
+  };
+  mps::CellList<Dim> cells;
+  cells.build(x, mps::CellGrid<Dim>::covering_radius(lo, hi, h, Dim == 3 ? 2 : 1));
+  mps::NeighborList<Dim> plain, split;
+  plain.build_with_radii(cells, x, h, own_radius);
+  split.build_with_radii(cells, x, h, own_radius,
+                         typename mps::NeighborList<Dim>::NearPrefix{near_radius, near_query});
+  CHECK(split.near_query_radius() == near_query);
+  CHECK(split.pair_count() == plain.pair_count());
+  std::size_t wrong_prefix = 0, wrong_rest = 0, wrong_queries = 0, prefix_pairs = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto row = plain.neighbors(i);
+    std::vector<std::uint32_t> near, rest;
+    for (const std::uint32_t j : row) {
+      mps::Real r2 = 0;
+      for (int d = 0; d < Dim; ++d)
+        r2 += (x[d][j] - x[d][i]) * (x[d][j] - x[d][i]);
+      (r2 < near_radius * near_radius ? near : rest).push_back(j);
+    }
+    const auto prefix = split.neighbors_within(i, near_query);
+    const auto whole = split.neighbors(i);
+    prefix_pairs += prefix.size();
+    if (!std::equal(prefix.begin(), prefix.end(), near.begin(), near.end()))
+      ++wrong_prefix;
+    if (whole.size() != row.size() ||
+        !std::equal(whole.begin() + prefix.size(), whole.end(), rest.begin(), rest.end()))
+      ++wrong_rest;
+    if (split.neighbors_within(i, 1.01 * near_query).size() != whole.size())
+      ++wrong_queries;
+    // A query at the prefix radius gives the full list's pairs in the full list's order.
+    for (const mps::Real radius : {near_query, mps::Real(0.9) * h}) {
+      std::vector<std::uint32_t> from_plain, from_split;
+      plain.for_each_neighbor(x, i, radius, [&](std::uint32_t j, mps::Real, const mps::Vec<Dim>&) {
+        from_plain.push_back(j);
+      });
+      split.for_each_neighbor(x, i, radius, [&](std::uint32_t j, mps::Real, const mps::Vec<Dim>&) {
+        from_split.push_back(j);
+      });
+      if (radius == near_query ? from_plain != from_split
+                               : std::is_permutation(from_plain.begin(), from_plain.end(),
+                                                     from_split.begin(), from_split.end()) == false)
+        ++wrong_queries;
+    }
+  }
+  CHECK(wrong_prefix == 0);
+  CHECK(wrong_rest == 0);
+  CHECK(wrong_queries == 0);
+  CHECK(prefix_pairs > 0);
+  CHECK(prefix_pairs < split.pair_count());  // the full-radius rows have a rest
+}
+
 TEST_CASE("CellList: empty and single-point sets", "[neighbors]") {
   const auto grid = mps::CellGrid<2>::covering({0.0, 0.0}, {1.0, 1.0}, 0.5);
   mps::CellList<2> cells;

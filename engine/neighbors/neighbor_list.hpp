@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -36,14 +37,40 @@ class NeighborList {
   void build_with_radii(const CellList<Dim>& cells, const PositionColumns<Dim>& positions,
                         Real radius, const ListRadius& list_radius);
 
+  /// A short prefix of every row: the neighbours within `list_radius` at the build, which serve
+  /// every query up to `query_radius` (list_radius less the skin, as the whole rows serve
+  /// queries up to their radius less it).
+  struct NearPrefix {
+    Real list_radius = 0;
+    Real query_radius = 0;
+  };
+
+  /// The same, each row holding first (in the order of the whole row) its neighbours within
+  /// near.list_radius, then the others (in that order too): queries up to near.query_radius
+  /// visit only that prefix, and see the pairs, and their order, of a list of that radius. In
+  /// 3D the prefix of the number-density radius holds about a third of the row.
+  template <class ListRadius>
+  void build_with_radii(const CellList<Dim>& cells, const PositionColumns<Dim>& positions,
+                        Real radius, const ListRadius& list_radius, const NearPrefix& near);
+
   Real radius() const noexcept { return radius_; }
   std::size_t size() const noexcept { return offsets_.empty() ? 0 : offsets_.size() - 1; }
   std::size_t pair_count() const noexcept { return indices_.size(); }
   std::span<const std::uint32_t> neighbors(std::size_t i) const {
     return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
   }
+  /// The part of i's row a query of `radius` needs: the near prefix up to its query radius,
+  /// else the whole row.
+  std::span<const std::uint32_t> neighbors_within(std::size_t i, Real radius) const {
+    if (radius <= near_query_radius_)
+      return {indices_.data() + offsets_[i], near_counts_[i]};
+    return neighbors(i);
+  }
+  /// The query radius the near prefix serves (0: no prefix).
+  Real near_query_radius() const noexcept { return near_query_radius_; }
   std::size_t bytes() const {
-    return sizeof(std::uint32_t) * indices_.capacity() + sizeof(std::size_t) * offsets_.capacity();
+    return sizeof(std::uint32_t) * (indices_.capacity() + near_counts_.capacity()) +
+           sizeof(std::size_t) * offsets_.capacity();
   }
 
   /// Same contract as CellList::for_each_neighbor: f(j, r2, x_j - x_i) for 0 < |x_j - x_i| <
@@ -55,7 +82,7 @@ class NeighborList {
     Vec<Dim> xi;
     for (int d = 0; d < Dim; ++d)
       xi[d] = positions[d][i];
-    for (const std::uint32_t j : neighbors(i))
+    for (const std::uint32_t j : neighbors_within(i, radius))
       visit_if_within<Dim>(positions, xi, j, radius2, f);
   }
 
@@ -69,18 +96,51 @@ class NeighborList {
   /// which moves past it only if it passes. In an irregular flow about 40 % of the candidates
   /// pass, and a branch on that mispredicts on every other one (the branching build ran 2.8x
   /// slower per candidate in the 3D dam break than on a regular lattice).
-  static void append_row(const CellList<Dim>& cells, const PositionColumns<Dim>& positions,
-                         std::size_t i, Real radius, std::vector<std::uint32_t>& row) {
+  /// With a near radius, the neighbours within it go to `row` and the others to `far` (both
+  /// in candidate order, both without a branch); the caller appends `far` to `row`. Returns the
+  /// count appended to `row`.
+  /// Scratch indices that grow without zero-filling (a vector's resize would write every new
+  /// entry once more before the candidates overwrite it).
+  class Scratch {
+   public:
+    /// Room for `n` entries, keeping the first size() of them.
+    std::uint32_t* reserve(std::size_t n) {
+      if (n > capacity_) {
+        const std::size_t capacity = std::max(n, 2 * capacity_);
+        std::unique_ptr<std::uint32_t[]> bigger(new std::uint32_t[capacity]);
+        std::copy(data_.get(), data_.get() + size_, bigger.get());
+        data_ = std::move(bigger);
+        capacity_ = capacity;
+      }
+      return data_.get();
+    }
+    std::size_t size() const noexcept { return size_; }
+    void resize(std::size_t n) noexcept { size_ = n; }  // within the reserved room
+    const std::uint32_t* begin() const noexcept { return data_.get(); }
+    const std::uint32_t* end() const noexcept { return data_.get() + size_; }
+
+   private:
+    std::unique_ptr<std::uint32_t[]> data_;
+    std::size_t size_ = 0, capacity_ = 0;
+  };
+
+  static std::size_t append_row(const CellList<Dim>& cells, const PositionColumns<Dim>& positions,
+                                std::size_t i, Real radius, Real near_radius,
+                                std::vector<std::uint32_t>& row, Scratch& far) {
     Vec<Dim> xi;
     for (int d = 0; d < Dim; ++d)
       xi[d] = positions[d][i];
     const Real radius2 = radius * radius;
+    const Real near2 = std::min(near_radius, radius) * std::min(near_radius, radius);
     const auto order = cells.order();
-    std::size_t size = row.size();
+    const std::size_t start = row.size();
+    std::size_t size = start, far_size = far.size();
     cells.for_each_candidate_range(
         positions, i, radius, Real(0), [&](std::uint32_t first, std::uint32_t last) {
           row.resize(size + (last - first));
           std::uint32_t* out = row.data();
+          far.resize(far_size);  // what reserve() keeps if it moves the entries
+          std::uint32_t* out_far = far.reserve(far_size + (last - first));
           for (std::uint32_t k = first; k < last; ++k) {
             const std::uint32_t j = order[k];
             Real r2 = 0;  // summed as visit_if_within sums it: pairs at the radius agree
@@ -89,14 +149,20 @@ class NeighborList {
               r2 += delta * delta;
             }
             out[size] = j;  // i itself has r2 = 0 and is overwritten
-            size += static_cast<std::size_t>((r2 < radius2) & (r2 > 0));
+            out_far[far_size] = j;
+            size += static_cast<std::size_t>((r2 < near2) & (r2 > 0));
+            far_size += static_cast<std::size_t>((r2 < radius2) & (r2 >= near2));
           }
         });
     row.resize(size);
+    far.resize(far_size);
+    return size - start;
   }
   Real radius_ = 0;
+  Real near_query_radius_ = 0;
   std::vector<std::size_t> offsets_;
   std::vector<std::uint32_t> indices_;
+  std::vector<std::uint32_t> near_counts_;  // the near prefix of each row
 };
 
 template <int Dim>
@@ -104,10 +170,26 @@ template <class ListRadius>
 void NeighborList<Dim>::build_with_radii(const CellList<Dim>& cells,
                                          const PositionColumns<Dim>& positions, Real radius,
                                          const ListRadius& list_radius) {
+  build_with_radii(cells, positions, radius, list_radius, NearPrefix{});
+}
+
+template <int Dim>
+template <class ListRadius>
+void NeighborList<Dim>::build_with_radii(const CellList<Dim>& cells,
+                                         const PositionColumns<Dim>& positions, Real radius,
+                                         const ListRadius& list_radius, const NearPrefix& near) {
   radius_ = radius;
+  const bool prefix = near.list_radius > 0;
+  near_query_radius_ = prefix ? near.query_radius : Real(-1);
+  // Rows without a prefix put every neighbour in it (near radius = the row's radius).
+  const Real near_radius = prefix ? near.list_radius : radius;
   const std::size_t n = positions[0].size();
   const std::size_t expected = size_hint();  // of the previous build
   offsets_.assign(n + 1, 0);
+  if (prefix)
+    near_counts_.assign(n, 0);
+  else
+    near_counts_.clear();
   if constexpr (Dim == 2) {
     // 2D: one pass over the cell candidates. Each chunk of particles gathers its lists into a
     // buffer of its own, then the offsets are summed and the buffers copied into place: the
@@ -119,6 +201,8 @@ void NeighborList<Dim>::build_with_radii(const CellList<Dim>& cells,
     std::vector<std::vector<std::uint32_t>> buffers(chunks);
     parallel::for_each_task(chunks, [&](std::size_t c) {
       auto& buffer = buffers[c];
+      Scratch far;
+      far.reserve(4 * expected);
       const std::size_t first = c * chunk;
       const std::size_t last = std::min(n, first + chunk);
       buffer.reserve((last - first) * expected);
@@ -127,8 +211,13 @@ void NeighborList<Dim>::build_with_radii(const CellList<Dim>& cells,
         if (!(own_radius > 0))
           continue;
         const std::size_t before = buffer.size();
-        append_row(cells, positions, i, own_radius, buffer);
+        far.resize(0);
+        const std::size_t near_count =
+            append_row(cells, positions, i, own_radius, near_radius, buffer, far);
+        buffer.insert(buffer.end(), far.begin(), far.end());
         offsets_[i + 1] = buffer.size() - before;
+        if (prefix)
+          near_counts_[i] = static_cast<std::uint32_t>(near_count);
       }
     });
     for (std::size_t i = 0; i < n; ++i)
@@ -148,12 +237,19 @@ void NeighborList<Dim>::build_with_radii(const CellList<Dim>& cells,
     const auto for_each_row = [&](const auto& take) {
       parallel::for_each_task(chunks, [&](std::size_t c) {
         std::vector<std::uint32_t> row;
+        Scratch far;
         row.reserve(4 * expected);
+        far.reserve(4 * expected);
         for (std::size_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) {
           if (!(radii[i] > 0))
             continue;
           row.clear();
-          append_row(cells, positions, i, radii[i], row);
+          far.resize(0);
+          const std::size_t near_count =
+              append_row(cells, positions, i, radii[i], near_radius, row, far);
+          row.insert(row.end(), far.begin(), far.end());
+          if (prefix)
+            near_counts_[i] = static_cast<std::uint32_t>(near_count);
           take(i, row);
         }
       });

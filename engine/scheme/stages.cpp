@@ -155,7 +155,7 @@ void compute_number_density(const StepContext<Dim>& context) {
     number_density[i] = is_dummy(kind[i])
                             ? Real(0)
                             : simd::number_density_row<simd::number_density_width<Dim>, Dim>(
-                                  x, i, context.neighbors.neighbors(i), re);
+                                  x, i, context.neighbors.neighbors_within(i, re), re);
   });
 }
 

@@ -283,27 +283,14 @@ class CachedPressureOperator {
   /// store their columns and weights. pair(j, r2, row_sum) (or pair(r2)) returns the weight of (i,
   /// j) for every neighbour within re (unknown or not) and may add to row_sum; row_done(i, row_sum)
   /// receives the sum after the row. With a strong radius each row stores its pairs within that
-  /// radius first (in list order), then the others (from the row's end backwards), and the
-  /// strong part's diagonal is A_ii less the stored weights of the others.
+  /// radius first, then the others (each part in list order; the count pass counts both), and
+  /// the strong part's diagonal is A_ii less the stored weights of the others.
   template <class Neighbors, class Pair, class RowDone>
   void gather_rows(const Neighbors& neighbors, const PositionColumns<Dim>& positions, Real re,
                    const Pair& pair, const RowDone& row_done) {
     const std::span<const std::uint8_t> is_unknown = is_unknown_;
     const std::size_t n = is_unknown.size();
     offsets_.assign(n + 1, 0);
-    parallel::for_each_index(n, [&](std::size_t i) {
-      if (!is_unknown[i])
-        return;
-      std::size_t count = 0;
-      neighbors.for_each_neighbor(positions, i, re, [&](std::uint32_t j, Real, const Vec<Dim>&) {
-        count += is_unknown[j];
-      });
-      offsets_[i + 1] = count;
-    });
-    for (std::size_t i = 0; i < n; ++i)
-      offsets_[i + 1] += offsets_[i];
-    columns_.resize(offsets_[n]);
-    weights_.resize(offsets_[n]);
     const bool split = strong_r2_ > 0;
     if (split) {
       strong_counts_.assign(n, 0);
@@ -315,8 +302,25 @@ class CachedPressureOperator {
     parallel::for_each_index(n, [&](std::size_t i) {
       if (!is_unknown[i])
         return;
+      std::size_t count = 0, strong = 0;
+      neighbors.for_each_neighbor(positions, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
+        count += is_unknown[j];
+        strong += static_cast<std::size_t>(is_unknown[j] != 0 && r2 <= strong_r2_);
+      });
+      offsets_[i + 1] = count;
+      if (split)
+        strong_counts_[i] = static_cast<std::uint32_t>(strong);
+    });
+    for (std::size_t i = 0; i < n; ++i)
+      offsets_[i + 1] += offsets_[i];
+    columns_.resize(offsets_[n]);
+    weights_.resize(offsets_[n]);
+    parallel::for_each_index(n, [&](std::size_t i) {
+      if (!is_unknown[i])
+        return;
       std::size_t k = offsets_[i];
-      std::size_t weak = offsets_[i + 1];  // the other pairs fill the row from its end
+      // The other pairs follow the strong ones, each part in list order.
+      std::size_t weak = offsets_[i] + (split ? strong_counts_[i] : 0);
       Real row_sum = 0;
       const auto store = [&](std::uint32_t j, Real r2, Real c) {
         if (!split || r2 <= strong_r2_) {
@@ -324,9 +328,9 @@ class CachedPressureOperator {
           weights_[k] = static_cast<Weight>(c);
           ++k;
         } else {
-          --weak;
           columns_[weak] = j;
           weights_[weak] = static_cast<Weight>(c);
+          ++weak;
         }
       };
       neighbors.for_each_neighbor(positions, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
@@ -341,7 +345,6 @@ class CachedPressureOperator {
       });
       row_done(i, row_sum);
       if (split) {
-        strong_counts_[i] = static_cast<std::uint32_t>(k - offsets_[i]);
         Real dropped = 0;
         for (std::size_t m = k; m < offsets_[i + 1]; ++m)
           dropped += static_cast<Real>(weights_[m]);
