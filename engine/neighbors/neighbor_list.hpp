@@ -234,7 +234,9 @@ void NeighborList<Dim>::build_with_radii(const CellList<Dim>& cells,
     parallel::for_each_index(n, [&](std::size_t i) { radii[i] = list_radius(i); });
     constexpr std::size_t chunk = 256;
     const std::size_t chunks = (n + chunk - 1) / chunk;
-    const auto for_each_row = [&](const auto& take) {
+    // The count pass needs only the row's length: it splits nothing off (near radius = the
+    // row's radius).
+    const auto for_each_row = [&](bool split, const auto& take) {
       parallel::for_each_task(chunks, [&](std::size_t c) {
         std::vector<std::uint32_t> row;
         Scratch far;
@@ -246,21 +248,21 @@ void NeighborList<Dim>::build_with_radii(const CellList<Dim>& cells,
           row.clear();
           far.resize(0);
           const std::size_t near_count =
-              append_row(cells, positions, i, radii[i], near_radius, row, far);
+              append_row(cells, positions, i, radii[i], split ? near_radius : radii[i], row, far);
           row.insert(row.end(), far.begin(), far.end());
-          if (prefix)
+          if (prefix && split)
             near_counts_[i] = static_cast<std::uint32_t>(near_count);
           take(i, row);
         }
       });
     };
-    for_each_row([&](std::size_t i, const std::vector<std::uint32_t>& row) {
+    for_each_row(false, [&](std::size_t i, const std::vector<std::uint32_t>& row) {
       offsets_[i + 1] = row.size();
     });
     for (std::size_t i = 0; i < n; ++i)
       offsets_[i + 1] += offsets_[i];
     indices_.resize(offsets_[n]);
-    for_each_row([&](std::size_t i, const std::vector<std::uint32_t>& row) {
+    for_each_row(prefix, [&](std::size_t i, const std::vector<std::uint32_t>& row) {
       std::copy(row.begin(), row.end(),
                 indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[i]));
     });
