@@ -117,12 +117,15 @@ struct Simulation<Dim>::Impl {
     const bool needs_fluid_cells = !dry_surface_wall_by_id.empty() || dummy_radius > 0;
     const std::vector<std::uint8_t> fluid_cells =
         needs_fluid_cells ? fluid_cells_of_build() : std::vector<std::uint8_t>{};
-    // Each row holds first its neighbours within re_number_density + skin: the number density,
-    // gradient, divergence and collision stages visit only that prefix (NeighborList::NearPrefix).
+    // 2D: each row holds first its neighbours within re_number_density + skin, and the number
+    // density, gradient, divergence and collision stages visit only that prefix
+    // (NeighborList::NearPrefix): 1.08x on the 2D reference case. Not in 3D, where the split
+    // build and the Laplacian stages' reading of the reordered rows cost more than the short
+    // stages saved (323 s against 288 s on the 3D reference case; docs/performance.md).
     const Real near_query_radius = options.re_number_density * scene.l0;
     const Real near_list_radius = (options.re_number_density + options.neighbor_skin) * scene.l0;
     const typename NeighborList<Dim>::NearPrefix near =
-        near_list_radius < cell_size
+        Dim == 2 && near_list_radius < cell_size
             ? typename NeighborList<Dim>::NearPrefix{near_list_radius, near_query_radius}
             : typename NeighborList<Dim>::NearPrefix{};
     neighbors.build_with_radii(

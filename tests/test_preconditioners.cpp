@@ -1093,24 +1093,36 @@ TEST_CASE("Aggregation in several ranges: every unknown in one aggregate of its 
   CHECK(count * 3 <= unknowns);
 }
 
+namespace {
+
+/// CG iterations summed over the first `steps` steps of the 2D dam break at L/20 (each solve
+/// must converge).
+long long dam_break_cg_iterations(const mps::Options& options, int steps) {
+  mps::DamBreakParameters parameters;
+  parameters.resolution = 20;
+  mps::Simulation<2> simulation(mps::dam_break_scene<2>(parameters), options);
+  long long iterations = 0;
+  for (int step = 0; step < steps; ++step) {
+    const auto report = simulation.step();
+    REQUIRE(report.solver.converged);
+    iterations += report.solver.iterations;
+  }
+  return iterations;
+}
+
+}  // namespace
+
 TEST_CASE("SolverOptions::multigrid_cycle = w_cycle reaches the multigrid: fewer CG iterations",
           "[unit][solver]") {
   // The same 2D dam break (L/20, the default preconditioner) for 30 steps with each cycle: the
   // W-cycle's second coarse solve per level cuts the CG iterations (1.4x on the reference case,
   // docs/performance.md), so a W-cycle option that never reached the solver would fail here.
-  mps::DamBreakParameters parameters;
-  parameters.resolution = 20;
-  const auto scene = mps::dam_break_scene<2>(parameters);
   long long iterations[2] = {};
   for (const auto cycle : {mps::MultigridCycle::v_cycle, mps::MultigridCycle::w_cycle}) {
     mps::Options options;
     options.solver.multigrid_cycle = cycle;
-    mps::Simulation<2> simulation(scene, options);
-    for (int step = 0; step < 30; ++step) {
-      const auto report = simulation.step();
-      REQUIRE(report.solver.converged);
-      iterations[cycle == mps::MultigridCycle::w_cycle ? 1 : 0] += report.solver.iterations;
-    }
+    iterations[cycle == mps::MultigridCycle::w_cycle ? 1 : 0] =
+        dam_break_cg_iterations(options, 30);
   }
   INFO("CG iterations over 30 steps: V-cycle " << iterations[0] << ", W-cycle " << iterations[1]);
   CHECK(iterations[1] < iterations[0]);
@@ -1264,22 +1276,17 @@ TEST_CASE("Multigrid on the strong couplings: M = M^T > 0, CG reaches the same p
 
 TEST_CASE("SolverOptions::multigrid_smoothing_radius reaches the solver and is validated",
           "[unit][solver]") {
-  mps::DamBreakParameters parameters;
-  parameters.resolution = 20;
-  const auto scene = mps::dam_break_scene<2>(parameters);
   // Different smoothing stencils steer CG differently: a radius that never reached the
   // multigrid would give the same iteration counts.
   long long iterations[2] = {};
   for (const int which : {0, 1}) {
     mps::Options options;
     options.solver.multigrid_smoothing_radius = which == 0 ? 0.0 : 1.9;
-    mps::Simulation<2> simulation(scene, options);
-    for (int step = 0; step < 20; ++step) {
-      const auto report = simulation.step();
-      REQUIRE(report.solver.converged);
-      iterations[which] += report.solver.iterations;
-    }
+    iterations[which] = dam_break_cg_iterations(options, 20);
   }
+  mps::DamBreakParameters parameters;
+  parameters.resolution = 20;
+  const auto scene = mps::dam_break_scene<2>(parameters);
   INFO("CG iterations over 20 steps: whole operator " << iterations[0] << ", 1.9 l0 "
                                                       << iterations[1]);
   CHECK(iterations[0] != iterations[1]);

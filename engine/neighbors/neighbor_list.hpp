@@ -96,6 +96,17 @@ class NeighborList {
   /// which moves past it only if it passes. In an irregular flow about 40 % of the candidates
   /// pass, and a branch on that mispredicts on every other one (the branching build ran 2.8x
   /// slower per candidate in the 3D dam break than on a regular lattice).
+  /// |x_j - x_i|^2, summed as visit_if_within sums it: pairs at the radius agree.
+  static Real build_distance2(const PositionColumns<Dim>& positions, const Vec<Dim>& xi,
+                              std::uint32_t j) {
+    Real r2 = 0;
+    for (int d = 0; d < Dim; ++d) {
+      const Real delta = positions[d][j] - xi[d];
+      r2 += delta * delta;
+    }
+    return r2;
+  }
+
   /// With a near radius, the neighbours within it go to `row` and the others to `far` (both
   /// in candidate order, both without a branch); the caller appends `far` to `row`. Returns the
   /// count appended to `row`.
@@ -127,6 +138,8 @@ class NeighborList {
   static std::size_t append_row(const CellList<Dim>& cells, const PositionColumns<Dim>& positions,
                                 std::size_t i, Real radius, Real near_radius,
                                 std::vector<std::uint32_t>& row, Scratch& far) {
+    if (!(near_radius < radius))
+      return append_whole_row(cells, positions, i, radius, row);
     Vec<Dim> xi;
     for (int d = 0; d < Dim; ++d)
       xi[d] = positions[d][i];
@@ -143,11 +156,7 @@ class NeighborList {
           std::uint32_t* out_far = far.reserve(far_size + (last - first));
           for (std::uint32_t k = first; k < last; ++k) {
             const std::uint32_t j = order[k];
-            Real r2 = 0;  // summed as visit_if_within sums it: pairs at the radius agree
-            for (int d = 0; d < Dim; ++d) {
-              const Real delta = positions[d][j] - xi[d];
-              r2 += delta * delta;
-            }
+            const Real r2 = build_distance2(positions, xi, j);
             out[size] = j;  // i itself has r2 = 0 and is overwritten
             out_far[far_size] = j;
             size += static_cast<std::size_t>((r2 < near2) & (r2 > 0));
@@ -156,6 +165,31 @@ class NeighborList {
         });
     row.resize(size);
     far.resize(far_size);
+    return size - start;
+  }
+  /// append_row with every neighbour in `row` (no near prefix): one store per candidate.
+  static std::size_t append_whole_row(const CellList<Dim>& cells,
+                                      const PositionColumns<Dim>& positions, std::size_t i,
+                                      Real radius, std::vector<std::uint32_t>& row) {
+    Vec<Dim> xi;
+    for (int d = 0; d < Dim; ++d)
+      xi[d] = positions[d][i];
+    const Real radius2 = radius * radius;
+    const auto order = cells.order();
+    const std::size_t start = row.size();
+    std::size_t size = start;
+    cells.for_each_candidate_range(positions, i, radius, Real(0),
+                                   [&](std::uint32_t first, std::uint32_t last) {
+                                     row.resize(size + (last - first));
+                                     std::uint32_t* out = row.data();
+                                     for (std::uint32_t k = first; k < last; ++k) {
+                                       const std::uint32_t j = order[k];
+                                       const Real r2 = build_distance2(positions, xi, j);
+                                       out[size] = j;  // i itself has r2 = 0 and is overwritten
+                                       size += static_cast<std::size_t>((r2 < radius2) & (r2 > 0));
+                                     }
+                                   });
+    row.resize(size);
     return size - start;
   }
   Real radius_ = 0;

@@ -95,6 +95,27 @@ struct CachedOperatorStorage {
 template <int Dim, class Weight = Real>
 class CachedPressureOperator;
 
+/// apply() and residual() of an operator given row by row (Derived::row_product<W>(i, x), the
+/// row sums in batches of W lanes: simd/interaction_kernels.hpp; W = 1 is the scalar loop).
+template <class Derived>
+class RowwiseProducts {
+ public:
+  /// y = A x.
+  template <std::size_t W = simd::engine_width>
+  void apply(std::span<const Real> x, std::span<Real> y) const {
+    const auto& a = static_cast<const Derived&>(*this);
+    parallel::for_each_index(a.size(),
+                             [&](std::size_t i) { y[i] = a.template row_product<W>(i, x.data()); });
+  }
+  /// r = b - A x in one pass (the same bits as apply() and a subtraction).
+  template <std::size_t W = simd::engine_width>
+  void residual(std::span<const Real> b, std::span<const Real> x, std::span<Real> r) const {
+    const auto& a = static_cast<const Derived&>(*this);
+    parallel::for_each_index(
+        a.size(), [&](std::size_t i) { r[i] = b[i] - a.template row_product<W>(i, x.data()); });
+  }
+};
+
 /// The short-range part of a CachedPressureOperator gathered with a strong radius: the pairs
 /// within that radius, and on the diagonal A_ii less the weights of the dropped (longer) unknown
 /// pairs, so that every row keeps its sum (a Laplacian of the short stencil with the same
@@ -103,7 +124,7 @@ class CachedPressureOperator;
 /// multigrid smooths and coarsens on it (docs/performance.md, "Session 7"); CG still iterates on
 /// the whole operator. A view: the operator must outlive it.
 template <int Dim, class Weight>
-class StrongCouplings {
+class StrongCouplings : public RowwiseProducts<StrongCouplings<Dim, Weight>> {
  public:
   using weight_type = Weight;
   explicit StrongCouplings(const CachedPressureOperator<Dim, Weight>& a) : a_(a) {}
@@ -123,18 +144,9 @@ class StrongCouplings {
       sum += count;
     return sum;
   }
-  template <std::size_t W = simd::engine_width>
-  void apply(std::span<const Real> x, std::span<Real> y) const {
-    parallel::for_each_index(size(), [&](std::size_t i) { y[i] = row_product<W>(i, x.data()); });
-  }
-  /// r = b - A_strong x in one pass.
-  template <std::size_t W = simd::engine_width>
-  void residual(std::span<const Real> b, std::span<const Real> x, std::span<Real> r) const {
-    parallel::for_each_index(size(),
-                             [&](std::size_t i) { r[i] = b[i] - row_product<W>(i, x.data()); });
-  }
 
  private:
+  friend class RowwiseProducts<StrongCouplings>;
   template <std::size_t W>
   Real row_product(std::size_t i, const Real* x) const {
     const std::size_t begin = a_.offsets_[i];
@@ -155,7 +167,7 @@ class StrongCouplings {
 /// consistent); with a diagonal given by the caller, the caller decides. x, y and every sum stay
 /// double.
 template <int Dim, class Weight>
-class CachedPressureOperator {
+class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim, Weight>> {
   static_assert(std::is_same_v<Weight, double> || std::is_same_v<Weight, float>);
 
  public:
@@ -242,20 +254,6 @@ class CachedPressureOperator {
   }
   std::span<const std::uint8_t> is_unknown() const noexcept { return is_unknown_; }
 
-  /// y = A x with the row sums in batches of W lanes (simd/interaction_kernels.hpp; W = 1: the
-  /// scalar loop).
-  template <std::size_t W = simd::engine_width>
-  void apply(std::span<const Real> x, std::span<Real> y) const {
-    parallel::for_each_index(size(), [&](std::size_t i) { y[i] = row_product<W>(i, x.data()); });
-  }
-
-  /// r = b - A x in one pass (the same bits as apply() and a subtraction).
-  template <std::size_t W = simd::engine_width>
-  void residual(std::span<const Real> b, std::span<const Real> x, std::span<Real> r) const {
-    parallel::for_each_index(size(),
-                             [&](std::size_t i) { r[i] = b[i] - row_product<W>(i, x.data()); });
-  }
-
   /// y = A x and returns x . y, in one pass: the dot product has the same blocks and order as
   /// parallel::deterministic_sum, so it carries the same bits as a separate dot(x, y).
   template <std::size_t W = simd::engine_width>
@@ -267,6 +265,8 @@ class CachedPressureOperator {
   }
 
  private:
+  friend class RowwiseProducts<CachedPressureOperator>;
+
   /// A pair weight as the operator stores it (rounded to Weight) and sums it into the diagonal.
   static Real stored(Real c) noexcept { return static_cast<Real>(static_cast<Weight>(c)); }
 
