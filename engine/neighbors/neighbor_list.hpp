@@ -66,7 +66,7 @@ class NeighborList {
       return {indices_.data() + offsets_[i], near_counts_[i]};
     return neighbors(i);
   }
-  /// The query radius the near prefix serves (0: no prefix).
+  /// The query radius the near prefix serves (negative: no prefix).
   Real near_query_radius() const noexcept { return near_query_radius_; }
   std::size_t bytes() const {
     return sizeof(std::uint32_t) * (indices_.capacity() + near_counts_.capacity()) +
@@ -91,11 +91,6 @@ class NeighborList {
   /// chunk reserves.
   std::size_t size_hint() const noexcept { return size() > 0 ? indices_.size() / size() + 1 : 64; }
 
-  /// Appends to `row` the j != i with 0 < |x_j - x_i|^2 < radius^2 at the build positions, in
-  /// candidate order, without a branch on the test: every candidate is written at the end,
-  /// which moves past it only if it passes. In an irregular flow about 40 % of the candidates
-  /// pass, and a branch on that mispredicts on every other one (the branching build ran 2.8x
-  /// slower per candidate in the 3D dam break than on a regular lattice).
   /// |x_j - x_i|^2, summed as visit_if_within sums it: pairs at the radius agree.
   static Real build_distance2(const PositionColumns<Dim>& positions, const Vec<Dim>& xi,
                               std::uint32_t j) {
@@ -107,9 +102,6 @@ class NeighborList {
     return r2;
   }
 
-  /// With a near radius, the neighbours within it go to `row` and the others to `far` (both
-  /// in candidate order, both without a branch); the caller appends `far` to `row`. Returns the
-  /// count appended to `row`.
   /// Scratch indices that grow without zero-filling (a vector's resize would write every new
   /// entry once more before the candidates overwrite it).
   class Scratch {
@@ -135,16 +127,24 @@ class NeighborList {
     std::size_t size_ = 0, capacity_ = 0;
   };
 
+  /// Appends to `row` the j != i with 0 < |x_j - x_i|^2 < radius^2 at the build positions, in
+  /// candidate order, without a branch on the test: every candidate is written at the end,
+  /// which moves past it only if it passes. In an irregular flow about 40 % of the candidates
+  /// pass, and a branch on that mispredicts on every other one (the branching build ran 2.8x
+  /// slower per candidate in the 3D dam break than on a regular lattice). Split (near_radius <
+  /// radius): only the neighbours within near_radius go to `row`, the others to `far` (in
+  /// candidate order too, also without a branch), and the caller appends `far` to `row`;
+  /// without a split `far` is untouched (one store per candidate). Returns the count appended
+  /// to `row`.
+  template <bool Split>
   static std::size_t append_row(const CellList<Dim>& cells, const PositionColumns<Dim>& positions,
                                 std::size_t i, Real radius, Real near_radius,
                                 std::vector<std::uint32_t>& row, Scratch& far) {
-    if (!(near_radius < radius))
-      return append_whole_row(cells, positions, i, radius, row);
     Vec<Dim> xi;
     for (int d = 0; d < Dim; ++d)
       xi[d] = positions[d][i];
     const Real radius2 = radius * radius;
-    const Real near2 = std::min(near_radius, radius) * std::min(near_radius, radius);
+    const Real near2 = Split ? near_radius * near_radius : radius2;
     const auto order = cells.order();
     const std::size_t start = row.size();
     std::size_t size = start, far_size = far.size();
@@ -152,48 +152,38 @@ class NeighborList {
         positions, i, radius, Real(0), [&](std::uint32_t first, std::uint32_t last) {
           row.resize(size + (last - first));
           std::uint32_t* out = row.data();
-          far.resize(far_size);  // what reserve() keeps if it moves the entries
-          std::uint32_t* out_far = far.reserve(far_size + (last - first));
+          std::uint32_t* out_far = nullptr;
+          if constexpr (Split) {
+            far.resize(far_size);  // what reserve() keeps if it moves the entries
+            out_far = far.reserve(far_size + (last - first));
+          }
           for (std::uint32_t k = first; k < last; ++k) {
             const std::uint32_t j = order[k];
             const Real r2 = build_distance2(positions, xi, j);
             out[size] = j;  // i itself has r2 = 0 and is overwritten
-            out_far[far_size] = j;
             size += static_cast<std::size_t>((r2 < near2) & (r2 > 0));
-            far_size += static_cast<std::size_t>((r2 < radius2) & (r2 >= near2));
+            if constexpr (Split) {
+              out_far[far_size] = j;
+              far_size += static_cast<std::size_t>((r2 < radius2) & (r2 >= near2));
+            }
           }
         });
     row.resize(size);
-    far.resize(far_size);
+    if constexpr (Split)
+      far.resize(far_size);
     return size - start;
   }
-  /// append_row with every neighbour in `row` (no near prefix): one store per candidate.
-  static std::size_t append_whole_row(const CellList<Dim>& cells,
-                                      const PositionColumns<Dim>& positions, std::size_t i,
-                                      Real radius, std::vector<std::uint32_t>& row) {
-    Vec<Dim> xi;
-    for (int d = 0; d < Dim; ++d)
-      xi[d] = positions[d][i];
-    const Real radius2 = radius * radius;
-    const auto order = cells.order();
-    const std::size_t start = row.size();
-    std::size_t size = start;
-    cells.for_each_candidate_range(positions, i, radius, Real(0),
-                                   [&](std::uint32_t first, std::uint32_t last) {
-                                     row.resize(size + (last - first));
-                                     std::uint32_t* out = row.data();
-                                     for (std::uint32_t k = first; k < last; ++k) {
-                                       const std::uint32_t j = order[k];
-                                       const Real r2 = build_distance2(positions, xi, j);
-                                       out[size] = j;  // i itself has r2 = 0 and is overwritten
-                                       size += static_cast<std::size_t>((r2 < radius2) & (r2 > 0));
-                                     }
-                                   });
-    row.resize(size);
-    return size - start;
+  /// append_row, split where near_radius < radius.
+  static std::size_t append_row(const CellList<Dim>& cells, const PositionColumns<Dim>& positions,
+                                std::size_t i, Real radius, Real near_radius,
+                                std::vector<std::uint32_t>& row, Scratch& far) {
+    return near_radius < radius
+               ? append_row<true>(cells, positions, i, radius, near_radius, row, far)
+               : append_row<false>(cells, positions, i, radius, near_radius, row, far);
   }
+
   Real radius_ = 0;
-  Real near_query_radius_ = 0;
+  Real near_query_radius_ = -1;  // negative: no prefix
   std::vector<std::size_t> offsets_;
   std::vector<std::uint32_t> indices_;
   std::vector<std::uint32_t> near_counts_;  // the near prefix of each row

@@ -107,16 +107,13 @@ SolverReport solve_cached(const CachedSystem<Dim>& system, const PairWeight& wei
       AggregationMultigridOptions multigrid;
       multigrid.aggregate_size = std::size_t{1} << Dim;  // 2 x 2 (x 2) particles
       multigrid.cycles_per_level = solver.multigrid_cycle == MultigridCycle::w_cycle ? 2 : 1;
-      if (A.has_strong_part()) {
-        // Smoothing and coarsening on the short-range pairs (SolverOptions::
-        // multigrid_smoothing_radius); CG on the whole operator.
-        const auto smoothing = A.strong_part();
-        report = conjugate_gradient(A, AggregationMultigridPreconditioner(smoothing, multigrid), b,
-                                    p, solver);
-      } else {
-        report =
-            conjugate_gradient(A, AggregationMultigridPreconditioner(A, multigrid), b, p, solver);
-      }
+      // Smoothing and coarsening on `rows`: the short-range pairs where gathered
+      // (SolverOptions::multigrid_smoothing_radius), else the whole operator; CG on the whole.
+      const auto solve_with = [&](const auto& rows) {
+        return conjugate_gradient(A, AggregationMultigridPreconditioner(rows, multigrid), b, p,
+                                  solver);
+      };
+      report = A.has_strong_part() ? solve_with(A.strong_part()) : solve_with(A);
       break;
     }
     default:
