@@ -577,15 +577,16 @@ struct PressureSystem {
   }
   /// The same operator gathered as solve_pressure gathers it (the diagonal in the same pass, into
   /// `filled`), with the pairs within strong_radius_l0 l0 first in each row (0: no strong part).
-  std::unique_ptr<mps::CachedPressureOperator<Dim>> gathered(double strong_radius_l0,
-                                                             Vector& filled) const {
+  std::unique_ptr<mps::CachedPressureOperator<Dim>> gathered(
+      double strong_radius_l0, Vector& filled,
+      mps::CachedOperatorStorage<double> storage = {}) const {
     filled.assign(is_unknown.size(), 0.0);
     const double re = laplacian_radius, c = weight_coefficient;
     return std::make_unique<mps::CachedPressureOperator<Dim>>(
         cells, columns, is_unknown, std::span<double>(filled), re,
         [re, c](double r2) { return c * mps::kernel_weight_squared(r2, re); },
         [this](std::uint32_t j) { return kind[j] != mps::ParticleKind::dummy; }, shift,
-        mps::CachedOperatorStorage<double>{}, strong_radius_l0 * spacing);
+        std::move(storage), strong_radius_l0 * spacing);
   }
   std::vector<mps::ParticleKind> kind;
   double laplacian_radius = 0, weight_coefficient = 0, shift = 0, spacing = 0;
@@ -1223,6 +1224,67 @@ void check_strong_couplings(const PressureSystem<Dim>& system) {
 }
 
 }  // namespace
+
+namespace {
+
+/// Row by row the same columns, weights and strong prefix, and the same diagonals.
+template <int Dim>
+void check_same_rows(const mps::CachedPressureOperator<Dim>& a, const Vector& a_diagonal,
+                     const mps::CachedPressureOperator<Dim>& b, const Vector& b_diagonal) {
+  REQUIRE(a.size() == b.size());
+  REQUIRE(a.pair_count() == b.pair_count());
+  CHECK(same_bits(a_diagonal, b_diagonal));
+  REQUIRE(a.has_strong_part() == b.has_strong_part());
+  std::size_t pairs = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const auto ca = a.row_columns(i), cb = b.row_columns(i);
+    const auto wa = a.row_weights(i), wb = b.row_weights(i);
+    REQUIRE(std::vector<std::uint32_t>(ca.begin(), ca.end()) ==
+            std::vector<std::uint32_t>(cb.begin(), cb.end()));
+    REQUIRE(std::vector<double>(wa.begin(), wa.end()) == std::vector<double>(wb.begin(), wb.end()));
+    if (a.has_strong_part()) {
+      REQUIRE(a.strong_part().row_columns(i).size() == b.strong_part().row_columns(i).size());
+      CHECK(a.strong_part().diagonal()[i] == b.strong_part().diagonal()[i]);
+    }
+    pairs += ca.size();
+  }
+  CHECK(pairs == a.pair_count());
+}
+
+}  // namespace
+
+// The rows are gathered in one pass, block by block, into the arrays an earlier operator left;
+// where those are too short the pass runs again on longer ones. Whatever the arrays held, the
+// rows must be those of a gather into fresh arrays.
+TEST_CASE("CachedPressureOperator: a gather into reused arrays gives the rows of a fresh one",
+          "[unit][solver]") {
+  const auto small = dam_break_system<2>(20, 10);
+  const auto large = dam_break_system<2>(40, 20);
+  REQUIRE(large->is_unknown.size() >= mps::parallel::serial_threshold);  // the blocks in parallel
+  for (const double radius_l0 : {0.0, 1.9}) {
+    CAPTURE(radius_l0);
+    Vector fresh_diagonal, grown_diagonal, reused_diagonal, small_diagonal;
+    const auto fresh = large->gathered(radius_l0, fresh_diagonal);
+    // Arrays too short for the large system: the first pass overflows, the second fits.
+    auto from_small = small->gathered(radius_l0, small_diagonal);
+    REQUIRE(from_small->pair_count() < fresh->pair_count());
+    const auto grown = large->gathered(radius_l0, grown_diagonal, from_small->release_storage());
+    check_same_rows(*fresh, fresh_diagonal, *grown, grown_diagonal);
+    CHECK(grown->bytes() > fresh->bytes());  // room kept to grow into (1/32 more)
+    // Arrays long enough, filled with another gather's rows: one pass.
+    auto again = large->gathered(radius_l0, reused_diagonal);
+    const auto reused = large->gathered(radius_l0, reused_diagonal, again->release_storage());
+    check_same_rows(*fresh, fresh_diagonal, *reused, reused_diagonal);
+    CHECK(reused->bytes() == fresh->bytes());
+    // The products are those of the rows.
+    const std::size_t n = fresh->size();
+    const Vector x = random_vector(n, 11);
+    Vector y_fresh(n), y_reused(n);
+    fresh->apply(x, y_fresh);
+    reused->apply(x, y_reused);
+    CHECK(same_bits(y_fresh, y_reused));
+  }
+}
 
 TEST_CASE("Strong couplings: the pairs within the radius first, rows keep their sums, symmetric",
           "[unit][solver][multigrid]") {

@@ -8,6 +8,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 namespace mps::parallel {
 
@@ -54,6 +55,30 @@ void for_each_task(std::size_t count, const Task& task) {
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t t = range.begin(); t != range.end(); ++t)
                         task(t);
+                    });
+}
+
+/// Calls task(t, scratch[s]) for every t in [0, count), one task each, where s identifies the
+/// thread that runs the task (a slot of the current task arena): each thread works in its own
+/// scratch, which the caller keeps between calls so that its memory is reused. `scratch` grows
+/// to the arena's thread count; a task must not start parallel work of its own.
+template <class Scratch, class Task>
+void for_each_task_with_scratch(std::size_t count, std::vector<Scratch>& scratch,
+                                const Task& task) {
+  const auto slots = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
+  if (scratch.size() < slots)
+    scratch.resize(slots);
+  if (count <= 1) {
+    for (std::size_t t = 0; t < count; ++t)
+      task(t, scratch[0]);
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      const int slot = tbb::this_task_arena::current_thread_index();
+                      Scratch& mine = scratch[slot >= 0 ? static_cast<std::size_t>(slot) : 0];
+                      for (std::size_t t = range.begin(); t != range.end(); ++t)
+                        task(t, mine);
                     });
 }
 

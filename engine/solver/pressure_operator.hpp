@@ -1,6 +1,8 @@
 /// @brief The pressure Poisson operator of eq. (13), applied matrix-free through the cell list.
 #pragma once
 
+#include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <span>
 #include <type_traits>
@@ -81,15 +83,30 @@ class PressureOperator {
       weight_{};
 };
 
+/// One thread's rows of a gathering block before they are copied into the operator's arrays.
+template <class Weight>
+struct GatherScratch {
+  std::vector<std::uint32_t> columns;
+  std::vector<Weight> weights;
+  std::vector<std::uint32_t> weak_columns;  ///< the current row's pairs beyond the strong radius
+  std::vector<Weight> weak_weights;
+  std::size_t bytes() const noexcept {
+    return sizeof(std::uint32_t) * (columns.capacity() + weak_columns.capacity()) +
+           sizeof(Weight) * (weights.capacity() + weak_weights.capacity());
+  }
+};
+
 /// The arrays of a CachedPressureOperator, kept between solves so that each step reuses the
 /// memory of the last (a fresh allocation is page-faulted in on every step otherwise).
 template <class Weight = Real>
 struct CachedOperatorStorage {
-  std::vector<std::size_t> offsets;
-  std::vector<std::uint32_t> columns;
+  std::vector<std::size_t> row_begin;
+  std::vector<std::uint32_t> row_size;
+  std::vector<std::uint32_t> columns;  ///< the stored pairs and some room to grow
   std::vector<Weight> weights;
   std::vector<std::uint32_t> strong_counts;
   std::vector<Real> strong_diagonal;
+  std::vector<GatherScratch<Weight>> scratch;  ///< one per thread
 };
 
 template <int Dim, class Weight = Real>
@@ -132,10 +149,10 @@ class StrongCouplings : public RowwiseProducts<StrongCouplings<Dim, Weight>> {
   std::span<const Real> diagonal() const noexcept { return a_.strong_diagonal_; }
   std::span<const std::uint8_t> is_unknown() const noexcept { return a_.is_unknown(); }
   std::span<const std::uint32_t> row_columns(std::size_t i) const {
-    return {a_.columns_.data() + a_.offsets_[i], a_.strong_counts_[i]};
+    return {a_.columns_.data() + a_.row_begin_[i], a_.strong_counts_[i]};
   }
   std::span<const Weight> row_weights(std::size_t i) const {
-    return {a_.weights_.data() + a_.offsets_[i], a_.strong_counts_[i]};
+    return {a_.weights_.data() + a_.row_begin_[i], a_.strong_counts_[i]};
   }
   /// Stored pairs of the short-range part.
   std::size_t pair_count() const noexcept {
@@ -149,7 +166,7 @@ class StrongCouplings : public RowwiseProducts<StrongCouplings<Dim, Weight>> {
   friend class RowwiseProducts<StrongCouplings>;
   template <std::size_t W>
   Real row_product(std::size_t i, const Real* x) const {
-    const std::size_t begin = a_.offsets_[i];
+    const std::size_t begin = a_.row_begin_[i];
     const Real off_diagonal = simd::row_dot<W>(a_.weights_.data() + begin,
                                                a_.columns_.data() + begin, a_.strong_counts_[i], x);
     return a_.is_unknown_[i] ? a_.strong_diagonal_[i] * x[i] - off_diagonal : Real(0);
@@ -190,9 +207,11 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
       const PairWeight& weight, CachedOperatorStorage<Weight> storage = {})
       : is_unknown_(is_unknown),
         diagonal_(diagonal),
-        offsets_(std::move(storage.offsets)),
+        row_begin_(std::move(storage.row_begin)),
+        row_size_(std::move(storage.row_size)),
         columns_(std::move(storage.columns)),
-        weights_(std::move(storage.weights)) {
+        weights_(std::move(storage.weights)),
+        scratch_(std::move(storage.scratch)) {
     gather_rows(neighbors, positions, re, weight, [](std::size_t, Real) {});
   }
 
@@ -208,11 +227,13 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
       CachedOperatorStorage<Weight> storage, Real strong_radius = 0)
       : is_unknown_(is_unknown),
         diagonal_(diagonal),
-        offsets_(std::move(storage.offsets)),
+        row_begin_(std::move(storage.row_begin)),
+        row_size_(std::move(storage.row_size)),
         columns_(std::move(storage.columns)),
         weights_(std::move(storage.weights)),
         strong_counts_(std::move(storage.strong_counts)),
         strong_diagonal_(std::move(storage.strong_diagonal)),
+        scratch_(std::move(storage.scratch)),
         strong_r2_(strong_radius * strong_radius) {
     gather_rows(
         neighbors, positions, re,
@@ -227,19 +248,28 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
 
   std::size_t size() const noexcept { return is_unknown_.size(); }
   std::span<const Real> diagonal() const noexcept { return diagonal_; }
-  std::size_t pair_count() const noexcept { return columns_.size(); }
-  /// Bytes held by the cached rows.
+  std::size_t pair_count() const noexcept { return pair_count_; }
+  /// Bytes held by the cached rows (their arrays' capacity, so with the room to grow).
   std::size_t bytes() const noexcept {
-    return sizeof(std::size_t) * offsets_.capacity() + sizeof(std::uint32_t) * columns_.capacity() +
+    return sizeof(std::size_t) * row_begin_.capacity() +
+           sizeof(std::uint32_t) * (row_size_.capacity() + columns_.capacity()) +
            sizeof(Weight) * weights_.capacity() +
            sizeof(std::uint32_t) * strong_counts_.capacity() +
            sizeof(Real) * strong_diagonal_.capacity();
   }
+  /// Bytes of the threads' gathering scratch (one block's rows each).
+  std::size_t scratch_bytes() const noexcept {
+    std::size_t sum = 0;
+    for (const auto& s : scratch_)
+      sum += s.bytes();
+    return sum;
+  }
   /// Hands the arrays back for the next operator; this one is empty afterwards.
   CachedOperatorStorage<Weight> release_storage() {
-    return CachedOperatorStorage<Weight>{std::move(offsets_), std::move(columns_),
-                                         std::move(weights_), std::move(strong_counts_),
-                                         std::move(strong_diagonal_)};
+    return CachedOperatorStorage<Weight>{std::move(row_begin_),     std::move(row_size_),
+                                         std::move(columns_),       std::move(weights_),
+                                         std::move(strong_counts_), std::move(strong_diagonal_),
+                                         std::move(scratch_)};
   }
   /// Whether the rows were gathered with a strong radius (strong_part() is then available).
   bool has_strong_part() const noexcept { return strong_r2_ > 0; }
@@ -247,10 +277,10 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
   StrongCouplings<Dim, Weight> strong_part() const { return StrongCouplings<Dim, Weight>(*this); }
   /// Row i of the off-diagonal part: A_ij = -weights[k] for j = columns[k] (unknown i only).
   std::span<const std::uint32_t> row_columns(std::size_t i) const {
-    return {columns_.data() + offsets_[i], columns_.data() + offsets_[i + 1]};
+    return {columns_.data() + row_begin_[i], row_size_[i]};
   }
   std::span<const Weight> row_weights(std::size_t i) const {
-    return {weights_.data() + offsets_[i], weights_.data() + offsets_[i + 1]};
+    return {weights_.data() + row_begin_[i], row_size_[i]};
   }
   std::span<const std::uint8_t> is_unknown() const noexcept { return is_unknown_; }
 
@@ -273,25 +303,33 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
   /// (A x)_i.
   template <std::size_t W>
   Real row_product(std::size_t i, const Real* x) const {
-    const std::size_t begin = offsets_[i];
-    const Real off_diagonal = simd::row_dot<W>(weights_.data() + begin, columns_.data() + begin,
-                                               offsets_[i + 1] - begin, x);
+    const std::size_t begin = row_begin_[i];
+    const Real off_diagonal =
+        simd::row_dot<W>(weights_.data() + begin, columns_.data() + begin, row_size_[i], x);
     return is_unknown_[i] ? diagonal_[i] * x[i] - off_diagonal : Real(0);
   }
 
-  /// Two passes over the lists of the unknown rows: count the unknown neighbours within re, then
-  /// store their columns and weights. pair(j, r2, row_sum) (or pair(r2)) returns the weight of (i,
-  /// j) for every neighbour within re (unknown or not) and may add to row_sum; row_done(i, row_sum)
-  /// receives the sum after the row. With a strong radius each row stores its pairs within that
-  /// radius first, then the others (each part in list order; the count pass counts both), and
-  /// the strong part's diagonal is A_ii less the stored weights of the others.
+  /// Rows per gathering task.
+  static constexpr std::size_t gather_block_rows = 256;
+
+  /// One pass over the lists of the unknown rows: each task gathers a block of rows (the unknown
+  /// neighbours within re, their columns and weights) into its thread's scratch, then claims a
+  /// range of the arrays and copies them there, so the blocks lie in the arrays in the order they
+  /// finished (each row is contiguous and its entries are the same whatever the order). Where the
+  /// arrays are too short the claims overflow and the pass runs again on arrays of the size the
+  /// first one counted (on the first solve, and when the pairs grow by more than the room kept).
+  /// pair(j, r2, row_sum) (or pair(r2)) returns the weight of (i, j) for every neighbour within re
+  /// (unknown or not) and may add to row_sum; row_done(i, row_sum) receives the sum after the row.
+  /// With a strong radius each row stores its pairs within that radius first, then the others
+  /// (each part in list order), and the strong part's diagonal is A_ii less the others' weights.
   template <class Neighbors, class Pair, class RowDone>
   void gather_rows(const Neighbors& neighbors, const PositionColumns<Dim>& positions, Real re,
                    const Pair& pair, const RowDone& row_done) {
     const std::span<const std::uint8_t> is_unknown = is_unknown_;
     const std::size_t n = is_unknown.size();
-    offsets_.assign(n + 1, 0);
     const bool split = strong_r2_ > 0;
+    row_begin_.assign(n, 0);
+    row_size_.assign(n, 0);
     if (split) {
       strong_counts_.assign(n, 0);
       strong_diagonal_.assign(n, 0);
@@ -299,58 +337,106 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
       strong_counts_.clear();
       strong_diagonal_.clear();
     }
-    parallel::for_each_index(n, [&](std::size_t i) {
-      if (!is_unknown[i])
-        return;
-      std::size_t count = 0, strong = 0;
-      neighbors.for_each_neighbor(positions, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
-        count += is_unknown[j];
-        strong += static_cast<std::size_t>(is_unknown[j] != 0 && r2 <= strong_r2_);
-      });
-      offsets_[i + 1] = count;
-      if (split)
-        strong_counts_[i] = static_cast<std::uint32_t>(strong);
-    });
-    for (std::size_t i = 0; i < n; ++i)
-      offsets_[i + 1] += offsets_[i];
-    columns_.resize(offsets_[n]);
-    weights_.resize(offsets_[n]);
-    parallel::for_each_index(n, [&](std::size_t i) {
-      if (!is_unknown[i])
-        return;
-      std::size_t k = offsets_[i];
-      // The other pairs follow the strong ones, each part in list order.
-      std::size_t weak = offsets_[i] + (split ? strong_counts_[i] : 0);
-      Real row_sum = 0;
-      const auto store = [&](std::uint32_t j, Real r2, Real c) {
-        if (!split || r2 <= strong_r2_) {
-          columns_[k] = j;
-          weights_[k] = static_cast<Weight>(c);
-          ++k;
-        } else {
-          columns_[weak] = j;
-          weights_[weak] = static_cast<Weight>(c);
-          ++weak;
-        }
-      };
-      neighbors.for_each_neighbor(positions, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
-        if constexpr (std::is_invocable_v<Pair, Real>) {
-          if (is_unknown[j])
-            store(j, r2, pair(r2));
-        } else {
-          const Real c = pair(j, r2, row_sum);
-          if (is_unknown[j])
-            store(j, r2, c);
-        }
-      });
-      row_done(i, row_sum);
-      if (split) {
-        Real dropped = 0;
-        for (std::size_t m = k; m < offsets_[i + 1]; ++m)
-          dropped += static_cast<Real>(weights_[m]);
-        strong_diagonal_[i] = diagonal_[i] - dropped;
+    const std::size_t blocks = (n + gather_block_rows - 1) / gather_block_rows;
+    std::atomic<std::size_t> claimed{0};  // pairs claimed by the blocks of a pass
+    // Room a row may need: its list's length (a count of its neighbours for a cell list).
+    const auto row_bound = [&](std::size_t i) -> std::size_t {
+      if constexpr (requires { neighbors.neighbors_within(i, re); }) {
+        return neighbors.neighbors_within(i, re).size();
+      } else {
+        std::size_t count = 0;
+        neighbors.for_each_neighbor(positions, i, re,
+                                    [&](std::uint32_t, Real, const Vec<Dim>&) { ++count; });
+        return count;
       }
-    });
+    };
+    const auto gather_block = [&](std::size_t b, GatherScratch<Weight>& s) {
+      std::size_t used = 0;  // pairs of the block so far
+      const std::size_t first = b * gather_block_rows,
+                        last = std::min(n, first + gather_block_rows);
+      for (std::size_t i = first; i < last; ++i) {
+        if (!is_unknown[i])
+          continue;
+        const std::size_t bound = row_bound(i);
+        if (s.columns.size() < used + bound) {
+          s.columns.resize(2 * (used + bound));
+          s.weights.resize(2 * (used + bound));
+        }
+        if (s.weak_columns.size() < bound) {
+          s.weak_columns.resize(bound);
+          s.weak_weights.resize(bound);
+        }
+        std::uint32_t* columns = s.columns.data() + used;
+        Weight* weights = s.weights.data() + used;
+        std::size_t strong = 0, weak = 0;
+        Real row_sum = 0;
+        const auto store = [&](std::uint32_t j, Real r2, Real c) {
+          if (!split || r2 <= strong_r2_) {
+            columns[strong] = j;
+            weights[strong] = static_cast<Weight>(c);
+            ++strong;
+          } else {
+            s.weak_columns[weak] = j;
+            s.weak_weights[weak] = static_cast<Weight>(c);
+            ++weak;
+          }
+        };
+        neighbors.for_each_neighbor(positions, i, re,
+                                    [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
+                                      if constexpr (std::is_invocable_v<Pair, Real>) {
+                                        if (is_unknown[j])
+                                          store(j, r2, pair(r2));
+                                      } else {
+                                        const Real c = pair(j, r2, row_sum);
+                                        if (is_unknown[j])
+                                          store(j, r2, c);
+                                      }
+                                    });
+        row_done(i, row_sum);
+        if (split) {
+          Real dropped = 0;
+          for (std::size_t m = 0; m < weak; ++m)
+            dropped += static_cast<Real>(s.weak_weights[m]);
+          strong_counts_[i] = static_cast<std::uint32_t>(strong);
+          strong_diagonal_[i] = diagonal_[i] - dropped;
+          std::copy_n(s.weak_columns.data(), weak, columns + strong);
+          std::copy_n(s.weak_weights.data(), weak, weights + strong);
+        }
+        row_begin_[i] = used;
+        row_size_[i] = static_cast<std::uint32_t>(strong + weak);
+        used += strong + weak;
+      }
+      const std::size_t base = claimed.fetch_add(used, std::memory_order_relaxed);
+      if (base + used > columns_.size())
+        return;  // no room: the arrays grow and the pass runs again
+      std::copy_n(s.columns.data(), used, columns_.data() + base);
+      std::copy_n(s.weights.data(), used, weights_.data() + base);
+      for (std::size_t i = first; i < last; ++i)
+        if (is_unknown[i])
+          row_begin_[i] += base;
+    };
+    for (;;) {
+      claimed.store(0, std::memory_order_relaxed);
+      if (n < parallel::serial_threshold) {
+        scratch_.resize(std::max<std::size_t>(scratch_.size(), 1));
+        for (std::size_t b = 0; b < blocks; ++b)
+          gather_block(b, scratch_[0]);
+      } else {
+        parallel::for_each_task_with_scratch(blocks, scratch_, gather_block);
+      }
+      const std::size_t total = claimed.load(std::memory_order_relaxed);
+      if (total <= columns_.size()) {
+        pair_count_ = total;
+        return;
+      }
+      // Exactly the count the first time; later 1/32 more, so that slow growth does not
+      // gather twice.
+      const std::size_t room = columns_.empty() ? total : total + total / 32;
+      columns_.reserve(room);  // exactly this much (a resize alone may double the capacity)
+      weights_.reserve(room);
+      columns_.resize(room);
+      weights_.resize(room);
+    }
   }
 
   template <int, class>
@@ -359,12 +445,15 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
  private:
   std::span<const std::uint8_t> is_unknown_;
   std::span<const Real> diagonal_;
-  std::vector<std::size_t> offsets_;
-  std::vector<std::uint32_t> columns_;
+  std::vector<std::size_t> row_begin_;  // where row i starts in columns_ and weights_
+  std::vector<std::uint32_t> row_size_;
+  std::vector<std::uint32_t> columns_;  // size: the room; pair_count_ of it used
   std::vector<Weight> weights_;
   std::vector<std::uint32_t> strong_counts_;  // pairs within the strong radius, per row
   std::vector<Real> strong_diagonal_;         // A_ii less the weights beyond it
-  Real strong_r2_ = 0;                        // 0: no strong part
+  std::vector<GatherScratch<Weight>> scratch_;
+  std::size_t pair_count_ = 0;
+  Real strong_r2_ = 0;  // 0: no strong part
 };
 
 }  // namespace mps
