@@ -588,6 +588,17 @@ struct PressureSystem {
         [this](std::uint32_t j) { return kind[j] != mps::ParticleKind::dummy; }, shift,
         std::move(storage), strong_radius_l0 * spacing);
   }
+  /// The same on the unknowns alone (numbered by `unknowns`), the diagonal into `filled`.
+  std::unique_ptr<mps::CachedPressureOperator<Dim>> gathered_on_unknowns(
+      double strong_radius_l0, const mps::UnknownNumbering& unknowns, Vector& filled) const {
+    filled.assign(unknowns.size(), 0.0);
+    const double re = laplacian_radius, c = weight_coefficient;
+    return std::make_unique<mps::CachedPressureOperator<Dim>>(
+        cells, columns, unknowns, std::span<double>(filled), re,
+        [re, c](double r2) { return c * mps::kernel_weight_squared(r2, re); },
+        [this](std::uint32_t j) { return kind[j] != mps::ParticleKind::dummy; }, shift,
+        mps::CachedOperatorStorage<double>{}, strong_radius_l0 * spacing);
+  }
   std::vector<mps::ParticleKind> kind;
   double laplacian_radius = 0, weight_coefficient = 0, shift = 0, spacing = 0;
   std::array<Vector, Dim> positions;
@@ -1293,6 +1304,94 @@ TEST_CASE("Strong couplings: the pairs within the radius first, rows keep their 
   }
   SECTION("3D dam break, L/10") {
     check_strong_couplings(*dam_break_system<3>(10, 10));
+  }
+}
+
+// solve_pressure runs CG on the unknowns alone (walls, dummies and the free surface are three
+// quarters of the 3D reference case's particles): the same rows, renumbered, and the same
+// pressure as the system over all particles.
+TEST_CASE("CachedPressureOperator on the unknowns alone: the same rows renumbered, same pressure",
+          "[unit][solver]") {
+  const auto system = dam_break_system<2>(40, 20);
+  mps::UnknownNumbering unknowns;
+  unknowns.assign(system->is_unknown);
+  const std::size_t n = system->is_unknown.size(), m = unknowns.size();
+  REQUIRE(m > 0);
+  REQUIRE(m < n);
+  for (std::size_t u = 0; u < m; ++u) {
+    REQUIRE(system->is_unknown[unknowns.particle[u]]);
+    REQUIRE(unknowns.column[unknowns.particle[u]] == u);
+    if (u > 0)
+      REQUIRE(unknowns.particle[u] > unknowns.particle[u - 1]);  // particle order
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (!system->is_unknown[i])
+      REQUIRE(unknowns.column[i] == mps::UnknownNumbering::none);
+  // Row u of the compact operator is row particle[u] of the whole one, columns renumbered.
+  const auto renumbered = [&](std::span<const std::uint32_t> particles) {
+    std::vector<std::uint32_t> out;
+    for (const auto j : particles)
+      out.push_back(unknowns.column[j]);
+    return out;
+  };
+  const auto as_vector = [](auto span) { return std::vector<double>(span.begin(), span.end()); };
+  const auto as_indices = [](std::span<const std::uint32_t> span) {
+    return std::vector<std::uint32_t>(span.begin(), span.end());
+  };
+  for (const double radius_l0 : {0.0, 1.9}) {
+    CAPTURE(radius_l0);
+    Vector whole_diagonal, compact_diagonal;
+    const auto whole = system->gathered(radius_l0, whole_diagonal);
+    const auto compact = system->gathered_on_unknowns(radius_l0, unknowns, compact_diagonal);
+    REQUIRE(compact->size() == m);
+    REQUIRE(compact->pair_count() == whole->pair_count());
+    for (std::size_t u = 0; u < m; ++u) {
+      const std::size_t i = unknowns.particle[u];
+      REQUIRE(compact->is_unknown()[u] == 1);
+      CHECK(compact_diagonal[u] == whole_diagonal[i]);
+      if (radius_l0 > 0) {
+        const auto s_whole = whole->strong_part(), s_compact = compact->strong_part();
+        REQUIRE(as_indices(s_compact.row_columns(u)) == renumbered(s_whole.row_columns(i)));
+        REQUIRE(as_vector(s_compact.row_weights(u)) == as_vector(s_whole.row_weights(i)));
+        CHECK(s_compact.diagonal()[u] == s_whole.diagonal()[i]);
+      } else {
+        REQUIRE(as_indices(compact->row_columns(u)) == renumbered(whole->row_columns(i)));
+        REQUIRE(as_vector(compact->row_weights(u)) == as_vector(whole->row_weights(i)));
+      }
+    }
+    // The products agree on the unknowns.
+    const Vector x = random_vector(n, 5);
+    Vector x_compact(m), y_whole(n), y_compact(m);
+    for (std::size_t u = 0; u < m; ++u)
+      x_compact[u] = x[unknowns.particle[u]];
+    whole->apply(x, y_whole);
+    compact->apply(x_compact, y_compact);
+    for (std::size_t u = 0; u < m; ++u)
+      CHECK(y_compact[u] == Approx(y_whole[unknowns.particle[u]]).epsilon(1e-12));
+    // CG with the multigrid reaches the same pressure.
+    mps::SolverOptions options;
+    options.tolerance = 1e-10;
+    Vector p_whole(n, 0.0), b_compact(m), p_compact(m, 0.0);
+    for (std::size_t u = 0; u < m; ++u)
+      b_compact[u] = system->source[unknowns.particle[u]];
+    const auto solve = [&](const auto& a, const Vector& b, Vector& p) {
+      if (a.has_strong_part()) {
+        const mps::AggregationMultigridPreconditioner pre(a.strong_part());
+        return mps::conjugate_gradient(a, pre, std::span<const double>(b), std::span<double>(p),
+                                       options);
+      }
+      const mps::AggregationMultigridPreconditioner pre(a);
+      return mps::conjugate_gradient(a, pre, std::span<const double>(b), std::span<double>(p),
+                                     options);
+    };
+    REQUIRE(solve(*whole, system->source, p_whole).converged);
+    REQUIRE(solve(*compact, b_compact, p_compact).converged);
+    double difference = 0, norm = 0;
+    for (std::size_t u = 0; u < m; ++u) {
+      difference = std::max(difference, std::abs(p_compact[u] - p_whole[unknowns.particle[u]]));
+      norm = std::max(norm, std::abs(p_whole[unknowns.particle[u]]));
+    }
+    CHECK(difference <= 1e-7 * norm);
   }
 }
 

@@ -57,12 +57,13 @@ Real number_density_rate(const StepContext<Dim>& context, const PositionColumns<
   return sum;
 }
 
-/// What the cached operator is gathered from.
+/// What the cached operator is gathered from: the unknowns alone (their numbering), b, p and
+/// the diagonal in that numbering.
 template <int Dim>
 struct CachedSystem {
   const NeighborList<Dim>& neighbors;
   const PositionColumns<Dim>& x;
-  std::span<const std::uint8_t> is_unknown;
+  const UnknownNumbering& unknowns;
   std::span<Real> diagonal;
   Real re;
   Real shift;  ///< the compressibility term on the diagonal
@@ -79,8 +80,8 @@ SolverReport solve_cached(const CachedSystem<Dim>& system, const PairWeight& wei
                           CachedOperatorStorage<Weight>& storage,
                           IncompleteCholeskyPreconditioner& factor) {
   CachedPressureOperator<Dim, Weight> A(
-      system.neighbors, system.x, system.is_unknown, system.diagonal, system.re, weight,
-      in_diagonal, system.shift, std::move(storage),
+      system.neighbors, system.x, system.unknowns, system.diagonal, system.re, weight, in_diagonal,
+      system.shift, std::move(storage),
       choice == PreconditionerKind::aggregation_multigrid ? system.strong_radius : Real(0));
   SolverReport report;
   switch (choice) {
@@ -191,29 +192,41 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
   });
   PressureSolveResult result;
   const auto& solver = context.options.solver;
-  const std::span<const Real> b(source);
-  const std::span<Real> p(solution);
   PreconditionerKind choice = solver.preconditioner;
   if (choice == PreconditionerKind::automatic)
     choice = PreconditionerKind::aggregation_multigrid;
   if (!solver.cache_weights)
     choice = PreconditionerKind::jacobi;  // the others need assembled rows
   if (solver.cache_weights) {
+    // CG and its preconditioner on the unknowns alone (no rows or vector entries for walls,
+    // dummies and the free surface).
+    UnknownNumbering& unknowns = context.workspace.unknowns;
+    unknowns.assign(is_unknown);
+    const std::size_t m = unknowns.size();
+    std::vector<Real> unknown_diagonal(m), unknown_source(m), unknown_solution(m);
+    parallel::for_each_index(m, [&](std::size_t u) {
+      unknown_source[u] = source[unknowns.particle[u]];
+      unknown_solution[u] = solution[unknowns.particle[u]];
+    });
     const CachedSystem<Dim> system{context.neighbors,
                                    x,
-                                   is_unknown,
-                                   diagonal,
+                                   unknowns,
+                                   unknown_diagonal,
                                    re,
                                    compressibility,
                                    solver.multigrid_smoothing_radius * context.l0};
+    const std::span<const Real> unknown_b(unknown_source);
+    const std::span<Real> unknown_p(unknown_solution);
     if (solver.operator_precision == Precision::single_precision)
-      result.solver = solve_cached(system, weight, in_diagonal, choice, b, p, solver,
-                                   context.workspace.pressure_operator_single,
+      result.solver = solve_cached(system, weight, in_diagonal, choice, unknown_b, unknown_p,
+                                   solver, context.workspace.pressure_operator_single,
                                    context.workspace.incomplete_cholesky);
     else
       result.solver =
-          solve_cached(system, weight, in_diagonal, choice, b, p, solver,
+          solve_cached(system, weight, in_diagonal, choice, unknown_b, unknown_p, solver,
                        context.workspace.pressure_operator, context.workspace.incomplete_cholesky);
+    parallel::for_each_index(
+        m, [&](std::size_t u) { solution[unknowns.particle[u]] = unknown_solution[u]; });
   } else {
     const JacobiPreconditioner M(diagonal);
     const PressureOperator<Dim, NeighborList<Dim>, LaplacianPairWeight> A(

@@ -19,6 +19,7 @@ struct StepWorkspace {
   CachedOperatorStorage<double> pressure_operator;
   CachedOperatorStorage<float> pressure_operator_single;  ///< SolverOptions::operator_precision
   IncompleteCholeskyPreconditioner incomplete_cholesky;
+  UnknownNumbering unknowns;  ///< the pressure system's unknowns, numbered for CG
 };
 
 /// Passed into each stage (never fetched from a global): a stage is a function of its inputs.

@@ -107,6 +107,28 @@ struct CachedOperatorStorage {
   std::vector<std::uint32_t> strong_counts;
   std::vector<Real> strong_diagonal;
   std::vector<GatherScratch<Weight>> scratch;  ///< one per thread
+  std::vector<std::uint8_t> all_unknown;       ///< the flags of a system of unknowns only
+};
+
+/// The unknowns of a pressure system numbered 0..m-1 in particle order: a system on the
+/// unknowns alone has no rows, entries or vector elements for the particles of known pressure
+/// (walls, dummies, free surface: three quarters of the 3D reference case).
+struct UnknownNumbering {
+  static constexpr std::uint32_t none = UINT32_MAX;
+  std::vector<std::uint32_t> particle;  ///< particle of unknown u (m entries)
+  std::vector<std::uint32_t> column;    ///< unknown of particle i, or none (n entries)
+
+  /// Numbers the i with is_unknown[i] != 0, in order.
+  void assign(std::span<const std::uint8_t> is_unknown) {
+    column.resize(is_unknown.size());
+    particle.clear();
+    for (std::size_t i = 0; i < is_unknown.size(); ++i) {
+      column[i] = is_unknown[i] ? static_cast<std::uint32_t>(particle.size()) : none;
+      if (is_unknown[i])
+        particle.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+  std::size_t size() const noexcept { return particle.size(); }
 };
 
 template <int Dim, class Weight = Real>
@@ -246,6 +268,39 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
         [&](std::size_t i, Real sum) { diagonal[i] = sum + shift; });
   }
 
+  /// The same on the unknowns alone: row and column u are particle unknowns.particle[u], the
+  /// diagonal (m entries) is filled as above, and size() is m. The products, preconditioners
+  /// and CG then visit no particle of known pressure. `unknowns` must outlive the operator.
+  template <class Neighbors, class PairWeight, class InDiagonal>
+  requires std::is_invocable_r_v<Real, PairWeight, Real> CachedPressureOperator(
+      const Neighbors& neighbors, const PositionColumns<Dim>& positions,
+      const UnknownNumbering& unknowns, std::span<Real> diagonal, Real re, const PairWeight& weight,
+      const InDiagonal& in_diagonal, Real shift, CachedOperatorStorage<Weight> storage,
+      Real strong_radius = 0)
+      : diagonal_(diagonal),
+        row_begin_(std::move(storage.row_begin)),
+        row_size_(std::move(storage.row_size)),
+        columns_(std::move(storage.columns)),
+        weights_(std::move(storage.weights)),
+        strong_counts_(std::move(storage.strong_counts)),
+        strong_diagonal_(std::move(storage.strong_diagonal)),
+        scratch_(std::move(storage.scratch)),
+        all_unknown_(std::move(storage.all_unknown)),
+        unknowns_(&unknowns),
+        strong_r2_(strong_radius * strong_radius) {
+    all_unknown_.assign(unknowns.size(), 1);
+    is_unknown_ = all_unknown_;
+    gather_rows(
+        neighbors, positions, re,
+        [&](std::uint32_t j, Real r2, Real& sum) {
+          const Real c = stored(weight(r2));
+          if (in_diagonal(j))
+            sum += c;
+          return c;
+        },
+        [&](std::size_t u, Real sum) { diagonal[u] = sum + shift; });
+  }
+
   std::size_t size() const noexcept { return is_unknown_.size(); }
   std::span<const Real> diagonal() const noexcept { return diagonal_; }
   std::size_t pair_count() const noexcept { return pair_count_; }
@@ -255,7 +310,7 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
            sizeof(std::uint32_t) * (row_size_.capacity() + columns_.capacity()) +
            sizeof(Weight) * weights_.capacity() +
            sizeof(std::uint32_t) * strong_counts_.capacity() +
-           sizeof(Real) * strong_diagonal_.capacity();
+           sizeof(Real) * strong_diagonal_.capacity() + all_unknown_.capacity();
   }
   /// Bytes of the threads' gathering scratch (one block's rows each).
   std::size_t scratch_bytes() const noexcept {
@@ -269,7 +324,7 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
     return CachedOperatorStorage<Weight>{std::move(row_begin_),     std::move(row_size_),
                                          std::move(columns_),       std::move(weights_),
                                          std::move(strong_counts_), std::move(strong_diagonal_),
-                                         std::move(scratch_)};
+                                         std::move(scratch_),       std::move(all_unknown_)};
   }
   /// Whether the rows were gathered with a strong radius (strong_part() is then available).
   bool has_strong_part() const noexcept { return strong_r2_ > 0; }
@@ -325,8 +380,31 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
   template <class Neighbors, class Pair, class RowDone>
   void gather_rows(const Neighbors& neighbors, const PositionColumns<Dim>& positions, Real re,
                    const Pair& pair, const RowDone& row_done) {
+    if (unknowns_ != nullptr)
+      gather_rows<true>(neighbors, positions, re, pair, row_done);
+    else
+      gather_rows<false>(neighbors, positions, re, pair, row_done);
+  }
+
+  /// Compact: the rows and columns are the unknowns of unknowns_, else the particles.
+  template <bool Compact, class Neighbors, class Pair, class RowDone>
+  void gather_rows(const Neighbors& neighbors, const PositionColumns<Dim>& positions, Real re,
+                   const Pair& pair, const RowDone& row_done) {
     const std::span<const std::uint8_t> is_unknown = is_unknown_;
-    const std::size_t n = is_unknown.size();
+    const std::size_t n = is_unknown.size();  // rows
+    // The particle of row r, and the column of particle j (none: P known, no column).
+    const auto particle_of = [&](std::size_t r) -> std::size_t {
+      if constexpr (Compact)
+        return unknowns_->particle[r];
+      else
+        return r;
+    };
+    const auto column_of = [&](std::uint32_t j) -> std::uint32_t {
+      if constexpr (Compact)
+        return unknowns_->column[j];
+      else
+        return is_unknown[j] ? j : UnknownNumbering::none;
+    };
     const bool split = strong_r2_ > 0;
     row_begin_.assign(n, 0);
     row_size_.assign(n, 0);
@@ -354,9 +432,10 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
       std::size_t used = 0;  // pairs of the block so far
       const std::size_t first = b * gather_block_rows,
                         last = std::min(n, first + gather_block_rows);
-      for (std::size_t i = first; i < last; ++i) {
-        if (!is_unknown[i])
+      for (std::size_t row = first; row < last; ++row) {
+        if (!is_unknown[row])
           continue;
+        const std::size_t i = particle_of(row);
         const std::size_t bound = row_bound(i);
         if (s.columns.size() < used + bound) {
           s.columns.resize(2 * (used + bound));
@@ -383,27 +462,28 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
         };
         neighbors.for_each_neighbor(positions, i, re,
                                     [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
+                                      const std::uint32_t column = column_of(j);
                                       if constexpr (std::is_invocable_v<Pair, Real>) {
-                                        if (is_unknown[j])
-                                          store(j, r2, pair(r2));
+                                        if (column != UnknownNumbering::none)
+                                          store(column, r2, pair(r2));
                                       } else {
                                         const Real c = pair(j, r2, row_sum);
-                                        if (is_unknown[j])
-                                          store(j, r2, c);
+                                        if (column != UnknownNumbering::none)
+                                          store(column, r2, c);
                                       }
                                     });
-        row_done(i, row_sum);
+        row_done(row, row_sum);
         if (split) {
           Real dropped = 0;
           for (std::size_t m = 0; m < weak; ++m)
             dropped += static_cast<Real>(s.weak_weights[m]);
-          strong_counts_[i] = static_cast<std::uint32_t>(strong);
-          strong_diagonal_[i] = diagonal_[i] - dropped;
+          strong_counts_[row] = static_cast<std::uint32_t>(strong);
+          strong_diagonal_[row] = diagonal_[row] - dropped;
           std::copy_n(s.weak_columns.data(), weak, columns + strong);
           std::copy_n(s.weak_weights.data(), weak, weights + strong);
         }
-        row_begin_[i] = used;
-        row_size_[i] = static_cast<std::uint32_t>(strong + weak);
+        row_begin_[row] = used;
+        row_size_[row] = static_cast<std::uint32_t>(strong + weak);
         used += strong + weak;
       }
       const std::size_t base = claimed.fetch_add(used, std::memory_order_relaxed);
@@ -411,9 +491,9 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
         return;  // no room: the arrays grow and the pass runs again
       std::copy_n(s.columns.data(), used, columns_.data() + base);
       std::copy_n(s.weights.data(), used, weights_.data() + base);
-      for (std::size_t i = first; i < last; ++i)
-        if (is_unknown[i])
-          row_begin_[i] += base;
+      for (std::size_t row = first; row < last; ++row)
+        if (is_unknown[row])
+          row_begin_[row] += base;
     };
     for (;;) {
       claimed.store(0, std::memory_order_relaxed);
@@ -452,6 +532,8 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
   std::vector<std::uint32_t> strong_counts_;  // pairs within the strong radius, per row
   std::vector<Real> strong_diagonal_;         // A_ii less the weights beyond it
   std::vector<GatherScratch<Weight>> scratch_;
+  std::vector<std::uint8_t> all_unknown_;       // the flags of an unknowns-only system
+  const UnknownNumbering* unknowns_ = nullptr;  // null: rows and columns are the particles
   std::size_t pair_count_ = 0;
   Real strong_r2_ = 0;  // 0: no strong part
 };
