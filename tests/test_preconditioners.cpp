@@ -11,6 +11,7 @@
 #include <memory>
 #include <random>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -1161,6 +1162,9 @@ void check_strong_couplings(const PressureSystem<Dim>& system) {
   const auto split = system.gathered(radius_l0, split_diagonal);
   REQUIRE_FALSE(whole->has_strong_part());
   REQUIRE(split->has_strong_part());
+  // Split rows lie in two arrays: asking for a whole row is an error, not half a row.
+  CHECK_THROWS_AS(split->row_columns(0), std::logic_error);
+  CHECK_THROWS_AS(split->row_weights(0), std::logic_error);
   // The diagonal is summed in list order either way: the same bits; and it is the system's
   // (which sums the kernel weights before the coefficient: the same to rounding).
   CHECK(same_bits(whole_diagonal, split_diagonal));
@@ -1176,23 +1180,22 @@ void check_strong_couplings(const PressureSystem<Dim>& system) {
     std::vector<Entry> a, b;
     for (std::size_t k = 0; k < whole->row_columns(i).size(); ++k)
       a.emplace_back(whole->row_columns(i)[k], whole->row_weights(i)[k]);
-    for (std::size_t k = 0; k < split->row_columns(i).size(); ++k)
-      b.emplace_back(split->row_columns(i)[k], split->row_weights(i)[k]);
+    for (std::size_t k = 0; k < strong.row_columns(i).size(); ++k)
+      b.emplace_back(strong.row_columns(i)[k], strong.row_weights(i)[k]);
+    for (std::size_t k = 0; k < split->weak_columns(i).size(); ++k)
+      b.emplace_back(split->weak_columns(i)[k], split->weak_weights(i)[k]);
     std::sort(a.begin(), a.end());
     std::sort(b.begin(), b.end());
     REQUIRE(a == b);
-    // The strong prefix holds exactly the pairs within the radius; the diagonal loses the rest.
+    // The strong part holds exactly the pairs within the radius; the diagonal loses the rest.
     const auto columns = strong.row_columns(i);
     REQUIRE(columns.size() <= b.size());
     double dropped = 0;
-    for (std::size_t k = 0; k < split->row_columns(i).size(); ++k) {
-      const std::uint32_t j = split->row_columns(i)[k];
-      if (k < columns.size()) {
-        CHECK(distance2(system, i, j) <= radius2);
-      } else {
-        CHECK(distance2(system, i, j) > radius2);
-        dropped += split->row_weights(i)[k];
-      }
+    for (const std::uint32_t j : columns)
+      CHECK(distance2(system, i, j) <= radius2);
+    for (std::size_t k = 0; k < split->weak_columns(i).size(); ++k) {
+      CHECK(distance2(system, i, split->weak_columns(i)[k]) > radius2);
+      dropped += split->weak_weights(i)[k];
     }
     strong_pairs += columns.size();
     if (system.is_unknown[i]) {
@@ -1247,17 +1250,20 @@ void check_same_rows(const mps::CachedPressureOperator<Dim>& a, const Vector& a_
   CHECK(same_bits(a_diagonal, b_diagonal));
   REQUIRE(a.has_strong_part() == b.has_strong_part());
   std::size_t pairs = 0;
+  const auto same = [](auto x, auto y) {
+    return std::vector<std::decay_t<decltype(x[0])>>(x.begin(), x.end()) ==
+           std::vector<std::decay_t<decltype(y[0])>>(y.begin(), y.end());
+  };
   for (std::size_t i = 0; i < a.size(); ++i) {
-    const auto ca = a.row_columns(i), cb = b.row_columns(i);
-    const auto wa = a.row_weights(i), wb = b.row_weights(i);
-    REQUIRE(std::vector<std::uint32_t>(ca.begin(), ca.end()) ==
-            std::vector<std::uint32_t>(cb.begin(), cb.end()));
-    REQUIRE(std::vector<double>(wa.begin(), wa.end()) == std::vector<double>(wb.begin(), wb.end()));
+    REQUIRE(same(a.weak_columns(i), b.weak_columns(i)));
+    REQUIRE(same(a.weak_weights(i), b.weak_weights(i)));
+    pairs += a.weak_columns(i).size();
     if (a.has_strong_part()) {
-      REQUIRE(a.strong_part().row_columns(i).size() == b.strong_part().row_columns(i).size());
+      REQUIRE(same(a.strong_part().row_columns(i), b.strong_part().row_columns(i)));
+      REQUIRE(same(a.strong_part().row_weights(i), b.strong_part().row_weights(i)));
       CHECK(a.strong_part().diagonal()[i] == b.strong_part().diagonal()[i]);
+      pairs += a.strong_part().row_columns(i).size();
     }
-    pairs += ca.size();
   }
   CHECK(pairs == a.pair_count());
 }
@@ -1356,8 +1362,9 @@ TEST_CASE("CachedPressureOperator on the unknowns alone: the same rows renumbere
         CHECK(s_compact.diagonal()[u] == s_whole.diagonal()[i]);
       } else {
         REQUIRE(as_indices(compact->row_columns(u)) == renumbered(whole->row_columns(i)));
-        REQUIRE(as_vector(compact->row_weights(u)) == as_vector(whole->row_weights(i)));
       }
+      REQUIRE(as_indices(compact->weak_columns(u)) == renumbered(whole->weak_columns(i)));
+      REQUIRE(as_vector(compact->weak_weights(u)) == as_vector(whole->weak_weights(i)));
     }
     // The products agree on the unknowns.
     const Vector x = random_vector(n, 5);
@@ -1404,6 +1411,8 @@ TEST_CASE("Multigrid on the strong couplings: M = M^T > 0, CG reaches the same p
   Vector filled;
   const auto a = system->gathered(1.9, filled);
   const auto strong = a->strong_part();
+  Vector filled_whole;
+  const auto whole_rows = system->gathered(0, filled_whole);  // the rows in one piece
   const std::size_t n = a->size();
   mps::SolverOptions options;
   options.tolerance = 1e-10;
@@ -1414,7 +1423,7 @@ TEST_CASE("Multigrid on the strong couplings: M = M^T > 0, CG reaches the same p
                                    std::span<double>(x), options);
   };
   const mps::AggregationMultigridPreconditioner on_strong(strong);
-  const mps::AggregationMultigridPreconditioner on_whole(*a);
+  const mps::AggregationMultigridPreconditioner on_whole(*whole_rows);
   check_symmetric_positive(on_strong, system->is_unknown);
   Vector x_strong, x_whole;
   const auto report_strong = solve(on_strong, x_strong);

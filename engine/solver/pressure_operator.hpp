@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <span>
+#include <stdexcept>
 #include <type_traits>
 #include <vector>
 
@@ -86,13 +87,13 @@ class PressureOperator {
 /// One thread's rows of a gathering block before they are copied into the operator's arrays.
 template <class Weight>
 struct GatherScratch {
-  std::vector<std::uint32_t> columns;
+  std::vector<std::uint32_t> columns;  ///< the pairs beyond the strong radius (all without one)
   std::vector<Weight> weights;
-  std::vector<std::uint32_t> weak_columns;  ///< the current row's pairs beyond the strong radius
-  std::vector<Weight> weak_weights;
+  std::vector<std::uint32_t> strong_columns;  ///< the pairs within the strong radius
+  std::vector<Weight> strong_weights;
   std::size_t bytes() const noexcept {
-    return sizeof(std::uint32_t) * (columns.capacity() + weak_columns.capacity()) +
-           sizeof(Weight) * (weights.capacity() + weak_weights.capacity());
+    return sizeof(std::uint32_t) * (columns.capacity() + strong_columns.capacity()) +
+           sizeof(Weight) * (weights.capacity() + strong_weights.capacity());
   }
 };
 
@@ -104,7 +105,10 @@ struct CachedOperatorStorage {
   std::vector<std::uint32_t> row_size;
   std::vector<std::uint32_t> columns;  ///< the stored pairs and some room to grow
   std::vector<Weight> weights;
+  std::vector<std::size_t> strong_begin;
   std::vector<std::uint32_t> strong_counts;
+  std::vector<std::uint32_t> strong_columns;
+  std::vector<Weight> strong_weights;
   std::vector<Real> strong_diagonal;
   std::vector<GatherScratch<Weight>> scratch;  ///< one per thread
   std::vector<std::uint8_t> all_unknown;       ///< the flags of a system of unknowns only
@@ -171,26 +175,22 @@ class StrongCouplings : public RowwiseProducts<StrongCouplings<Dim, Weight>> {
   std::span<const Real> diagonal() const noexcept { return a_.strong_diagonal_; }
   std::span<const std::uint8_t> is_unknown() const noexcept { return a_.is_unknown(); }
   std::span<const std::uint32_t> row_columns(std::size_t i) const {
-    return {a_.columns_.data() + a_.row_begin_[i], a_.strong_counts_[i]};
+    return {a_.strong_columns_.data() + a_.strong_begin_[i], a_.strong_counts_[i]};
   }
   std::span<const Weight> row_weights(std::size_t i) const {
-    return {a_.weights_.data() + a_.row_begin_[i], a_.strong_counts_[i]};
+    return {a_.strong_weights_.data() + a_.strong_begin_[i], a_.strong_counts_[i]};
   }
   /// Stored pairs of the short-range part.
-  std::size_t pair_count() const noexcept {
-    std::size_t sum = 0;
-    for (const auto count : a_.strong_counts_)
-      sum += count;
-    return sum;
-  }
+  std::size_t pair_count() const noexcept { return a_.strong_pair_count_; }
 
  private:
   friend class RowwiseProducts<StrongCouplings>;
   template <std::size_t W>
   Real row_product(std::size_t i, const Real* x) const {
-    const std::size_t begin = a_.row_begin_[i];
-    const Real off_diagonal = simd::row_dot<W>(a_.weights_.data() + begin,
-                                               a_.columns_.data() + begin, a_.strong_counts_[i], x);
+    const std::size_t begin = a_.strong_begin_[i];
+    const Real off_diagonal =
+        simd::row_dot<W>(a_.strong_weights_.data() + begin, a_.strong_columns_.data() + begin,
+                         a_.strong_counts_[i], x);
     return a_.is_unknown_[i] ? a_.strong_diagonal_[i] * x[i] - off_diagonal : Real(0);
   }
   const CachedPressureOperator<Dim, Weight>& a_;
@@ -253,7 +253,10 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
         row_size_(std::move(storage.row_size)),
         columns_(std::move(storage.columns)),
         weights_(std::move(storage.weights)),
+        strong_begin_(std::move(storage.strong_begin)),
         strong_counts_(std::move(storage.strong_counts)),
+        strong_columns_(std::move(storage.strong_columns)),
+        strong_weights_(std::move(storage.strong_weights)),
         strong_diagonal_(std::move(storage.strong_diagonal)),
         scratch_(std::move(storage.scratch)),
         strong_r2_(strong_radius * strong_radius) {
@@ -282,7 +285,10 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
         row_size_(std::move(storage.row_size)),
         columns_(std::move(storage.columns)),
         weights_(std::move(storage.weights)),
+        strong_begin_(std::move(storage.strong_begin)),
         strong_counts_(std::move(storage.strong_counts)),
+        strong_columns_(std::move(storage.strong_columns)),
+        strong_weights_(std::move(storage.strong_weights)),
         strong_diagonal_(std::move(storage.strong_diagonal)),
         scratch_(std::move(storage.scratch)),
         all_unknown_(std::move(storage.all_unknown)),
@@ -308,8 +314,9 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
   std::size_t bytes() const noexcept {
     return sizeof(std::size_t) * row_begin_.capacity() +
            sizeof(std::uint32_t) * (row_size_.capacity() + columns_.capacity()) +
-           sizeof(Weight) * weights_.capacity() +
-           sizeof(std::uint32_t) * strong_counts_.capacity() +
+           sizeof(Weight) * weights_.capacity() + sizeof(std::size_t) * strong_begin_.capacity() +
+           sizeof(std::uint32_t) * (strong_counts_.capacity() + strong_columns_.capacity()) +
+           sizeof(Weight) * strong_weights_.capacity() +
            sizeof(Real) * strong_diagonal_.capacity() + all_unknown_.capacity();
   }
   /// Bytes of the threads' gathering scratch (one block's rows each).
@@ -321,20 +328,34 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
   }
   /// Hands the arrays back for the next operator; this one is empty afterwards.
   CachedOperatorStorage<Weight> release_storage() {
-    return CachedOperatorStorage<Weight>{std::move(row_begin_),     std::move(row_size_),
-                                         std::move(columns_),       std::move(weights_),
-                                         std::move(strong_counts_), std::move(strong_diagonal_),
-                                         std::move(scratch_),       std::move(all_unknown_)};
+    return CachedOperatorStorage<Weight>{
+        std::move(row_begin_),      std::move(row_size_),       std::move(columns_),
+        std::move(weights_),        std::move(strong_begin_),   std::move(strong_counts_),
+        std::move(strong_columns_), std::move(strong_weights_), std::move(strong_diagonal_),
+        std::move(scratch_),        std::move(all_unknown_)};
   }
   /// Whether the rows were gathered with a strong radius (strong_part() is then available).
   bool has_strong_part() const noexcept { return strong_r2_ > 0; }
   /// The pairs within the strong radius, with row sums kept (StrongCouplings).
   StrongCouplings<Dim, Weight> strong_part() const { return StrongCouplings<Dim, Weight>(*this); }
   /// Row i of the off-diagonal part: A_ij = -weights[k] for j = columns[k] (unknown i only).
+  /// Gathered with a strong radius the rows lie in two parts (strong_part() and the weak
+  /// columns below, so that the multigrid's products stream only the strong pairs) and are
+  /// not available whole.
   std::span<const std::uint32_t> row_columns(std::size_t i) const {
-    return {columns_.data() + row_begin_[i], row_size_[i]};
+    require_whole_rows();
+    return weak_columns(i);
   }
   std::span<const Weight> row_weights(std::size_t i) const {
+    require_whole_rows();
+    return weak_weights(i);
+  }
+  /// The pairs of row i that strong_part() does not hold: beyond the strong radius (the whole
+  /// row without one), in list order.
+  std::span<const std::uint32_t> weak_columns(std::size_t i) const {
+    return {columns_.data() + row_begin_[i], row_size_[i]};
+  }
+  std::span<const Weight> weak_weights(std::size_t i) const {
     return {weights_.data() + row_begin_[i], row_size_[i]};
   }
   std::span<const std::uint8_t> is_unknown() const noexcept { return is_unknown_; }
@@ -355,12 +376,25 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
   /// A pair weight as the operator stores it (rounded to Weight) and sums it into the diagonal.
   static Real stored(Real c) noexcept { return static_cast<Real>(static_cast<Weight>(c)); }
 
-  /// (A x)_i.
+  void require_whole_rows() const {
+    if (has_strong_part())
+      throw std::logic_error(
+          "CachedPressureOperator: rows gathered with a strong radius are split (read "
+          "strong_part() and weak_columns())");
+  }
+
+  /// (A x)_i: the strong pairs, then the others.
   template <std::size_t W>
   Real row_product(std::size_t i, const Real* x) const {
     const std::size_t begin = row_begin_[i];
-    const Real off_diagonal =
+    Real off_diagonal =
         simd::row_dot<W>(weights_.data() + begin, columns_.data() + begin, row_size_[i], x);
+    if (strong_r2_ > 0) {
+      const std::size_t strong = strong_begin_[i];
+      off_diagonal = simd::row_dot<W>(strong_weights_.data() + strong,
+                                      strong_columns_.data() + strong, strong_counts_[i], x) +
+                     off_diagonal;
+    }
     return is_unknown_[i] ? diagonal_[i] * x[i] - off_diagonal : Real(0);
   }
 
@@ -375,8 +409,9 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
   /// first one counted (on the first solve, and when the pairs grow by more than the room kept).
   /// pair(j, r2, row_sum) (or pair(r2)) returns the weight of (i, j) for every neighbour within re
   /// (unknown or not) and may add to row_sum; row_done(i, row_sum) receives the sum after the row.
-  /// With a strong radius each row stores its pairs within that radius first, then the others
-  /// (each part in list order), and the strong part's diagonal is A_ii less the others' weights.
+  /// With a strong radius the pairs within it go to arrays of their own (strong_part()), the
+  /// others to the main ones, each part in list order, and the strong part's diagonal is A_ii
+  /// less the others' weights.
   template <class Neighbors, class Pair, class RowDone>
   void gather_rows(const Neighbors& neighbors, const PositionColumns<Dim>& positions, Real re,
                    const Pair& pair, const RowDone& row_done) {
@@ -409,14 +444,19 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
     row_begin_.assign(n, 0);
     row_size_.assign(n, 0);
     if (split) {
+      strong_begin_.assign(n, 0);
       strong_counts_.assign(n, 0);
       strong_diagonal_.assign(n, 0);
     } else {
+      strong_begin_.clear();
       strong_counts_.clear();
+      strong_columns_.clear();
+      strong_weights_.clear();
       strong_diagonal_.clear();
     }
     const std::size_t blocks = (n + gather_block_rows - 1) / gather_block_rows;
-    std::atomic<std::size_t> claimed{0};  // pairs claimed by the blocks of a pass
+    // Pairs claimed by the blocks of a pass, beyond and within the strong radius.
+    std::atomic<std::size_t> claimed{0}, claimed_strong{0};
     // Room a row may need: its list's length (a count of its neighbours for a cell list).
     const auto row_bound = [&](std::size_t i) -> std::size_t {
       if constexpr (requires { neighbors.neighbors_within(i, re); }) {
@@ -429,7 +469,7 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
       }
     };
     const auto gather_block = [&](std::size_t b, GatherScratch<Weight>& s) {
-      std::size_t used = 0;  // pairs of the block so far
+      std::size_t used = 0, strong_used = 0;  // pairs of the block so far
       const std::size_t first = b * gather_block_rows,
                         last = std::min(n, first + gather_block_rows);
       for (std::size_t row = first; row < last; ++row) {
@@ -441,22 +481,25 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
           s.columns.resize(2 * (used + bound));
           s.weights.resize(2 * (used + bound));
         }
-        if (s.weak_columns.size() < bound) {
-          s.weak_columns.resize(bound);
-          s.weak_weights.resize(bound);
+        if (split && s.strong_columns.size() < strong_used + bound) {
+          s.strong_columns.resize(2 * (strong_used + bound));
+          s.strong_weights.resize(2 * (strong_used + bound));
         }
-        std::uint32_t* columns = s.columns.data() + used;
-        Weight* weights = s.weights.data() + used;
+        std::uint32_t* const weak_columns = s.columns.data() + used;
+        Weight* const weak_weights = s.weights.data() + used;
+        std::uint32_t* const strong_columns =
+            split ? s.strong_columns.data() + strong_used : nullptr;
+        Weight* const strong_weights = split ? s.strong_weights.data() + strong_used : nullptr;
         std::size_t strong = 0, weak = 0;
         Real row_sum = 0;
-        const auto store = [&](std::uint32_t j, Real r2, Real c) {
-          if (!split || r2 <= strong_r2_) {
-            columns[strong] = j;
-            weights[strong] = static_cast<Weight>(c);
+        const auto store = [&](std::uint32_t column, Real r2, Real c) {
+          if (split && r2 <= strong_r2_) {
+            strong_columns[strong] = column;
+            strong_weights[strong] = static_cast<Weight>(c);
             ++strong;
           } else {
-            s.weak_columns[weak] = j;
-            s.weak_weights[weak] = static_cast<Weight>(c);
+            weak_columns[weak] = column;
+            weak_weights[weak] = static_cast<Weight>(c);
             ++weak;
           }
         };
@@ -475,28 +518,47 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
         row_done(row, row_sum);
         if (split) {
           Real dropped = 0;
-          for (std::size_t m = 0; m < weak; ++m)
-            dropped += static_cast<Real>(s.weak_weights[m]);
+          for (std::size_t k = 0; k < weak; ++k)
+            dropped += static_cast<Real>(weak_weights[k]);
+          strong_begin_[row] = strong_used;
           strong_counts_[row] = static_cast<std::uint32_t>(strong);
           strong_diagonal_[row] = diagonal_[row] - dropped;
-          std::copy_n(s.weak_columns.data(), weak, columns + strong);
-          std::copy_n(s.weak_weights.data(), weak, weights + strong);
         }
         row_begin_[row] = used;
-        row_size_[row] = static_cast<std::uint32_t>(strong + weak);
-        used += strong + weak;
+        row_size_[row] = static_cast<std::uint32_t>(weak);
+        used += weak;
+        strong_used += strong;
       }
       const std::size_t base = claimed.fetch_add(used, std::memory_order_relaxed);
-      if (base + used > columns_.size())
+      const std::size_t strong_base =
+          claimed_strong.fetch_add(strong_used, std::memory_order_relaxed);
+      if (base + used > columns_.size() || strong_base + strong_used > strong_columns_.size())
         return;  // no room: the arrays grow and the pass runs again
       std::copy_n(s.columns.data(), used, columns_.data() + base);
       std::copy_n(s.weights.data(), used, weights_.data() + base);
+      if (split) {
+        std::copy_n(s.strong_columns.data(), strong_used, strong_columns_.data() + strong_base);
+        std::copy_n(s.strong_weights.data(), strong_used, strong_weights_.data() + strong_base);
+      }
       for (std::size_t row = first; row < last; ++row)
-        if (is_unknown[row])
+        if (is_unknown[row]) {
           row_begin_[row] += base;
+          if (split)
+            strong_begin_[row] += strong_base;
+        }
+    };
+    // Exactly the count the first time; later 1/32 more, so that slow growth does not gather
+    // twice (a resize alone may double the capacity: reserve first).
+    const auto grow = [](auto& columns, auto& weights, std::size_t total) {
+      const std::size_t room = columns.empty() ? total : total + total / 32;
+      columns.reserve(room);
+      weights.reserve(room);
+      columns.resize(room);
+      weights.resize(room);
     };
     for (;;) {
       claimed.store(0, std::memory_order_relaxed);
+      claimed_strong.store(0, std::memory_order_relaxed);
       if (n < parallel::serial_threshold) {
         scratch_.resize(std::max<std::size_t>(scratch_.size(), 1));
         for (std::size_t b = 0; b < blocks; ++b)
@@ -505,17 +567,16 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
         parallel::for_each_task_with_scratch(blocks, scratch_, gather_block);
       }
       const std::size_t total = claimed.load(std::memory_order_relaxed);
-      if (total <= columns_.size()) {
-        pair_count_ = total;
+      const std::size_t strong_total = claimed_strong.load(std::memory_order_relaxed);
+      if (total <= columns_.size() && strong_total <= strong_columns_.size()) {
+        pair_count_ = total + strong_total;
+        strong_pair_count_ = strong_total;
         return;
       }
-      // Exactly the count the first time; later 1/32 more, so that slow growth does not
-      // gather twice.
-      const std::size_t room = columns_.empty() ? total : total + total / 32;
-      columns_.reserve(room);  // exactly this much (a resize alone may double the capacity)
-      weights_.reserve(room);
-      columns_.resize(room);
-      weights_.resize(room);
+      if (total > columns_.size())
+        grow(columns_, weights_, total);
+      if (strong_total > strong_columns_.size())
+        grow(strong_columns_, strong_weights_, strong_total);
     }
   }
 
@@ -529,12 +590,16 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
   std::vector<std::uint32_t> row_size_;
   std::vector<std::uint32_t> columns_;  // size: the room; pair_count_ of it used
   std::vector<Weight> weights_;
+  std::vector<std::size_t> strong_begin_;     // where row i's strong pairs start
   std::vector<std::uint32_t> strong_counts_;  // pairs within the strong radius, per row
-  std::vector<Real> strong_diagonal_;         // A_ii less the weights beyond it
+  std::vector<std::uint32_t> strong_columns_;
+  std::vector<Weight> strong_weights_;
+  std::vector<Real> strong_diagonal_;  // A_ii less the weights beyond it
   std::vector<GatherScratch<Weight>> scratch_;
   std::vector<std::uint8_t> all_unknown_;       // the flags of an unknowns-only system
   const UnknownNumbering* unknowns_ = nullptr;  // null: rows and columns are the particles
-  std::size_t pair_count_ = 0;
+  std::size_t pair_count_ = 0;                  // both parts
+  std::size_t strong_pair_count_ = 0;
   Real strong_r2_ = 0;  // 0: no strong part
 };
 
