@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "neighbors/cell_list.hpp"
@@ -289,6 +290,49 @@ TEMPLATE_TEST_CASE_SIG("gradient eq. (6) with minimum subtraction is exact for l
     ++checked;
   }
   CHECK(checked > 0);
+}
+
+// The pressure-gradient stage gathers eq. (6) and its minimum in one pass
+// (MinimumSubtractedGradient): sum phi_j v_ij - phi_min sum v_ij. On a disordered cloud with a
+// hydrostatic field far from zero (cancellation of two digits) it must give gradient_at's
+// two-pass value.
+TEMPLATE_TEST_CASE_SIG("gradient eq. (6) in one pass equals the two-pass form", "[operators]",
+                       ((int Dim), Dim), 2, 3) {
+  const double l0 = 0.01;
+  const double re = 2.1 * l0;
+  mps::Vec<Dim> origin{};
+  LatticeBlock<Dim> block(l0, origin, 5);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> jitter(-0.2 * l0, 0.2 * l0);
+  for (auto& column : block.x)
+    for (auto& value : column)
+      value += jitter(rng);
+  std::vector<double> p(block.size());
+  for (std::size_t i = 0; i < block.size(); ++i)  // rho g (H - y) and a ripple
+    p[i] = 1000 * 9.81 * (1.0 - block.x[Dim - 1][i]) + 50 * std::sin(300 * block.x[0][i]);
+  mps::CellList<Dim> cells;
+  const auto columns = block.columns();
+  cells.build(columns, block.grid(re));
+  const double n0 = mps::lattice_number_density<Dim>(l0, re);
+  double largest = 0;
+  std::vector<mps::Vec<Dim>> two_pass(block.size()), one_pass(block.size());
+  for (std::size_t i = 0; i < block.size(); ++i) {
+    two_pass[i] = mps::gradient_at<Dim>(cells, columns, i, p, re, n0, every);
+    mps::MinimumSubtractedGradient<Dim> sums(p[i]);
+    cells.for_each_neighbor(columns, i, re,
+                            [&](std::uint32_t j, double r2, const mps::Vec<Dim>& delta) {
+                              sums.add(p[j], r2, delta, re);
+                            });
+    one_pass[i] = sums.gradient(n0);
+    for (int d = 0; d < Dim; ++d)
+      largest = std::max(largest, std::abs(two_pass[i][d]));
+  }
+  REQUIRE(largest > 1000 * 9.81 * 0.5);  // about rho g, the hydrostatic gradient
+  for (std::size_t i = 0; i < block.size(); ++i)
+    for (int d = 0; d < Dim; ++d) {
+      INFO("particle " << i << ", axis " << d);
+      CHECK(std::abs(one_pass[i][d] - two_pass[i][d]) <= 1e-11 * largest);
+    }
 }
 
 TEST_CASE("gradient eq. (6): minimum subtraction makes every pair repulsive", "[operators]") {

@@ -23,12 +23,12 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
   const bool with_dummies = scheme.dummy_pressure;
   auto counts = [&](std::size_t j) { return with_dummies || !is_dummy(kind[j]); };
 
-  // Minimum pressure of each neighbourhood (fluid and wall particles, itself included).
-  std::vector<Real> minimum(n, 0);
-  parallel::for_each_index(n, [&](std::size_t i) {
-    // Fluid particles need their own minimum; CMPS also needs it at every counted neighbour.
-    const bool needed = is_fluid(kind[i]) || (scheme.gradient == GradientModel::cmps && counts(i));
-    if (!needed)
+  // Minimum pressure of each neighbourhood (fluid and wall particles, itself included), a pass
+  // of its own for CMPS, which needs it at every neighbour; eq. (6) finds it in its own pass.
+  const bool cmps = scheme.gradient == GradientModel::cmps;
+  std::vector<Real> minimum(cmps ? n : 0, 0);
+  parallel::for_each_index(cmps ? n : 0, [&](std::size_t i) {
+    if (!is_fluid(kind[i]) && !counts(i))
       return;
     Real lowest = pressure[i];
     context.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real, const Vec<Dim>&) {
@@ -48,25 +48,38 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
     // The corrective matrix's moment is gathered in the same pass over the pairs.
     Eigen::Matrix<Real, Dim, Dim> moment = Eigen::Matrix<Real, Dim, Dim>::Zero();
     const bool corrected_gradient = scheme.gradient_correction;
-    context.neighbors.for_each_neighbor(
-        x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
-          if (!counts(j))
-            return;
-          // Eq. (6) with P_min subtracted, or its antisymmetric CMPS form (Khayyer & Gotoh 2008).
-          const Real difference = scheme.gradient == GradientModel::cmps
-                                      ? (pressure[i] + pressure[j]) - (minimum[i] + minimum[j])
-                                      : pressure[j] - minimum[i];
-          const Real scale = difference / r2 * kernel_weight_squared(r2, re);
-          for (int d = 0; d < Dim; ++d)
-            gradient[d] += scale * delta[d];
-          if (corrected_gradient)
-            add_to_moment<Dim>(moment, r2, delta, re);
-        });
-    for (int d = 0; d < Dim; ++d)
-      gradient[d] *= Real(Dim) / context.constants.n0_number_density;
+    const Real n0 = context.constants.n0_number_density;
+    if (cmps) {
+      // The antisymmetric CMPS form of eq. (6) (Khayyer & Gotoh 2008).
+      context.neighbors.for_each_neighbor(
+          x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
+            if (!counts(j))
+              return;
+            const Real difference = (pressure[i] + pressure[j]) - (minimum[i] + minimum[j]);
+            const Real scale = difference / r2 * kernel_weight_squared(r2, re);
+            for (int d = 0; d < Dim; ++d)
+              gradient[d] += scale * delta[d];
+            if (corrected_gradient)
+              add_to_moment<Dim>(moment, r2, delta, re);
+          });
+      for (int d = 0; d < Dim; ++d)
+        gradient[d] *= Real(Dim) / n0;
+    } else {
+      // Eq. (6) with P_min subtracted, the minimum found in the same pass.
+      MinimumSubtractedGradient<Dim> sums(pressure[i]);
+      context.neighbors.for_each_neighbor(x, i, re,
+                                          [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
+                                            if (!counts(j))
+                                              return;
+                                            sums.add(pressure[j], r2, delta, re);
+                                            if (corrected_gradient)
+                                              add_to_moment<Dim>(moment, r2, delta, re);
+                                          });
+      gradient = sums.gradient(n0);
+    }
     if (corrected_gradient) {
       const Eigen::Matrix<Real, Dim, 1> corrected =
-          corrective_matrix_from_moment<Dim>(moment, context.constants.n0_number_density) *
+          corrective_matrix_from_moment<Dim>(moment, n0) *
           Eigen::Map<const Eigen::Matrix<Real, Dim, 1>>(gradient.data());
       for (int d = 0; d < Dim; ++d)
         gradient[d] = corrected[d];
