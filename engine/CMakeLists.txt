@@ -37,7 +37,9 @@ target_include_directories(mps
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mps PRIVATE TBB::tbb Eigen3::Eigen $<BUILD_INTERFACE:mps_xsimd_headers>
   tomlplusplus::tomlplusplus)
-target_compile_options(mps PRIVATE -Wall -Wextra -Wpedantic)
+# -fno-math-errno: nothing reads errno after a math call, and without it every std::sqrt of the
+# pair loops keeps a branch to the library call that would set it (the same results bit for bit).
+target_compile_options(mps PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
 if(MPS_NATIVE)
   target_compile_options(mps PRIVATE -march=native)
 endif()
