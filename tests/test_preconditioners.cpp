@@ -577,28 +577,31 @@ struct PressureSystem {
     spacing = l0;
   }
   /// The same operator gathered as solve_pressure gathers it (the diagonal in the same pass, into
-  /// `filled`), with the pairs within strong_radius_l0 l0 first in each row (0: no strong part).
+  /// `filled`), with the pairs within strong_radius_l0 l0 as a strong part of their own (0: none).
   std::unique_ptr<mps::CachedPressureOperator<Dim>> gathered(
       double strong_radius_l0, Vector& filled,
       mps::CachedOperatorStorage<double> storage = {}) const {
     filled.assign(is_unknown.size(), 0.0);
-    const double re = laplacian_radius, c = weight_coefficient;
     return std::make_unique<mps::CachedPressureOperator<Dim>>(
-        cells, columns, is_unknown, std::span<double>(filled), re,
-        [re, c](double r2) { return c * mps::kernel_weight_squared(r2, re); },
-        [this](std::uint32_t j) { return kind[j] != mps::ParticleKind::dummy; }, shift,
-        std::move(storage), strong_radius_l0 * spacing);
+        cells, columns, is_unknown, std::span<double>(filled), laplacian_radius, pair_weight(),
+        in_diagonal(), shift, std::move(storage), strong_radius_l0 * spacing);
   }
   /// The same on the unknowns alone (numbered by `unknowns`), the diagonal into `filled`.
   std::unique_ptr<mps::CachedPressureOperator<Dim>> gathered_on_unknowns(
       double strong_radius_l0, const mps::UnknownNumbering& unknowns, Vector& filled) const {
     filled.assign(unknowns.size(), 0.0);
-    const double re = laplacian_radius, c = weight_coefficient;
     return std::make_unique<mps::CachedPressureOperator<Dim>>(
-        cells, columns, unknowns, std::span<double>(filled), re,
-        [re, c](double r2) { return c * mps::kernel_weight_squared(r2, re); },
-        [this](std::uint32_t j) { return kind[j] != mps::ParticleKind::dummy; }, shift,
-        mps::CachedOperatorStorage<double>{}, strong_radius_l0 * spacing);
+        cells, columns, unknowns, std::span<double>(filled), laplacian_radius, pair_weight(),
+        in_diagonal(), shift, mps::CachedOperatorStorage<double>{}, strong_radius_l0 * spacing);
+  }
+  /// solve_pressure's pair weight a w_ij and the neighbours its diagonal counts (not dummies).
+  auto pair_weight() const {
+    return [re = laplacian_radius, c = weight_coefficient](double r2) {
+      return c * mps::kernel_weight_squared(r2, re);
+    };
+  }
+  auto in_diagonal() const {
+    return [this](std::uint32_t j) { return kind[j] != mps::ParticleKind::dummy; };
   }
   std::vector<mps::ParticleKind> kind;
   double laplacian_radius = 0, weight_coefficient = 0, shift = 0, spacing = 0;

@@ -227,13 +227,7 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
       const Neighbors& neighbors, const PositionColumns<Dim>& positions,
       std::span<const std::uint8_t> is_unknown, std::span<const Real> diagonal, Real re,
       const PairWeight& weight, CachedOperatorStorage<Weight> storage = {})
-      : is_unknown_(is_unknown),
-        diagonal_(diagonal),
-        row_begin_(std::move(storage.row_begin)),
-        row_size_(std::move(storage.row_size)),
-        columns_(std::move(storage.columns)),
-        weights_(std::move(storage.weights)),
-        scratch_(std::move(storage.scratch)) {
+      : CachedPressureOperator(is_unknown, diagonal, std::move(storage), 0, nullptr) {
     gather_rows(neighbors, positions, re, weight, [](std::size_t, Real) {});
   }
 
@@ -247,28 +241,8 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
       std::span<const std::uint8_t> is_unknown, std::span<Real> diagonal, Real re,
       const PairWeight& weight, const InDiagonal& in_diagonal, Real shift,
       CachedOperatorStorage<Weight> storage, Real strong_radius = 0)
-      : is_unknown_(is_unknown),
-        diagonal_(diagonal),
-        row_begin_(std::move(storage.row_begin)),
-        row_size_(std::move(storage.row_size)),
-        columns_(std::move(storage.columns)),
-        weights_(std::move(storage.weights)),
-        strong_begin_(std::move(storage.strong_begin)),
-        strong_counts_(std::move(storage.strong_counts)),
-        strong_columns_(std::move(storage.strong_columns)),
-        strong_weights_(std::move(storage.strong_weights)),
-        strong_diagonal_(std::move(storage.strong_diagonal)),
-        scratch_(std::move(storage.scratch)),
-        strong_r2_(strong_radius * strong_radius) {
-    gather_rows(
-        neighbors, positions, re,
-        [&](std::uint32_t j, Real r2, Real& sum) {
-          const Real c = stored(weight(r2));
-          if (in_diagonal(j))
-            sum += c;
-          return c;
-        },
-        [&](std::size_t i, Real sum) { diagonal[i] = sum + shift; });
+      : CachedPressureOperator(is_unknown, diagonal, std::move(storage), strong_radius, nullptr) {
+    gather_filling_diagonal(neighbors, positions, diagonal, re, weight, in_diagonal, shift);
   }
 
   /// The same on the unknowns alone: row and column u are particle unknowns.particle[u], the
@@ -280,31 +254,10 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
       const UnknownNumbering& unknowns, std::span<Real> diagonal, Real re, const PairWeight& weight,
       const InDiagonal& in_diagonal, Real shift, CachedOperatorStorage<Weight> storage,
       Real strong_radius = 0)
-      : diagonal_(diagonal),
-        row_begin_(std::move(storage.row_begin)),
-        row_size_(std::move(storage.row_size)),
-        columns_(std::move(storage.columns)),
-        weights_(std::move(storage.weights)),
-        strong_begin_(std::move(storage.strong_begin)),
-        strong_counts_(std::move(storage.strong_counts)),
-        strong_columns_(std::move(storage.strong_columns)),
-        strong_weights_(std::move(storage.strong_weights)),
-        strong_diagonal_(std::move(storage.strong_diagonal)),
-        scratch_(std::move(storage.scratch)),
-        all_unknown_(std::move(storage.all_unknown)),
-        unknowns_(&unknowns),
-        strong_r2_(strong_radius * strong_radius) {
+      : CachedPressureOperator({}, diagonal, std::move(storage), strong_radius, &unknowns) {
     all_unknown_.assign(unknowns.size(), 1);
     is_unknown_ = all_unknown_;
-    gather_rows(
-        neighbors, positions, re,
-        [&](std::uint32_t j, Real r2, Real& sum) {
-          const Real c = stored(weight(r2));
-          if (in_diagonal(j))
-            sum += c;
-          return c;
-        },
-        [&](std::size_t u, Real sum) { diagonal[u] = sum + shift; });
+    gather_filling_diagonal(neighbors, positions, diagonal, re, weight, in_diagonal, shift);
   }
 
   std::size_t size() const noexcept { return is_unknown_.size(); }
@@ -372,6 +325,42 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
 
  private:
   friend class RowwiseProducts<CachedPressureOperator>;
+
+  /// Takes over the arrays of `storage`; the rows are gathered by the caller.
+  CachedPressureOperator(std::span<const std::uint8_t> is_unknown, std::span<const Real> diagonal,
+                         CachedOperatorStorage<Weight>&& storage, Real strong_radius,
+                         const UnknownNumbering* unknowns)
+      : is_unknown_(is_unknown),
+        diagonal_(diagonal),
+        row_begin_(std::move(storage.row_begin)),
+        row_size_(std::move(storage.row_size)),
+        columns_(std::move(storage.columns)),
+        weights_(std::move(storage.weights)),
+        strong_begin_(std::move(storage.strong_begin)),
+        strong_counts_(std::move(storage.strong_counts)),
+        strong_columns_(std::move(storage.strong_columns)),
+        strong_weights_(std::move(storage.strong_weights)),
+        strong_diagonal_(std::move(storage.strong_diagonal)),
+        scratch_(std::move(storage.scratch)),
+        all_unknown_(std::move(storage.all_unknown)),
+        unknowns_(unknowns),
+        strong_r2_(strong_radius * strong_radius) {}
+
+  /// The rows, and diagonal[row] = sum_{j within re, in_diagonal(j)} c(r_ij^2) + shift.
+  template <class Neighbors, class PairWeight, class InDiagonal>
+  void gather_filling_diagonal(const Neighbors& neighbors, const PositionColumns<Dim>& positions,
+                               std::span<Real> diagonal, Real re, const PairWeight& weight,
+                               const InDiagonal& in_diagonal, Real shift) {
+    gather_rows(
+        neighbors, positions, re,
+        [&](std::uint32_t j, Real r2, Real& sum) {
+          const Real c = stored(weight(r2));
+          if (in_diagonal(j))
+            sum += c;
+          return c;
+        },
+        [&](std::size_t row, Real sum) { diagonal[row] = sum + shift; });
+  }
 
   /// A pair weight as the operator stores it (rounded to Weight) and sums it into the diagonal.
   static Real stored(Real c) noexcept { return static_cast<Real>(static_cast<Weight>(c)); }
