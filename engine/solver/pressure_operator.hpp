@@ -197,7 +197,8 @@ class StrongCouplings : public RowwiseProducts<StrongCouplings<Dim, Weight>> {
 };
 
 /// The same operator with the off-diagonal weights a w_ij of the unknown neighbours gathered
-/// once per solve into rows aligned with the neighbour list: each product is then a gather and
+/// once per solve into compressed rows (in one pass over the neighbour lists, gather_rows; on the
+/// unknowns alone where an UnknownNumbering is given): each product is then a gather and
 /// a multiply-add per pair instead of a distance, a square root and a division. Positions do
 /// not move during a solve, so both operators give the same products (to rounding).
 /// Weight = float stores each pair weight rounded to float (8 bytes per stored pair instead of
