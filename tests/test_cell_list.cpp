@@ -695,6 +695,52 @@ TEMPLATE_TEST_CASE_SIG(
   CHECK(prefix_pairs < split.pair_count());  // the full-radius rows have a rest
 }
 
+// The lists are built in one pass, block by block, into the array the last build left; where
+// it is too short the pass runs again on a longer one. Whatever it held, a rebuild must give
+// the rows of a fresh list: here the second build, of a set squeezed into a smaller box, has
+// more pairs than the first (the overflow path), the third fewer (room to spare).
+TEMPLATE_TEST_CASE_SIG("NeighborList: a rebuild into the last build's arrays gives fresh rows",
+                       "[neighbors]", ((int Dim), Dim), 2, 3) {
+  const mps::Real h = 0.25;
+  mps::Vec<Dim> lo, hi;
+  for (int d = 0; d < Dim; ++d) {
+    lo[d] = 0.0;
+    hi[d] = 8 * h;
+  }
+  const auto points = random_points<Dim>(lo, hi, h, Dim == 2 ? 1500 : 3000, 43u);
+  REQUIRE(columns_of<Dim>(points)[0].size() > 512);  // several blocks, built in parallel
+  mps::NeighborList<Dim> reused;
+  std::size_t last_pairs = 0;
+  for (const double squeeze : {1.0, 0.7, 1.3}) {
+    CAPTURE(squeeze);
+    auto scaled = points;
+    for (auto& column : scaled)
+      for (auto& value : column)
+        value *= squeeze;
+    const auto x = columns_of<Dim>(scaled);
+    mps::Vec<Dim> box_hi;
+    for (int d = 0; d < Dim; ++d)
+      box_hi[d] = hi[d] * squeeze;
+    mps::CellList<Dim> cells;
+    cells.build(x, mps::CellGrid<Dim>::covering(lo, box_hi, h));
+    const auto needs = [](std::size_t i) { return i % 5 != 2; };
+    reused.build(cells, x, h, needs);
+    mps::NeighborList<Dim> fresh;
+    fresh.build(cells, x, h, needs);
+    REQUIRE(reused.size() == fresh.size());
+    REQUIRE(reused.pair_count() == fresh.pair_count());
+    std::size_t wrong = 0;
+    for (std::size_t i = 0; i < fresh.size(); ++i)
+      if (!std::equal(reused.neighbors(i).begin(), reused.neighbors(i).end(),
+                      fresh.neighbors(i).begin(), fresh.neighbors(i).end()))
+        ++wrong;
+    CHECK(wrong == 0);
+    if (squeeze == 0.7)
+      CHECK(reused.pair_count() > last_pairs);  // the array had to grow
+    last_pairs = reused.pair_count();
+  }
+}
+
 TEST_CASE("CellList: empty and single-point sets", "[neighbors]") {
   const auto grid = mps::CellGrid<2>::covering({0.0, 0.0}, {1.0, 1.0}, 0.5);
   mps::CellList<2> cells;

@@ -1,10 +1,12 @@
-/// @brief Per-particle neighbour lists in one flat CSR array, gathered from the cell list when
+/// @brief Per-particle neighbour lists in one flat array (each row contiguous, the rows in blocks
+/// of 256 in the order the build finished them), gathered from the cell list when
 /// the particles have moved half the skin: every stage of the step then visits true neighbours only
 /// (about a third of the 3^2 cell candidates in 2D, a third of the pruned half-size-cell ones
 /// in 3D).
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -54,23 +56,28 @@ class NeighborList {
                         Real radius, const ListRadius& list_radius, const NearPrefix& near);
 
   Real radius() const noexcept { return radius_; }
-  std::size_t size() const noexcept { return offsets_.empty() ? 0 : offsets_.size() - 1; }
-  std::size_t pair_count() const noexcept { return indices_.size(); }
+  std::size_t size() const noexcept { return row_size_.size(); }
+  std::size_t pair_count() const noexcept { return pair_count_; }
   std::span<const std::uint32_t> neighbors(std::size_t i) const {
-    return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
+    return {indices_.data() + row_begin_[i], row_size_[i]};
   }
   /// The part of i's row a query of `radius` needs: the near prefix up to its query radius,
   /// else the whole row.
   std::span<const std::uint32_t> neighbors_within(std::size_t i, Real radius) const {
     if (radius <= near_query_radius_)
-      return {indices_.data() + offsets_[i], near_counts_[i]};
+      return {indices_.data() + row_begin_[i], near_counts_[i]};
     return neighbors(i);
   }
   /// The query radius the near prefix serves (negative: no prefix).
   Real near_query_radius() const noexcept { return near_query_radius_; }
+  /// Bytes held: the lists (with their room to grow), the rows' bounds, the build's scratch.
   std::size_t bytes() const {
-    return sizeof(std::uint32_t) * (indices_.capacity() + near_counts_.capacity()) +
-           sizeof(std::size_t) * offsets_.capacity();
+    std::size_t scratch = 0;
+    for (const auto& slot : scratch_.slots)
+      scratch += sizeof(std::uint32_t) * (slot.rows.capacity() + slot.far.capacity());
+    return sizeof(std::uint32_t) *
+               (indices_.capacity() + near_counts_.capacity() + row_size_.capacity()) +
+           sizeof(std::size_t) * row_begin_.capacity() + scratch;
   }
 
   /// Same contract as CellList::for_each_neighbor: f(j, r2, x_j - x_i) for 0 < |x_j - x_i| <
@@ -89,7 +96,7 @@ class NeighborList {
  private:
   /// Entries per particle of the last build, plus one (64 before the first): the room each
   /// chunk reserves.
-  std::size_t size_hint() const noexcept { return size() > 0 ? indices_.size() / size() + 1 : 64; }
+  std::size_t size_hint() const noexcept { return size() > 0 ? pair_count_ / size() + 1 : 64; }
 
   /// |x_j - x_i|^2, summed as visit_if_within sums it: pairs at the radius agree.
   static Real build_distance2(const PositionColumns<Dim>& positions, const Vec<Dim>& xi,
@@ -118,6 +125,7 @@ class NeighborList {
       return data_.get();
     }
     std::size_t size() const noexcept { return size_; }
+    std::size_t capacity() const noexcept { return capacity_; }
     void resize(std::size_t n) noexcept { size_ = n; }  // within the reserved room
     const std::uint32_t* begin() const noexcept { return data_.get(); }
     const std::uint32_t* end() const noexcept { return data_.get() + size_; }
@@ -182,11 +190,29 @@ class NeighborList {
                : append_row<false>(cells, positions, i, radius, near_radius, row, far);
   }
 
+  /// One thread's rows of a building block before they are copied into the list.
+  struct BuildSlot {
+    std::vector<std::uint32_t> rows;
+    Scratch far;
+  };
+  /// The threads' build scratch: memory only, so a copy of the list starts without any.
+  struct ScratchPool {
+    std::vector<BuildSlot> slots;
+    ScratchPool() = default;
+    ScratchPool(const ScratchPool&) {}
+    ScratchPool& operator=(const ScratchPool&) { return *this; }
+    ScratchPool(ScratchPool&&) noexcept = default;
+    ScratchPool& operator=(ScratchPool&&) noexcept = default;
+  };
+
   Real radius_ = 0;
-  Real near_query_radius_ = -1;  // negative: no prefix
-  std::vector<std::size_t> offsets_;
-  std::vector<std::uint32_t> indices_;
+  Real near_query_radius_ = -1;         // negative: no prefix
+  std::vector<std::size_t> row_begin_;  // where row i starts in indices_
+  std::vector<std::uint32_t> row_size_;
+  std::vector<std::uint32_t> indices_;      // the rows, block by block, and room to grow
+  std::size_t pair_count_ = 0;              // of indices_ in use
   std::vector<std::uint32_t> near_counts_;  // the near prefix of each row
+  ScratchPool scratch_;
 };
 
 template <int Dim>
@@ -209,87 +235,61 @@ void NeighborList<Dim>::build_with_radii(const CellList<Dim>& cells,
   const Real near_radius = prefix ? near.list_radius : radius;
   const std::size_t n = positions[0].size();
   const std::size_t expected = size_hint();  // of the previous build
-  offsets_.assign(n + 1, 0);
+  row_begin_.assign(n, 0);
+  row_size_.assign(n, 0);
   if (prefix)
     near_counts_.assign(n, 0);
   else
     near_counts_.clear();
-  if constexpr (Dim == 2) {
-    // 2D: one pass over the cell candidates. Each chunk of particles gathers its lists into a
-    // buffer of its own, then the offsets are summed and the buffers copied into place: the
-    // distances are computed once, not in a count pass and again in a fill pass (1.5x faster
-    // at N = 1e5, docs/performance.md). 3D keeps two passes: its lists are six times longer,
-    // and copying them through buffers cost as much as the second pass saved.
-    constexpr std::size_t chunk = 128;
-    const std::size_t chunks = (n + chunk - 1) / chunk;
-    std::vector<std::vector<std::uint32_t>> buffers(chunks);
-    parallel::for_each_task(chunks, [&](std::size_t c) {
-      auto& buffer = buffers[c];
-      Scratch far;
-      far.reserve(4 * expected);
-      const std::size_t first = c * chunk;
-      const std::size_t last = std::min(n, first + chunk);
-      buffer.reserve((last - first) * expected);
-      for (std::size_t i = first; i < last; ++i) {
-        const Real own_radius = list_radius(i);
-        if (!(own_radius > 0))
-          continue;
-        const std::size_t before = buffer.size();
-        far.resize(0);
-        const std::size_t near_count =
-            append_row(cells, positions, i, own_radius, near_radius, buffer, far);
-        buffer.insert(buffer.end(), far.begin(), far.end());
-        offsets_[i + 1] = buffer.size() - before;
-        if (prefix)
-          near_counts_[i] = static_cast<std::uint32_t>(near_count);
-      }
-    });
-    for (std::size_t i = 0; i < n; ++i)
-      offsets_[i + 1] += offsets_[i];
-    indices_.resize(offsets_[n]);
-    parallel::for_each_task(chunks, [&](std::size_t c) {
-      std::copy(buffers[c].begin(), buffers[c].end(),
-                indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[c * chunk]));
-    });
-  } else {
-    // 3D: count, then fill (the lists and their order are the same either way); each chunk
-    // gathers a row into scratch memory of its own, which take(i, row) counts or copies.
-    std::vector<Real> radii(n);
-    parallel::for_each_index(n, [&](std::size_t i) { radii[i] = list_radius(i); });
-    constexpr std::size_t chunk = 256;
-    const std::size_t chunks = (n + chunk - 1) / chunk;
-    // The count pass needs only the row's length: it splits nothing off (near radius = the
-    // row's radius).
-    const auto for_each_row = [&](bool split, const auto& take) {
-      parallel::for_each_task(chunks, [&](std::size_t c) {
-        std::vector<std::uint32_t> row;
-        Scratch far;
-        row.reserve(4 * expected);
-        far.reserve(4 * expected);
-        for (std::size_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) {
-          if (!(radii[i] > 0))
-            continue;
-          row.clear();
-          far.resize(0);
-          const std::size_t near_count =
-              append_row(cells, positions, i, radii[i], split ? near_radius : radii[i], row, far);
-          row.insert(row.end(), far.begin(), far.end());
-          if (prefix && split)
-            near_counts_[i] = static_cast<std::uint32_t>(near_count);
-          take(i, row);
-        }
-      });
-    };
-    for_each_row(false, [&](std::size_t i, const std::vector<std::uint32_t>& row) {
-      offsets_[i + 1] = row.size();
-    });
-    for (std::size_t i = 0; i < n; ++i)
-      offsets_[i + 1] += offsets_[i];
-    indices_.resize(offsets_[n]);
-    for_each_row(prefix, [&](std::size_t i, const std::vector<std::uint32_t>& row) {
-      std::copy(row.begin(), row.end(),
-                indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[i]));
-    });
+  // One pass over the cell candidates: each task gathers a block of rows into its thread's
+  // scratch, claims a range of indices_ and copies the block there (the blocks lie in the order
+  // they finished; each row is contiguous, in candidate order). Where indices_ is too short the
+  // claims overflow and the pass runs again on an array of the counted size: on the first build,
+  // and when the pairs grow by more than the room kept (1/32). The distances are computed once,
+  // not in a count pass and again in a fill pass, and the scratch is kept from build to build.
+  constexpr std::size_t block = 256;
+  const std::size_t blocks = (n + block - 1) / block;
+  std::atomic<std::size_t> claimed{0};
+  const auto build_block = [&](std::size_t b, BuildSlot& slot) {
+    auto& rows = slot.rows;
+    rows.clear();
+    if (slot.far.capacity() < 4 * expected)
+      slot.far.reserve(4 * expected);
+    const std::size_t first = b * block, last = std::min(n, first + block);
+    for (std::size_t i = first; i < last; ++i) {
+      const Real own_radius = list_radius(i);
+      if (!(own_radius > 0))
+        continue;
+      const std::size_t start = rows.size();
+      slot.far.resize(0);
+      const std::size_t near_count =
+          append_row(cells, positions, i, own_radius, near_radius, rows, slot.far);
+      rows.insert(rows.end(), slot.far.begin(), slot.far.end());
+      row_begin_[i] = start;
+      row_size_[i] = static_cast<std::uint32_t>(rows.size() - start);
+      if (prefix)
+        near_counts_[i] = static_cast<std::uint32_t>(near_count);
+    }
+    const std::size_t base = claimed.fetch_add(rows.size(), std::memory_order_relaxed);
+    if (base + rows.size() > indices_.size())
+      return;  // no room: indices_ grows and the pass runs again
+    std::copy(rows.begin(), rows.end(), indices_.begin() + static_cast<std::ptrdiff_t>(base));
+    for (std::size_t i = first; i < last; ++i)
+      row_begin_[i] += base;
+  };
+  for (;;) {
+    claimed.store(0, std::memory_order_relaxed);
+    parallel::for_each_task_with_scratch(blocks, scratch_.slots, build_block);
+    const std::size_t total = claimed.load(std::memory_order_relaxed);
+    if (total <= indices_.size()) {
+      pair_count_ = total;
+      return;
+    }
+    // Exactly the count the first time, later 1/32 more (reserve first: a resize alone may
+    // double the capacity).
+    const std::size_t room = indices_.empty() ? total : total + total / 32;
+    indices_.reserve(room);
+    indices_.resize(room);
   }
 }
 
