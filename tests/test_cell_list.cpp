@@ -702,11 +702,7 @@ TEMPLATE_TEST_CASE_SIG(
 TEMPLATE_TEST_CASE_SIG("NeighborList: a rebuild into the last build's arrays gives fresh rows",
                        "[neighbors]", ((int Dim), Dim), 2, 3) {
   const mps::Real h = 0.25;
-  mps::Vec<Dim> lo, hi;
-  for (int d = 0; d < Dim; ++d) {
-    lo[d] = 0.0;
-    hi[d] = 8 * h;
-  }
+  const auto [lo, hi] = cube<Dim>(8 * h);
   const auto points = random_points<Dim>(lo, hi, h, Dim == 2 ? 1500 : 3000, 43u);
   REQUIRE(columns_of<Dim>(points)[0].size() > 512);  // several blocks, built in parallel
   mps::NeighborList<Dim> reused;
