@@ -1386,7 +1386,8 @@ TEST_CASE("CachedPressureOperator on the unknowns alone: the same rows renumbere
       b_compact[u] = system->source[unknowns.particle[u]];
     const auto solve = [&](const auto& a, const Vector& b, Vector& p) {
       if (a.has_strong_part()) {
-        const mps::AggregationMultigridPreconditioner pre(a.strong_part());
+        const auto strong = a.strong_part();  // the preconditioner keeps a reference to it
+        const mps::AggregationMultigridPreconditioner pre(strong);
         return mps::conjugate_gradient(a, pre, std::span<const double>(b), std::span<double>(p),
                                        options);
       }
