@@ -14,6 +14,7 @@
 
 #include "neighbors/cell_list.hpp"
 #include "parallel/parallel.hpp"
+#include "storage/room_to_grow.hpp"
 
 namespace mps {
 
@@ -285,11 +286,7 @@ void NeighborList<Dim>::build_with_radii(const CellList<Dim>& cells,
       pair_count_ = total;
       return;
     }
-    // Exactly the count the first time, later 1/32 more (reserve first: a resize alone may
-    // double the capacity).
-    const std::size_t room = indices_.empty() ? total : total + total / 32;
-    indices_.reserve(room);
-    indices_.resize(room);
+    make_room(total, indices_);
   }
 }
 

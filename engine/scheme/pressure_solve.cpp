@@ -146,7 +146,10 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
   const Real compressibility = context.options.compressibility * rho / (dt * dt);
 
   std::vector<std::uint8_t> is_unknown(n);
-  std::vector<Real> diagonal(n, 0), source(n, 0), solution(n, 0);
+  std::vector<Real> source(n, 0), solution(n, 0);
+  // Over all particles for the matrix-free operator only; the cached one has its own, on the
+  // unknowns.
+  std::vector<Real> diagonal(context.options.solver.cache_weights ? 0 : n, 0);
   parallel::for_each_index(n, [&](std::size_t i) {
     is_unknown[i] = condition[i] == PressureCondition::unknown ? 1 : 0;
   });

@@ -13,6 +13,7 @@
 #include "operators/kernel.hpp"
 #include "parallel/parallel.hpp"
 #include "simd/interaction_kernels.hpp"
+#include "storage/room_to_grow.hpp"
 
 namespace mps {
 
@@ -537,15 +538,6 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
             strong_begin_[row] += strong_base;
         }
     };
-    // Exactly the count the first time; later 1/32 more, so that slow growth does not gather
-    // twice (a resize alone may double the capacity: reserve first).
-    const auto grow = [](auto& columns, auto& weights, std::size_t total) {
-      const std::size_t room = columns.empty() ? total : total + total / 32;
-      columns.reserve(room);
-      weights.reserve(room);
-      columns.resize(room);
-      weights.resize(room);
-    };
     for (;;) {
       claimed.store(0, std::memory_order_relaxed);
       claimed_strong.store(0, std::memory_order_relaxed);
@@ -564,9 +556,9 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
         return;
       }
       if (total > columns_.size())
-        grow(columns_, weights_, total);
+        make_room(total, columns_, weights_);
       if (strong_total > strong_columns_.size())
-        grow(strong_columns_, strong_weights_, strong_total);
+        make_room(strong_total, strong_columns_, strong_weights_);
     }
   }
 
