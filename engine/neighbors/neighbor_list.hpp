@@ -110,8 +110,9 @@ class NeighborList {
     return r2;
   }
 
-  /// Scratch indices that grow without zero-filling (a vector's resize would write every new
-  /// entry once more before the candidates overwrite it).
+  /// Scratch indices that grow without zero-filling: a vector's resize would write every new
+  /// entry once more before the candidates overwrite it (a block's rows in a std::vector, grown
+  /// by each candidate range, cost 40 % of the 3D build; docs/performance.md, "Session 9").
   class Scratch {
    public:
     /// Room for `n` entries, keeping the first size() of them.
@@ -147,8 +148,8 @@ class NeighborList {
   /// to `row`.
   template <bool Split>
   static std::size_t append_row(const CellList<Dim>& cells, const PositionColumns<Dim>& positions,
-                                std::size_t i, Real radius, Real near_radius,
-                                std::vector<std::uint32_t>& row, Scratch& far) {
+                                std::size_t i, Real radius, Real near_radius, Scratch& row,
+                                Scratch& far) {
     Vec<Dim> xi;
     for (int d = 0; d < Dim; ++d)
       xi[d] = positions[d][i];
@@ -159,8 +160,8 @@ class NeighborList {
     std::size_t size = start, far_size = far.size();
     cells.for_each_candidate_range(
         positions, i, radius, Real(0), [&](std::uint32_t first, std::uint32_t last) {
-          row.resize(size + (last - first));
-          std::uint32_t* out = row.data();
+          row.resize(size);  // what reserve() keeps if it moves the entries
+          std::uint32_t* const out = row.reserve(size + (last - first));
           std::uint32_t* out_far = nullptr;
           if constexpr (Split) {
             far.resize(far_size);  // what reserve() keeps if it moves the entries
@@ -184,8 +185,8 @@ class NeighborList {
   }
   /// append_row, split where near_radius < radius.
   static std::size_t append_row(const CellList<Dim>& cells, const PositionColumns<Dim>& positions,
-                                std::size_t i, Real radius, Real near_radius,
-                                std::vector<std::uint32_t>& row, Scratch& far) {
+                                std::size_t i, Real radius, Real near_radius, Scratch& row,
+                                Scratch& far) {
     return near_radius < radius
                ? append_row<true>(cells, positions, i, radius, near_radius, row, far)
                : append_row<false>(cells, positions, i, radius, near_radius, row, far);
@@ -193,7 +194,7 @@ class NeighborList {
 
   /// One thread's rows of a building block before they are copied into the list.
   struct BuildSlot {
-    std::vector<std::uint32_t> rows;
+    Scratch rows;
     Scratch far;
   };
   /// The threads' build scratch: memory only, so a copy of the list starts without any.
@@ -253,7 +254,9 @@ void NeighborList<Dim>::build_with_radii(const CellList<Dim>& cells,
   std::atomic<std::size_t> claimed{0};
   const auto build_block = [&](std::size_t b, BuildSlot& slot) {
     auto& rows = slot.rows;
-    rows.clear();
+    rows.resize(0);
+    if (rows.capacity() < block * expected)
+      rows.reserve(block * expected);
     if (slot.far.capacity() < 4 * expected)
       slot.far.reserve(4 * expected);
     const std::size_t first = b * block, last = std::min(n, first + block);
@@ -265,7 +268,9 @@ void NeighborList<Dim>::build_with_radii(const CellList<Dim>& cells,
       slot.far.resize(0);
       const std::size_t near_count =
           append_row(cells, positions, i, own_radius, near_radius, rows, slot.far);
-      rows.insert(rows.end(), slot.far.begin(), slot.far.end());
+      std::uint32_t* const row_end = rows.reserve(rows.size() + slot.far.size()) + rows.size();
+      std::copy(slot.far.begin(), slot.far.end(), row_end);
+      rows.resize(rows.size() + slot.far.size());
       row_begin_[i] = start;
       row_size_[i] = static_cast<std::uint32_t>(rows.size() - start);
       if (prefix)
