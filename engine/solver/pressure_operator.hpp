@@ -92,9 +92,13 @@ struct GatherScratch {
   std::vector<Weight> weights;
   std::vector<std::uint32_t> strong_columns;  ///< the pairs within the strong radius
   std::vector<Weight> strong_weights;
+  std::vector<std::uint32_t> near_index;  ///< one row's neighbours within re
+  std::vector<Real> near_r2;              ///< and their r^2
   std::size_t bytes() const noexcept {
-    return sizeof(std::uint32_t) * (columns.capacity() + strong_columns.capacity()) +
-           sizeof(Weight) * (weights.capacity() + strong_weights.capacity());
+    return sizeof(std::uint32_t) *
+               (columns.capacity() + strong_columns.capacity() + near_index.capacity()) +
+           sizeof(Weight) * (weights.capacity() + strong_weights.capacity()) +
+           sizeof(Real) * near_r2.capacity();
   }
 };
 
@@ -357,8 +361,7 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
         neighbors, positions, re,
         [&](std::uint32_t j, Real r2, Real& sum) {
           const Real c = stored(weight(r2));
-          if (in_diagonal(j))
-            sum += c;
+          sum += c * static_cast<Real>(in_diagonal(j));  // c or exactly 0: no branch
           return c;
         },
         [&](std::size_t row, Real sum) { diagonal[row] = sum + shift; });
@@ -391,6 +394,43 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
 
   /// Rows per gathering task.
   static constexpr std::size_t gather_block_rows = 256;
+
+  /// Fills s.near_index and s.near_r2 with i's neighbours within re (0 < r < re, in list order)
+  /// and their r^2, summed as for_each_neighbor sums it; returns their count. From a neighbour
+  /// list, without a branch on the radius test (every entry is written, the end moves past it
+  /// only if it passes: about a quarter fail in 3D, and a branch mispredicts on them).
+  template <class Neighbors>
+  static std::size_t neighbors_within_radius(const Neighbors& neighbors,
+                                             const PositionColumns<Dim>& positions, std::size_t i,
+                                             Real re, GatherScratch<Weight>& s) {
+    std::uint32_t* const index = s.near_index.data();
+    Real* const distance2 = s.near_r2.data();
+    std::size_t count = 0;
+    if constexpr (requires { neighbors.neighbors_within(i, re); }) {
+      Vec<Dim> xi;
+      for (int d = 0; d < Dim; ++d)
+        xi[d] = positions[d][i];
+      const Real re2 = re * re;
+      for (const std::uint32_t j : neighbors.neighbors_within(i, re)) {
+        Real r2 = 0;
+        for (int d = 0; d < Dim; ++d) {
+          const Real delta = positions[d][j] - xi[d];
+          r2 += delta * delta;
+        }
+        index[count] = j;
+        distance2[count] = r2;
+        count += static_cast<std::size_t>((r2 < re2) & (r2 > 0));
+      }
+    } else {
+      neighbors.for_each_neighbor(positions, i, re,
+                                  [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
+                                    index[count] = j;
+                                    distance2[count] = r2;
+                                    ++count;
+                                  });
+    }
+    return count;
+  }
 
   /// One pass over the lists of the unknown rows: each task gathers a block of rows (the unknown
   /// neighbours within re, their columns and weights) into its thread's scratch, then claims a
@@ -476,6 +516,12 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
           s.strong_columns.resize(2 * (strong_used + bound));
           s.strong_weights.resize(2 * (strong_used + bound));
         }
+        if (s.near_index.size() < bound) {
+          s.near_index.resize(bound);
+          s.near_r2.resize(bound);
+        }
+        // The neighbours within re, in list order, with their distances.
+        const std::size_t near = neighbors_within_radius(neighbors, positions, i, re, s);
         std::uint32_t* const weak_columns = s.columns.data() + used;
         Weight* const weak_weights = s.weights.data() + used;
         std::uint32_t* const strong_columns =
@@ -483,29 +529,32 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
         Weight* const strong_weights = split ? s.strong_weights.data() + strong_used : nullptr;
         std::size_t strong = 0, weak = 0;
         Real row_sum = 0;
-        const auto store = [&](std::uint32_t column, Real r2, Real c) {
-          if (split && r2 <= strong_r2_) {
+        // Every pair is written to both parts and kept where it belongs (no branch on whether
+        // j has a column or lies within the strong radius: either mispredicts often).
+        for (std::size_t k = 0; k < near; ++k) {
+          const std::uint32_t j = s.near_index[k];
+          const Real r2 = s.near_r2[k];
+          const std::uint32_t column = column_of(j);
+          Real c;
+          if constexpr (std::is_invocable_v<Pair, Real>)
+            c = pair(r2);
+          else
+            c = pair(j, r2, row_sum);
+          const auto kept = static_cast<std::size_t>(column != UnknownNumbering::none);
+          if (split) {
+            const auto within = static_cast<std::size_t>(r2 <= strong_r2_);
             strong_columns[strong] = column;
             strong_weights[strong] = static_cast<Weight>(c);
-            ++strong;
+            strong += kept & within;
+            weak_columns[weak] = column;
+            weak_weights[weak] = static_cast<Weight>(c);
+            weak += kept & (within ^ 1);
           } else {
             weak_columns[weak] = column;
             weak_weights[weak] = static_cast<Weight>(c);
-            ++weak;
+            weak += kept;
           }
-        };
-        neighbors.for_each_neighbor(positions, i, re,
-                                    [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
-                                      const std::uint32_t column = column_of(j);
-                                      if constexpr (std::is_invocable_v<Pair, Real>) {
-                                        if (column != UnknownNumbering::none)
-                                          store(column, r2, pair(r2));
-                                      } else {
-                                        const Real c = pair(j, r2, row_sum);
-                                        if (column != UnknownNumbering::none)
-                                          store(column, r2, c);
-                                      }
-                                    });
+        }
         row_done(row, row_sum);
         if (split) {
           Real dropped = 0;
