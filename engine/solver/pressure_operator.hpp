@@ -422,12 +422,11 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
         count += static_cast<std::size_t>((r2 < re2) & (r2 > 0));
       }
     } else {
-      neighbors.for_each_neighbor(positions, i, re,
-                                  [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
-                                    index[count] = j;
-                                    distance2[count] = r2;
-                                    ++count;
-                                  });
+      neighbors.for_each_neighbor(positions, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
+        index[count] = j;
+        distance2[count] = r2;
+        ++count;
+      });
     }
     return count;
   }
