@@ -5,7 +5,8 @@
 ///   mps_scene_bench [--case 2d|3d|all] [--threads N[,M...]] [--repeat K] [--end-time T]
 ///                   [--output-interval T [--output DIR]] [--csv FILE]
 ///                   [--neighbor-skin S] [--preconditioner NAME] [--preconditioner-blocks B]
-///                   [--operator-precision double|single] [--multigrid-cycle v_cycle|w_cycle]
+///                   [--operator-precision double|single] [--multigrid-cycle
+///                   v_cycle|w_cycle|automatic]
 ///                   [--smoothing-radius R]
 ///
 /// Reference cases (docs/performance.md):
@@ -94,7 +95,7 @@ const char* usage() {
          "automatic)\n"
          "  --operator-precision  double or single: the cached operator's stored pair weights\n"
          "                     (SolverOptions::operator_precision)\n"
-         "  --multigrid-cycle  v_cycle or w_cycle (SolverOptions::multigrid_cycle)\n"
+         "  --multigrid-cycle  v_cycle, w_cycle or automatic (SolverOptions::multigrid_cycle)\n"
          "  --smoothing-radius  multigrid smoothing stencil in l0, 0 = the whole operator\n"
          "                     (SolverOptions::multigrid_smoothing_radius)\n";
 }
@@ -173,7 +174,7 @@ Arguments parse(int argc, char** argv) {
       args.multigrid_cycle =
           mps::scene_file::value_of(mps::scene_file::multigrid_cycle_names, value);
       if (!args.multigrid_cycle)
-        fail("--multigrid-cycle: unknown name " + value + " (v_cycle or w_cycle)");
+        fail("--multigrid-cycle: unknown name " + value + " (v_cycle, w_cycle or automatic)");
     } else if (flag == "--smoothing-radius") {
       args.smoothing_radius = parse_number(flag, value);
     } else if (flag == "--preconditioner-blocks") {

@@ -1144,6 +1144,31 @@ TEST_CASE("SolverOptions::multigrid_cycle = w_cycle reaches the multigrid: fewer
   CHECK(iterations[1] < iterations[0]);
 }
 
+TEST_CASE("MultigridCycle::automatic: the V-cycle below w_cycle_from_unknowns, the W-cycle from it",
+          "[unit][solver]") {
+  using mps::MultigridCycle;
+  CHECK(mps::SolverOptions{}.multigrid_cycle == MultigridCycle::automatic);
+  const std::size_t from = mps::w_cycle_from_unknowns;
+  CHECK_FALSE(mps::takes_w_cycle(MultigridCycle::automatic, from - 1));
+  CHECK(mps::takes_w_cycle(MultigridCycle::automatic, from));
+  CHECK_FALSE(mps::takes_w_cycle(MultigridCycle::v_cycle, 10 * from));
+  CHECK(mps::takes_w_cycle(MultigridCycle::w_cycle, 1));
+  // The L/20 dam break has far fewer unknowns: automatic solves it as the V-cycle does, to the
+  // iteration (the same bits), and not as the W-cycle.
+  long long iterations[3] = {};
+  int k = 0;
+  for (const auto cycle :
+       {MultigridCycle::automatic, MultigridCycle::v_cycle, MultigridCycle::w_cycle}) {
+    mps::Options options;
+    options.solver.multigrid_cycle = cycle;
+    iterations[k++] = dam_break_cg_iterations(options, 30);
+  }
+  INFO("CG iterations over 30 steps: automatic " << iterations[0] << ", V-cycle " << iterations[1]
+                                                 << ", W-cycle " << iterations[2]);
+  CHECK(iterations[0] == iterations[1]);
+  CHECK(iterations[0] != iterations[2]);
+}
+
 namespace {
 
 /// Squared distance of particles i and j of a system.

@@ -25,9 +25,10 @@ inline constexpr NameTable<PreconditionerKind, 7> preconditioner_names{{
     {"aggregation_multigrid", PreconditionerKind::aggregation_multigrid},
 }};
 
-inline constexpr NameTable<MultigridCycle, 2> multigrid_cycle_names{{
+inline constexpr NameTable<MultigridCycle, 3> multigrid_cycle_names{{
     {"v_cycle", MultigridCycle::v_cycle},
     {"w_cycle", MultigridCycle::w_cycle},
+    {"automatic", MultigridCycle::automatic},
 }};
 
 inline constexpr NameTable<Precision, 2> precision_names{{

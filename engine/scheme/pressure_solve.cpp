@@ -107,7 +107,7 @@ SolverReport solve_cached(const CachedSystem<Dim>& system, const PairWeight& wei
     case PreconditionerKind::aggregation_multigrid: {
       AggregationMultigridOptions multigrid;
       multigrid.aggregate_size = std::size_t{1} << Dim;  // 2 x 2 (x 2) particles
-      multigrid.cycles_per_level = solver.multigrid_cycle == MultigridCycle::w_cycle ? 2 : 1;
+      multigrid.cycles_per_level = takes_w_cycle(solver.multigrid_cycle, A.size()) ? 2 : 1;
       // Smoothing and coarsening on `rows`: the short-range pairs where gathered
       // (SolverOptions::multigrid_smoothing_radius), else the whole operator; CG on the whole.
       const auto solve_with = [&](const auto& rows) {

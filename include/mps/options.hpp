@@ -20,14 +20,28 @@ enum class PreconditionerKind {
 
 /// Cycle of the aggregation multigrid preconditioner.
 enum class MultigridCycle {
-  /// One coarse solve per level: the default (the whole validation suite passes with it).
+  /// One coarse solve per level (the whole validation suite passes with it).
   v_cycle,
-  /// Two coarse solves per level: fewer CG iterations that barely grow with N (9-11 against the
-  /// V-cycle's 11-27 from 800 to 51,000 unknowns) and faster at every size measured, but not the
-  /// default: one 2 s L/40 dam break with it threw a splash particle past the guard's CFL bound
-  /// (docs/performance.md, "Why the default is the V-cycle").
-  w_cycle
+  /// Two coarse solves per level: fewer CG iterations that barely grow with N (16 against the
+  /// V-cycle's 41 at 1e6 particles in 2D). Not the choice for small systems: one 2 s L/40 dam
+  /// break with it threw a splash particle past the guard's CFL bound (docs/performance.md,
+  /// "Why the default is the V-cycle"), and on the reference cases it is slower.
+  w_cycle,
+  /// The default: the V-cycle below w_cycle_from_unknowns unknowns, the W-cycle from there on.
+  automatic
 };
+
+/// Unknowns from which MultigridCycle::automatic takes the W-cycle: on the lattice tank of
+/// bench_kernels' BM_step the W-cycle is 1.5x faster per step at 1e6 particles in 2D and 1.14x
+/// in 3D, 1.1x / even at 1e5, slower on the 2D reference case (4,500 unknowns) and the 3D one
+/// (60,000); docs/performance.md, "Session 9".
+inline constexpr std::size_t w_cycle_from_unknowns = 131072;
+
+/// Whether a solve of `unknowns` unknowns runs the W-cycle under `cycle`.
+constexpr bool takes_w_cycle(MultigridCycle cycle, std::size_t unknowns) noexcept {
+  return cycle == MultigridCycle::w_cycle ||
+         (cycle == MultigridCycle::automatic && unknowns >= w_cycle_from_unknowns);
+}
 
 /// Floating-point precision of a stored quantity.
 enum class Precision {
@@ -67,7 +81,7 @@ struct SolverOptions {
   /// thread count.
   int preconditioner_blocks = 0;
   /// Cycle of the aggregation multigrid (aggregation_multigrid and automatic only).
-  MultigridCycle multigrid_cycle = MultigridCycle::v_cycle;
+  MultigridCycle multigrid_cycle = MultigridCycle::automatic;
   /// Radius [x l0] of the pairs the aggregation multigrid smooths and coarsens on: the pressure
   /// operator's pairs within it, each row keeping its sum (the longer pairs' weights move to the
   /// diagonal). CG still iterates on the whole operator, so the solution and its tolerance are
