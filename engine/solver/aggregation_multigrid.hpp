@@ -13,6 +13,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "parallel/parallel.hpp"
@@ -407,29 +408,13 @@ class AggregationMultigridPreconditioner {
 
   /// z = M^-1 r.
   void apply(std::span<const Real> r, std::span<Real> z) const {
-    const std::size_t n = a_.size();
-    const auto is_unknown = a_.is_unknown();
-    if (levels_.empty()) {
-      parallel::for_each_index(n, [&](std::size_t i) { z[i] = is_unknown[i] ? Real(0) : r[i]; });
-      return;
-    }
-    const std::span<Real> residual(residual_);
-    // Pre-smoothing from z = 0: the first sweep is z = omega D^-1 r.
-    parallel::for_each_index(n, [&](std::size_t i) { z[i] = damped_inverse_diagonal_[i] * r[i]; });
-    for (int sweep = 1; sweep < shape_.smoothing_steps; ++sweep)
-      fine_sweep(r, z);
-    fine_residual(r, z);
-    const auto& coarse = levels_[1];
-    multigrid_detail::restrict_to_coarse(levels_[0], residual, coarse.b);
-    multigrid_detail::coarse_solve(levels_, coarsest_, 1, shape_);
-    multigrid_detail::prolong_and_add(levels_[0], shape_.correction_scale, coarse.x, z);
-    for (int sweep = 1; sweep < shape_.smoothing_steps; ++sweep)
-      fine_sweep(r, z);
-    // The last sweep, and the pass-through of the non-unknowns, in one loop.
-    fine_residual(r, z);
-    parallel::for_each_index(n, [&](std::size_t i) {
-      z[i] = is_unknown[i] ? z[i] + damped_inverse_diagonal_[i] * residual[i] : r[i];
-    });
+    run_cycle(r, z, [](Real, Real) {});
+  }
+
+  /// z = M^-1 r and r . z, the dot product summed in the pass that writes z (the same bits as
+  /// dot(r, z) after apply: the same blocks, summed in the same order).
+  Real apply_and_dot(std::span<const Real> r, std::span<Real> z) const {
+    return run_cycle(r, z, [](Real r_i, Real z_i) { return r_i * z_i; });
   }
 
   /// Levels, the fine one included (0 without unknowns).
@@ -455,6 +440,45 @@ class AggregationMultigridPreconditioner {
   }
 
  private:
+  /// z = M^-1 r; the last pass, which writes every z_i, also sums term(r_i, z_i) over i (in
+  /// deterministic_sum's blocks) unless term returns nothing.
+  template <class Term>
+  Real run_cycle(std::span<const Real> r, std::span<Real> z, const Term& term) const {
+    const std::size_t n = a_.size();
+    const auto is_unknown = a_.is_unknown();
+    // The last pass: z_i = last(i) for every i.
+    const auto finish = [&](const auto& last) -> Real {
+      if constexpr (std::is_void_v<std::invoke_result_t<Term, Real, Real>>) {
+        parallel::for_each_index(n, [&](std::size_t i) { z[i] = last(i); });
+        return 0;
+      } else {
+        return parallel::deterministic_sum(n, [&](std::size_t i) {
+          z[i] = last(i);
+          return term(r[i], z[i]);
+        });
+      }
+    };
+    if (levels_.empty())
+      return finish([&](std::size_t i) { return is_unknown[i] ? Real(0) : r[i]; });
+    const std::span<Real> residual(residual_);
+    // Pre-smoothing from z = 0: the first sweep is z = omega D^-1 r.
+    parallel::for_each_index(n, [&](std::size_t i) { z[i] = damped_inverse_diagonal_[i] * r[i]; });
+    for (int sweep = 1; sweep < shape_.smoothing_steps; ++sweep)
+      fine_sweep(r, z);
+    fine_residual(r, z);
+    const auto& coarse = levels_[1];
+    multigrid_detail::restrict_to_coarse(levels_[0], residual, coarse.b);
+    multigrid_detail::coarse_solve(levels_, coarsest_, 1, shape_);
+    multigrid_detail::prolong_and_add(levels_[0], shape_.correction_scale, coarse.x, z);
+    for (int sweep = 1; sweep < shape_.smoothing_steps; ++sweep)
+      fine_sweep(r, z);
+    // The last sweep, and the pass-through of the non-unknowns, in one loop.
+    fine_residual(r, z);
+    return finish([&](std::size_t i) {
+      return is_unknown[i] ? z[i] + damped_inverse_diagonal_[i] * residual[i] : r[i];
+    });
+  }
+
   /// residual = r - A z (in the operator's own pass where it offers one).
   void fine_residual(std::span<const Real> r, std::span<const Real> z) const {
     const std::span<Real> residual(residual_);

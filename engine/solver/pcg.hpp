@@ -55,6 +55,19 @@ Real apply_and_dot(const Op& A, std::span<const Real> x, std::span<Real> y) {
   }
 }
 
+/// z = M^-1 r and r . z: in one pass where the preconditioner offers it (apply_and_dot), with
+/// the same bits as the two calls.
+template <Preconditioner Pre>
+Real apply_and_dot(const Pre& M, std::span<const Real> r,
+                   std::span<Real> z) requires(!LinearOperator<Pre>) {
+  if constexpr (requires { M.apply_and_dot(r, z); }) {
+    return M.apply_and_dot(r, z);
+  } else {
+    M.apply(r, z);
+    return dot(r, z);
+  }
+}
+
 /// Solves A x = b from the initial guess in x. Stops when ||r|| <= tolerance ||b|| or at the
 /// iteration cap; reports {converged, iterations, relative residual}. b = 0 gives x = 0.
 template <LinearOperator Op, Preconditioner Pre>
@@ -78,9 +91,8 @@ SolverReport conjugate_gradient(const Op& A, const Pre& M, std::span<const Real>
     report.relative_residual = r_norm / b_norm;
     return report;
   }
-  M.apply(r, z);
+  Real rz = apply_and_dot(M, r, z);
   p = z;
-  Real rz = dot(r, z);
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     const Real pq = apply_and_dot(A, p, q);
     if (!(pq > 0))
@@ -97,8 +109,7 @@ SolverReport conjugate_gradient(const Op& A, const Pre& M, std::span<const Real>
       report.converged = true;
       break;
     }
-    M.apply(r, z);
-    const Real rz_next = dot(r, z);
+    const Real rz_next = apply_and_dot(M, r, z);
     const Real beta = rz_next / rz;
     rz = rz_next;
     parallel::for_each_index(n, [&](std::size_t i) { p[i] = z[i] + beta * p[i]; });

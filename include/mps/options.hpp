@@ -32,9 +32,9 @@ enum class MultigridCycle {
 };
 
 /// Unknowns from which MultigridCycle::automatic takes the W-cycle: on the lattice tank of
-/// bench_kernels' BM_step the W-cycle is 1.5x faster per step at 1e6 particles in 2D and 1.14x
-/// in 3D, 1.1x / even at 1e5, slower on the 2D reference case (4,500 unknowns) and the 3D one
-/// (60,000); docs/performance.md, "Session 9".
+/// bench_kernels' BM_step the W-cycle is 1.43x faster per step at 1e6 particles in 2D and 1.23x
+/// in 3D, 1.1x / even at 1e5, and slower on the 2D reference case (4,500 unknowns) and the 3D
+/// one (60,000); docs/performance.md, "Session 9".
 inline constexpr std::size_t w_cycle_from_unknowns = 131072;
 
 /// Whether a solve of `unknowns` unknowns runs the W-cycle under `cycle`.
