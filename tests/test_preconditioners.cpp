@@ -885,6 +885,32 @@ TEST_CASE("The fused product and dot of the PCG loop give the bits of the two ca
   }
 }
 
+TEST_CASE("The multigrid's fused cycle and dot give the bits of apply and dot",
+          "[solver][parallel]") {
+  // AggregationMultigridPreconditioner::apply_and_dot sums r . z in the pass that writes z, in
+  // deterministic_sum's blocks and order: CG's z and r . z are bit-identical to apply() followed
+  // by dot(r, z), on 1 and on 2 threads.
+  const LatticeSystem system(260);
+  const auto& a = *system.op;
+  const std::size_t n = a.size();
+  REQUIRE(n > mps::parallel::serial_threshold);
+  const Vector r = random_vector(n, 17u);
+  for (const int threads : {1, 2}) {
+    INFO(threads << " threads");
+    Vector separate(n), fused(n);
+    double separate_dot = 0, fused_dot = 0;
+    tbb::task_arena(threads).execute([&] {
+      const mps::AggregationMultigridPreconditioner multigrid(a);
+      multigrid.apply(r, separate);
+      separate_dot = mps::dot(r, separate);
+      fused_dot = mps::apply_and_dot(multigrid, r, fused);
+    });
+    CHECK(same_bits(separate, fused));
+    CHECK(std::memcmp(&separate_dot, &fused_dot, sizeof(double)) == 0);
+    CHECK(separate_dot > 0);  // M^-1 is positive definite
+  }
+}
+
 namespace {
 
 /// The rows of DenseRows as aggregate_nodes and galerkin_product read them.
