@@ -74,6 +74,20 @@ struct CellGrid {
   }
 };
 
+/// |x_j - x_i|^2, summed over the axes in order as visit_if_within sums it, so that every pass
+/// that tests a pair against a radius (the list build, the operator's gather, the visits)
+/// agrees on the pairs at the radius.
+template <int Dim>
+inline Real squared_distance(const PositionColumns<Dim>& positions, const Vec<Dim>& xi,
+                             std::uint32_t j) {
+  Real r2 = 0;
+  for (int d = 0; d < Dim; ++d) {
+    const Real delta = positions[d][j] - xi[d];
+    r2 += delta * delta;
+  }
+  return r2;
+}
+
 /// The neighbour filter shared by CellList and NeighborList: calls f(j, r2, x_j - x_i) if
 /// 0 < |x_j - x_i|^2 < radius2 at the given positions.
 template <int Dim, class F>

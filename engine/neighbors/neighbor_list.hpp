@@ -99,17 +99,6 @@ class NeighborList {
   /// chunk reserves.
   std::size_t size_hint() const noexcept { return size() > 0 ? pair_count_ / size() + 1 : 64; }
 
-  /// |x_j - x_i|^2, summed as visit_if_within sums it: pairs at the radius agree.
-  static Real build_distance2(const PositionColumns<Dim>& positions, const Vec<Dim>& xi,
-                              std::uint32_t j) {
-    Real r2 = 0;
-    for (int d = 0; d < Dim; ++d) {
-      const Real delta = positions[d][j] - xi[d];
-      r2 += delta * delta;
-    }
-    return r2;
-  }
-
   /// Scratch indices that grow without zero-filling: a vector's resize would write every new
   /// entry once more before the candidates overwrite it (a block's rows in a std::vector, grown
   /// by each candidate range, cost 40 % of the 3D build; docs/performance.md, "Session 9").
@@ -169,7 +158,7 @@ class NeighborList {
           }
           for (std::uint32_t k = first; k < last; ++k) {
             const std::uint32_t j = order[k];
-            const Real r2 = build_distance2(positions, xi, j);
+            const Real r2 = squared_distance<Dim>(positions, xi, j);
             out[size] = j;  // i itself has r2 = 0 and is overwritten
             size += static_cast<std::size_t>((r2 < near2) & (r2 > 0));
             if constexpr (Split) {

@@ -396,9 +396,9 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
   static constexpr std::size_t gather_block_rows = 256;
 
   /// Fills s.near_index and s.near_r2 with i's neighbours within re (0 < r < re, in list order)
-  /// and their r^2, summed as for_each_neighbor sums it; returns their count. From a neighbour
-  /// list, without a branch on the radius test (every entry is written, the end moves past it
-  /// only if it passes: about a quarter fail in 3D, and a branch mispredicts on them).
+  /// and their r^2 (squared_distance, as for_each_neighbor sums it); returns their count. From a
+  /// neighbour list, without a branch on the radius test (every entry is written, the end moves
+  /// past it only if it passes: about a quarter fail in 3D, and a branch mispredicts on them).
   template <class Neighbors>
   static std::size_t neighbors_within_radius(const Neighbors& neighbors,
                                              const PositionColumns<Dim>& positions, std::size_t i,
@@ -412,11 +412,7 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
         xi[d] = positions[d][i];
       const Real re2 = re * re;
       for (const std::uint32_t j : neighbors.neighbors_within(i, re)) {
-        Real r2 = 0;
-        for (int d = 0; d < Dim; ++d) {
-          const Real delta = positions[d][j] - xi[d];
-          r2 += delta * delta;
-        }
+        const Real r2 = squared_distance<Dim>(positions, xi, j);
         index[count] = j;
         distance2[count] = r2;
         count += static_cast<std::size_t>((r2 < re2) & (r2 > 0));
