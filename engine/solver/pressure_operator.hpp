@@ -536,19 +536,15 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
           else
             c = pair(j, r2, row_sum);
           const auto kept = static_cast<std::size_t>(column != UnknownNumbering::none);
+          const auto within = static_cast<std::size_t>(split && r2 <= strong_r2_);
           if (split) {
-            const auto within = static_cast<std::size_t>(r2 <= strong_r2_);
             strong_columns[strong] = column;
             strong_weights[strong] = static_cast<Weight>(c);
             strong += kept & within;
-            weak_columns[weak] = column;
-            weak_weights[weak] = static_cast<Weight>(c);
-            weak += kept & (within ^ 1);
-          } else {
-            weak_columns[weak] = column;
-            weak_weights[weak] = static_cast<Weight>(c);
-            weak += kept;
           }
+          weak_columns[weak] = column;
+          weak_weights[weak] = static_cast<Weight>(c);
+          weak += kept & (within ^ 1);
         }
         row_done(row, row_sum);
         if (split) {
