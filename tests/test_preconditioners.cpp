@@ -862,10 +862,12 @@ TEST_CASE("Preconditioners give the same bits on 1 and 2 threads",
         [&] { return mps::AggregationMultigridPreconditioner(a, {.cycles_per_level = 2}); });
 }
 
-TEST_CASE("The fused product and dot of the PCG loop give the bits of the two calls",
+TEST_CASE("The fused products and dots of the PCG loop give the bits of the separate calls",
           "[solver][parallel]") {
-  // apply_and_dot sums x . y in deterministic_sum's blocks and order, so a fused iteration is
-  // bit-identical to y = A x followed by dot(x, y), on 1 and on 2 threads.
+  // The operator's apply_and_dot sums x . y, and the multigrid's apply_and_dot sums r . z in the
+  // pass that writes z, both in deterministic_sum's blocks and order: a fused iteration is
+  // bit-identical to y = A x followed by dot(x, y) and to apply() followed by dot(r, z), on 1
+  // and on 2 threads.
   const LatticeSystem system(260);
   const auto& a = *system.op;
   const std::size_t n = a.size();
@@ -873,41 +875,22 @@ TEST_CASE("The fused product and dot of the PCG loop give the bits of the two ca
   const Vector x = random_vector(n, 11u);
   for (const int threads : {1, 2}) {
     INFO(threads << " threads");
-    Vector separate(n), fused(n);
-    double separate_dot = 0, fused_dot = 0;
+    Vector product(n), fused_product(n), cycle(n), fused_cycle(n);
+    double product_dot = 0, fused_product_dot = 0, cycle_dot = 0, fused_cycle_dot = 0;
     tbb::task_arena(threads).execute([&] {
-      a.apply(x, separate);
-      separate_dot = mps::dot(x, separate);
-      fused_dot = mps::apply_and_dot(a, x, fused);
-    });
-    CHECK(same_bits(separate, fused));
-    CHECK(std::memcmp(&separate_dot, &fused_dot, sizeof(double)) == 0);
-  }
-}
-
-TEST_CASE("The multigrid's fused cycle and dot give the bits of apply and dot",
-          "[solver][parallel]") {
-  // AggregationMultigridPreconditioner::apply_and_dot sums r . z in the pass that writes z, in
-  // deterministic_sum's blocks and order: CG's z and r . z are bit-identical to apply() followed
-  // by dot(r, z), on 1 and on 2 threads.
-  const LatticeSystem system(260);
-  const auto& a = *system.op;
-  const std::size_t n = a.size();
-  REQUIRE(n > mps::parallel::serial_threshold);
-  const Vector r = random_vector(n, 17u);
-  for (const int threads : {1, 2}) {
-    INFO(threads << " threads");
-    Vector separate(n), fused(n);
-    double separate_dot = 0, fused_dot = 0;
-    tbb::task_arena(threads).execute([&] {
+      a.apply(x, product);
+      product_dot = mps::dot(x, product);
+      fused_product_dot = mps::apply_and_dot(a, x, fused_product);
       const mps::AggregationMultigridPreconditioner multigrid(a);
-      multigrid.apply(r, separate);
-      separate_dot = mps::dot(r, separate);
-      fused_dot = mps::apply_and_dot(multigrid, r, fused);
+      multigrid.apply(x, cycle);
+      cycle_dot = mps::dot(x, cycle);
+      fused_cycle_dot = mps::apply_and_dot(multigrid, x, fused_cycle);
     });
-    CHECK(same_bits(separate, fused));
-    CHECK(std::memcmp(&separate_dot, &fused_dot, sizeof(double)) == 0);
-    CHECK(separate_dot > 0);  // M^-1 is positive definite
+    CHECK(same_bits(product, fused_product));
+    CHECK(std::memcmp(&product_dot, &fused_product_dot, sizeof(double)) == 0);
+    CHECK(same_bits(cycle, fused_cycle));
+    CHECK(std::memcmp(&cycle_dot, &fused_cycle_dot, sizeof(double)) == 0);
+    CHECK(cycle_dot > 0);  // M^-1 is positive definite
   }
 }
 
