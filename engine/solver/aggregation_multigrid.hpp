@@ -222,9 +222,14 @@ void galerkin_product(const Row& row, const Diagonal& diagonal, const Level& fin
   const std::size_t chunks = (coarse_count + galerkin_chunk - 1) / galerkin_chunk;
   std::vector<Chunk> gathered(chunks);
   coarse.diagonal.assign(coarse_count, 0);
-  const auto gather = [&](std::size_t chunk_index) {
+  // where[c]: the slot of coarse column c in the row being summed, or unseen. One array per
+  // thread, filled once: each row resets the entries it set, so the next row (or chunk) finds
+  // them unseen again. (One per chunk was coarse_count x chunks fills, quadratic in N.)
+  std::vector<std::vector<std::uint32_t>> where_per_thread;
+  const auto gather = [&](std::size_t chunk_index, std::vector<std::uint32_t>& where) {
+    if (where.size() != coarse_count)
+      where.assign(coarse_count, unseen);
     Chunk& chunk = gathered[chunk_index];
-    std::vector<std::uint32_t> where(coarse_count, unseen);  // coarse column -> slot in the row
     const std::size_t first = chunk_index * galerkin_chunk;
     const std::size_t last = std::min(coarse_count, first + galerkin_chunk);
     std::size_t bound = 0;  // the chunk's rows hold at most its members' entries
@@ -260,10 +265,11 @@ void galerkin_product(const Row& row, const Diagonal& diagonal, const Level& fin
     }
   };
   if (fine.members.size() < parallel::serial_threshold) {
+    where_per_thread.resize(1);
     for (std::size_t t = 0; t < chunks; ++t)
-      gather(t);
+      gather(t, where_per_thread[0]);
   } else {
-    parallel::for_each_task(chunks, gather);
+    parallel::for_each_task_with_scratch(chunks, where_per_thread, gather);
   }
   coarse.offsets.assign(coarse_count + 1, 0);
   std::vector<std::size_t> chunk_begin(chunks + 1, 0);
