@@ -4,6 +4,8 @@
 
 #include <Eigen/Dense>
 
+#include "simd/interaction_kernels.hpp"
+
 namespace mps::multigrid_detail {
 
 struct DenseSolver::Factor {
@@ -81,13 +83,14 @@ void for_each_row(const Level& level, const Body& body) {
   parallel::for_each_index(level.size(), coarse_parallel_from, coarse_grain, body);
 }
 
-/// level.r = level.b - A level.x.
+/// level.r = level.b - A level.x (the off-diagonal sum in SIMD batches).
 void residual(const Level& level) {
   for_each_row(level, [&](std::size_t i) {
-    Real sum = level.diagonal[i] * level.x[i];
-    for (std::size_t k = level.offsets[i], end = level.offsets[i + 1]; k < end; ++k)
-      sum -= level.weights[k] * level.x[level.columns[k]];
-    level.r[i] = level.b[i] - sum;
+    const std::size_t begin = level.offsets[i];
+    const Real off_diagonal = simd::row_dot<simd::engine_width>(
+        level.weights.data() + begin, level.columns.data() + begin, level.offsets[i + 1] - begin,
+        level.x.data());
+    level.r[i] = level.b[i] - (level.diagonal[i] * level.x[i] - off_diagonal);
   });
 }
 
