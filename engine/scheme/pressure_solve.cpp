@@ -78,8 +78,7 @@ SolverReport solve_cached(const CachedSystem<Dim>& system, const PairWeight& wei
                           const InDiagonal& in_diagonal, PreconditionerKind choice,
                           std::span<const Real> b, std::span<Real> p, const SolverOptions& solver,
                           CachedOperatorStorage<Weight>& storage,
-                          IncompleteCholeskyPreconditioner& factor,
-                          ConjugateGradientVectors& vectors) {
+                          IncompleteCholeskyPreconditioner& factor) {
   CachedPressureOperator<Dim, Weight> A(
       system.neighbors, system.x, system.unknowns, system.diagonal, system.re, weight, in_diagonal,
       system.shift, std::move(storage),
@@ -95,15 +94,15 @@ SolverReport solve_cached(const CachedSystem<Dim>& system, const PairWeight& wei
       ic.single_precision_factor = solver.preconditioner_precision == Precision::single_precision;
       ic.blocks = static_cast<std::size_t>(solver.preconditioner_blocks);  // 0: automatic
       factor.factorize(A, ic);
-      report = conjugate_gradient(A, factor, b, p, solver, vectors);
+      report = conjugate_gradient(A, factor, b, p, solver);
       break;
     }
     case PreconditionerKind::multicolor_ssor:
-      report = conjugate_gradient(A, MulticolorSsorPreconditioner(A, solver.ssor_omega), b, p,
-                                  solver, vectors);
+      report =
+          conjugate_gradient(A, MulticolorSsorPreconditioner(A, solver.ssor_omega), b, p, solver);
       break;
     case PreconditionerKind::chebyshev:
-      report = conjugate_gradient(A, ChebyshevPreconditioner(A), b, p, solver, vectors);
+      report = conjugate_gradient(A, ChebyshevPreconditioner(A), b, p, solver);
       break;
     case PreconditionerKind::aggregation_multigrid: {
       AggregationMultigridOptions multigrid;
@@ -113,13 +112,13 @@ SolverReport solve_cached(const CachedSystem<Dim>& system, const PairWeight& wei
       // (SolverOptions::multigrid_smoothing_radius), else the whole operator; CG on the whole.
       const auto solve_with = [&](const auto& rows) {
         return conjugate_gradient(A, AggregationMultigridPreconditioner(rows, multigrid), b, p,
-                                  solver, vectors);
+                                  solver);
       };
       report = A.has_strong_part() ? solve_with(A.strong_part()) : solve_with(A);
       break;
     }
     default:
-      report = conjugate_gradient(A, JacobiPreconditioner(system.diagonal), b, p, solver, vectors);
+      report = conjugate_gradient(A, JacobiPreconditioner(system.diagonal), b, p, solver);
       break;
   }
   storage = A.release_storage();
@@ -146,18 +145,11 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
                                    constants.n0_laplacian};
   const Real compressibility = context.options.compressibility * rho / (dt * dt);
 
-  // The vectors live in the workspace, so that each step reuses the last one's memory.
-  auto& vectors = context.workspace.pressure;
-  auto& is_unknown = vectors.is_unknown;
-  auto& source = vectors.source;
-  auto& solution = vectors.solution;
+  std::vector<std::uint8_t> is_unknown(n);
+  std::vector<Real> source(n, 0), solution(n, 0);
   // Over all particles for the matrix-free operator only; the cached one has its own, on the
   // unknowns.
-  auto& diagonal = vectors.diagonal;
-  is_unknown.resize(n);
-  source.assign(n, 0);
-  solution.assign(n, 0);
-  diagonal.assign(context.options.solver.cache_weights ? 0 : n, 0);
+  std::vector<Real> diagonal(context.options.solver.cache_weights ? 0 : n, 0);
   parallel::for_each_index(n, [&](std::size_t i) {
     is_unknown[i] = condition[i] == PressureCondition::unknown ? 1 : 0;
   });
@@ -214,12 +206,7 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
     UnknownNumbering& unknowns = context.workspace.unknowns;
     unknowns.assign(is_unknown);
     const std::size_t m = unknowns.size();
-    auto& unknown_diagonal = vectors.unknown_diagonal;
-    auto& unknown_source = vectors.unknown_source;
-    auto& unknown_solution = vectors.unknown_solution;
-    unknown_diagonal.resize(m);  // every entry written below
-    unknown_source.resize(m);
-    unknown_solution.resize(m);
+    std::vector<Real> unknown_diagonal(m), unknown_source(m), unknown_solution(m);
     parallel::for_each_index(m, [&](std::size_t u) {
       unknown_source[u] = source[unknowns.particle[u]];
       unknown_solution[u] = solution[unknowns.particle[u]];
@@ -236,20 +223,19 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
     if (solver.operator_precision == Precision::single_precision)
       result.solver = solve_cached(system, weight, in_diagonal, choice, unknown_b, unknown_p,
                                    solver, context.workspace.pressure_operator_single,
-                                   context.workspace.incomplete_cholesky, vectors.iteration);
+                                   context.workspace.incomplete_cholesky);
     else
-      result.solver = solve_cached(system, weight, in_diagonal, choice, unknown_b, unknown_p,
-                                   solver, context.workspace.pressure_operator,
-                                   context.workspace.incomplete_cholesky, vectors.iteration);
+      result.solver =
+          solve_cached(system, weight, in_diagonal, choice, unknown_b, unknown_p, solver,
+                       context.workspace.pressure_operator, context.workspace.incomplete_cholesky);
     parallel::for_each_index(
         m, [&](std::size_t u) { solution[unknowns.particle[u]] = unknown_solution[u]; });
   } else {
     const JacobiPreconditioner M(diagonal);
     const PressureOperator<Dim, NeighborList<Dim>, LaplacianPairWeight> A(
         context.neighbors, x, is_unknown, diagonal, re, weight);
-    result.solver =
-        conjugate_gradient(A, M, std::span<const Real>(source), std::span<Real>(solution),
-                           context.options.solver, vectors.iteration);
+    result.solver = conjugate_gradient(A, M, std::span<const Real>(source),
+                                       std::span<Real>(solution), context.options.solver);
   }
   const bool clamp = context.options.clamp_negative_pressure;
   parallel::for_each_index(n, [&](std::size_t i) {

@@ -1,16 +1,13 @@
 /// @brief What every stage of a step reads: the particles, the cell list and the constants.
 #pragma once
 
-#include <cstdint>
 #include <utility>
-#include <vector>
 
 #include "mps/options.hpp"
 #include "mps/scene.hpp"
 #include "mps/simulation.hpp"
 #include "neighbors/neighbor_list.hpp"
 #include "solver/incomplete_cholesky.hpp"
-#include "solver/pcg.hpp"
 #include "solver/pressure_operator.hpp"
 #include "storage/particle_store.hpp"
 
@@ -23,13 +20,6 @@ struct StepWorkspace {
   CachedOperatorStorage<float> pressure_operator_single;  ///< SolverOptions::operator_precision
   IncompleteCholeskyPreconditioner incomplete_cholesky;
   UnknownNumbering unknowns;  ///< the pressure system's unknowns, numbered for CG
-  /// The pressure system's vectors over the particles and over the unknowns, and CG's own.
-  struct PressureVectors {
-    std::vector<std::uint8_t> is_unknown;
-    std::vector<Real> source, solution, diagonal;
-    std::vector<Real> unknown_diagonal, unknown_source, unknown_solution;
-    ConjugateGradientVectors iteration;
-  } pressure;
 };
 
 /// Passed into each stage (never fetched from a global): a stage is a function of its inputs.

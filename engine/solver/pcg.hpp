@@ -1,7 +1,6 @@
 /// @brief Matrix-free preconditioned conjugate gradient for symmetric positive definite operators.
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 #include <concepts>
 #include <span>
@@ -69,25 +68,11 @@ Real apply_and_dot(const Pre& M, std::span<const Real> r,
   }
 }
 
-/// The four vectors of a CG solve: the residual r, the preconditioned residual z, the search
-/// direction p and q = A p. Kept by a caller that solves every step, so that each solve reuses
-/// the memory of the last (a fresh allocation of a large system is page-faulted in on every
-/// solve); each solve writes every entry before it reads it.
-struct ConjugateGradientVectors {
-  std::vector<Real> r, z, p, q;
-  void resize(std::size_t n) {
-    for (auto* v : {&r, &z, &p, &q})
-      v->resize(n);
-  }
-};
-
 /// Solves A x = b from the initial guess in x. Stops when ||r|| <= tolerance ||b|| or at the
 /// iteration cap; reports {converged, iterations, relative residual}. b = 0 gives x = 0.
-/// `vectors` lends the solve's memory (its contents on entry do not matter).
 template <LinearOperator Op, Preconditioner Pre>
 SolverReport conjugate_gradient(const Op& A, const Pre& M, std::span<const Real> b,
-                                std::span<Real> x, const SolverOptions& options,
-                                ConjugateGradientVectors& vectors) {
+                                std::span<Real> x, const SolverOptions& options) {
   const std::size_t n = A.size();
   SolverReport report;
   const Real b_norm = std::sqrt(dot(b, b));
@@ -96,9 +81,7 @@ SolverReport conjugate_gradient(const Op& A, const Pre& M, std::span<const Real>
     report.converged = true;
     return report;
   }
-  vectors.resize(n);
-  const std::span<Real> r(vectors.r.data(), n), z(vectors.z.data(), n), p(vectors.p.data(), n),
-      q(vectors.q.data(), n);
+  std::vector<Real> r(n), z(n), p(n), q(n);
   A.apply(x, r);
   parallel::for_each_index(n, [&](std::size_t i) { r[i] = b[i] - r[i]; });
   Real r_norm = std::sqrt(dot(r, r));
@@ -109,7 +92,7 @@ SolverReport conjugate_gradient(const Op& A, const Pre& M, std::span<const Real>
     return report;
   }
   Real rz = apply_and_dot(M, r, z);
-  std::copy(z.begin(), z.end(), p.begin());
+  p = z;
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     const Real pq = apply_and_dot(A, p, q);
     if (!(pq > 0))
@@ -133,14 +116,6 @@ SolverReport conjugate_gradient(const Op& A, const Pre& M, std::span<const Real>
   }
   report.relative_residual = r_norm / b_norm;
   return report;
-}
-
-/// The same with vectors of its own.
-template <LinearOperator Op, Preconditioner Pre>
-SolverReport conjugate_gradient(const Op& A, const Pre& M, std::span<const Real> b,
-                                std::span<Real> x, const SolverOptions& options) {
-  ConjugateGradientVectors vectors;
-  return conjugate_gradient(A, M, b, x, options, vectors);
 }
 
 }  // namespace mps
