@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <map>
 #include <memory>
 #include <random>
 #include <span>
@@ -966,6 +967,78 @@ TEST_CASE("Aggregation: every unknown in one compact aggregate, the coarse matri
     }
   }
   CHECK((got - expected).norm() <= 1e-12 * expected.norm());
+}
+
+TEST_CASE("The Galerkin product over many chunks on 2 threads sums every coarse entry once",
+          "[solver][preconditioner][multigrid]") {
+  // 90 x 90 nodes (too many for a dense P^T A P): about 2,000 aggregates, four chunks of
+  // galerkin_chunk coarse rows, gathered in parallel with one column map per thread that each
+  // row must leave clean for the next chunk. The reference sums A_ij into (I, J) pair by pair.
+  const int side = 90;
+  const std::size_t n = static_cast<std::size_t>(side) * side;
+  std::vector<std::vector<std::uint32_t>> columns(n);
+  std::vector<std::vector<double>> weights(n);
+  std::vector<double> diagonal(n, 1.0);
+  std::mt19937_64 random(11u);
+  std::uniform_real_distribution<double> u(0.5, 2.0);
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          const int i = y * side + x, j = yy * side + xx;
+          if ((dx == 0 && dy == 0) || xx < 0 || yy < 0 || xx >= side || yy >= side || j < i)
+            continue;
+          const double w = u(random);
+          for (const auto& [from, to] : {std::pair{i, j}, std::pair{j, i}}) {
+            columns[static_cast<std::size_t>(from)].push_back(static_cast<std::uint32_t>(to));
+            weights[static_cast<std::size_t>(from)].push_back(w);
+            diagonal[static_cast<std::size_t>(from)] += w;
+          }
+        }
+  const auto row = [&](std::size_t i) {
+    return std::pair{std::span<const std::uint32_t>(columns[i]),
+                     std::span<const double>(weights[i])};
+  };
+  mps::multigrid_detail::Level fine, coarse;
+  std::size_t count = 0;
+  tbb::task_arena(2).execute([&] {
+    count = mps::multigrid_detail::aggregate_nodes(
+        n, row, [](std::size_t) { return true; }, 4, fine);
+    mps::multigrid_detail::galerkin_product(
+        row, [&](std::size_t i) { return diagonal[i]; }, fine, count, coarse);
+  });
+  REQUIRE(count > 3 * mps::multigrid_detail::galerkin_chunk);
+  std::vector<std::map<std::uint32_t, double>> expected(count);
+  std::vector<double> expected_diagonal(count, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t from = fine.aggregate[i];
+    expected_diagonal[from] += diagonal[i];
+    for (std::size_t k = 0; k < columns[i].size(); ++k) {
+      const std::uint32_t to = fine.aggregate[columns[i][k]];
+      if (to == from)
+        expected_diagonal[from] -= weights[i][k];
+      else
+        expected[from][to] += weights[i][k];
+    }
+  }
+  REQUIRE(coarse.size() == count);
+  std::size_t mismatched = 0;
+  for (std::size_t c = 0; c < count; ++c) {
+    std::map<std::uint32_t, double> got;
+    for (std::size_t k = coarse.offsets[c]; k < coarse.offsets[c + 1]; ++k) {
+      // Each coarse column once per row: a map left dirty by an earlier row or chunk would
+      // add a second entry or put a weight into another row's slot.
+      mismatched += got.count(coarse.columns[k]);
+      got[coarse.columns[k]] = coarse.weights[k];
+    }
+    mismatched += got.size() != expected[c].size();
+    for (const auto& [column, weight] : expected[c])
+      mismatched += !(got.count(column) && std::abs(got[column] - weight) <= 1e-12 * weight);
+    mismatched +=
+        !(std::abs(coarse.diagonal[c] - expected_diagonal[c]) <= 1e-12 * expected_diagonal[c]);
+  }
+  CHECK(mismatched == 0);
 }
 
 TEST_CASE("The two-level cycle is smoothing, exact coarse correction, smoothing",
