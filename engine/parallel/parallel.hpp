@@ -8,6 +8,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
 namespace mps::parallel {
@@ -19,6 +20,30 @@ inline constexpr std::size_t reduction_block = 1024;
 /// Grain of parallel loops over particles.
 inline constexpr std::size_t loop_grain = 512;
 
+/// Loops up to this many indices split statically, one contiguous piece per thread; longer ones
+/// split adaptively and balance by stealing. A short loop's join costs as much as its work (the
+/// 2D reference case's 6,300 particles: about 13 joins per CG iteration), and the adaptive split
+/// and steal cost more there than the balance saves: 2D reference case 1.04-1.05x faster with
+/// static pieces. A long loop's rows can cost very unlike (the 3D dam break's index range, in
+/// Morton order, holds the water column in one part and bare walls in the other): statically
+/// split it ran 1.33x slower. Both measured in docs/performance.md, "Session 11".
+inline constexpr std::size_t static_split_up_to = 16384;
+
+/// tbb::parallel_for over [0, count) in pieces of at least `grain`, with the split above for a
+/// loop over `indices` indices.
+template <class Piece>
+void run_pieces(std::size_t count, std::size_t grain, std::size_t indices, const Piece& piece) {
+  const tbb::blocked_range<std::size_t> range(0, count, grain);
+  const auto body = [&](const tbb::blocked_range<std::size_t>& part) {
+    for (std::size_t k = part.begin(); k != part.end(); ++k)
+      piece(k);
+  };
+  if (indices <= static_split_up_to)
+    tbb::parallel_for(range, body, tbb::static_partitioner());
+  else
+    tbb::parallel_for(range, body);
+}
+
 /// Calls body(i) for every i in [0, n), in parallel from `parallel_from` indices on, in pieces
 /// of at least `grain` (for loops whose every index is much more work than a vector update,
 /// such as the rows of a coarse multigrid level).
@@ -29,11 +54,7 @@ void for_each_index(std::size_t n, std::size_t parallel_from, std::size_t grain,
       body(i);
     return;
   }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t i = range.begin(); i != range.end(); ++i)
-                        body(i);
-                    });
+  run_pieces(n, grain, n, body);
 }
 
 /// Calls body(i) for every i in [0, n), in parallel above the threshold.
@@ -43,7 +64,8 @@ void for_each_index(std::size_t n, const Body& body) {
 }
 
 /// Calls task(t) for every t in [0, count), one task each (for a few coarse, independent pieces
-/// of work such as the blocks of a block preconditioner); serial for a single task.
+/// of work such as the blocks of a block preconditioner); serial for a single task. The tasks
+/// balance by stealing.
 template <class Task>
 void for_each_task(std::size_t count, const Task& task) {
   if (count <= 1) {
@@ -92,7 +114,7 @@ void for_each_reduction_block(std::size_t n, const Block& block) {
       block(b);
     return;
   }
-  for_each_task(blocks, block);
+  run_pieces(blocks, 1, n, block);
 }
 
 /// Sum of term(i) over [0, n) with a result that does not depend on the thread count: fixed

@@ -73,9 +73,11 @@ void prolong_and_add(const Level& fine, Real scale, std::span<const Real> coarse
 
 namespace {
 
-/// Coarse rows hold tens of entries, so their loops pay off in parallel from far fewer rows than
-/// a vector update: from this many rows, in pieces of coarse_grain.
-constexpr std::size_t coarse_parallel_from = 512;
+/// Coarse loops run in parallel from this many rows, in pieces of coarse_grain. Their rows hold
+/// tens of entries, yet below the vectors' threshold a join of the threads still costs more
+/// than it saves: from 512 rows the 2D reference case ran 2-4 % slower (docs/performance.md,
+/// "Session 11").
+constexpr std::size_t coarse_parallel_from = 2048;
 constexpr std::size_t coarse_grain = 128;
 
 template <class Body>
