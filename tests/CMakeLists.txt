@@ -8,6 +8,7 @@ add_executable(mps_tests
   test_cell_list.cpp
   test_operators.cpp
   test_pcg.cpp
+  test_loop_team.cpp
   test_preconditioners.cpp
   test_scene.cpp
   test_probes.cpp
@@ -50,7 +51,7 @@ target_compile_definitions(mps_tests PRIVATE
 # --warn NoTests: a test whose name CTest cannot pass back to Catch (a ';' in it splits the
 # filter) matches nothing and would count as passed; with it, it fails.
 catch_discover_tests(mps_tests TEST_SPEC "~[validation]" TEST_PREFIX "unit: "
-  EXTRA_ARGS --warn NoTests PROPERTIES LABELS unit)
+  EXTRA_ARGS --warn NoTests PROPERTIES LABELS unit TIMEOUT 300)
 catch_discover_tests(mps_tests TEST_SPEC "[validation]" TEST_PREFIX "validation: "
   EXTRA_ARGS --warn NoTests PROPERTIES LABELS validation TIMEOUT 1800)
 

@@ -863,6 +863,46 @@ TEST_CASE("Preconditioners give the same bits on 1 and 2 threads",
         [&] { return mps::AggregationMultigridPreconditioner(a, {.cycles_per_level = 2}); });
 }
 
+TEST_CASE(
+    "CG on a LoopTeam gives the bits of CG on oneTBB's loops, and the engine's solve takes it",
+    "[solver][preconditioner][parallel]") {
+  // The engine's pairing (docs/performance.md, "Session 11"): the cached operator with float
+  // weights, the multigrid on its strong couplings; and the double operator with a multigrid on
+  // itself. Both run their whole CG on a team.
+  static_assert(mps::runs_on_loop_team<
+                mps::CachedPressureOperator<2, float>,
+                mps::AggregationMultigridPreconditioner<mps::StrongCouplings<2, float>>>);
+  static_assert(mps::runs_on_loop_team<
+                mps::CachedPressureOperator<3, double>,
+                mps::AggregationMultigridPreconditioner<mps::CachedPressureOperator<3, double>>>);
+  // Preconditioners whose loops stay on oneTBB do not take it.
+  static_assert(!mps::runs_on_loop_team<mps::CachedPressureOperator<2>,
+                                        mps::IncompleteCholeskyPreconditioner>);
+  const LatticeSystem system(120);
+  const auto& a = *system.op;
+  const std::size_t n = a.size();
+  REQUIRE(n > 2 * mps::parallel::serial_threshold);
+  mps::SolverOptions options;
+  options.tolerance = 1e-8;
+  for (const int cycles : {1, 2}) {
+    INFO("cycles per level " << cycles);
+    Vector on_team(n, 0.0), on_tbb(n, 0.0);
+    mps::SolverReport team_report, tbb_report;
+    tbb::task_arena(2).execute([&] {
+      const mps::AggregationMultigridPreconditioner multigrid(a, {.cycles_per_level = cycles});
+      team_report = mps::conjugate_gradient(a, multigrid, std::span<const double>(system.source),
+                                            std::span<double>(on_team), options);
+      mps::parallel::TbbLoops loops;
+      tbb_report =
+          mps::conjugate_gradient_on(loops, a, multigrid, std::span<const double>(system.source),
+                                     std::span<double>(on_tbb), options);
+    });
+    CHECK(team_report.converged);
+    CHECK(team_report.iterations == tbb_report.iterations);
+    CHECK(same_bits(on_team, on_tbb));
+  }
+}
+
 TEST_CASE("The fused products and dots of the PCG loop give the bits of the separate calls",
           "[solver][parallel]") {
   // The operator's apply_and_dot sums x . y, and the multigrid's apply_and_dot sums r . z in the

@@ -53,9 +53,10 @@ void prepare_level(Level& level, const AggregationMultigridOptions& options) {
     level.first.assign(n, 0);
 }
 
-void restrict_to_coarse(const Level& fine, std::span<const Real> residual,
-                        std::span<Real> coarse_b) {
-  parallel::for_each_index(coarse_b.size(), [&](std::size_t c) {
+template <class Loops>
+void restrict_to_coarse(const Level& fine, std::span<const Real> residual, std::span<Real> coarse_b,
+                        Loops& loops) {
+  loops.for_each_index(coarse_b.size(), [&](std::size_t c) {
     Real sum = 0;
     for (std::size_t m = fine.member_offsets[c]; m < fine.member_offsets[c + 1]; ++m)
       sum += residual[fine.members[m]];
@@ -63,9 +64,10 @@ void restrict_to_coarse(const Level& fine, std::span<const Real> residual,
   });
 }
 
+template <class Loops>
 void prolong_and_add(const Level& fine, Real scale, std::span<const Real> coarse_x,
-                     std::span<Real> x) {
-  parallel::for_each_index(x.size(), [&](std::size_t i) {
+                     std::span<Real> x, Loops& loops) {
+  loops.for_each_index(x.size(), [&](std::size_t i) {
     if (fine.aggregate[i] != no_aggregate)
       x[i] += scale * coarse_x[fine.aggregate[i]];
   });
@@ -80,14 +82,15 @@ namespace {
 constexpr std::size_t coarse_parallel_from = 2048;
 constexpr std::size_t coarse_grain = 128;
 
-template <class Body>
-void for_each_row(const Level& level, const Body& body) {
-  parallel::for_each_index(level.size(), coarse_parallel_from, coarse_grain, body);
+template <class Loops, class Body>
+void for_each_row(const Level& level, Loops& loops, const Body& body) {
+  loops.for_each_index(level.size(), coarse_parallel_from, coarse_grain, body);
 }
 
 /// level.r = level.b - A level.x (the off-diagonal sum in SIMD batches).
-void residual(const Level& level) {
-  for_each_row(level, [&](std::size_t i) {
+template <class Loops>
+void residual(const Level& level, Loops& loops) {
+  for_each_row(level, loops, [&](std::size_t i) {
     const std::size_t begin = level.offsets[i];
     const Real off_diagonal = simd::row_dot<simd::engine_width>(
         level.weights.data() + begin, level.columns.data() + begin, level.offsets[i + 1] - begin,
@@ -97,50 +100,66 @@ void residual(const Level& level) {
 }
 
 /// level.x += omega D^-1 (level.b - A level.x).
-void sweep(const Level& level) {
-  residual(level);
-  for_each_row(level,
+template <class Loops>
+void sweep(const Level& level, Loops& loops) {
+  residual(level, loops);
+  for_each_row(level, loops,
                [&](std::size_t i) { level.x[i] += level.damped_inverse_diagonal[i] * level.r[i]; });
 }
 
 /// One cycle on level `at` (not the coarsest): level.x ~ A^-1 level.b from x = 0.
+template <class Loops>
 void cycle(std::span<const Level> levels, const DenseSolver& coarsest, std::size_t at,
-           const CycleShape& shape) {
+           const CycleShape& shape, Loops& loops) {
   const Level& level = levels[at];
   const int smoothing_steps = shape.smoothing_steps;
   const Real correction_scale = shape.correction_scale;
   const std::size_t n = level.size();
-  parallel::for_each_index(
+  loops.for_each_index(
       n, [&](std::size_t i) { level.x[i] = level.damped_inverse_diagonal[i] * level.b[i]; });
   for (int s = 1; s < smoothing_steps; ++s)
-    sweep(level);
-  residual(level);
+    sweep(level, loops);
+  residual(level, loops);
   const Level& coarse = levels[at + 1];
-  restrict_to_coarse(level, level.r, coarse.b);
-  coarse_solve(levels, coarsest, at + 1, shape);
-  prolong_and_add(level, correction_scale, coarse.x, level.x);
+  restrict_to_coarse(level, level.r, coarse.b, loops);
+  coarse_solve(levels, coarsest, at + 1, shape, loops);
+  prolong_and_add(level, correction_scale, coarse.x, level.x, loops);
   for (int s = 0; s < smoothing_steps; ++s)
-    sweep(level);
+    sweep(level, loops);
 }
 
 }  // namespace
 
+template <class Loops>
 void coarse_solve(std::span<const Level> levels, const DenseSolver& coarsest, std::size_t at,
-                  const CycleShape& shape) {
+                  const CycleShape& shape, Loops& loops) {
   const Level& level = levels[at];
   if (at + 1 == levels.size()) {
     coarsest.solve(level);
     return;
   }
-  cycle(levels, coarsest, at, shape);
+  cycle(levels, coarsest, at, shape, loops);
   for (int again = 1; again < shape.cycles_per_level; ++again) {
     // x = x_first + cycle(b - A x_first); the right-hand side is not needed afterwards.
-    residual(level);
+    residual(level, loops);
     level.first.swap(level.x);
     level.b.swap(level.r);
-    cycle(levels, coarsest, at, shape);
-    parallel::for_each_index(level.size(), [&](std::size_t i) { level.x[i] += level.first[i]; });
+    cycle(levels, coarsest, at, shape, loops);
+    loops.for_each_index(level.size(), [&](std::size_t i) { level.x[i] += level.first[i]; });
   }
 }
+
+template void coarse_solve(std::span<const Level>, const DenseSolver&, std::size_t,
+                           const CycleShape&, parallel::TbbLoops&);
+template void coarse_solve(std::span<const Level>, const DenseSolver&, std::size_t,
+                           const CycleShape&, parallel::LoopTeam&);
+template void restrict_to_coarse(const Level&, std::span<const Real>, std::span<Real>,
+                                 parallel::TbbLoops&);
+template void restrict_to_coarse(const Level&, std::span<const Real>, std::span<Real>,
+                                 parallel::LoopTeam&);
+template void prolong_and_add(const Level&, Real, std::span<const Real>, std::span<Real>,
+                              parallel::TbbLoops&);
+template void prolong_and_add(const Level&, Real, std::span<const Real>, std::span<Real>,
+                              parallel::LoopTeam&);
 
 }  // namespace mps::multigrid_detail

@@ -315,21 +315,25 @@ struct CycleShape {
 
 /// Everything below the fine level: levels[at].x ~ A_at^-1 levels[at].b by cycles_per_level
 /// cycles (each from the residual of the last), each one smoothing, the same solve one level
-/// down, smoothing; exact on the coarsest level.
+/// down, smoothing; exact on the coarsest level. On `loops` (parallel::TbbLoops or a
+/// parallel::LoopTeam, the two instantiated), as the two transfers below.
+template <class Loops>
 void coarse_solve(std::span<const Level> levels, const DenseSolver& coarsest, std::size_t at,
-                  const CycleShape& shape);
+                  const CycleShape& shape, Loops& loops);
 
 /// Fills damped_inverse_diagonal and sizes the scratch vectors of a coarse level (`first` only
 /// for a W-cycle).
 void prepare_level(Level& level, const AggregationMultigridOptions& options);
 
 /// coarse_b[c] = sum of residual over the members of aggregate c of `fine`.
-void restrict_to_coarse(const Level& fine, std::span<const Real> residual,
-                        std::span<Real> coarse_b);
+template <class Loops>
+void restrict_to_coarse(const Level& fine, std::span<const Real> residual, std::span<Real> coarse_b,
+                        Loops& loops);
 
 /// x[i] += scale coarse_x[aggregate of i], for every node of `fine` in an aggregate.
+template <class Loops>
 void prolong_and_add(const Level& fine, Real scale, std::span<const Real> coarse_x,
-                     std::span<Real> x);
+                     std::span<Real> x, Loops& loops);
 
 }  // namespace multigrid_detail
 
@@ -414,13 +418,22 @@ class AggregationMultigridPreconditioner {
 
   /// z = M^-1 r.
   void apply(std::span<const Real> r, std::span<Real> z) const {
-    run_cycle(r, z, [](Real, Real) {});
+    parallel::TbbLoops loops;
+    run_cycle(
+        r, z, [](Real, Real) {}, loops);
   }
 
   /// z = M^-1 r and r . z, the dot product summed in the pass that writes z (the same bits as
-  /// dot(r, z) after apply: the same blocks, summed in the same order).
+  /// dot(r, z) after apply: the same blocks, summed in the same order); on `loops`
+  /// (parallel::TbbLoops or a parallel::LoopTeam).
+  template <class Loops>
+  Real apply_and_dot(std::span<const Real> r, std::span<Real> z, Loops& loops) const {
+    return run_cycle(
+        r, z, [](Real r_i, Real z_i) { return r_i * z_i; }, loops);
+  }
   Real apply_and_dot(std::span<const Real> r, std::span<Real> z) const {
-    return run_cycle(r, z, [](Real r_i, Real z_i) { return r_i * z_i; });
+    parallel::TbbLoops loops;
+    return apply_and_dot(r, z, loops);
   }
 
   /// Levels, the fine one included (0 without unknowns).
@@ -448,17 +461,17 @@ class AggregationMultigridPreconditioner {
  private:
   /// z = M^-1 r; the last pass, which writes every z_i, also sums term(r_i, z_i) over i (in
   /// deterministic_sum's blocks) unless term returns nothing.
-  template <class Term>
-  Real run_cycle(std::span<const Real> r, std::span<Real> z, const Term& term) const {
+  template <class Term, class Loops>
+  Real run_cycle(std::span<const Real> r, std::span<Real> z, const Term& term, Loops& loops) const {
     const std::size_t n = a_.size();
     const auto is_unknown = a_.is_unknown();
     // The last pass: z_i = last(i) for every i.
     const auto finish = [&](const auto& last) -> Real {
       if constexpr (std::is_void_v<std::invoke_result_t<Term, Real, Real>>) {
-        parallel::for_each_index(n, [&](std::size_t i) { z[i] = last(i); });
+        loops.for_each_index(n, [&](std::size_t i) { z[i] = last(i); });
         return 0;
       } else {
-        return parallel::deterministic_sum(n, [&](std::size_t i) {
+        return loops.deterministic_sum(n, [&](std::size_t i) {
           z[i] = last(i);
           return term(r[i], z[i]);
         });
@@ -468,37 +481,41 @@ class AggregationMultigridPreconditioner {
       return finish([&](std::size_t i) { return is_unknown[i] ? Real(0) : r[i]; });
     const std::span<Real> residual(residual_);
     // Pre-smoothing from z = 0: the first sweep is z = omega D^-1 r.
-    parallel::for_each_index(n, [&](std::size_t i) { z[i] = damped_inverse_diagonal_[i] * r[i]; });
+    loops.for_each_index(n, [&](std::size_t i) { z[i] = damped_inverse_diagonal_[i] * r[i]; });
     for (int sweep = 1; sweep < shape_.smoothing_steps; ++sweep)
-      fine_sweep(r, z);
-    fine_residual(r, z);
+      fine_sweep(r, z, loops);
+    fine_residual(r, z, loops);
     const auto& coarse = levels_[1];
-    multigrid_detail::restrict_to_coarse(levels_[0], residual, coarse.b);
-    multigrid_detail::coarse_solve(levels_, coarsest_, 1, shape_);
-    multigrid_detail::prolong_and_add(levels_[0], shape_.correction_scale, coarse.x, z);
+    multigrid_detail::restrict_to_coarse(levels_[0], residual, coarse.b, loops);
+    multigrid_detail::coarse_solve(levels_, coarsest_, 1, shape_, loops);
+    multigrid_detail::prolong_and_add(levels_[0], shape_.correction_scale, coarse.x, z, loops);
     for (int sweep = 1; sweep < shape_.smoothing_steps; ++sweep)
-      fine_sweep(r, z);
+      fine_sweep(r, z, loops);
     // The last sweep, and the pass-through of the non-unknowns, in one loop.
-    fine_residual(r, z);
+    fine_residual(r, z, loops);
     return finish([&](std::size_t i) {
       return is_unknown[i] ? z[i] + damped_inverse_diagonal_[i] * residual[i] : r[i];
     });
   }
 
   /// residual = r - A z (in the operator's own pass where it offers one).
-  void fine_residual(std::span<const Real> r, std::span<const Real> z) const {
+  template <class Loops>
+  void fine_residual(std::span<const Real> r, std::span<const Real> z, Loops& loops) const {
     const std::span<Real> residual(residual_);
-    if constexpr (requires { a_.residual(r, z, residual); }) {
+    if constexpr (requires { a_.residual(r, z, residual, loops); }) {
+      a_.residual(r, z, residual, loops);
+    } else if constexpr (requires { a_.residual(r, z, residual); }) {
       a_.residual(r, z, residual);
     } else {
       a_.apply(z, residual);
-      parallel::for_each_index(a_.size(), [&](std::size_t i) { residual[i] = r[i] - residual[i]; });
+      loops.for_each_index(a_.size(), [&](std::size_t i) { residual[i] = r[i] - residual[i]; });
     }
   }
   /// z += omega D^-1 (r - A z).
-  void fine_sweep(std::span<const Real> r, std::span<Real> z) const {
-    fine_residual(r, z);
-    parallel::for_each_index(
+  template <class Loops>
+  void fine_sweep(std::span<const Real> r, std::span<Real> z, Loops& loops) const {
+    fine_residual(r, z, loops);
+    loops.for_each_index(
         a_.size(), [&](std::size_t i) { z[i] += damped_inverse_diagonal_[i] * residual_[i]; });
   }
 

@@ -11,6 +11,7 @@
 
 #include "neighbors/cell_list.hpp"
 #include "operators/kernel.hpp"
+#include "parallel/loop_team.hpp"
 #include "parallel/parallel.hpp"
 #include "simd/interaction_kernels.hpp"
 #include "storage/room_to_grow.hpp"
@@ -148,19 +149,30 @@ class CachedPressureOperator;
 template <class Derived>
 class RowwiseProducts {
  public:
-  /// y = A x.
+  /// y = A x, on `loops` (parallel::TbbLoops or a parallel::LoopTeam).
+  template <std::size_t W = simd::engine_width, class Loops>
+  void apply(std::span<const Real> x, std::span<Real> y, Loops& loops) const {
+    const auto& a = static_cast<const Derived&>(*this);
+    loops.for_each_index(a.size(),
+                         [&](std::size_t i) { y[i] = a.template row_product<W>(i, x.data()); });
+  }
   template <std::size_t W = simd::engine_width>
   void apply(std::span<const Real> x, std::span<Real> y) const {
-    const auto& a = static_cast<const Derived&>(*this);
-    parallel::for_each_index(a.size(),
-                             [&](std::size_t i) { y[i] = a.template row_product<W>(i, x.data()); });
+    parallel::TbbLoops loops;
+    apply<W>(x, y, loops);
   }
   /// r = b - A x in one pass (the same bits as apply() and a subtraction).
+  template <std::size_t W = simd::engine_width, class Loops>
+  void residual(std::span<const Real> b, std::span<const Real> x, std::span<Real> r,
+                Loops& loops) const {
+    const auto& a = static_cast<const Derived&>(*this);
+    loops.for_each_index(
+        a.size(), [&](std::size_t i) { r[i] = b[i] - a.template row_product<W>(i, x.data()); });
+  }
   template <std::size_t W = simd::engine_width>
   void residual(std::span<const Real> b, std::span<const Real> x, std::span<Real> r) const {
-    const auto& a = static_cast<const Derived&>(*this);
-    parallel::for_each_index(
-        a.size(), [&](std::size_t i) { r[i] = b[i] - a.template row_product<W>(i, x.data()); });
+    parallel::TbbLoops loops;
+    residual<W>(b, x, r, loops);
   }
 };
 
@@ -321,12 +333,17 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
 
   /// y = A x and returns x . y, in one pass: the dot product has the same blocks and order as
   /// parallel::deterministic_sum, so it carries the same bits as a separate dot(x, y).
-  template <std::size_t W = simd::engine_width>
-  Real apply_and_dot(std::span<const Real> x, std::span<Real> y) const {
-    return parallel::deterministic_sum(size(), [&](std::size_t i) {
+  template <std::size_t W = simd::engine_width, class Loops>
+  Real apply_and_dot(std::span<const Real> x, std::span<Real> y, Loops& loops) const {
+    return loops.deterministic_sum(size(), [&](std::size_t i) {
       y[i] = row_product<W>(i, x.data());
       return x[i] * y[i];
     });
+  }
+  template <std::size_t W = simd::engine_width>
+  Real apply_and_dot(std::span<const Real> x, std::span<Real> y) const {
+    parallel::TbbLoops loops;
+    return apply_and_dot<W>(x, y, loops);
   }
 
  private:
