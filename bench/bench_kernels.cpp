@@ -40,6 +40,7 @@
 #include "operators/laplacian_weight.hpp"
 #include "operators/lattice_constants.hpp"
 #include "operators/particle_operators.hpp"
+#include "parallel/loop_team.hpp"
 #include "parallel/parallel.hpp"
 #include "scene/particle_builder.hpp"
 #include "scene/scene_domain.hpp"
@@ -620,6 +621,48 @@ void BM_read(benchmark::State& state) {
   state.counters["threads"] = double(state.range(0));
 }
 
+/// One round of the pattern of a small CG solve: range(0) passes of serial work on one thread
+/// (each pass 2,000 multiply-adds, a fraction of a microsecond; a coarse level, a set-up step)
+/// and then one loop over 6,400 doubles, the size of the 2D reference case, whose work is a
+/// microsecond or two. Loops (range(1)): 0 the loop serial too (the baseline), 1
+/// parallel::for_each_index on oneTBB, 2 a LoopTeam's. The difference to the baseline is what
+/// a join costs after serial work of that length (docs/performance.md, "Session 11").
+void BM_join_after_serial(benchmark::State& state) {
+  const auto passes = static_cast<int>(state.range(0));
+  const auto loops = state.range(1);
+  std::vector<double> serial(2000, 1.0), vector(6400, 1.0);
+  const auto serial_part = [&] {
+    for (int pass = 0; pass < passes; ++pass)
+      for (double& value : serial)
+        value = value * 1.0000001 + 1e-9;
+    benchmark::DoNotOptimize(serial.data());
+  };
+  const auto body = [&](std::size_t i) { vector[i] = vector[i] * 1.0000001 + 1e-9; };
+  const auto rounds = [&](const auto& loop) {
+    for (auto _ : state) {
+      serial_part();
+      loop();
+      benchmark::ClobberMemory();
+    }
+  };
+  tbb::task_arena arena(std::max(1, g_threads > 0 ? g_threads : 2));
+  arena.execute([&] {
+    if (loops == 0) {
+      rounds([&] {
+        for (std::size_t i = 0; i < vector.size(); ++i)
+          body(i);
+      });
+    } else if (loops == 1) {
+      rounds([&] { mps::parallel::for_each_index(vector.size(), body); });
+    } else {
+      mps::parallel::LoopTeam::run([&](mps::parallel::LoopTeam& team) {
+        rounds([&] { team.for_each_index(vector.size(), body); });
+      });
+    }
+  });
+  state.counters["threads"] = double(arena.max_concurrency());
+}
+
 // --- SIMD against width 1 -------------------------------------------------------------------
 // The kernels of simd/interaction_kernels.hpp at batch width W = 1 (the scalar path) and at the
 // native width of the compile target, registered next to each other so that one run measures
@@ -834,6 +877,15 @@ void register_all() {
       ->ArgName("threads")
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond);
+  for (const std::int64_t passes : {0, 5, 20, 50, 200, 1000}) {
+    for (const std::int64_t loops : {0, 1, 2}) {
+      benchmark::RegisterBenchmark("BM_join_after_serial", BM_join_after_serial)
+          ->Args({passes, loops})
+          ->ArgNames({"serial_passes", "loops"})
+          ->UseRealTime()
+          ->Unit(benchmark::kMicrosecond);
+    }
+  }
   benchmark::RegisterBenchmark("BM_read", BM_read)
       ->Arg(1)
       ->Arg(2)

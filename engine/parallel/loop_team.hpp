@@ -1,7 +1,8 @@
 /// @brief A team of the arena's threads for a region of many short parallel loops (a CG solve):
-/// between loops the helpers spin instead of going back to oneTBB, whose idle workers fall
-/// asleep and take tens of microseconds to wake on these machines (docs/performance.md,
-/// "Session 11"). The loops have the contracts, and the reductions the bits, of parallel.hpp's.
+/// between loops the helpers spin on the team instead of going back to oneTBB, so that a loop
+/// costs a publication and a wait rather than a task spawn, steal and join, and no worker falls
+/// asleep between the loops (docs/performance.md, "Session 11"). The loops have the contracts,
+/// and the reductions the bits, of parallel.hpp's.
 #pragma once
 
 #include <algorithm>
