@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <thread>
 #include <vector>
 
 #include <tbb/task_arena.h>
@@ -131,11 +132,29 @@ class LoopTeam {
 
   explicit LoopTeam(std::size_t members) : ranges_(members) {}
 
-  static void pause() noexcept {
+  /// A wait that spins on the core for a while, then yields it on every round: on a machine
+  /// with more runnable threads than cores (two test programs at once, say) a spinning member
+  /// must not keep the one it waits for off the core.
+  class Backoff {
+   public:
+    void wait() noexcept {
+      if (spins_ < spins_before_yield) {
+        ++spins_;
 #if defined(__x86_64__) || defined(__i386__)
-    __builtin_ia32_pause();
+        __builtin_ia32_pause();
 #endif
-  }
+      } else {
+        std::this_thread::yield();
+      }
+    }
+    void reset() noexcept {
+      spins_ = 0;
+    }
+
+   private:
+    static constexpr int spins_before_yield = 2048;
+    int spins_ = 0;
+  };
 
   std::size_t range_end(std::size_t member, std::size_t chunks) const noexcept {
     return (member + 1) * chunks / ranges_.size();
@@ -188,24 +207,27 @@ class LoopTeam {
       ranges_[member].next.store(generation << 32 | begin, std::memory_order_release);
     }
     take_part(0, generation);
+    Backoff backoff;
     while (done_.load(std::memory_order_acquire) < chunks)
-      pause();
+      backoff.wait();
   }
 
   /// A helper's life: take part in every loop published until the region ends.
   void help(std::size_t member) {
     std::uint64_t seen = 0;
+    Backoff backoff;
     for (;;) {
       const std::uint64_t claim = ranges_[member].next.load(std::memory_order_acquire);
       if (claim == finished)
         return;
       const std::uint64_t generation = claim >> 32;
       if (generation == seen) {
-        pause();
+        backoff.wait();
         continue;
       }
       seen = generation;
       take_part(member, generation);
+      backoff.reset();
     }
   }
 
