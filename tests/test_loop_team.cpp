@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstring>
 #include <stdexcept>
 #include <thread>
@@ -60,7 +61,8 @@ TEST_CASE("LoopTeam finishes its region alone when the other thread is busy else
           "[parallel]") {
   // The arena's second thread is held by a task that waits for the region's end: the helper
   // task cannot start, and the leader must do every chunk itself (a team that waited for its
-  // members would hang here).
+  // members would hang here). Where the process has no worker thread at all (a one-CPU
+  // affinity mask), neither task starts before the region ends, which tests the same.
   const std::size_t n = 50000;
   std::vector<int> visits(n, 0);
   double sum = 0;
@@ -72,7 +74,8 @@ TEST_CASE("LoopTeam finishes its region alone when the other thread is busy else
       while (!region_done.load())
         std::this_thread::yield();
     });
-    while (!busy_started.load())
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    while (!busy_started.load() && std::chrono::steady_clock::now() < give_up)
       std::this_thread::yield();
     mps::parallel::LoopTeam::run([&](mps::parallel::LoopTeam& team) {
       team.for_each_index(n, [&](std::size_t i) { visits[i] += 1; });
