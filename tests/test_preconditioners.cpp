@@ -121,12 +121,12 @@ Eigen::MatrixXd random_spd(int n, double condition, unsigned seed) {
   return 0.5 * (a + a.transpose());
 }
 
-/// A 9-point grid operator with random positive couplings (an M-matrix like eq. (13)).
-Eigen::MatrixXd grid_matrix(int side, unsigned seed) {
+/// coupling(i, j, w) for every pair i < j of 9-point neighbours on a side x side grid, with a
+/// random weight w in [0.5, 2] drawn from `seed` in grid order.
+template <class Coupling>
+void for_each_grid_coupling(int side, unsigned seed, const Coupling& coupling) {
   std::mt19937_64 random(seed);
   std::uniform_real_distribution<double> u(0.5, 2.0);
-  const int n = side * side;
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
   for (int y = 0; y < side; ++y)
     for (int x = 0; x < side; ++x)
       for (int dy = -1; dy <= 1; ++dy)
@@ -135,11 +135,19 @@ Eigen::MatrixXd grid_matrix(int side, unsigned seed) {
           const int i = y * side + x, j = yy * side + xx;
           if ((dx == 0 && dy == 0) || xx < 0 || yy < 0 || xx >= side || yy >= side || j < i)
             continue;
-          const double w = u(random);
-          a(i, j) = a(j, i) = -w;
-          a(i, i) += w;
-          a(j, j) += w;
+          coupling(i, j, u(random));
         }
+}
+
+/// A 9-point grid operator with random positive couplings (an M-matrix like eq. (13)).
+Eigen::MatrixXd grid_matrix(int side, unsigned seed) {
+  const int n = side * side;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+  for_each_grid_coupling(side, seed, [&](int i, int j, double w) {
+    a(i, j) = a(j, i) = -w;
+    a(i, i) += w;
+    a(j, j) += w;
+  });
   for (int i = 0; i < side; ++i)
     a(i, i) += 3.0;  // a Dirichlet-like bottom row: definite
   return a;
@@ -1019,23 +1027,13 @@ TEST_CASE("The Galerkin product over many chunks on 2 threads sums every coarse 
   std::vector<std::vector<std::uint32_t>> columns(n);
   std::vector<std::vector<double>> weights(n);
   std::vector<double> diagonal(n, 1.0);
-  std::mt19937_64 random(11u);
-  std::uniform_real_distribution<double> u(0.5, 2.0);
-  for (int y = 0; y < side; ++y)
-    for (int x = 0; x < side; ++x)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int xx = x + dx, yy = y + dy;
-          const int i = y * side + x, j = yy * side + xx;
-          if ((dx == 0 && dy == 0) || xx < 0 || yy < 0 || xx >= side || yy >= side || j < i)
-            continue;
-          const double w = u(random);
-          for (const auto& [from, to] : {std::pair{i, j}, std::pair{j, i}}) {
-            columns[static_cast<std::size_t>(from)].push_back(static_cast<std::uint32_t>(to));
-            weights[static_cast<std::size_t>(from)].push_back(w);
-            diagonal[static_cast<std::size_t>(from)] += w;
-          }
-        }
+  for_each_grid_coupling(side, 11u, [&](int i, int j, double w) {
+    for (const auto& [from, to] : {std::pair{i, j}, std::pair{j, i}}) {
+      columns[static_cast<std::size_t>(from)].push_back(static_cast<std::uint32_t>(to));
+      weights[static_cast<std::size_t>(from)].push_back(w);
+      diagonal[static_cast<std::size_t>(from)] += w;
+    }
+  });
   const auto row = [&](std::size_t i) {
     return std::pair{std::span<const std::uint32_t>(columns[i]),
                      std::span<const double>(weights[i])};

@@ -91,25 +91,15 @@ class LoopTeam {
   /// bits): a chunk is a block.
   template <class Term>
   double deterministic_sum(std::size_t n, const Term& term) {
-    const std::size_t blocks = (n + reduction_block - 1) / reduction_block;
-    partial_.assign(blocks, 0.0);
-    const auto block = [&](std::size_t b) {
-      const std::size_t end = std::min(n, (b + 1) * reduction_block);
-      double sum = 0.0;
-      for (std::size_t i = b * reduction_block; i < end; ++i)
-        sum += term(i);
-      partial_[b] = sum;
-    };
-    if (n < serial_threshold) {
-      for (std::size_t b = 0; b < blocks; ++b)
-        block(b);
-    } else {
-      dispatch(blocks, block);
-    }
-    double total = 0.0;
-    for (double value : partial_)
-      total += value;
-    return total;
+    return deterministic_sum_over(n, term, [&](const auto& block) {
+      const std::size_t blocks = (n + reduction_block - 1) / reduction_block;
+      if (n < serial_threshold) {
+        for (std::size_t b = 0; b < blocks; ++b)
+          block(b);
+      } else {
+        dispatch(blocks, block);
+      }
+    });
   }
 
  private:
@@ -240,7 +230,6 @@ class LoopTeam {
   std::vector<Range> ranges_;
   alignas(64) std::atomic<std::size_t> done_{0};  // chunks of the current loop run to the end
   std::uint64_t generation_ = 0;                  // the leader's
-  std::vector<double> partial_;                   // the leader's: block sums of deterministic_sum
 };
 
 }  // namespace mps::parallel

@@ -119,12 +119,14 @@ void for_each_reduction_block(std::size_t n, const Block& block) {
 
 /// Sum of term(i) over [0, n) with a result that does not depend on the thread count: fixed
 /// blocks are summed serially, then the block sums are added in block order (as OpenVDB's
-/// DeterministicDotProductOp).
-template <class Term>
-double deterministic_sum(std::size_t n, const Term& term) {
+/// DeterministicDotProductOp). for_blocks(block) runs block(b) once for every fixed block b of
+/// [0, n), serially or in parallel, in any order (deterministic_sum below, LoopTeam's): the
+/// same bits however the blocks are run.
+template <class Term, class ForBlocks>
+double deterministic_sum_over(std::size_t n, const Term& term, const ForBlocks& for_blocks) {
   const std::size_t blocks = (n + reduction_block - 1) / reduction_block;
   std::vector<double> partial(blocks, 0.0);
-  for_each_reduction_block(n, [&](std::size_t b) {
+  for_blocks([&](std::size_t b) {
     const std::size_t end = std::min(n, (b + 1) * reduction_block);
     double sum = 0.0;
     for (std::size_t i = b * reduction_block; i < end; ++i)
@@ -135,6 +137,13 @@ double deterministic_sum(std::size_t n, const Term& term) {
   for (double value : partial)
     total += value;
   return total;
+}
+
+/// The same with the blocks run by for_each_reduction_block.
+template <class Term>
+double deterministic_sum(std::size_t n, const Term& term) {
+  return deterministic_sum_over(n, term,
+                                [&](const auto& block) { for_each_reduction_block(n, block); });
 }
 
 /// Largest value of term(i) over [0, n) (lowest if n = 0). Order-independent, hence
