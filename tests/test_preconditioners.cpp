@@ -883,9 +883,12 @@ TEST_CASE(
   static_assert(mps::runs_on_loop_team<
                 mps::CachedPressureOperator<3, double>,
                 mps::AggregationMultigridPreconditioner<mps::CachedPressureOperator<3, double>>>);
-  // Preconditioners whose loops stay on oneTBB do not take it.
+  // Preconditioners whose loops stay on oneTBB do not take it; nor does a multigrid whose fine
+  // operator (DenseRows: apply(x, y) alone) has no product on a team's loops.
   static_assert(!mps::runs_on_loop_team<mps::CachedPressureOperator<2>,
                                         mps::IncompleteCholeskyPreconditioner>);
+  static_assert(!mps::runs_on_loop_team<mps::CachedPressureOperator<2>,
+                                        mps::AggregationMultigridPreconditioner<DenseRows>>);
   const LatticeSystem system(120);
   const auto& a = *system.op;
   const std::size_t n = a.size();

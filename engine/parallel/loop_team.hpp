@@ -20,23 +20,6 @@
 
 namespace mps::parallel {
 
-/// The loops of parallel.hpp on oneTBB: what a solver's loops run on outside a LoopTeam.
-struct TbbLoops {
-  template <class Body>
-  void for_each_index(std::size_t n, const Body& body) const {
-    parallel::for_each_index(n, body);
-  }
-  template <class Body>
-  void for_each_index(std::size_t n, std::size_t parallel_from, std::size_t grain,
-                      const Body& body) const {
-    parallel::for_each_index(n, parallel_from, grain, body);
-  }
-  template <class Term>
-  double deterministic_sum(std::size_t n, const Term& term) const {
-    return parallel::deterministic_sum(n, term);
-  }
-};
-
 /// Runs a region on the calling thread (the leader) while the arena's other threads join it as
 /// helpers. Each loop is cut into fixed chunks, and each member owns a contiguous range of them
 /// (the same rows from loop to loop, so that their data stay in that core's cache); a member

@@ -165,4 +165,22 @@ T maximum(std::size_t n, T lowest, const Term& term) {
   return best;
 }
 
+/// The loops above as an object: what a solver's loops run on outside a parallel::LoopTeam
+/// (loop_team.hpp), which offers the same three calls.
+struct TbbLoops {
+  template <class Body>
+  void for_each_index(std::size_t n, const Body& body) const {
+    parallel::for_each_index(n, body);
+  }
+  template <class Body>
+  void for_each_index(std::size_t n, std::size_t parallel_from, std::size_t grain,
+                      const Body& body) const {
+    parallel::for_each_index(n, parallel_from, grain, body);
+  }
+  template <class Term>
+  double deterministic_sum(std::size_t n, const Term& term) const {
+    return parallel::deterministic_sum(n, term);
+  }
+};
+
 }  // namespace mps::parallel

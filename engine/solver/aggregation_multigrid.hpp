@@ -337,6 +337,22 @@ void prolong_and_add(const Level& fine, Real scale, std::span<const Real> coarse
 
 }  // namespace multigrid_detail
 
+/// Whether an operator's residual r = b - A x runs on `loops`.
+template <class Op, class Loops>
+concept ResidualOn = requires(const Op& a, std::span<const Real> x, std::span<Real> y,
+                              Loops& loops) {
+  a.residual(x, x, y, loops);
+};
+/// Whether an operator's product y = A x runs on `loops`.
+template <class Op, class Loops>
+concept ProductOn = requires(const Op& a, std::span<const Real> x, std::span<Real> y,
+                             Loops& loops) {
+  a.apply(x, y, loops);
+};
+/// Loops on which the fine level Op runs (its residual, or its product).
+template <class Loops, class Op>
+concept FineLevelLoops = ResidualOn<Op, Loops> || ProductOn<Op, Loops>;
+
 /// M^-1 r = one multigrid cycle for A z = r from z = 0: on each level `smoothing_steps`
 /// damped-Jacobi sweeps, the residual restricted to the next level (sums over aggregates), the
 /// next level solved by `cycles_per_level` cycles (a V-cycle by default), the coarse correction
@@ -425,15 +441,19 @@ class AggregationMultigridPreconditioner {
 
   /// z = M^-1 r and r . z, the dot product summed in the pass that writes z (the same bits as
   /// dot(r, z) after apply: the same blocks, summed in the same order); on `loops`
-  /// (parallel::TbbLoops or a parallel::LoopTeam).
-  template <class Loops>
+  /// (parallel::TbbLoops or a parallel::LoopTeam). Offered only where the fine operator's
+  /// residual or product runs on `loops` too: on a LoopTeam a product on oneTBB's loops would
+  /// find the team's helpers busy spinning and run alone (so CG then stays on oneTBB's loops,
+  /// runs_on_loop_team).
+  template <FineLevelLoops<Op> Loops>
   Real apply_and_dot(std::span<const Real> r, std::span<Real> z, Loops& loops) const {
     return run_cycle(
         r, z, [](Real r_i, Real z_i) { return r_i * z_i; }, loops);
   }
   Real apply_and_dot(std::span<const Real> r, std::span<Real> z) const {
     parallel::TbbLoops loops;
-    return apply_and_dot(r, z, loops);
+    return run_cycle(
+        r, z, [](Real r_i, Real z_i) { return r_i * z_i; }, loops);
   }
 
   /// Levels, the fine one included (0 without unknowns).
@@ -504,6 +524,9 @@ class AggregationMultigridPreconditioner {
     const std::span<Real> residual(residual_);
     if constexpr (requires { a_.residual(r, z, residual, loops); }) {
       a_.residual(r, z, residual, loops);
+    } else if constexpr (requires { a_.apply(z, residual, loops); }) {
+      a_.apply(z, residual, loops);
+      loops.for_each_index(a_.size(), [&](std::size_t i) { residual[i] = r[i] - residual[i]; });
     } else if constexpr (requires { a_.residual(r, z, residual); }) {
       a_.residual(r, z, residual);
     } else {
