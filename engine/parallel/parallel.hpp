@@ -8,7 +8,6 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
 namespace mps::parallel {
@@ -20,28 +19,17 @@ inline constexpr std::size_t reduction_block = 1024;
 /// Grain of parallel loops over particles.
 inline constexpr std::size_t loop_grain = 512;
 
-/// Loops up to this many indices split statically, one contiguous piece per thread; longer ones
-/// split adaptively and balance by stealing. A short loop's join costs as much as its work (the
-/// 2D reference case's 6,300 particles: about 13 joins per CG iteration), and the adaptive split
-/// and steal cost more there than the balance saves: 2D reference case 1.04-1.05x faster with
-/// static pieces. A long loop's rows can cost very unlike (the 3D dam break's index range, in
-/// Morton order, holds the water column in one part and bare walls in the other): statically
-/// split it ran 1.33x slower. Both measured in docs/performance.md, "Session 11".
-inline constexpr std::size_t static_split_up_to = 16384;
-
-/// tbb::parallel_for over [0, count) in pieces of at least `grain`, with the split above for a
-/// loop over `indices` indices.
+/// tbb::parallel_for over [0, count) in pieces of at least `grain`, split adaptively (pieces
+/// balance by stealing). Session 11 split loops of up to 16,384 indices statically, one piece per
+/// thread; once CG ran on a LoopTeam that no longer paid, and it lost whenever one core ran
+/// slower than the other (docs/performance.md, "Session 12").
 template <class Piece>
-void run_pieces(std::size_t count, std::size_t grain, std::size_t indices, const Piece& piece) {
-  const tbb::blocked_range<std::size_t> range(0, count, grain);
-  const auto body = [&](const tbb::blocked_range<std::size_t>& part) {
-    for (std::size_t k = part.begin(); k != part.end(); ++k)
-      piece(k);
-  };
-  if (indices <= static_split_up_to)
-    tbb::parallel_for(range, body, tbb::static_partitioner());
-  else
-    tbb::parallel_for(range, body);
+void run_pieces(std::size_t count, std::size_t grain, const Piece& piece) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, grain),
+                    [&](const tbb::blocked_range<std::size_t>& part) {
+                      for (std::size_t k = part.begin(); k != part.end(); ++k)
+                        piece(k);
+                    });
 }
 
 /// Calls body(i) for every i in [0, n), in parallel from `parallel_from` indices on, in pieces
@@ -54,7 +42,7 @@ void for_each_index(std::size_t n, std::size_t parallel_from, std::size_t grain,
       body(i);
     return;
   }
-  run_pieces(n, grain, n, body);
+  run_pieces(n, grain, body);
 }
 
 /// Calls body(i) for every i in [0, n), in parallel above the threshold.
@@ -114,7 +102,7 @@ void for_each_reduction_block(std::size_t n, const Block& block) {
       block(b);
     return;
   }
-  run_pieces(blocks, 1, n, block);
+  run_pieces(blocks, 1, block);
 }
 
 /// Sum of term(i) over [0, n) with a result that does not depend on the thread count: fixed
