@@ -689,6 +689,36 @@ void BM_simd_number_density(benchmark::State& state) {
   state.counters["width"] = double(W);
 }
 
+/// The pressure gradient eq. (6) with P_min subtracted and the corrective matrix's moment at
+/// every fluid particle, as the correction stage sums them: gradient_sums_row<W> over the part
+/// of each row within re (dummies excluded; the field: the hydrostatic pressure).
+template <int Dim, std::size_t W>
+void BM_simd_gradient(benchmark::State& state) {
+  auto& lat = lattice<Dim>(static_cast<std::size_t>(state.range(0)));
+  const auto x = lat.positions();
+  const auto kind = std::as_const(lat.store).kind();
+  const auto pressure = std::as_const(lat.store).pressure();
+  const Real re = lat.re_number_density();
+  const auto counts = [&](std::uint32_t j) { return kind[j] != mps::ParticleKind::dummy; };
+  std::array<std::vector<Real>, Dim> gradient;
+  for (auto& g : gradient)
+    g.assign(lat.n, 0);
+  for (auto _ : state) {
+    mps::parallel::for_each_index(lat.n, [&](std::size_t i) {
+      if (kind[i] != mps::ParticleKind::fluid)
+        return;
+      const auto sums = mps::simd::gradient_sums_row<W, Dim, true>(
+          x, pressure.data(), i, lat.neighbors.neighbors_within(i, re), re, counts);
+      for (int d = 0; d < Dim; ++d)
+        gradient[d][i] = sums.weighted[d] - sums.lowest * sums.plain[d] + sums.moment[d];
+    });
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(
+      static_cast<std::int64_t>(state.iterations() * lat.neighbors.pair_count()));
+  state.counters["width"] = double(W);
+}
+
 /// The viscous Laplacian eq. (7) of all Dim velocity components in one pass at every fluid
 /// particle: vector_laplacian_sum_row<W> (the field: the hydrostatic pressure in every component).
 template <int Dim, std::size_t W>
@@ -800,6 +830,10 @@ void register_simd() {
       {"BM_simd_number_density/2D/W:native", BM_simd_number_density<2, native>},
       {"BM_simd_number_density/3D/W:1", BM_simd_number_density<3, 1>},
       {"BM_simd_number_density/3D/W:native", BM_simd_number_density<3, native>},
+      {"BM_simd_gradient/2D/W:1", BM_simd_gradient<2, 1>},
+      {"BM_simd_gradient/2D/W:native", BM_simd_gradient<2, native>},
+      {"BM_simd_gradient/3D/W:1", BM_simd_gradient<3, 1>},
+      {"BM_simd_gradient/3D/W:native", BM_simd_gradient<3, native>},
       {"BM_simd_viscous/2D/W:1", BM_simd_viscous<2, 1>},
       {"BM_simd_viscous/2D/W:native", BM_simd_viscous<2, native>},
       {"BM_simd_viscous/3D/W:1", BM_simd_viscous<3, 1>},

@@ -2,6 +2,8 @@
 /// of the plain operators (same terms, same order), the native width the same to rounding.
 #include <catch2/catch.hpp>
 
+#include <Eigen/Dense>
+
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -107,11 +109,73 @@ void check_vector_laplacian(int side) {
   }
 }
 
+template <int Dim>
+void check_gradient_sums(int side) {
+  const double l0 = 1.0, re = 2.1 * l0;
+  const Cloud<Dim> cloud(side, l0, 3.3 * l0);
+  const auto x = Cloud<Dim>::columns(cloud.x);
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> value(0.0, 1000.0);
+  std::vector<double> pressure(cloud.size());
+  for (auto& p : pressure)
+    p = value(random);
+  // Every fifth particle does not count (as dummies without a pressure).
+  const auto counts = [](std::uint32_t j) { return j % 5 != 0; };
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto row = cloud.neighbors.neighbors(i);
+    // The plain loop of the correction stage: MinimumSubtractedGradient and add_to_moment.
+    mps::MinimumSubtractedGradient<Dim> reference(pressure[i]);
+    Eigen::Matrix<double, Dim, Dim> moment = Eigen::Matrix<double, Dim, Dim>::Zero();
+    double magnitude = 0, moment_magnitude = 0;
+    std::size_t pairs = 0;
+    cloud.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, double r2, const auto& delta) {
+      if (!counts(j))
+        return;
+      reference.add(pressure[j], r2, delta, re);
+      mps::add_to_moment<Dim>(moment, r2, delta, re);
+      const double scale = mps::kernel_weight_squared(r2, re) / std::sqrt(r2);
+      magnitude += scale * (pressure[j] + 1);
+      moment_magnitude += scale * std::sqrt(r2);
+      ++pairs;
+    });
+    const double n0 = 1.0;
+    const auto expected = reference.gradient(n0);
+    const auto scalar =
+        mps::simd::gradient_sums_row<1, Dim, true>(x, pressure.data(), i, row, re, counts);
+    const auto batched =
+        mps::simd::gradient_sums_row<native, Dim, true>(x, pressure.data(), i, row, re, counts);
+    const auto batched_plain =
+        mps::simd::gradient_sums_row<native, Dim, false>(x, pressure.data(), i, row, re, counts);
+    const auto gradient = [&](const auto& sums, int d) {
+      return (sums.weighted[d] - sums.lowest * sums.plain[d]) * (double(Dim) / n0);
+    };
+    REQUIRE(scalar.lowest == batched.lowest);  // a minimum has no rounding
+    for (int d = 0; d < Dim; ++d) {
+      REQUIRE(gradient(scalar, d) == expected[d]);  // width 1 is the plain loop, bit for bit
+      REQUIRE(within_rounding(batched.weighted[d], scalar.weighted[d], magnitude, pairs));
+      REQUIRE(within_rounding(batched.plain[d], scalar.plain[d], magnitude, pairs));
+      REQUIRE(batched_plain.weighted[d] == batched.weighted[d]);
+      for (int e = 0; e < Dim; ++e) {
+        REQUIRE(scalar.moment[d * Dim + e] == moment(d, e));
+        REQUIRE(
+            within_rounding(batched.moment[d * Dim + e], moment(d, e), moment_magnitude, pairs));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 TEST_CASE("SIMD number density equals the scalar operator", "[simd]") {
   check_number_density<2>(14);
   check_number_density<3>(7);
+}
+
+TEST_CASE("SIMD pressure gradient sums equal the correction stage's plain loop", "[simd]") {
+  // Eq. (6) with P_min subtracted and the corrective matrix's moment, over the pairs within
+  // 2.1 l0 that count, from rows of 3.3 l0 (three quarters of the 3D entries are outside re).
+  check_gradient_sums<2>(14);
+  check_gradient_sums<3>(7);
 }
 
 TEST_CASE("SIMD vector Laplacian equals the scalar operator per component", "[simd]") {

@@ -7,6 +7,7 @@
 #include "parallel/parallel.hpp"
 #include "scheme/stage_helpers.hpp"
 #include "scheme/stages.hpp"
+#include "simd/interaction_kernels.hpp"
 
 namespace mps {
 template <int Dim>
@@ -65,17 +66,24 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
       for (int d = 0; d < Dim; ++d)
         gradient[d] *= Real(Dim) / n0;
     } else {
-      // Eq. (6) with P_min subtracted, the minimum found in the same pass.
-      MinimumSubtractedGradient<Dim> sums(pressure[i]);
-      context.neighbors.for_each_neighbor(x, i, re,
-                                          [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
-                                            if (!counts(j))
-                                              return;
-                                            sums.add(pressure[j], r2, delta, re);
-                                            if (corrected_gradient)
-                                              add_to_moment<Dim>(moment, r2, delta, re);
-                                          });
-      gradient = sums.gradient(n0);
+      // Eq. (6) with P_min subtracted, the minimum found in the same pass, in SIMD batches
+      // over the pairs within re (simd::gradient_sums_row).
+      const auto row = context.neighbors.neighbors_within(i, re);
+      const auto take = [&](const auto& sums) {
+        for (int d = 0; d < Dim; ++d)
+          gradient[d] = (sums.weighted[d] - sums.lowest * sums.plain[d]) * (Real(Dim) / n0);
+        if (corrected_gradient) {
+          for (int a = 0; a < Dim; ++a) {
+            for (int b = 0; b < Dim; ++b)
+              moment(a, b) = sums.moment[a * Dim + b];
+          }
+        }
+      };
+      constexpr std::size_t width = simd::gradient_width<Dim>;
+      if (corrected_gradient)
+        take(simd::gradient_sums_row<width, Dim, true>(x, pressure.data(), i, row, re, counts));
+      else
+        take(simd::gradient_sums_row<width, Dim, false>(x, pressure.data(), i, row, re, counts));
     }
     if (corrected_gradient) {
       const Eigen::Matrix<Real, Dim, 1> corrected =

@@ -73,6 +73,30 @@ auto reduce_add(const B& batch) {
     return xsimd::hadd(batch);
 }
 
+/// Smallest lane, found in a fixed order (the same bits on every call).
+template <class B>
+auto reduce_min(const B& batch) {
+  if constexpr (std::is_arithmetic_v<B>) {
+    return batch;
+  } else {
+    alignas(B) typename B::value_type lanes[B::size];
+    batch.store_aligned(lanes);
+    auto lowest = lanes[0];
+    for (std::size_t l = 1; l < B::size; ++l)
+      lowest = lanes[l] < lowest ? lanes[l] : lowest;
+    return lowest;
+  }
+}
+
+/// Per lane: the smaller of a and b (b where they compare equal, as std::min(b, a)).
+template <class B>
+B minimum(const B& a, const B& b) {
+  if constexpr (std::is_arithmetic_v<B>)
+    return a < b ? a : b;
+  else
+    return xsimd::select(a < b, a, b);
+}
+
 /// Per lane: sqrt.
 template <class B>
 B sqrt(const B& batch) {

@@ -4,10 +4,12 @@
 /// the end, so results differ from W = 1 only by rounding and never depend on the thread count.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <type_traits>
 
 #include "mps/types.hpp"
 #include "simd/batch.hpp"
@@ -22,6 +24,10 @@ inline constexpr std::size_t engine_width = native_width<Real>;
 /// lose to it (0.9x measured, docs/performance.md), four or more win.
 template <int Dim>
 inline constexpr std::size_t number_density_width = Dim == 2 && engine_width < 4 ? 1 : engine_width;
+
+/// Width of the pressure gradient eq. (6) and its corrective matrix (gradient_sums_row).
+template <int Dim>
+inline constexpr std::size_t gradient_width = engine_width;
 
 /// sum_k weights[k] x[columns[k]] over one compressed row of `count` entries: the off-diagonal
 /// part of the Laplacian matvec of eq. (13) with cached pair weights (Weight = double or float).
@@ -120,6 +126,108 @@ std::array<Real, Dim> vector_laplacian_sum_row(const std::array<std::span<const 
       sum[d] += (phi[d][row[k]] - phi[d][i]) * w;
   }
   return sum;
+}
+
+/// The sums of the pressure gradient eq. (6) with P_min subtracted over one neighbourhood, in
+/// lanes of B (Real or a batch): sum_j phi_j c_ij r_ij and sum_j c_ij r_ij with c_ij = w(r_ij) /
+/// r_ij^2, the smallest phi over i and its neighbours, and, where WithMoment, the moment
+/// sum_j c_ij r_ij r_ij^T of the corrective matrix, moment[a * Dim + b]. With B = Real, add() is
+/// MinimumSubtractedGradient::add and add_to_moment (operators/particle_operators.hpp), bit for
+/// bit.
+template <class B, int Dim, bool WithMoment>
+struct GradientLanes {
+  std::array<B, Dim> weighted, plain;
+  std::array<B, Dim * Dim> moment;
+  B lowest;
+
+  explicit GradientLanes(Real phi_i) : lowest(phi_i) {
+    weighted.fill(B(0));
+    plain.fill(B(0));
+    moment.fill(B(0));
+  }
+  /// Pairs with 0 < r2 < re^2 in every lane.
+  void add(const B& phi_j, const B& r2, const std::array<B, Dim>& delta, Real re) {
+    lowest = minimum(phi_j, lowest);
+    B scale;
+    if constexpr (std::is_arithmetic_v<B>)
+      scale = kernel_weight_squared(r2, re) / r2;
+    else
+      scale = (B(re) / simd::sqrt(r2) - B(1)) / r2;
+    for (int d = 0; d < Dim; ++d) {
+      weighted[d] += phi_j * scale * delta[d];
+      plain[d] += scale * delta[d];
+    }
+    if constexpr (WithMoment) {
+      for (int a = 0; a < Dim; ++a) {
+        for (int b = 0; b < Dim; ++b)
+          moment[a * Dim + b] += scale * delta[a] * delta[b];
+      }
+    }
+  }
+};
+
+/// Candidates of a row that gradient_sums_row tests and packs at a time (on the stack).
+inline constexpr std::size_t gradient_pack = 64;
+
+/// GradientLanes of particle i, summed to one lane, over the neighbours j in `neighbors` with
+/// 0 < r_ij < re and counts(j). The candidates are tested in packs of gradient_pack without a
+/// branch (each is written, the end advances past those that pass: in 3D about a quarter of a
+/// row lies within re, and a branch mispredicts on them), then the packed pairs are summed in
+/// batches of W, the rest of each pack pair by pair. W = 1 gives the bits of the plain loop.
+template <std::size_t W, int Dim, bool WithMoment, class Counts>
+GradientLanes<Real, Dim, WithMoment> gradient_sums_row(
+    const std::array<std::span<const Real>, Dim>& x, const Real* phi, std::size_t i,
+    std::span<const std::uint32_t> neighbors, Real re, const Counts& counts) {
+  std::array<Real, Dim> xi;
+  for (int d = 0; d < Dim; ++d)
+    xi[d] = x[d][i];
+  const Real re2 = re * re;
+  GradientLanes<Batch<Real, W>, Dim, WithMoment> lanes(phi[i]);
+  GradientLanes<Real, Dim, WithMoment> rest(phi[i]);
+  alignas(64) std::uint32_t index[gradient_pack];
+  alignas(64) Real distance2[gradient_pack];
+  alignas(64) Real delta[Dim][gradient_pack];
+  for (std::size_t start = 0; start < neighbors.size(); start += gradient_pack) {
+    const std::size_t end = std::min(neighbors.size(), start + gradient_pack);
+    std::size_t packed = 0;
+    for (std::size_t k = start; k < end; ++k) {
+      const std::uint32_t j = neighbors[k];
+      Real r2 = 0;
+      for (int d = 0; d < Dim; ++d) {
+        const Real dx = x[d][j] - xi[d];
+        delta[d][packed] = dx;
+        r2 += dx * dx;
+      }
+      index[packed] = j;
+      distance2[packed] = r2;
+      packed += static_cast<std::size_t>((r2 < re2) & (r2 > 0) & static_cast<bool>(counts(j)));
+    }
+    std::size_t k = 0;
+    for (; k + W <= packed; k += W) {
+      std::array<Batch<Real, W>, Dim> dx;
+      for (int d = 0; d < Dim; ++d)
+        dx[d] = load<W, Real>(delta[d] + k);
+      lanes.add(gather<W, Real>(phi, index + k), load<W, Real>(distance2 + k), dx, re);
+    }
+    for (; k < packed; ++k) {
+      std::array<Real, Dim> dx;
+      for (int d = 0; d < Dim; ++d)
+        dx[d] = delta[d][k];
+      rest.add(phi[index[k]], distance2[k], dx, re);
+    }
+  }
+  if constexpr (W == 1) {
+    return lanes;
+  } else {
+    for (int d = 0; d < Dim; ++d) {
+      rest.weighted[d] += reduce_add(lanes.weighted[d]);
+      rest.plain[d] += reduce_add(lanes.plain[d]);
+    }
+    for (std::size_t e = 0; e < std::size_t(Dim * Dim); ++e)
+      rest.moment[e] += reduce_add(lanes.moment[e]);
+    rest.lowest = minimum(reduce_min(lanes.lowest), rest.lowest);
+    return rest;
+  }
 }
 
 }  // namespace mps::simd
