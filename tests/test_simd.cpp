@@ -164,6 +164,36 @@ void check_gradient_sums(int side) {
   }
 }
 
+template <int Dim>
+void check_velocity_divergence(int side) {
+  const double l0 = 1.0, re = 2.1 * l0;
+  const Cloud<Dim> cloud(side, l0, 3.3 * l0);
+  const auto x = Cloud<Dim>::columns(cloud.x);
+  const auto u = Cloud<Dim>::columns(cloud.u);
+  const auto counts = [](std::uint32_t j) { return j % 7 != 0; };
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto row = cloud.neighbors.neighbors(i);
+    // The plain loop of the mixed source term (scheme/pressure_solve.cpp before session 12).
+    double reference = 0, magnitude = 0;
+    std::size_t pairs = 0;
+    cloud.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, double r2, const auto& delta) {
+      if (!counts(j))
+        return;
+      double projection = 0;
+      for (int d = 0; d < Dim; ++d)
+        projection += (u[d][j] - u[d][i]) * delta[d];
+      reference += projection / r2 * mps::kernel_weight_squared(r2, re);
+      magnitude += 2 * Dim * mps::kernel_weight_squared(r2, re) / std::sqrt(r2);  // |u| <= 1
+      ++pairs;
+    });
+    const double scalar = mps::simd::velocity_divergence_sum_row<1, Dim>(x, u, i, row, re, counts);
+    const double batched =
+        mps::simd::velocity_divergence_sum_row<native, Dim>(x, u, i, row, re, counts);
+    REQUIRE(scalar == reference);  // width 1 is the plain loop, bit for bit
+    REQUIRE(within_rounding(batched, reference, magnitude, pairs));
+  }
+}
+
 }  // namespace
 
 TEST_CASE("SIMD number density equals the scalar operator", "[simd]") {
@@ -176,6 +206,11 @@ TEST_CASE("SIMD pressure gradient sums equal the correction stage's plain loop",
   // 2.1 l0 that count, from rows of 3.3 l0 (three quarters of the 3D entries are outside re).
   check_gradient_sums<2>(14);
   check_gradient_sums<3>(7);
+}
+
+TEST_CASE("SIMD velocity divergence equals the mixed source term's plain loop", "[simd]") {
+  check_velocity_divergence<2>(14);
+  check_velocity_divergence<3>(7);
 }
 
 TEST_CASE("SIMD vector Laplacian equals the scalar operator per component", "[simd]") {

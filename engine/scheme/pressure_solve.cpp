@@ -8,6 +8,7 @@
 #include "parallel/parallel.hpp"
 #include "scheme/stage_helpers.hpp"
 #include "scheme/stages.hpp"
+#include "simd/interaction_kernels.hpp"
 #include "solver/aggregation_multigrid.hpp"
 #include "solver/chebyshev.hpp"
 #include "solver/incomplete_cholesky.hpp"
@@ -26,16 +27,13 @@ Real velocity_divergence(const StepContext<Dim>& context, const PositionColumns<
   const auto& store = std::as_const(context.particles);
   const auto kind = store.kind();
   const Real re = context.re_number_density();
-  Real sum = 0;
-  context.neighbors.for_each_neighbor(
-      x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>& delta) {
-        if (is_dummy(kind[j]))
-          return;
-        Real projection = 0;
-        for (int d = 0; d < Dim; ++d)
-          projection += (store.velocity(d)[j] - store.velocity(d)[i]) * delta[d];
-        sum += projection / r2 * kernel_weight_squared(r2, re);
-      });
+  std::array<std::span<const Real>, Dim> u;
+  for (int d = 0; d < Dim; ++d)
+    u[d] = store.velocity(d);
+  // In SIMD batches over the pairs within re (simd/interaction_kernels.hpp).
+  const Real sum = simd::velocity_divergence_sum_row<simd::engine_width, Dim>(
+      x, u, i, context.neighbors.neighbors_within(i, re), re,
+      [&](std::uint32_t j) { return !is_dummy(kind[j]); });
   return Real(Dim) / context.constants.n0_number_density * sum;
 }
 

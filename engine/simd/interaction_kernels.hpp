@@ -128,6 +128,16 @@ std::array<Real, Dim> vector_laplacian_sum_row(const std::array<std::span<const 
   return sum;
 }
 
+/// w(r) of eq. (3) for pairs with 0 < r2 < re^2 in every lane (no mask needed): for Real
+/// exactly kernel_weight_squared(r2, re), as the plain loops compute it.
+template <class B>
+B kernel_weight_within(const B& r2, Real re) {
+  if constexpr (std::is_arithmetic_v<B>)
+    return kernel_weight_squared(r2, re);
+  else
+    return B(re) / simd::sqrt(r2) - B(1);
+}
+
 /// The sums of the pressure gradient eq. (6) with P_min subtracted over one neighbourhood, in
 /// lanes of B (Real or a batch): sum_j phi_j c_ij r_ij and sum_j c_ij r_ij with c_ij = w(r_ij) /
 /// r_ij^2, the smallest phi over i and its neighbours, and, where WithMoment, the moment
@@ -148,11 +158,7 @@ struct GradientLanes {
   /// Pairs with 0 < r2 < re^2 in every lane.
   void add(const B& phi_j, const B& r2, const std::array<B, Dim>& delta, Real re) {
     lowest = minimum(phi_j, lowest);
-    B scale;
-    if constexpr (std::is_arithmetic_v<B>)
-      scale = kernel_weight_squared(r2, re) / r2;
-    else
-      scale = (B(re) / simd::sqrt(r2) - B(1)) / r2;
+    const B scale = kernel_weight_within(r2, re) / r2;
     for (int d = 0; d < Dim; ++d) {
       weighted[d] += phi_j * scale * delta[d];
       plain[d] += scale * delta[d];
@@ -166,29 +172,29 @@ struct GradientLanes {
   }
 };
 
-/// Candidates of a row that gradient_sums_row tests and packs at a time (on the stack).
-inline constexpr std::size_t gradient_pack = 64;
+/// Candidates of a row that for_each_packed_pair tests and packs at a time (on the stack).
+inline constexpr std::size_t pair_pack = 64;
 
-/// GradientLanes of particle i, summed to one lane, over the neighbours j in `neighbors` with
-/// 0 < r_ij < re and counts(j). The candidates are tested in packs of gradient_pack without a
-/// branch (each is written, the end advances past those that pass: in 3D about a quarter of a
-/// row lies within re, and a branch mispredicts on them), then the packed pairs are summed in
-/// batches of W, the rest of each pack pair by pair. W = 1 gives the bits of the plain loop.
-template <std::size_t W, int Dim, bool WithMoment, class Counts>
-GradientLanes<Real, Dim, WithMoment> gradient_sums_row(
-    const std::array<std::span<const Real>, Dim>& x, const Real* phi, std::size_t i,
-    std::span<const std::uint32_t> neighbors, Real re, const Counts& counts) {
+/// Visits the neighbours j in `neighbors` of particle i with 0 < r_ij < re and counts(j), in
+/// row order: the candidates are tested in packs of pair_pack without a branch (each is written
+/// with its r^2 and r_ij = x_j - x_i, the end advances past those that pass: in 3D about a
+/// quarter of a row lies within re, and a branch mispredicts on them), then
+/// visit(index, r2, delta) runs on the packed pairs W at a time (r2 and delta[d] of type
+/// Batch<Real, W>, index pointing at W neighbours), the rest of each pack one at a time (Real).
+/// At W = 1 every pair is visited as Real, as a plain loop over the pairs visits them.
+template <std::size_t W, int Dim, class Counts, class Visit>
+void for_each_packed_pair(const std::array<std::span<const Real>, Dim>& x, std::size_t i,
+                          std::span<const std::uint32_t> neighbors, Real re, const Counts& counts,
+                          const Visit& visit) {
   std::array<Real, Dim> xi;
   for (int d = 0; d < Dim; ++d)
     xi[d] = x[d][i];
   const Real re2 = re * re;
-  GradientLanes<Batch<Real, W>, Dim, WithMoment> lanes(phi[i]);
-  GradientLanes<Real, Dim, WithMoment> rest(phi[i]);
-  alignas(64) std::uint32_t index[gradient_pack];
-  alignas(64) Real distance2[gradient_pack];
-  alignas(64) Real delta[Dim][gradient_pack];
-  for (std::size_t start = 0; start < neighbors.size(); start += gradient_pack) {
-    const std::size_t end = std::min(neighbors.size(), start + gradient_pack);
+  alignas(64) std::uint32_t index[pair_pack];
+  alignas(64) Real distance2[pair_pack];
+  alignas(64) Real delta[Dim][pair_pack];
+  for (std::size_t start = 0; start < neighbors.size(); start += pair_pack) {
+    const std::size_t end = std::min(neighbors.size(), start + pair_pack);
     std::size_t packed = 0;
     for (std::size_t k = start; k < end; ++k) {
       const std::uint32_t j = neighbors[k];
@@ -207,18 +213,34 @@ GradientLanes<Real, Dim, WithMoment> gradient_sums_row(
       std::array<Batch<Real, W>, Dim> dx;
       for (int d = 0; d < Dim; ++d)
         dx[d] = load<W, Real>(delta[d] + k);
-      lanes.add(gather<W, Real>(phi, index + k), load<W, Real>(distance2 + k), dx, re);
+      visit(index + k, load<W, Real>(distance2 + k), dx);
     }
     for (; k < packed; ++k) {
       std::array<Real, Dim> dx;
       for (int d = 0; d < Dim; ++d)
         dx[d] = delta[d][k];
-      rest.add(phi[index[k]], distance2[k], dx, re);
+      visit(index + k, distance2[k], dx);
     }
   }
-  if constexpr (W == 1) {
-    return lanes;
-  } else {
+}
+
+/// GradientLanes of particle i, summed to one lane, over the neighbours j in `neighbors` with
+/// 0 < r_ij < re and counts(j) (for_each_packed_pair). W = 1 gives the bits of the plain loop
+/// (MinimumSubtractedGradient::add and add_to_moment pair by pair).
+template <std::size_t W, int Dim, bool WithMoment, class Counts>
+GradientLanes<Real, Dim, WithMoment> gradient_sums_row(
+    const std::array<std::span<const Real>, Dim>& x, const Real* phi, std::size_t i,
+    std::span<const std::uint32_t> neighbors, Real re, const Counts& counts) {
+  GradientLanes<Batch<Real, W>, Dim, WithMoment> lanes(phi[i]);
+  GradientLanes<Real, Dim, WithMoment> rest(phi[i]);
+  for_each_packed_pair<W, Dim>(x, i, neighbors, re, counts,
+                               [&](const std::uint32_t* j, const auto& r2, const auto& dx) {
+                                 if constexpr (std::is_arithmetic_v<std::decay_t<decltype(r2)>>)
+                                   rest.add(phi[*j], r2, dx, re);
+                                 else
+                                   lanes.add(gather<W, Real>(phi, j), r2, dx, re);
+                               });
+  if constexpr (W > 1) {
     for (int d = 0; d < Dim; ++d) {
       rest.weighted[d] += reduce_add(lanes.weighted[d]);
       rest.plain[d] += reduce_add(lanes.plain[d]);
@@ -226,8 +248,36 @@ GradientLanes<Real, Dim, WithMoment> gradient_sums_row(
     for (std::size_t e = 0; e < std::size_t(Dim * Dim); ++e)
       rest.moment[e] += reduce_add(lanes.moment[e]);
     rest.lowest = minimum(reduce_min(lanes.lowest), rest.lowest);
-    return rest;
   }
+  return rest;
+}
+
+/// sum_j ((u_j - u_i) . r_ij) w(r_ij) / r_ij^2 over the neighbours j of particle i in
+/// `neighbors` with 0 < r_ij < re and counts(j) (for_each_packed_pair): the velocity divergence
+/// of the mixed source term, d / n0 times this sum. W = 1 gives the bits of the plain loop.
+template <std::size_t W, int Dim, class Counts>
+Real velocity_divergence_sum_row(const std::array<std::span<const Real>, Dim>& x,
+                                 const std::array<std::span<const Real>, Dim>& u, std::size_t i,
+                                 std::span<const std::uint32_t> neighbors, Real re,
+                                 const Counts& counts) {
+  Batch<Real, W> lanes = broadcast<W>(Real(0));
+  Real rest = 0;
+  for_each_packed_pair<W, Dim>(
+      x, i, neighbors, re, counts, [&](const std::uint32_t* j, const auto& r2, const auto& dx) {
+        using B = std::decay_t<decltype(r2)>;
+        constexpr std::size_t lanes_of = std::is_arithmetic_v<B> ? 1 : W;
+        B projection(0);
+        for (int d = 0; d < Dim; ++d)
+          projection += (gather<lanes_of, Real>(u[d].data(), j) - B(u[d][i])) * dx[d];
+        const B term = projection / r2 * kernel_weight_within(r2, re);
+        if constexpr (std::is_arithmetic_v<B>)
+          rest += term;
+        else
+          lanes += term;
+      });
+  if constexpr (W > 1)
+    rest += reduce_add(lanes);
+  return rest;
 }
 
 }  // namespace mps::simd
