@@ -719,6 +719,33 @@ void BM_simd_gradient(benchmark::State& state) {
   state.counters["width"] = double(W);
 }
 
+/// The velocity divergence of the mixed source term at every fluid particle, as the pressure
+/// stage sums it: velocity_divergence_sum_row<W> over the part of each row within re (dummies
+/// excluded; the field: the hydrostatic pressure in every component).
+template <int Dim, std::size_t W>
+void BM_simd_divergence(benchmark::State& state) {
+  auto& lat = lattice<Dim>(static_cast<std::size_t>(state.range(0)));
+  const auto x = lat.positions();
+  const auto kind = std::as_const(lat.store).kind();
+  const Real re = lat.re_number_density();
+  std::array<std::span<const Real>, Dim> u;
+  for (int d = 0; d < Dim; ++d)
+    u[d] = std::as_const(lat.store).pressure();
+  const auto counts = [&](std::uint32_t j) { return kind[j] != mps::ParticleKind::dummy; };
+  std::vector<Real> divergence(lat.n, 0);
+  for (auto _ : state) {
+    mps::parallel::for_each_index(lat.n, [&](std::size_t i) {
+      if (kind[i] == mps::ParticleKind::fluid)
+        divergence[i] = mps::simd::velocity_divergence_sum_row<W, Dim>(
+            x, u, i, lat.neighbors.neighbors_within(i, re), re, counts);
+    });
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(
+      static_cast<std::int64_t>(state.iterations() * lat.neighbors.pair_count()));
+  state.counters["width"] = double(W);
+}
+
 /// The viscous Laplacian eq. (7) of all Dim velocity components in one pass at every fluid
 /// particle: vector_laplacian_sum_row<W> (the field: the hydrostatic pressure in every component).
 template <int Dim, std::size_t W>
@@ -834,6 +861,10 @@ void register_simd() {
       {"BM_simd_gradient/2D/W:native", BM_simd_gradient<2, native>},
       {"BM_simd_gradient/3D/W:1", BM_simd_gradient<3, 1>},
       {"BM_simd_gradient/3D/W:native", BM_simd_gradient<3, native>},
+      {"BM_simd_divergence/2D/W:1", BM_simd_divergence<2, 1>},
+      {"BM_simd_divergence/2D/W:native", BM_simd_divergence<2, native>},
+      {"BM_simd_divergence/3D/W:1", BM_simd_divergence<3, 1>},
+      {"BM_simd_divergence/3D/W:native", BM_simd_divergence<3, native>},
       {"BM_simd_viscous/2D/W:1", BM_simd_viscous<2, 1>},
       {"BM_simd_viscous/2D/W:native", BM_simd_viscous<2, native>},
       {"BM_simd_viscous/3D/W:1", BM_simd_viscous<3, 1>},
