@@ -689,6 +689,22 @@ void BM_simd_number_density(benchmark::State& state) {
   state.counters["width"] = double(W);
 }
 
+/// Times row(i) at every fluid particle of `lat`, in parallel, with the fluid rows' pairs as
+/// the items (the SIMD kernels of the fluid-only stages).
+template <std::size_t W, class Lattice, class Row>
+void time_fluid_rows(benchmark::State& state, const Lattice& lat, const Row& row) {
+  const auto kind = std::as_const(lat.store).kind();
+  for (auto _ : state) {
+    mps::parallel::for_each_index(lat.n, [&](std::size_t i) {
+      if (kind[i] == mps::ParticleKind::fluid)
+        row(i);
+    });
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * lat.fluid_row_pairs));
+  state.counters["width"] = double(W);
+}
+
 /// The pressure gradient eq. (6) with P_min subtracted and the corrective matrix's moment at
 /// every fluid particle, as the correction stage sums them: gradient_sums_row<W> over the part
 /// of each row within re (dummies excluded; the field: the hydrostatic pressure).
@@ -703,20 +719,12 @@ void BM_simd_gradient(benchmark::State& state) {
   std::array<std::vector<Real>, Dim> gradient;
   for (auto& g : gradient)
     g.assign(lat.n, 0);
-  for (auto _ : state) {
-    mps::parallel::for_each_index(lat.n, [&](std::size_t i) {
-      if (kind[i] != mps::ParticleKind::fluid)
-        return;
-      const auto sums = mps::simd::gradient_sums_row<W, Dim, true>(
-          x, pressure.data(), i, lat.neighbors.neighbors_within(i, re), re, counts);
-      for (int d = 0; d < Dim; ++d)
-        gradient[d][i] = sums.weighted[d] - sums.lowest * sums.plain[d] + sums.moment[d];
-    });
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(
-      static_cast<std::int64_t>(state.iterations() * lat.neighbors.pair_count()));
-  state.counters["width"] = double(W);
+  time_fluid_rows<W>(state, lat, [&](std::size_t i) {
+    const auto sums = mps::simd::gradient_sums_row<W, Dim, true>(
+        x, pressure.data(), i, lat.neighbors.neighbors_within(i, re), re, counts);
+    for (int d = 0; d < Dim; ++d)
+      gradient[d][i] = sums.weighted[d] - sums.lowest * sums.plain[d];
+  });
 }
 
 /// The velocity divergence of the mixed source term at every fluid particle, as the pressure
@@ -733,17 +741,10 @@ void BM_simd_divergence(benchmark::State& state) {
     u[d] = std::as_const(lat.store).pressure();
   const auto counts = [&](std::uint32_t j) { return kind[j] != mps::ParticleKind::dummy; };
   std::vector<Real> divergence(lat.n, 0);
-  for (auto _ : state) {
-    mps::parallel::for_each_index(lat.n, [&](std::size_t i) {
-      if (kind[i] == mps::ParticleKind::fluid)
-        divergence[i] = mps::simd::velocity_divergence_sum_row<W, Dim>(
-            x, u, i, lat.neighbors.neighbors_within(i, re), re, counts);
-    });
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(
-      static_cast<std::int64_t>(state.iterations() * lat.neighbors.pair_count()));
-  state.counters["width"] = double(W);
+  time_fluid_rows<W>(state, lat, [&](std::size_t i) {
+    divergence[i] = mps::simd::velocity_divergence_sum_row<W, Dim>(
+        x, u, i, lat.neighbors.neighbors_within(i, re), re, counts);
+  });
 }
 
 /// The viscous Laplacian eq. (7) of all Dim velocity components in one pass at every fluid
@@ -760,19 +761,12 @@ void BM_simd_viscous(benchmark::State& state) {
   std::array<std::vector<Real>, Dim> out;
   for (auto& o : out)
     o.assign(lat.n, 0);
-  for (auto _ : state) {
-    mps::parallel::for_each_index(lat.n, [&](std::size_t i) {
-      if (kind[i] != mps::ParticleKind::fluid)
-        return;
-      const auto sum =
-          mps::simd::vector_laplacian_sum_row<W, Dim>(x, phi, i, lat.neighbors.neighbors(i), re);
-      for (int d = 0; d < Dim; ++d)
-        out[d][i] = sum[d];
-    });
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * lat.fluid_row_pairs));
-  state.counters["width"] = double(W);
+  time_fluid_rows<W>(state, lat, [&](std::size_t i) {
+    const auto sum =
+        mps::simd::vector_laplacian_sum_row<W, Dim>(x, phi, i, lat.neighbors.neighbors(i), re);
+    for (int d = 0; d < Dim; ++d)
+      out[d][i] = sum[d];
+  });
 }
 
 /// The cached Laplacian matvec y = A x on compressed rows with weights stored as Weight (double,
