@@ -447,13 +447,11 @@ class AggregationMultigridPreconditioner {
   /// runs_on_loop_team).
   template <FineLevelLoops<Op> Loops>
   Real apply_and_dot(std::span<const Real> r, std::span<Real> z, Loops& loops) const {
-    return run_cycle(
-        r, z, [](Real r_i, Real z_i) { return r_i * z_i; }, loops);
+    return cycle_and_dot(r, z, loops);
   }
   Real apply_and_dot(std::span<const Real> r, std::span<Real> z) const {
     parallel::TbbLoops loops;
-    return run_cycle(
-        r, z, [](Real r_i, Real z_i) { return r_i * z_i; }, loops);
+    return cycle_and_dot(r, z, loops);
   }
 
   /// Levels, the fine one included (0 without unknowns).
@@ -479,6 +477,13 @@ class AggregationMultigridPreconditioner {
   }
 
  private:
+  /// z = M^-1 r and r . z (run_cycle's last pass sums the dot product).
+  template <class Loops>
+  Real cycle_and_dot(std::span<const Real> r, std::span<Real> z, Loops& loops) const {
+    return run_cycle(
+        r, z, [](Real r_i, Real z_i) { return r_i * z_i; }, loops);
+  }
+
   /// z = M^-1 r; the last pass, which writes every z_i, also sums term(r_i, z_i) over i (in
   /// deterministic_sum's blocks) unless term returns nothing.
   template <class Term, class Loops>
@@ -522,9 +527,9 @@ class AggregationMultigridPreconditioner {
   template <class Loops>
   void fine_residual(std::span<const Real> r, std::span<const Real> z, Loops& loops) const {
     const std::span<Real> residual(residual_);
-    if constexpr (requires { a_.residual(r, z, residual, loops); }) {
+    if constexpr (ResidualOn<Op, Loops>) {
       a_.residual(r, z, residual, loops);
-    } else if constexpr (requires { a_.apply(z, residual, loops); }) {
+    } else if constexpr (ProductOn<Op, Loops>) {
       a_.apply(z, residual, loops);
       loops.for_each_index(a_.size(), [&](std::size_t i) { residual[i] = r[i] - residual[i]; });
     } else if constexpr (requires { a_.residual(r, z, residual); }) {
