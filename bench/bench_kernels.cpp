@@ -716,14 +716,16 @@ void BM_simd_gradient(benchmark::State& state) {
   const auto pressure = std::as_const(lat.store).pressure();
   const Real re = lat.re_number_density();
   const auto counts = [&](std::uint32_t j) { return kind[j] != mps::ParticleKind::dummy; };
+  const Real n0 = lat.constants.n0_number_density;
   std::array<std::vector<Real>, Dim> gradient;
   for (auto& g : gradient)
     g.assign(lat.n, 0);
   time_fluid_rows<W>(state, lat, [&](std::size_t i) {
-    const auto sums = mps::simd::gradient_sums_row<W, Dim, true>(
-        x, pressure.data(), i, lat.neighbors.neighbors_within(i, re), re, counts);
+    const auto g = mps::simd::gradient_sums_row<W, Dim, true>(
+                       x, pressure.data(), i, lat.neighbors.neighbors_within(i, re), re, counts)
+                       .gradient(n0);
     for (int d = 0; d < Dim; ++d)
-      gradient[d][i] = sums.weighted[d] - sums.lowest * sums.plain[d];
+      gradient[d][i] = g[d];
   });
 }
 

@@ -13,6 +13,7 @@
 #include "operators/kernel.hpp"
 #include "operators/lattice_constants.hpp"
 #include "operators/particle_operators.hpp"
+#include "simd/interaction_kernels.hpp"
 
 namespace {
 
@@ -293,9 +294,9 @@ TEMPLATE_TEST_CASE_SIG("gradient eq. (6) with minimum subtraction is exact for l
 }
 
 // The pressure-gradient stage gathers eq. (6) and its minimum in one pass
-// (MinimumSubtractedGradient): sum phi_j v_ij - phi_min sum v_ij. On a disordered cloud with a
-// hydrostatic field far from zero (cancellation of two digits) it must give gradient_at's
-// two-pass value.
+// (simd::GradientLanes, here pair by pair): sum phi_j v_ij - phi_min sum v_ij. On a disordered
+// cloud with a hydrostatic field far from zero (cancellation of two digits) it must give
+// gradient_at's two-pass value.
 TEMPLATE_TEST_CASE_SIG("gradient eq. (6) in one pass equals the two-pass form", "[operators]",
                        ((int Dim), Dim), 2, 3) {
   const double l0 = 0.01;
@@ -318,7 +319,7 @@ TEMPLATE_TEST_CASE_SIG("gradient eq. (6) in one pass equals the two-pass form", 
   std::vector<mps::Vec<Dim>> two_pass(block.size()), one_pass(block.size());
   for (std::size_t i = 0; i < block.size(); ++i) {
     two_pass[i] = mps::gradient_at<Dim>(cells, columns, i, p, re, n0, every);
-    mps::MinimumSubtractedGradient<Dim> sums(p[i]);
+    mps::simd::GradientLanes<double, Dim, false> sums(p[i]);
     cells.for_each_neighbor(columns, i, re,
                             [&](std::uint32_t j, double r2, const mps::Vec<Dim>& delta) {
                               sums.add(p[j], r2, delta, re);

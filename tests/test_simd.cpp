@@ -123,8 +123,8 @@ void check_gradient_sums(int side) {
   const auto counts = [](std::uint32_t j) { return j % 5 != 0; };
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const auto row = cloud.neighbors.neighbors(i);
-    // The plain loop of the correction stage: MinimumSubtractedGradient and add_to_moment.
-    mps::MinimumSubtractedGradient<Dim> reference(pressure[i]);
+    // The plain loop of the correction stage: the pairs one by one, and add_to_moment.
+    mps::simd::GradientLanes<double, Dim, false> reference(pressure[i]);
     Eigen::Matrix<double, Dim, Dim> moment = Eigen::Matrix<double, Dim, Dim>::Zero();
     double magnitude = 0, moment_magnitude = 0;
     std::size_t pairs = 0;
@@ -146,12 +146,9 @@ void check_gradient_sums(int side) {
         mps::simd::gradient_sums_row<native, Dim, true>(x, pressure.data(), i, row, re, counts);
     const auto batched_plain =
         mps::simd::gradient_sums_row<native, Dim, false>(x, pressure.data(), i, row, re, counts);
-    const auto gradient = [&](const auto& sums, int d) {
-      return (sums.weighted[d] - sums.lowest * sums.plain[d]) * (double(Dim) / n0);
-    };
     REQUIRE(scalar.lowest == batched.lowest);  // a minimum has no rounding
     for (int d = 0; d < Dim; ++d) {
-      REQUIRE(gradient(scalar, d) == expected[d]);  // width 1 is the plain loop, bit for bit
+      REQUIRE(scalar.gradient(n0)[d] == expected[d]);  // width 1 is the plain loop, bit for bit
       REQUIRE(within_rounding(batched.weighted[d], scalar.weighted[d], magnitude, pairs));
       REQUIRE(within_rounding(batched.plain[d], scalar.plain[d], magnitude, pairs));
       REQUIRE(batched_plain.weighted[d] == batched.weighted[d]);

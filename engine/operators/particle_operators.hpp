@@ -69,37 +69,6 @@ Vec<Dim> gradient_at(const Neighbors& cells, const PositionColumns<Dim>& x, std:
   return gradient;
 }
 
-/// The sum of eq. (6) with the minimum subtracted, gathered pair by pair in one pass:
-/// sum_j (phi_j - phi_min) r_ij / r^2 w = sum_j phi_j r_ij / r^2 w - phi_min sum_j r_ij / r^2 w,
-/// phi_min being the minimum over phi_i and the same pairs, so that no separate pass finds the
-/// minimum first. The two sums lose about log10(phi / (phi - phi_min)) digits to cancellation
-/// (two in a 2D tank of 100 l0 depth): the same gradient as gradient_at to about 1e-13.
-template <int Dim>
-class MinimumSubtractedGradient {
- public:
-  explicit MinimumSubtractedGradient(Real phi_i) : lowest_(phi_i) {}
-  /// Pair (i, j): phi_j, |r_ij|^2 and r_ij = r_j - r_i, within re.
-  void add(Real phi_j, Real r2, const Vec<Dim>& delta, Real re) {
-    lowest_ = std::min(lowest_, phi_j);
-    const Real scale = kernel_weight_squared(r2, re) / r2;
-    for (int d = 0; d < Dim; ++d) {
-      weighted_[d] += phi_j * scale * delta[d];
-      plain_[d] += scale * delta[d];
-    }
-  }
-  /// d / n0 times the sum.
-  Vec<Dim> gradient(Real n0) const {
-    Vec<Dim> out;
-    for (int d = 0; d < Dim; ++d)
-      out[d] = (weighted_[d] - lowest_ * plain_[d]) * (Real(Dim) / n0);
-    return out;
-  }
-
- private:
-  Real lowest_;
-  Vec<Dim> weighted_{}, plain_{};
-};
-
 /// The moment sum_j w r_ij r_ij^T / r^2 of one neighbourhood, accumulated pair by pair (so that
 /// a stage can gather it in the same pass as another sum over the same pairs).
 template <int Dim>

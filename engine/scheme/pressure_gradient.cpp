@@ -70,8 +70,9 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
       // over the pairs within re (simd::gradient_sums_row).
       const auto row = context.neighbors.neighbors_within(i, re);
       const auto take = [&](const auto& sums) {
+        const auto sum = sums.gradient(n0);
         for (int d = 0; d < Dim; ++d)
-          gradient[d] = (sums.weighted[d] - sums.lowest * sums.plain[d]) * (Real(Dim) / n0);
+          gradient[d] = sum[d];
         if (corrected_gradient) {
           for (int a = 0; a < Dim; ++a) {
             for (int b = 0; b < Dim; ++b)
@@ -79,7 +80,7 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
           }
         }
       };
-      constexpr std::size_t width = simd::gradient_width<Dim>;
+      constexpr std::size_t width = simd::engine_width;
       if (corrected_gradient)
         take(simd::gradient_sums_row<width, Dim, true>(x, pressure.data(), i, row, re, counts));
       else

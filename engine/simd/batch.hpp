@@ -73,6 +73,15 @@ auto reduce_add(const B& batch) {
     return xsimd::hadd(batch);
 }
 
+/// Per lane: the smaller of a and b (b where they compare equal, as std::min(b, a)).
+template <class B>
+B minimum(const B& a, const B& b) {
+  if constexpr (std::is_arithmetic_v<B>)
+    return a < b ? a : b;
+  else
+    return xsimd::select(a < b, a, b);
+}
+
 /// Smallest lane, found in a fixed order (the same bits on every call).
 template <class B>
 auto reduce_min(const B& batch) {
@@ -83,18 +92,9 @@ auto reduce_min(const B& batch) {
     batch.store_aligned(lanes);
     auto lowest = lanes[0];
     for (std::size_t l = 1; l < B::size; ++l)
-      lowest = lanes[l] < lowest ? lanes[l] : lowest;
+      lowest = minimum(lanes[l], lowest);
     return lowest;
   }
-}
-
-/// Per lane: the smaller of a and b (b where they compare equal, as std::min(b, a)).
-template <class B>
-B minimum(const B& a, const B& b) {
-  if constexpr (std::is_arithmetic_v<B>)
-    return a < b ? a : b;
-  else
-    return xsimd::select(a < b, a, b);
 }
 
 /// Per lane: sqrt.

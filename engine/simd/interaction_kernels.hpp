@@ -25,10 +25,6 @@ inline constexpr std::size_t engine_width = native_width<Real>;
 template <int Dim>
 inline constexpr std::size_t number_density_width = Dim == 2 && engine_width < 4 ? 1 : engine_width;
 
-/// Width of the pressure gradient eq. (6) and its corrective matrix (gradient_sums_row).
-template <int Dim>
-inline constexpr std::size_t gradient_width = engine_width;
-
 /// sum_k weights[k] x[columns[k]] over one compressed row of `count` entries: the off-diagonal
 /// part of the Laplacian matvec of eq. (13) with cached pair weights (Weight = double or float).
 template <std::size_t W, class Weight>
@@ -139,11 +135,13 @@ B kernel_weight_within(const B& r2, Real re) {
 }
 
 /// The sums of the pressure gradient eq. (6) with P_min subtracted over one neighbourhood, in
-/// lanes of B (Real or a batch): sum_j phi_j c_ij r_ij and sum_j c_ij r_ij with c_ij = w(r_ij) /
-/// r_ij^2, the smallest phi over i and its neighbours, and, where WithMoment, the moment
-/// sum_j c_ij r_ij r_ij^T of the corrective matrix, moment[a * Dim + b]. With B = Real, add() is
-/// MinimumSubtractedGradient::add and add_to_moment (operators/particle_operators.hpp), bit for
-/// bit.
+/// lanes of B (Real or a batch), gathered pair by pair in one pass: sum_j (phi_j - phi_min) c_ij
+/// r_ij = sum_j phi_j c_ij r_ij - phi_min sum_j c_ij r_ij with c_ij = w(r_ij) / r_ij^2, phi_min
+/// the smallest phi over i and the same pairs, so that no separate pass finds the minimum first
+/// (the two sums lose about log10(phi / (phi - phi_min)) digits to cancellation, two in a 2D tank
+/// of 100 l0 depth: gradient_at's two-pass value to about 1e-13). Where WithMoment, also the
+/// moment sum_j c_ij r_ij r_ij^T of the corrective matrix, moment[a * Dim + b]; with B = Real
+/// its entries are add_to_moment's (operators/particle_operators.hpp), bit for bit.
 template <class B, int Dim, bool WithMoment>
 struct GradientLanes {
   std::array<B, Dim> weighted, plain;
@@ -169,6 +167,13 @@ struct GradientLanes {
           moment[a * Dim + b] += scale * delta[a] * delta[b];
       }
     }
+  }
+  /// d / n0 times the sum (B = Real).
+  std::array<Real, Dim> gradient(Real n0) const {
+    std::array<Real, Dim> out;
+    for (int d = 0; d < Dim; ++d)
+      out[d] = (weighted[d] - lowest * plain[d]) * (Real(Dim) / n0);
+    return out;
   }
 };
 
@@ -226,7 +231,7 @@ void for_each_packed_pair(const std::array<std::span<const Real>, Dim>& x, std::
 
 /// GradientLanes of particle i, summed to one lane, over the neighbours j in `neighbors` with
 /// 0 < r_ij < re and counts(j) (for_each_packed_pair). W = 1 gives the bits of the plain loop
-/// (MinimumSubtractedGradient::add and add_to_moment pair by pair).
+/// (GradientLanes<Real>::add pair by pair).
 template <std::size_t W, int Dim, bool WithMoment, class Counts>
 GradientLanes<Real, Dim, WithMoment> gradient_sums_row(
     const std::array<std::span<const Real>, Dim>& x, const Real* phi, std::size_t i,
