@@ -6,6 +6,7 @@
 
 #include "mps/options.hpp"
 #include "operators/kernel.hpp"
+#include "simd/batch.hpp"
 
 namespace mps {
 
@@ -25,6 +26,17 @@ struct LaplacianPairWeight {
       return factor * kernel_weight_squared(r2, re);
     const Real r = std::sqrt(r2);
     return (r > 0 && r < re) ? factor / (r2 * r) : Real(0);
+  }
+
+  /// The same for the W pairs of a batch (B = simd::Batch<Real, W>), each lane the bits of
+  /// operator(): the square root and the division then cost one instruction per batch.
+  template <class B>
+  B on_lanes(const B& r2) const {
+    const B r = simd::sqrt(r2);
+    const auto inside = simd::both(r > B(0), r < B(re));
+    if (model == LaplacianModel::standard)
+      return simd::select(inside, B(factor) * (B(re) / r - B(1)), B(0));
+    return simd::select(inside, B(factor) / (r2 * r), B(0));
   }
 
   LaplacianModel model;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <concepts>
 #include <cstdint>
 #include <span>
 #include <stdexcept>
@@ -95,11 +96,12 @@ struct GatherScratch {
   std::vector<Weight> strong_weights;
   std::vector<std::uint32_t> near_index;  ///< one row's neighbours within re
   std::vector<Real> near_r2;              ///< and their r^2
+  std::vector<Real> near_weight;          ///< and their pair weights c(r^2)
   std::size_t bytes() const noexcept {
     return sizeof(std::uint32_t) *
                (columns.capacity() + strong_columns.capacity() + near_index.capacity()) +
            sizeof(Weight) * (weights.capacity() + strong_weights.capacity()) +
-           sizeof(Real) * near_r2.capacity();
+           sizeof(Real) * (near_r2.capacity() + near_weight.capacity());
   }
 };
 
@@ -246,7 +248,9 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
       std::span<const std::uint8_t> is_unknown, std::span<const Real> diagonal, Real re,
       const PairWeight& weight, CachedOperatorStorage<Weight> storage = {})
       : CachedPressureOperator(is_unknown, diagonal, std::move(storage), 0, nullptr) {
-    gather_rows(neighbors, positions, re, weight, [](std::size_t, Real) {});
+    gather_rows(
+        neighbors, positions, re, weight, [](std::uint32_t, Real c, Real&) { return c; },
+        [](std::size_t, Real) {});
   }
 
   /// The same, and fills the diagonal of the unknown rows in the same pass over the lists:
@@ -375,9 +379,9 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
                                std::span<Real> diagonal, Real re, const PairWeight& weight,
                                const InDiagonal& in_diagonal, Real shift) {
     gather_rows(
-        neighbors, positions, re,
-        [&](std::uint32_t j, Real r2, Real& sum) {
-          const Real c = stored(weight(r2));
+        neighbors, positions, re, weight,
+        [&](std::uint32_t j, Real weight_of_pair, Real& sum) {
+          const Real c = stored(weight_of_pair);
           sum += c * static_cast<Real>(in_diagonal(j));  // c or exactly 0: no branch
           return c;
         },
@@ -444,30 +448,48 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
     return count;
   }
 
+  /// c[k] = weight(r2[k]) for k < count: W pairs at once where the weight offers on_lanes
+  /// (LaplacianPairWeight; the same bits), else pair by pair.
+  template <class PairWeight>
+  static void pair_weights(const PairWeight& weight, const Real* r2, Real* c, std::size_t count) {
+    constexpr std::size_t W = simd::engine_width;
+    using B = simd::Batch<Real, W>;
+    std::size_t k = 0;
+    if constexpr (W > 1 && requires(const B& lanes) {
+                    { weight.on_lanes(lanes) } -> std::same_as<B>;
+                  }) {
+      for (; k + W <= count; k += W)
+        weight.on_lanes(simd::load<W, Real>(r2 + k)).store_unaligned(c + k);
+    }
+    for (; k < count; ++k)
+      c[k] = weight(r2[k]);
+  }
+
   /// One pass over the lists of the unknown rows: each task gathers a block of rows (the unknown
   /// neighbours within re, their columns and weights) into its thread's scratch, then claims a
   /// range of the arrays and copies them there, so the blocks lie in the arrays in the order they
   /// finished (each row is contiguous and its entries are the same whatever the order). Where the
   /// arrays are too short the claims overflow and the pass runs again on arrays of the size the
   /// first one counted (on the first solve, and when the pairs grow by more than the room kept).
-  /// pair(j, r2, row_sum) (or pair(r2)) returns the weight of (i, j) for every neighbour within re
-  /// (unknown or not) and may add to row_sum; row_done(i, row_sum) receives the sum after the row.
+  /// weight(r2) is c(r^2) of every neighbour within re (unknown or not; computed for a row's
+  /// neighbours at once, pair_weights); pair(j, c, row_sum) returns the weight to store for
+  /// (i, j) and may add to row_sum; row_done(i, row_sum) receives the sum after the row.
   /// With a strong radius the pairs within it go to arrays of their own (strong_part()), the
   /// others to the main ones, each part in list order, and the strong part's diagonal is A_ii
   /// less the others' weights.
-  template <class Neighbors, class Pair, class RowDone>
+  template <class Neighbors, class PairWeight, class Pair, class RowDone>
   void gather_rows(const Neighbors& neighbors, const PositionColumns<Dim>& positions, Real re,
-                   const Pair& pair, const RowDone& row_done) {
+                   const PairWeight& weight, const Pair& pair, const RowDone& row_done) {
     if (unknowns_ != nullptr)
-      gather_rows<true>(neighbors, positions, re, pair, row_done);
+      gather_rows<true>(neighbors, positions, re, weight, pair, row_done);
     else
-      gather_rows<false>(neighbors, positions, re, pair, row_done);
+      gather_rows<false>(neighbors, positions, re, weight, pair, row_done);
   }
 
   /// Compact: the rows and columns are the unknowns of unknowns_, else the particles.
-  template <bool Compact, class Neighbors, class Pair, class RowDone>
+  template <bool Compact, class Neighbors, class PairWeight, class Pair, class RowDone>
   void gather_rows(const Neighbors& neighbors, const PositionColumns<Dim>& positions, Real re,
-                   const Pair& pair, const RowDone& row_done) {
+                   const PairWeight& weight, const Pair& pair, const RowDone& row_done) {
     const std::span<const std::uint8_t> is_unknown = is_unknown_;
     const std::size_t n = is_unknown.size();  // rows
     // The particle of row r, and the column of particle j (none: P known, no column).
@@ -531,9 +553,11 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
         if (s.near_index.size() < bound) {
           s.near_index.resize(bound);
           s.near_r2.resize(bound);
+          s.near_weight.resize(bound);
         }
-        // The neighbours within re, in list order, with their distances.
+        // The neighbours within re, in list order, with their distances and weights.
         const std::size_t near = neighbors_within_radius(neighbors, positions, i, re, s);
+        pair_weights(weight, s.near_r2.data(), s.near_weight.data(), near);
         std::uint32_t* const weak_columns = s.columns.data() + used;
         Weight* const weak_weights = s.weights.data() + used;
         std::uint32_t* const strong_columns =
@@ -547,11 +571,7 @@ class CachedPressureOperator : public RowwiseProducts<CachedPressureOperator<Dim
           const std::uint32_t j = s.near_index[k];
           const Real r2 = s.near_r2[k];
           const std::uint32_t column = column_of(j);
-          Real c;
-          if constexpr (std::is_invocable_v<Pair, Real>)
-            c = pair(r2);
-          else
-            c = pair(j, r2, row_sum);
+          const Real c = pair(j, s.near_weight[k], row_sum);
           const auto kept = static_cast<std::size_t>(column != UnknownNumbering::none);
           const auto within = static_cast<std::size_t>(split && r2 <= strong_r2_);
           if (split) {
