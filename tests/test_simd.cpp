@@ -7,12 +7,14 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <random>
 #include <vector>
 
 #include "neighbors/cell_list.hpp"
 #include "neighbors/neighbor_list.hpp"
 #include "operators/kernel.hpp"
+#include "operators/laplacian_weight.hpp"
 #include "operators/particle_operators.hpp"
 #include "simd/interaction_kernels.hpp"
 
@@ -247,5 +249,38 @@ TEST_CASE("SIMD row sum equals the scalar row sum for every row length", "[simd]
     const double batched_float =
         mps::simd::row_dot<native>(weights_float.data(), columns.data(), count, x.data());
     REQUIRE(within_rounding(batched_float, rounded, magnitude, count));
+  }
+}
+
+TEST_CASE("Laplacian pair weights on batches have the bits of the scalar weight", "[simd]") {
+  // The gather of the pressure operator computes a row's weights W at a time
+  // (LaplacianPairWeight::on_lanes); each lane must be operator()'s value, bit for bit, for both
+  // models, inside re, at r = 0, at and beyond re, and for NaN.
+  using Batch = mps::simd::Batch<double, native>;
+  const double re = 3.1;
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> distance(0.0, 1.2 * re);
+  std::vector<double> r2 = {0.0, re * re, std::nextafter(re, 0.0) * std::nextafter(re, 0.0),
+                            std::nextafter(re * re, 100.0),
+                            // sqrt = re exactly though r2 < re^2: the lanes must compare r, not r2
+                            std::nextafter(re * re, 0.0), std::nan("")};
+  while (r2.size() % native != 0 || r2.size() < 400) {
+    const double r = distance(random);
+    r2.push_back(r * r);
+  }
+  for (const auto model : {mps::LaplacianModel::standard, mps::LaplacianModel::higher_order}) {
+    const mps::LaplacianPairWeight weight(model, 2, re, 1.3, 6.5);
+    for (std::size_t k = 0; k < r2.size(); k += native) {
+      alignas(64) double lanes[native];
+      if constexpr (native == 1)
+        lanes[0] = weight.on_lanes(r2[k]);
+      else
+        weight.on_lanes(Batch::load_unaligned(r2.data() + k)).store_aligned(lanes);
+      for (std::size_t l = 0; l < native; ++l) {
+        INFO("r2 = " << r2[k + l]);
+        const double expected = weight(r2[k + l]);
+        REQUIRE(std::memcmp(&lanes[l], &expected, sizeof(double)) == 0);
+      }
+    }
   }
 }
