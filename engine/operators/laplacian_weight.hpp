@@ -2,10 +2,8 @@
 /// phi_i).
 #pragma once
 
-#include <cmath>
-
 #include "mps/options.hpp"
-#include "operators/kernel.hpp"
+#include "mps/types.hpp"
 #include "simd/batch.hpp"
 
 namespace mps {
@@ -21,15 +19,11 @@ struct LaplacianPairWeight {
         factor(model_in == LaplacianModel::standard ? Real(2 * dimension) / (lambda * n0)
                                                     : Real(5 - dimension) * re_in / n0) {}
 
-  Real operator()(Real r2) const {
-    if (model == LaplacianModel::standard)
-      return factor * kernel_weight_squared(r2, re);
-    const Real r = std::sqrt(r2);
-    return (r > 0 && r < re) ? factor / (r2 * r) : Real(0);
-  }
+  Real operator()(Real r2) const { return on_lanes(r2); }
 
-  /// The same for the W pairs of a batch (B = simd::Batch<Real, W>), each lane the bits of
-  /// operator(): the square root and the division then cost one instruction per batch.
+  /// The same for the lanes of B (Real, or simd::Batch<Real, W>: then the square root and the
+  /// division cost one instruction per batch), written once so that every lane has the bits of
+  /// the scalar weight; 0 outside 0 < r < re (the kernel of eq. (3) for the standard model).
   template <class B>
   B on_lanes(const B& r2) const {
     const B r = simd::sqrt(r2);
