@@ -193,7 +193,45 @@ void check_velocity_divergence(int side) {
   }
 }
 
+/// The number density and the divergence from one scan of each row (the engine's
+/// compute_number_density with the mixed source term) against their own kernels: every sum bit
+/// for bit where the widths match, the number density of packed lanes to rounding. Rows of 3.3
+/// l0 in 3D hold about 150 candidates, so the packs of pair_pack (64) are crossed.
+template <int Dim>
+void check_number_density_and_divergence(int side) {
+  const double l0 = 1.0, re = 2.1 * l0;
+  const Cloud<Dim> cloud(side, l0, 3.3 * l0);
+  const auto x = Cloud<Dim>::columns(cloud.x);
+  const auto u = Cloud<Dim>::columns(cloud.u);
+  const auto in_divergence = [](std::uint32_t j) { return j % 7 != 0; };  // the dummies
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto row = cloud.neighbors.neighbors(i);
+    const double density = mps::simd::number_density_row<1, Dim>(x, i, row, re);
+    const double divergence_1 =
+        mps::simd::velocity_divergence_sum_row<1, Dim>(x, u, i, row, re, in_divergence);
+    const double divergence_native =
+        mps::simd::velocity_divergence_sum_row<native, Dim>(x, u, i, row, re, in_divergence);
+    const auto scalar =
+        mps::simd::number_density_and_divergence_row<1, 1, Dim>(x, u, i, row, re, in_divergence);
+    const auto engine_2d = mps::simd::number_density_and_divergence_row<1, native, Dim>(
+        x, u, i, row, re, in_divergence);
+    const auto wide = mps::simd::number_density_and_divergence_row<native, native, Dim>(
+        x, u, i, row, re, in_divergence);
+    REQUIRE(scalar.number_density == density);
+    REQUIRE(scalar.divergence_sum == divergence_1);
+    REQUIRE(engine_2d.number_density == density);
+    REQUIRE(engine_2d.divergence_sum == divergence_native);
+    REQUIRE(wide.divergence_sum == divergence_native);
+    REQUIRE(within_rounding(wide.number_density, density, density, row.size()));
+  }
+}
+
 }  // namespace
+
+TEST_CASE("Number density and velocity divergence in one pass have each kernel's sums", "[simd]") {
+  check_number_density_and_divergence<2>(14);
+  check_number_density_and_divergence<3>(7);
+}
 
 TEST_CASE("SIMD number density equals the scalar operator", "[simd]") {
   check_number_density<2>(14);

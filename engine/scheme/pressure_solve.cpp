@@ -2,13 +2,13 @@
 /// assembled matrix-free and solved by PCG.
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "operators/laplacian_weight.hpp"
 #include "parallel/parallel.hpp"
 #include "scheme/stage_helpers.hpp"
 #include "scheme/stages.hpp"
-#include "simd/interaction_kernels.hpp"
 #include "solver/aggregation_multigrid.hpp"
 #include "solver/chebyshev.hpp"
 #include "solver/incomplete_cholesky.hpp"
@@ -18,24 +18,6 @@
 
 namespace mps {
 namespace {
-
-/// Divergence model d/n0 sum (u_j - u_i) . r_ij / r^2 w at u*, r* (fluid and wall neighbours;
-/// dummies are behind the wall and carry no flow).
-template <int Dim>
-Real velocity_divergence(const StepContext<Dim>& context, const PositionColumns<Dim>& x,
-                         std::size_t i) {
-  const auto& store = std::as_const(context.particles);
-  const auto kind = store.kind();
-  const Real re = context.re_number_density();
-  std::array<std::span<const Real>, Dim> u;
-  for (int d = 0; d < Dim; ++d)
-    u[d] = store.velocity(d);
-  // In SIMD batches over the pairs within re (simd/interaction_kernels.hpp).
-  const Real sum = simd::velocity_divergence_sum_row<simd::engine_width, Dim>(
-      x, u, i, context.neighbors.neighbors_within(i, re), re,
-      [&](std::uint32_t j) { return !is_dummy(kind[j]); });
-  return Real(Dim) / context.constants.n0_number_density * sum;
-}
 
 /// Dn/Dt = sum w'(r_ij) (r_ij . u_ij) / r_ij = -sum re / r^3 (r_ij . u_ij) at u*, r*
 /// (every neighbour that counts in eq. (4), dummies included): Khayyer & Gotoh 2009.
@@ -167,6 +149,12 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
       diagonal[i] = weights + compressibility;
     });
   }
+  // The mixed source term's div u*, summed in compute_number_density's pass over the rows.
+  const std::span<const Real> divergence(context.workspace.velocity_divergence);
+  if (scheme.source == SourceTerm::mixed && divergence.size() != n)
+    throw std::logic_error(
+        "solve_pressure: the mixed source term needs the velocity divergence "
+        "of compute_number_density at the same particles");
   parallel::for_each_index(n, [&](std::size_t i) {
     if (!is_unknown[i])
       return;
@@ -177,7 +165,7 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
         source[i] = context.options.relaxation * rho / (dt * dt) * density_error;
         break;
       case SourceTerm::mixed:
-        source[i] = -rho / dt * velocity_divergence<Dim>(context, x, i) +
+        source[i] = -rho / dt * divergence[i] +
                     scheme.mixed_density_weight * rho / (dt * dt) * density_error;
         break;
       case SourceTerm::higher_order: {

@@ -151,11 +151,36 @@ void compute_number_density(const StepContext<Dim>& context) {
   const auto kind = std::as_const(store).kind();
   auto number_density = store.number_density();
   const Real re = context.re_number_density();
+  auto& divergence = context.workspace.velocity_divergence;
+  if (context.options.scheme.source != SourceTerm::mixed) {
+    divergence.clear();
+    parallel::for_each_index(store.size(), [&](std::size_t i) {
+      number_density[i] = is_dummy(kind[i])
+                              ? Real(0)
+                              : simd::number_density_row<simd::number_density_width<Dim>, Dim>(
+                                    x, i, context.neighbors.neighbors_within(i, re), re);
+    });
+    return;
+  }
+  // The mixed source term's divergence of u* at r* from the same scan of each row (fluid and
+  // wall neighbours; dummies are behind the wall and carry no flow).
+  divergence.resize(store.size());
+  std::array<std::span<const Real>, Dim> u;
+  for (int d = 0; d < Dim; ++d)
+    u[d] = std::as_const(store).velocity(d);
+  const Real scale = Real(Dim) / context.constants.n0_number_density;
   parallel::for_each_index(store.size(), [&](std::size_t i) {
-    number_density[i] = is_dummy(kind[i])
-                            ? Real(0)
-                            : simd::number_density_row<simd::number_density_width<Dim>, Dim>(
-                                  x, i, context.neighbors.neighbors_within(i, re), re);
+    if (is_dummy(kind[i])) {
+      number_density[i] = 0;
+      divergence[i] = 0;
+      return;
+    }
+    const auto sums = simd::number_density_and_divergence_row<simd::number_density_width<Dim>,
+                                                              simd::engine_width, Dim>(
+        x, u, i, context.neighbors.neighbors_within(i, re), re,
+        [&](std::uint32_t j) { return !is_dummy(kind[j]); });
+    number_density[i] = sums.number_density;
+    divergence[i] = scale * sums.divergence_sum;
   });
 }
 

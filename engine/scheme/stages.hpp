@@ -35,6 +35,8 @@ template <int Dim>
 CollisionResult collide(const StepContext<Dim>& context, Real dt);
 
 /// Eq. (4) at r*: n* of every fluid and wall particle (dummy particles count as neighbours).
+/// With the mixed source term (SchemeOptions::source) the same scan of each row also sums the
+/// velocity divergence of u* that solve_pressure reads (StepWorkspace::velocity_divergence).
 template <int Dim>
 void compute_number_density(const StepContext<Dim>& context);
 
@@ -45,7 +47,9 @@ std::size_t set_pressure_conditions(const StepContext<Dim>& context);
 
 /// Eq. (13) with relaxation and compressibility, solved by matrix-free PCG. The free-surface
 /// rows and columns are eliminated (P = 0 there), so the system stays symmetric positive
-/// definite. Writes the pressure column.
+/// definite. Writes the pressure column. The mixed source term reads the velocity divergence
+/// that compute_number_density left at the same positions and velocities (std::logic_error
+/// if there is none for these particles).
 struct PressureSolveResult {
   SolverReport solver;
   std::size_t unknowns = 0;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <utility>
+#include <vector>
 
 #include "mps/options.hpp"
 #include "mps/scene.hpp"
@@ -20,6 +21,9 @@ struct StepWorkspace {
   CachedOperatorStorage<float> pressure_operator_single;  ///< SolverOptions::operator_precision
   IncompleteCholeskyPreconditioner incomplete_cholesky;
   UnknownNumbering unknowns;  ///< the pressure system's unknowns, numbered for CG
+  /// div u* at r* per particle (the divergence model d/n0 sum (u_j - u_i) . r_ij / r^2 w), left
+  /// by compute_number_density for the mixed source term (empty for the other source terms).
+  std::vector<Real> velocity_divergence;
 };
 
 /// Passed into each stage (never fetched from a global): a stage is a function of its inputs.

@@ -285,4 +285,95 @@ Real velocity_divergence_sum_row(const std::array<std::span<const Real>, Dim>& x
   return rest;
 }
 
+/// n_i of eq. (4) and the velocity divergence sum of velocity_divergence_sum_row, from one scan
+/// of the row (the mixed source term needs both at r*, u*).
+struct NumberDensityAndDivergence {
+  Real number_density = 0;
+  Real divergence_sum = 0;
+};
+
+/// number_density_row<WN> and velocity_divergence_sum_row<W> of particle i in one pass over the
+/// candidates in `neighbors`: each pack of pair_pack candidates is tested once and packed twice,
+/// every pair with 0 < r_ij < re for the number density and those of them with
+/// in_divergence(j) for the divergence, and each sum then visits its pairs as its own kernel
+/// would (for_each_packed_pair's packs and batches). So the divergence has the bits of
+/// velocity_divergence_sum_row<W>, and at WN = 1 (2D) the number density those of
+/// number_density_row<1>; at WN > 1 its lanes hold the packed pairs instead of every W-th row
+/// entry (the same terms, another rounding).
+template <std::size_t WN, std::size_t W, int Dim, class InDivergence>
+NumberDensityAndDivergence number_density_and_divergence_row(
+    const std::array<std::span<const Real>, Dim>& x,
+    const std::array<std::span<const Real>, Dim>& u, std::size_t i,
+    std::span<const std::uint32_t> neighbors, Real re, const InDivergence& in_divergence) {
+  std::array<Real, Dim> xi, ui;
+  for (int d = 0; d < Dim; ++d) {
+    xi[d] = x[d][i];
+    ui[d] = u[d][i];
+  }
+  const Real re2 = re * re;
+  alignas(64) Real density_distance2[pair_pack];
+  alignas(64) std::uint32_t index[pair_pack];
+  alignas(64) Real distance2[pair_pack];
+  alignas(64) Real delta[Dim][pair_pack];
+  Batch<Real, WN> density_lanes = broadcast<WN>(Real(0));
+  Batch<Real, W> divergence_lanes = broadcast<W>(Real(0));
+  NumberDensityAndDivergence out;
+  for (std::size_t start = 0; start < neighbors.size(); start += pair_pack) {
+    const std::size_t end = std::min(neighbors.size(), start + pair_pack);
+    std::size_t density_packed = 0, packed = 0;
+    for (std::size_t k = start; k < end; ++k) {
+      const std::uint32_t j = neighbors[k];
+      Real r2 = 0;
+      for (int d = 0; d < Dim; ++d) {
+        const Real dx = x[d][j] - xi[d];
+        delta[d][packed] = dx;
+        r2 += dx * dx;
+      }
+      const bool inside = (r2 < re2) & (r2 > 0);
+      density_distance2[density_packed] = r2;
+      density_packed += static_cast<std::size_t>(inside);
+      index[packed] = j;
+      distance2[packed] = r2;
+      packed += static_cast<std::size_t>(inside & static_cast<bool>(in_divergence(j)));
+    }
+    // Eq. (4): w(r) of the pairs within re.
+    std::size_t k = 0;
+    if constexpr (WN > 1) {
+      for (; k + WN <= density_packed; k += WN)
+        density_lanes += kernel_weight_within(load<WN, Real>(density_distance2 + k), re);
+    }
+    for (; k < density_packed; ++k)
+      out.number_density += kernel_weight_within(density_distance2[k], re);
+    // ((u_j - u_i) . r_ij) w(r_ij) / r_ij^2, as velocity_divergence_sum_row visits its pairs.
+    const auto term = [&](const std::uint32_t* j, const auto& r2, const auto& dx) {
+      using B = std::decay_t<decltype(r2)>;
+      constexpr std::size_t lanes_of = std::is_arithmetic_v<B> ? 1 : W;
+      B projection(0);
+      for (int d = 0; d < Dim; ++d)
+        projection += (gather<lanes_of, Real>(u[d].data(), j) - B(ui[d])) * dx[d];
+      return projection / r2 * kernel_weight_within(r2, re);
+    };
+    k = 0;
+    if constexpr (W > 1) {
+      for (; k + W <= packed; k += W) {
+        std::array<Batch<Real, W>, Dim> dx;
+        for (int d = 0; d < Dim; ++d)
+          dx[d] = load<W, Real>(delta[d] + k);
+        divergence_lanes += term(index + k, load<W, Real>(distance2 + k), dx);
+      }
+    }
+    for (; k < packed; ++k) {
+      std::array<Real, Dim> dx;
+      for (int d = 0; d < Dim; ++d)
+        dx[d] = delta[d][k];
+      out.divergence_sum += term(index + k, distance2[k], dx);
+    }
+  }
+  if constexpr (WN > 1)
+    out.number_density += reduce_add(density_lanes);
+  if constexpr (W > 1)
+    out.divergence_sum += reduce_add(divergence_lanes);
+  return out;
+}
+
 }  // namespace mps::simd
