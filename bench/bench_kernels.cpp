@@ -358,7 +358,12 @@ void BM_neighbor_list(benchmark::State& state) {
 template <int Dim>
 void BM_number_density(benchmark::State& state) {
   auto& lat = lattice<Dim>(static_cast<std::size_t>(state.range(0)));
-  const auto ctx = lat.context();
+  // Eq. (4) alone: with the (default) mixed source term the stage also sums the velocity
+  // divergence in its scan (BM_density_and_divergence times both).
+  mps::Options density_only = lat.options;
+  density_only.scheme.source = mps::SourceTerm::number_density;
+  const mps::StepContext<Dim> ctx{lat.store,         lat.neighbors, density_only, lat.scene.fluid,
+                                  lat.scene.gravity, lat.constants, spacing,      lat.workspace};
   for (auto _ : state) {
     mps::compute_number_density(ctx);
     benchmark::ClobberMemory();
@@ -749,6 +754,39 @@ void BM_simd_divergence(benchmark::State& state) {
   });
 }
 
+/// Eq. (4) and the mixed source term's velocity divergence at every fluid particle at the
+/// engine's widths: in two scans of each row (number_density_row, then
+/// velocity_divergence_sum_row; Passes = 2) or in the one scan compute_number_density makes
+/// (number_density_and_divergence_row; Passes = 1). Side by side, the ratio is what the shared
+/// scan saves.
+template <int Dim, int Passes>
+void BM_density_and_divergence(benchmark::State& state) {
+  constexpr std::size_t density_width = mps::simd::number_density_width<Dim>;
+  constexpr std::size_t width = mps::simd::engine_width;
+  auto& lat = lattice<Dim>(static_cast<std::size_t>(state.range(0)));
+  const auto x = lat.positions();
+  const auto kind = std::as_const(lat.store).kind();
+  const Real re = lat.re_number_density();
+  std::array<std::span<const Real>, Dim> u;
+  for (int d = 0; d < Dim; ++d)
+    u[d] = std::as_const(lat.store).pressure();
+  const auto counts = [&](std::uint32_t j) { return kind[j] != mps::ParticleKind::dummy; };
+  std::vector<Real> density(lat.n, 0), divergence(lat.n, 0);
+  time_fluid_rows<width>(state, lat, [&](std::size_t i) {
+    const auto row = lat.neighbors.neighbors_within(i, re);
+    if constexpr (Passes == 2) {
+      density[i] = mps::simd::number_density_row<density_width, Dim>(x, i, row, re);
+      divergence[i] = mps::simd::velocity_divergence_sum_row<width, Dim>(x, u, i, row, re, counts);
+    } else {
+      const auto sums = mps::simd::number_density_and_divergence_row<density_width, width, Dim>(
+          x, u, i, row, re, counts);
+      density[i] = sums.number_density;
+      divergence[i] = sums.divergence_sum;
+    }
+  });
+  state.counters["passes"] = double(Passes);
+}
+
 /// The viscous Laplacian eq. (7) of all Dim velocity components in one pass at every fluid
 /// particle: vector_laplacian_sum_row<W> (the field: the hydrostatic pressure in every component).
 template <int Dim, std::size_t W>
@@ -861,6 +899,10 @@ void register_simd() {
       {"BM_simd_divergence/2D/W:native", BM_simd_divergence<2, native>},
       {"BM_simd_divergence/3D/W:1", BM_simd_divergence<3, 1>},
       {"BM_simd_divergence/3D/W:native", BM_simd_divergence<3, native>},
+      {"BM_density_and_divergence/2D/passes:2", BM_density_and_divergence<2, 2>},
+      {"BM_density_and_divergence/2D/passes:1", BM_density_and_divergence<2, 1>},
+      {"BM_density_and_divergence/3D/passes:2", BM_density_and_divergence<3, 2>},
+      {"BM_density_and_divergence/3D/passes:1", BM_density_and_divergence<3, 1>},
       {"BM_simd_viscous/2D/W:1", BM_simd_viscous<2, 1>},
       {"BM_simd_viscous/2D/W:native", BM_simd_viscous<2, native>},
       {"BM_simd_viscous/3D/W:1", BM_simd_viscous<3, 1>},
