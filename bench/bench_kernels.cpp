@@ -778,8 +778,9 @@ void BM_density_and_divergence(benchmark::State& state) {
       density[i] = mps::simd::number_density_row<density_width, Dim>(x, i, row, re);
       divergence[i] = mps::simd::velocity_divergence_sum_row<width, Dim>(x, u, i, row, re, counts);
     } else {
-      const auto sums = mps::simd::number_density_and_divergence_row<density_width, width, Dim>(
-          x, u, i, row, re, counts);
+      const auto sums =
+          mps::simd::number_density_and_divergence_row<density_width, width, Dim, true>(
+              x, u, i, row, re, counts);
       density[i] = sums.number_density;
       divergence[i] = sums.divergence_sum;
     }

@@ -24,7 +24,7 @@ add_executable(mps_tests
   test_slope.cpp
   test_waves.cpp
   test_simd.cpp
-  test_source_term.cpp
+  test_number_density_stage.cpp
   test_mixed_precision.cpp
   test_float_operator.cpp
   test_dry_walls.cpp

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "neighbors/cell_list.hpp"
@@ -211,11 +212,11 @@ void check_number_density_and_divergence(int side) {
         mps::simd::velocity_divergence_sum_row<1, Dim>(x, u, i, row, re, in_divergence);
     const double divergence_native =
         mps::simd::velocity_divergence_sum_row<native, Dim>(x, u, i, row, re, in_divergence);
-    const auto scalar =
-        mps::simd::number_density_and_divergence_row<1, 1, Dim>(x, u, i, row, re, in_divergence);
-    const auto engine_2d = mps::simd::number_density_and_divergence_row<1, native, Dim>(
+    const auto scalar = mps::simd::number_density_and_divergence_row<1, 1, Dim, true>(
         x, u, i, row, re, in_divergence);
-    const auto wide = mps::simd::number_density_and_divergence_row<native, native, Dim>(
+    const auto engine_2d = mps::simd::number_density_and_divergence_row<1, native, Dim, true>(
+        x, u, i, row, re, in_divergence);
+    const auto wide = mps::simd::number_density_and_divergence_row<native, native, Dim, true>(
         x, u, i, row, re, in_divergence);
     REQUIRE(scalar.number_density == density);
     REQUIRE(scalar.divergence_sum == divergence_1);
@@ -226,7 +227,81 @@ void check_number_density_and_divergence(int side) {
   }
 }
 
+/// Bits of two gradient sums.
+template <int Dim, bool WithMoment>
+bool same_bits(const mps::simd::GradientLanes<double, Dim, WithMoment>& a,
+               const mps::simd::GradientLanes<double, Dim, WithMoment>& b) {
+  bool same = a.lowest == b.lowest;
+  for (int d = 0; d < Dim; ++d)
+    same = same && a.weighted[d] == b.weighted[d] && a.plain[d] == b.plain[d];
+  for (std::size_t e = 0; e < std::size_t(Dim * Dim); ++e)
+    same = same && a.moment[e] == b.moment[e];
+  return same;
+}
+
+/// The pairs within re that the number-density pass records, and the gradient sums over them
+/// (gradient_sums_listed) against the whole-row scan (gradient_sums_row): the same bits at
+/// width 1 and at the native width, with and without the moment, with a filter that drops some
+/// of the listed pairs; a room too small for a row's pairs reports listing_overflow.
+template <int Dim>
+void check_listed_gradient(int side) {
+  const double l0 = 1.0, re = 2.1 * l0;
+  const Cloud<Dim> cloud(side, l0, 3.3 * l0);
+  const auto x = Cloud<Dim>::columns(cloud.x);
+  const auto u = Cloud<Dim>::columns(cloud.u);
+  std::mt19937 random(9);
+  std::uniform_real_distribution<double> value(0.0, 1000.0);
+  std::vector<double> pressure(cloud.size());
+  for (auto& p : pressure)
+    p = value(random);
+  const auto counts = [](std::uint32_t j) { return j % 5 != 0; };
+  const auto every = [](std::uint32_t) { return true; };
+  std::vector<std::uint16_t> room(128);
+  std::size_t crossing_packs = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto row = cloud.neighbors.neighbors(i);
+    const auto sums = mps::simd::number_density_and_divergence_row<1, native, Dim, false>(
+        x, u, i, row, re, every, std::span<std::uint16_t>(room));
+    REQUIRE(sums.listed != mps::simd::listing_overflow);
+    const std::span<const std::uint16_t> listed(room.data(), sums.listed);
+    std::size_t within = 0;
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      double r2 = 0;
+      for (int d = 0; d < Dim; ++d)
+        r2 += (x[d][row[k]] - x[d][i]) * (x[d][row[k]] - x[d][i]);
+      within += r2 > 0 && r2 < re * re;
+    }
+    REQUIRE(sums.listed == within);
+    crossing_packs += row.size() > mps::simd::pair_pack;
+    const auto* phi = pressure.data();
+    REQUIRE(same_bits<Dim, true>(
+        mps::simd::gradient_sums_listed<1, Dim, true>(x, phi, i, row, listed, re, counts),
+        mps::simd::gradient_sums_row<1, Dim, true>(x, phi, i, row, re, counts)));
+    REQUIRE(same_bits<Dim, true>(
+        mps::simd::gradient_sums_listed<native, Dim, true>(x, phi, i, row, listed, re, counts),
+        mps::simd::gradient_sums_row<native, Dim, true>(x, phi, i, row, re, counts)));
+    REQUIRE(same_bits<Dim, false>(
+        mps::simd::gradient_sums_listed<native, Dim, false>(x, phi, i, row, listed, re, every),
+        mps::simd::gradient_sums_row<native, Dim, false>(x, phi, i, row, re, every)));
+    // Less room than pairs: nothing usable is reported.
+    if (within > 0) {
+      const auto cramped = mps::simd::number_density_and_divergence_row<1, native, Dim, false>(
+          x, u, i, row, re, every, std::span<std::uint16_t>(room.data(), within - 1));
+      REQUIRE(cramped.listed == mps::simd::listing_overflow);
+      REQUIRE(cramped.number_density == sums.number_density);
+    }
+  }
+  if (Dim == 3)
+    CHECK(crossing_packs > 0);
+}
+
 }  // namespace
+
+TEST_CASE("the gradient over the pairs the number-density pass lists has the row scan's bits",
+          "[simd]") {
+  check_listed_gradient<2>(14);
+  check_listed_gradient<3>(7);
+}
 
 TEST_CASE("Number density and velocity divergence in one pass have each kernel's sums", "[simd]") {
   check_number_density_and_divergence<2>(14);

@@ -1,5 +1,6 @@
 /// @brief The pressure-gradient correction eq. (12) with the gradient models of docs/schemes.md.
 #include <algorithm>
+#include <type_traits>
 #include <vector>
 
 #include "operators/kernel.hpp"
@@ -39,6 +40,9 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
     minimum[i] = lowest;
   });
 
+  // The pairs within re that compute_number_density listed at these positions (read once: the
+  // particles move below).
+  ListedPairs& listed = context.workspace.listed_pairs;
   std::array<std::vector<Real>, Dim> velocity_change;
   for (auto& dv : velocity_change)
     dv.assign(n, 0);
@@ -80,11 +84,22 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
           }
         }
       };
+      // Over the pairs the number-density stage listed at these positions where it did (the
+      // same pairs in the same batches: the same bits), else over the whole row.
       constexpr std::size_t width = simd::engine_width;
+      const auto sums = [&](auto with_moment) {
+        constexpr bool moment_too = decltype(with_moment)::value;
+        if (listed.listed(i)) {
+          return simd::gradient_sums_listed<width, Dim, moment_too>(x, pressure.data(), i, row,
+                                                                    listed.pairs_of(i), re, counts);
+        }
+        return simd::gradient_sums_row<width, Dim, moment_too>(x, pressure.data(), i, row, re,
+                                                               counts);
+      };
       if (corrected_gradient)
-        take(simd::gradient_sums_row<width, Dim, true>(x, pressure.data(), i, row, re, counts));
+        take(sums(std::true_type{}));
       else
-        take(simd::gradient_sums_row<width, Dim, false>(x, pressure.data(), i, row, re, counts));
+        take(sums(std::false_type{}));
     }
     if (corrected_gradient) {
       const Eigen::Matrix<Real, Dim, 1> corrected =
@@ -96,6 +111,7 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
     for (int d = 0; d < Dim; ++d)
       velocity_change[d][i] = -dt / rho * gradient[d];
   });
+  listed.valid = false;
   return parallel::maximum(n, Real(0), [&](std::size_t i) {
     if (!is_fluid(kind[i]))
       return Real(0);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "operators/particle_operators.hpp"
 #include "parallel/parallel.hpp"
@@ -151,37 +152,54 @@ void compute_number_density(const StepContext<Dim>& context) {
   const auto kind = std::as_const(store).kind();
   auto number_density = store.number_density();
   const Real re = context.re_number_density();
-  auto& divergence = context.workspace.velocity_divergence;
-  if (context.options.scheme.source != SourceTerm::mixed) {
-    divergence.clear();
-    parallel::for_each_index(store.size(), [&](std::size_t i) {
-      number_density[i] = is_dummy(kind[i])
-                              ? Real(0)
-                              : simd::number_density_row<simd::number_density_width<Dim>, Dim>(
-                                    x, i, context.neighbors.neighbors_within(i, re), re);
-    });
-    return;
-  }
+  const std::size_t n = store.size();
   // The mixed source term's divergence of u* at r* from the same scan of each row (fluid and
   // wall neighbours; dummies are behind the wall and carry no flow).
-  divergence.resize(store.size());
+  const bool mixed = context.options.scheme.source == SourceTerm::mixed;
+  auto& divergence = context.workspace.velocity_divergence;
+  if (mixed)
+    divergence.resize(n);
+  else
+    divergence.clear();
   std::array<std::span<const Real>, Dim> u;
   for (int d = 0; d < Dim; ++d)
     u[d] = std::as_const(store).velocity(d);
   const Real scale = Real(Dim) / context.constants.n0_number_density;
-  parallel::for_each_index(store.size(), [&](std::size_t i) {
+  // The fluid particles' pairs within re, listed for the gradient at these positions.
+  ListedPairs& listed = context.workspace.listed_pairs;
+  listed.assign_slots(n, ListedPairs::capacity_for<Dim>,
+                      [&](std::size_t i) { return is_fluid(kind[i]); });
+  const auto not_dummy = [&](std::uint32_t j) { return !is_dummy(kind[j]); };
+  const auto row_sums = [&](std::size_t i, auto with_divergence) {
+    const std::uint32_t slot = listed.slot[i];
+    const auto sums =
+        simd::number_density_and_divergence_row<simd::number_density_width<Dim>, simd::engine_width,
+                                                Dim, with_divergence.value>(
+            x, u, i, context.neighbors.neighbors_within(i, re), re, not_dummy,
+            slot == ListedPairs::no_slot ? std::span<std::uint16_t>{} : listed.room(slot));
+    if (slot != ListedPairs::no_slot) {
+      listed.count[slot] = sums.listed == simd::listing_overflow
+                               ? ListedPairs::unlisted
+                               : static_cast<std::uint16_t>(sums.listed);
+    }
+    return sums;
+  };
+  parallel::for_each_index(n, [&](std::size_t i) {
     if (is_dummy(kind[i])) {
       number_density[i] = 0;
-      divergence[i] = 0;
+      if (mixed)
+        divergence[i] = 0;
       return;
     }
-    const auto sums = simd::number_density_and_divergence_row<simd::number_density_width<Dim>,
-                                                              simd::engine_width, Dim>(
-        x, u, i, context.neighbors.neighbors_within(i, re), re,
-        [&](std::uint32_t j) { return !is_dummy(kind[j]); });
-    number_density[i] = sums.number_density;
-    divergence[i] = scale * sums.divergence_sum;
+    if (mixed) {
+      const auto sums = row_sums(i, std::true_type{});
+      number_density[i] = sums.number_density;
+      divergence[i] = scale * sums.divergence_sum;
+    } else {
+      number_density[i] = row_sums(i, std::false_type{}).number_density;
+    }
   });
+  listed.valid = true;
 }
 
 template TimeStepChoice choose_time_step<2>(const StepContext<2>&);

@@ -8,6 +8,7 @@
 #include "mps/scene.hpp"
 #include "mps/simulation.hpp"
 #include "neighbors/neighbor_list.hpp"
+#include "scheme/listed_pairs.hpp"
 #include "solver/incomplete_cholesky.hpp"
 #include "solver/pressure_operator.hpp"
 #include "storage/particle_store.hpp"
@@ -24,6 +25,8 @@ struct StepWorkspace {
   /// div u* at r* per particle (the divergence model d/n0 sum (u_j - u_i) . r_ij / r^2 w), left
   /// by compute_number_density for the mixed source term (empty for the other source terms).
   std::vector<Real> velocity_divergence;
+  /// The fluid particles' pairs within re_number_density at r*, for the gradient eq. (6).
+  ListedPairs listed_pairs;
 };
 
 /// Passed into each stage (never fetched from a global): a stage is a function of its inputs.

@@ -229,22 +229,68 @@ void for_each_packed_pair(const std::array<std::span<const Real>, Dim>& x, std::
   }
 }
 
-/// GradientLanes of particle i, summed to one lane, over the neighbours j in `neighbors` with
-/// 0 < r_ij < re and counts(j) (for_each_packed_pair). W = 1 gives the bits of the plain loop
-/// (GradientLanes<Real>::add pair by pair).
-template <std::size_t W, int Dim, bool WithMoment, class Counts>
-GradientLanes<Real, Dim, WithMoment> gradient_sums_row(
-    const std::array<std::span<const Real>, Dim>& x, const Real* phi, std::size_t i,
-    std::span<const std::uint32_t> neighbors, Real re, const Counts& counts) {
+/// for_each_packed_pair over the pairs of a row recorded by an earlier scan at the same
+/// positions: `listed` holds the positions k in `neighbors` (ascending) of every pair with 0 <
+/// r_ij < re, and the pairs with counts(j) among them are visited in the packs and batches that
+/// for_each_packed_pair gives them (a pack holds the pairs of pair_pack candidates), with r^2
+/// and r_ij computed as it computes them: the same visits with the same arguments, without the
+/// scan of the candidates outside re (three quarters of a 3D row).
+template <std::size_t W, int Dim, class Counts, class Visit>
+void for_each_listed_pair(const std::array<std::span<const Real>, Dim>& x, std::size_t i,
+                          std::span<const std::uint32_t> neighbors,
+                          std::span<const std::uint16_t> listed, const Counts& counts,
+                          const Visit& visit) {
+  std::array<Real, Dim> xi;
+  for (int d = 0; d < Dim; ++d)
+    xi[d] = x[d][i];
+  alignas(64) std::uint32_t index[pair_pack];
+  alignas(64) Real distance2[pair_pack];
+  alignas(64) Real delta[Dim][pair_pack];
+  std::size_t next = 0;
+  while (next < listed.size()) {
+    const std::size_t pack = listed[next] / pair_pack;
+    std::size_t packed = 0;
+    for (; next < listed.size() && listed[next] / pair_pack == pack; ++next) {
+      const std::uint32_t j = neighbors[listed[next]];
+      Real r2 = 0;
+      for (int d = 0; d < Dim; ++d) {
+        const Real dx = x[d][j] - xi[d];
+        delta[d][packed] = dx;
+        r2 += dx * dx;
+      }
+      index[packed] = j;
+      distance2[packed] = r2;
+      packed += static_cast<std::size_t>(static_cast<bool>(counts(j)));
+    }
+    std::size_t k = 0;
+    for (; k + W <= packed; k += W) {
+      std::array<Batch<Real, W>, Dim> dx;
+      for (int d = 0; d < Dim; ++d)
+        dx[d] = load<W, Real>(delta[d] + k);
+      visit(index + k, load<W, Real>(distance2 + k), dx);
+    }
+    for (; k < packed; ++k) {
+      std::array<Real, Dim> dx;
+      for (int d = 0; d < Dim; ++d)
+        dx[d] = delta[d][k];
+      visit(index + k, distance2[k], dx);
+    }
+  }
+}
+
+/// GradientLanes of particle i, summed to one lane, over the pairs that for_each_pair(visit)
+/// hands to visit as for_each_packed_pair does (W at a time, then one at a time).
+template <std::size_t W, int Dim, bool WithMoment, class ForEachPair>
+GradientLanes<Real, Dim, WithMoment> gradient_sums(const Real* phi, std::size_t i, Real re,
+                                                   const ForEachPair& for_each_pair) {
   GradientLanes<Batch<Real, W>, Dim, WithMoment> lanes(phi[i]);
   GradientLanes<Real, Dim, WithMoment> rest(phi[i]);
-  for_each_packed_pair<W, Dim>(x, i, neighbors, re, counts,
-                               [&](const std::uint32_t* j, const auto& r2, const auto& dx) {
-                                 if constexpr (std::is_arithmetic_v<std::decay_t<decltype(r2)>>)
-                                   rest.add(phi[*j], r2, dx, re);
-                                 else
-                                   lanes.add(gather<W, Real>(phi, j), r2, dx, re);
-                               });
+  for_each_pair([&](const std::uint32_t* j, const auto& r2, const auto& dx) {
+    if constexpr (std::is_arithmetic_v<std::decay_t<decltype(r2)>>)
+      rest.add(phi[*j], r2, dx, re);
+    else
+      lanes.add(gather<W, Real>(phi, j), r2, dx, re);
+  });
   if constexpr (W > 1) {
     for (int d = 0; d < Dim; ++d) {
       rest.weighted[d] += reduce_add(lanes.weighted[d]);
@@ -255,6 +301,30 @@ GradientLanes<Real, Dim, WithMoment> gradient_sums_row(
     rest.lowest = minimum(reduce_min(lanes.lowest), rest.lowest);
   }
   return rest;
+}
+
+/// GradientLanes of particle i, summed to one lane, over the neighbours j in `neighbors` with
+/// 0 < r_ij < re and counts(j) (for_each_packed_pair). W = 1 gives the bits of the plain loop
+/// (GradientLanes<Real>::add pair by pair).
+template <std::size_t W, int Dim, bool WithMoment, class Counts>
+GradientLanes<Real, Dim, WithMoment> gradient_sums_row(
+    const std::array<std::span<const Real>, Dim>& x, const Real* phi, std::size_t i,
+    std::span<const std::uint32_t> neighbors, Real re, const Counts& counts) {
+  return gradient_sums<W, Dim, WithMoment>(phi, i, re, [&](const auto& visit) {
+    for_each_packed_pair<W, Dim>(x, i, neighbors, re, counts, visit);
+  });
+}
+
+/// The same over the pairs an earlier scan of the row recorded at the same positions
+/// (for_each_listed_pair): the same pairs in the same batches, hence the same bits.
+template <std::size_t W, int Dim, bool WithMoment, class Counts>
+GradientLanes<Real, Dim, WithMoment> gradient_sums_listed(
+    const std::array<std::span<const Real>, Dim>& x, const Real* phi, std::size_t i,
+    std::span<const std::uint32_t> neighbors, std::span<const std::uint16_t> listed, Real re,
+    const Counts& counts) {
+  return gradient_sums<W, Dim, WithMoment>(phi, i, re, [&](const auto& visit) {
+    for_each_listed_pair<W, Dim>(x, i, neighbors, listed, counts, visit);
+  });
 }
 
 /// sum_j ((u_j - u_i) . r_ij) w(r_ij) / r_ij^2 over the neighbours j of particle i in
@@ -286,11 +356,17 @@ Real velocity_divergence_sum_row(const std::array<std::span<const Real>, Dim>& x
 }
 
 /// n_i of eq. (4) and the velocity divergence sum of velocity_divergence_sum_row, from one scan
-/// of the row (the mixed source term needs both at r*, u*).
+/// of the row (the mixed source term needs both at r*, u*), and how many of the row's pairs
+/// within re were recorded for for_each_listed_pair.
 struct NumberDensityAndDivergence {
   Real number_density = 0;
   Real divergence_sum = 0;
+  std::size_t listed = 0;  ///< pairs recorded, or listing_overflow
 };
+
+/// NumberDensityAndDivergence::listed where the pairs were not recorded: more than there was
+/// room for, or a row too long for 16-bit positions.
+inline constexpr std::size_t listing_overflow = std::size_t(-1);
 
 /// number_density_row<WN> and velocity_divergence_sum_row<W> of particle i in one pass over the
 /// candidates in `neighbors`: each pack of pair_pack candidates is tested once and packed twice,
@@ -299,25 +375,33 @@ struct NumberDensityAndDivergence {
 /// would (for_each_packed_pair's packs and batches). So the divergence has the bits of
 /// velocity_divergence_sum_row<W>, and at WN = 1 (2D) the number density those of
 /// number_density_row<1>; at WN > 1 its lanes hold the packed pairs instead of every W-th row
-/// entry (the same terms, another rounding).
-template <std::size_t WN, std::size_t W, int Dim, class InDivergence>
+/// entry (the same terms, another rounding). Without WithDivergence only n_i is summed. Where
+/// `listed` is not empty, the positions k in the row of the pairs within re are written there
+/// (ascending) for for_each_listed_pair, a later stage at the same positions.
+template <std::size_t WN, std::size_t W, int Dim, bool WithDivergence, class InDivergence>
 NumberDensityAndDivergence number_density_and_divergence_row(
     const std::array<std::span<const Real>, Dim>& x,
     const std::array<std::span<const Real>, Dim>& u, std::size_t i,
-    std::span<const std::uint32_t> neighbors, Real re, const InDivergence& in_divergence) {
-  std::array<Real, Dim> xi, ui;
+    std::span<const std::uint32_t> neighbors, Real re, const InDivergence& in_divergence,
+    std::span<std::uint16_t> listed = {}) {
+  std::array<Real, Dim> xi, ui{};
   for (int d = 0; d < Dim; ++d) {
     xi[d] = x[d][i];
-    ui[d] = u[d][i];
+    if constexpr (WithDivergence)
+      ui[d] = u[d][i];
   }
   const Real re2 = re * re;
   alignas(64) Real density_distance2[pair_pack];
+  alignas(64) std::uint16_t density_position[pair_pack];
   alignas(64) std::uint32_t index[pair_pack];
   alignas(64) Real distance2[pair_pack];
   alignas(64) Real delta[Dim][pair_pack];
   Batch<Real, WN> density_lanes = broadcast<WN>(Real(0));
   Batch<Real, W> divergence_lanes = broadcast<W>(Real(0));
   NumberDensityAndDivergence out;
+  const bool record = !listed.empty() && neighbors.size() <= 0xffff;
+  if (!listed.empty() && !record)
+    out.listed = listing_overflow;
   for (std::size_t start = 0; start < neighbors.size(); start += pair_pack) {
     const std::size_t end = std::min(neighbors.size(), start + pair_pack);
     std::size_t density_packed = 0, packed = 0;
@@ -326,15 +410,27 @@ NumberDensityAndDivergence number_density_and_divergence_row(
       Real r2 = 0;
       for (int d = 0; d < Dim; ++d) {
         const Real dx = x[d][j] - xi[d];
-        delta[d][packed] = dx;
+        if constexpr (WithDivergence)
+          delta[d][packed] = dx;
         r2 += dx * dx;
       }
       const bool inside = (r2 < re2) & (r2 > 0);
       density_distance2[density_packed] = r2;
+      density_position[density_packed] = static_cast<std::uint16_t>(k);
       density_packed += static_cast<std::size_t>(inside);
-      index[packed] = j;
-      distance2[packed] = r2;
-      packed += static_cast<std::size_t>(inside & static_cast<bool>(in_divergence(j)));
+      if constexpr (WithDivergence) {
+        index[packed] = j;
+        distance2[packed] = r2;
+        packed += static_cast<std::size_t>(inside & static_cast<bool>(in_divergence(j)));
+      }
+    }
+    if (record && out.listed != listing_overflow) {
+      if (out.listed + density_packed > listed.size()) {
+        out.listed = listing_overflow;
+      } else {
+        std::copy_n(density_position, density_packed, listed.begin() + out.listed);
+        out.listed += density_packed;
+      }
     }
     // Eq. (4): w(r) of the pairs within re.
     std::size_t k = 0;
@@ -344,34 +440,36 @@ NumberDensityAndDivergence number_density_and_divergence_row(
     }
     for (; k < density_packed; ++k)
       out.number_density += kernel_weight_within(density_distance2[k], re);
-    // ((u_j - u_i) . r_ij) w(r_ij) / r_ij^2, as velocity_divergence_sum_row visits its pairs.
-    const auto term = [&](const std::uint32_t* j, const auto& r2, const auto& dx) {
-      using B = std::decay_t<decltype(r2)>;
-      constexpr std::size_t lanes_of = std::is_arithmetic_v<B> ? 1 : W;
-      B projection(0);
-      for (int d = 0; d < Dim; ++d)
-        projection += (gather<lanes_of, Real>(u[d].data(), j) - B(ui[d])) * dx[d];
-      return projection / r2 * kernel_weight_within(r2, re);
-    };
-    k = 0;
-    if constexpr (W > 1) {
-      for (; k + W <= packed; k += W) {
-        std::array<Batch<Real, W>, Dim> dx;
+    if constexpr (WithDivergence) {
+      // ((u_j - u_i) . r_ij) w(r_ij) / r_ij^2, as velocity_divergence_sum_row visits its pairs.
+      const auto term = [&](const std::uint32_t* j, const auto& r2, const auto& dx) {
+        using B = std::decay_t<decltype(r2)>;
+        constexpr std::size_t lanes_of = std::is_arithmetic_v<B> ? 1 : W;
+        B projection(0);
         for (int d = 0; d < Dim; ++d)
-          dx[d] = load<W, Real>(delta[d] + k);
-        divergence_lanes += term(index + k, load<W, Real>(distance2 + k), dx);
+          projection += (gather<lanes_of, Real>(u[d].data(), j) - B(ui[d])) * dx[d];
+        return projection / r2 * kernel_weight_within(r2, re);
+      };
+      k = 0;
+      if constexpr (W > 1) {
+        for (; k + W <= packed; k += W) {
+          std::array<Batch<Real, W>, Dim> dx;
+          for (int d = 0; d < Dim; ++d)
+            dx[d] = load<W, Real>(delta[d] + k);
+          divergence_lanes += term(index + k, load<W, Real>(distance2 + k), dx);
+        }
       }
-    }
-    for (; k < packed; ++k) {
-      std::array<Real, Dim> dx;
-      for (int d = 0; d < Dim; ++d)
-        dx[d] = delta[d][k];
-      out.divergence_sum += term(index + k, distance2[k], dx);
+      for (; k < packed; ++k) {
+        std::array<Real, Dim> dx;
+        for (int d = 0; d < Dim; ++d)
+          dx[d] = delta[d][k];
+        out.divergence_sum += term(index + k, distance2[k], dx);
+      }
     }
   }
   if constexpr (WN > 1)
     out.number_density += reduce_add(density_lanes);
-  if constexpr (W > 1)
+  if constexpr (W > 1 && WithDivergence)
     out.divergence_sum += reduce_add(divergence_lanes);
   return out;
 }

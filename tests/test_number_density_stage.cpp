@@ -1,12 +1,15 @@
-/// @brief The mixed source term's velocity divergence (seed eq. (13) with the divergence model
-/// d/n0 sum (u_j - u_i) . r_ij / r^2 w) comes from compute_number_density's scan of the rows:
-/// it equals the plain loop over the pairs within re at every fluid and wall particle, it is
-/// left only for the mixed source term, and solve_pressure refuses to run without it.
+/// @brief What compute_number_density's scan of the rows leaves for the later stages of a step:
+/// the mixed source term's velocity divergence (seed eq. (13) with the divergence model d/n0
+/// sum (u_j - u_i) . r_ij / r^2 w), equal to the plain loop over the pairs within re at every
+/// fluid and wall particle, left only for the mixed source term, and required by solve_pressure;
+/// and each fluid particle's pairs within re, exactly those of its row, over which the pressure
+/// gradient eq. (6) then sums with the bits of the whole-row scan, once.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <vector>
 
 #include "mps/mps.hpp"
 #include "neighbors/cell_list.hpp"
@@ -14,6 +17,7 @@
 #include "operators/kernel.hpp"
 #include "operators/lattice_constants.hpp"
 #include "scene/particle_builder.hpp"
+#include "scheme/listed_pairs.hpp"
 #include "scheme/stages.hpp"
 #include "scheme/step_context.hpp"
 #include "storage/particle_store.hpp"
@@ -131,4 +135,75 @@ TEST_CASE("the number-density stage leaves no divergence for the other source te
     CHECK(tank.workspace.velocity_divergence.empty());
     CHECK(tank.store.number_density()[0] >= 0.0);
   }
+}
+
+namespace {
+
+template <int Dim>
+void check_listed_pairs() {
+  StirredTank<Dim> tank(mps::SourceTerm::mixed);
+  // A pressure field with a gradient everywhere (hydrostatic plus a ramp along x).
+  for (std::size_t i = 0; i < tank.store.size(); ++i) {
+    tank.store.pressure()[i] =
+        1000.0 * (0.6 - tank.store.position(Dim - 1)[i]) + 300.0 * tank.store.position(0)[i];
+  }
+  const auto context = tank.context();
+  mps::compute_number_density(context);
+  const mps::ListedPairs& listed = tank.workspace.listed_pairs;
+  REQUIRE(listed.valid);
+  const auto x = tank.positions();
+  const auto kind = std::as_const(tank.store).kind();
+  const double re = tank.options.re_number_density * tank.scene.l0;
+  std::size_t fluid = 0;
+  for (std::size_t i = 0; i < tank.store.size(); ++i) {
+    if (kind[i] != mps::ParticleKind::fluid) {
+      CHECK_FALSE(listed.listed(i));
+      continue;
+    }
+    ++fluid;
+    REQUIRE(listed.listed(i));
+    // Exactly the row's entries within re, in row order.
+    const auto row = tank.neighbors.neighbors_within(i, re);
+    std::vector<std::uint16_t> expected;
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      double r2 = 0;
+      for (int d = 0; d < Dim; ++d)
+        r2 += (x[d][row[k]] - x[d][i]) * (x[d][row[k]] - x[d][i]);
+      if (r2 > 0 && r2 < re * re)
+        expected.push_back(static_cast<std::uint16_t>(k));
+    }
+    const auto pairs = listed.pairs_of(i);
+    REQUIRE(std::vector<std::uint16_t>(pairs.begin(), pairs.end()) == expected);
+  }
+  CHECK(fluid > 100);
+  // The correction over the listed pairs against the same correction over whole rows: the
+  // same velocities and positions, bit for bit.
+  StirredTank<Dim> twin(mps::SourceTerm::mixed);
+  for (std::size_t i = 0; i < twin.store.size(); ++i)
+    twin.store.pressure()[i] = tank.store.pressure()[i];
+  const auto twin_context = twin.context();
+  mps::compute_number_density(twin_context);
+  twin.workspace.listed_pairs.valid = false;  // the whole-row scan
+  const double dt = 1e-4;
+  const double moved = mps::correct_with_pressure_gradient(context, dt);
+  const double twin_moved = mps::correct_with_pressure_gradient(twin_context, dt);
+  CHECK_FALSE(listed.valid);  // read once: the particles have moved
+  CHECK(moved == twin_moved);
+  CHECK(moved > 0);
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < tank.store.size(); ++i) {
+    for (int d = 0; d < Dim; ++d) {
+      differing += tank.store.velocity(d)[i] != twin.store.velocity(d)[i];
+      differing += tank.store.position(d)[i] != twin.store.position(d)[i];
+    }
+  }
+  CHECK(differing == 0);
+}
+
+}  // namespace
+
+TEST_CASE("the number-density stage lists each fluid particle's pairs for the gradient",
+          "[unit][scheme]") {
+  check_listed_pairs<2>();
+  check_listed_pairs<3>();
 }
