@@ -734,6 +734,15 @@ void BM_simd_gradient(benchmark::State& state) {
   });
 }
 
+/// A velocity field for the divergence kernels: the hydrostatic pressure in every component.
+template <int Dim>
+std::array<std::span<const Real>, Dim> hydrostatic_velocity(const Lattice<Dim>& lat) {
+  std::array<std::span<const Real>, Dim> u;
+  for (auto& component : u)
+    component = std::as_const(lat.store).pressure();
+  return u;
+}
+
 /// The velocity divergence of the mixed source term at every fluid particle, as the pressure
 /// stage sums it: velocity_divergence_sum_row<W> over the part of each row within re (dummies
 /// excluded; the field: the hydrostatic pressure in every component).
@@ -743,9 +752,7 @@ void BM_simd_divergence(benchmark::State& state) {
   const auto x = lat.positions();
   const auto kind = std::as_const(lat.store).kind();
   const Real re = lat.re_number_density();
-  std::array<std::span<const Real>, Dim> u;
-  for (int d = 0; d < Dim; ++d)
-    u[d] = std::as_const(lat.store).pressure();
+  const auto u = hydrostatic_velocity(lat);
   const auto counts = [&](std::uint32_t j) { return kind[j] != mps::ParticleKind::dummy; };
   std::vector<Real> divergence(lat.n, 0);
   time_fluid_rows<W>(state, lat, [&](std::size_t i) {
@@ -767,9 +774,7 @@ void BM_density_and_divergence(benchmark::State& state) {
   const auto x = lat.positions();
   const auto kind = std::as_const(lat.store).kind();
   const Real re = lat.re_number_density();
-  std::array<std::span<const Real>, Dim> u;
-  for (int d = 0; d < Dim; ++d)
-    u[d] = std::as_const(lat.store).pressure();
+  const auto u = hydrostatic_velocity(lat);
   const auto counts = [&](std::uint32_t j) { return kind[j] != mps::ParticleKind::dummy; };
   std::vector<Real> density(lat.n, 0), divergence(lat.n, 0);
   time_fluid_rows<width>(state, lat, [&](std::size_t i) {

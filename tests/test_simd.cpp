@@ -71,6 +71,16 @@ bool within_rounding(double a, double b, double magnitude, std::size_t terms) {
   return std::abs(a - b) <= 4 * double(terms + 1) * 1.2e-16 * magnitude;
 }
 
+/// A pressure field of n values drawn uniformly from [0, 1000) Pa.
+std::vector<double> random_pressure(std::size_t n, unsigned seed) {
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> value(0.0, 1000.0);
+  std::vector<double> pressure(n);
+  for (auto& p : pressure)
+    p = value(random);
+  return pressure;
+}
+
 template <int Dim>
 void check_number_density(int side) {
   const double l0 = 1.0, re = 2.1 * l0;
@@ -117,11 +127,7 @@ void check_gradient_sums(int side) {
   const double l0 = 1.0, re = 2.1 * l0;
   const Cloud<Dim> cloud(side, l0, 3.3 * l0);
   const auto x = Cloud<Dim>::columns(cloud.x);
-  std::mt19937 random(5);
-  std::uniform_real_distribution<double> value(0.0, 1000.0);
-  std::vector<double> pressure(cloud.size());
-  for (auto& p : pressure)
-    p = value(random);
+  const std::vector<double> pressure = random_pressure(cloud.size(), 5);
   // Every fifth particle does not count (as dummies without a pressure).
   const auto counts = [](std::uint32_t j) { return j % 5 != 0; };
   for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -249,11 +255,7 @@ void check_listed_gradient(int side) {
   const Cloud<Dim> cloud(side, l0, 3.3 * l0);
   const auto x = Cloud<Dim>::columns(cloud.x);
   const auto u = Cloud<Dim>::columns(cloud.u);
-  std::mt19937 random(9);
-  std::uniform_real_distribution<double> value(0.0, 1000.0);
-  std::vector<double> pressure(cloud.size());
-  for (auto& p : pressure)
-    p = value(random);
+  const std::vector<double> pressure = random_pressure(cloud.size(), 9);
   const auto counts = [](std::uint32_t j) { return j % 5 != 0; };
   const auto every = [](std::uint32_t) { return true; };
   std::vector<std::uint16_t> room(128);

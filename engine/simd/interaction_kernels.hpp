@@ -180,6 +180,44 @@ struct GradientLanes {
 /// Candidates of a row that for_each_packed_pair tests and packs at a time (on the stack).
 inline constexpr std::size_t pair_pack = 64;
 
+/// Writes candidate j of particle i (at xi) into slot `slot` of a pack: its index, r_ij =
+/// x_j - x_i and r^2, summed as every kernel here sums them; returns r^2.
+template <int Dim>
+Real pack_candidate(const std::array<std::span<const Real>, Dim>& x,
+                    const std::array<Real, Dim>& xi, std::uint32_t j, std::size_t slot,
+                    std::uint32_t* index, Real* distance2, Real (&delta)[Dim][pair_pack]) {
+  Real r2 = 0;
+  for (int d = 0; d < Dim; ++d) {
+    const Real dx = x[d][j] - xi[d];
+    delta[d][slot] = dx;
+    r2 += dx * dx;
+  }
+  index[slot] = j;
+  distance2[slot] = r2;
+  return r2;
+}
+
+/// Visits the `packed` pairs of a pack (their neighbours index[k], r^2 distance2[k] and r_ij
+/// delta[d][k]) W at a time (r2 and delta[d] of type Batch<Real, W>, index pointing at W
+/// neighbours), the rest one at a time (Real).
+template <std::size_t W, int Dim, class Visit>
+void visit_pack(const std::uint32_t* index, const Real* distance2,
+                const Real (&delta)[Dim][pair_pack], std::size_t packed, const Visit& visit) {
+  std::size_t k = 0;
+  for (; k + W <= packed; k += W) {
+    std::array<Batch<Real, W>, Dim> dx;
+    for (int d = 0; d < Dim; ++d)
+      dx[d] = load<W, Real>(delta[d] + k);
+    visit(index + k, load<W, Real>(distance2 + k), dx);
+  }
+  for (; k < packed; ++k) {
+    std::array<Real, Dim> dx;
+    for (int d = 0; d < Dim; ++d)
+      dx[d] = delta[d][k];
+    visit(index + k, distance2[k], dx);
+  }
+}
+
 /// Visits the neighbours j in `neighbors` of particle i with 0 < r_ij < re and counts(j), in
 /// row order: the candidates are tested in packs of pair_pack without a branch (each is written
 /// with its r^2 and r_ij = x_j - x_i, the end advances past those that pass: in 3D about a
@@ -203,29 +241,10 @@ void for_each_packed_pair(const std::array<std::span<const Real>, Dim>& x, std::
     std::size_t packed = 0;
     for (std::size_t k = start; k < end; ++k) {
       const std::uint32_t j = neighbors[k];
-      Real r2 = 0;
-      for (int d = 0; d < Dim; ++d) {
-        const Real dx = x[d][j] - xi[d];
-        delta[d][packed] = dx;
-        r2 += dx * dx;
-      }
-      index[packed] = j;
-      distance2[packed] = r2;
+      const Real r2 = pack_candidate<Dim>(x, xi, j, packed, index, distance2, delta);
       packed += static_cast<std::size_t>((r2 < re2) & (r2 > 0) & static_cast<bool>(counts(j)));
     }
-    std::size_t k = 0;
-    for (; k + W <= packed; k += W) {
-      std::array<Batch<Real, W>, Dim> dx;
-      for (int d = 0; d < Dim; ++d)
-        dx[d] = load<W, Real>(delta[d] + k);
-      visit(index + k, load<W, Real>(distance2 + k), dx);
-    }
-    for (; k < packed; ++k) {
-      std::array<Real, Dim> dx;
-      for (int d = 0; d < Dim; ++d)
-        dx[d] = delta[d][k];
-      visit(index + k, distance2[k], dx);
-    }
+    visit_pack<W, Dim>(index, distance2, delta, packed, visit);
   }
 }
 
@@ -252,29 +271,10 @@ void for_each_listed_pair(const std::array<std::span<const Real>, Dim>& x, std::
     std::size_t packed = 0;
     for (; next < listed.size() && listed[next] / pair_pack == pack; ++next) {
       const std::uint32_t j = neighbors[listed[next]];
-      Real r2 = 0;
-      for (int d = 0; d < Dim; ++d) {
-        const Real dx = x[d][j] - xi[d];
-        delta[d][packed] = dx;
-        r2 += dx * dx;
-      }
-      index[packed] = j;
-      distance2[packed] = r2;
+      pack_candidate<Dim>(x, xi, j, packed, index, distance2, delta);
       packed += static_cast<std::size_t>(static_cast<bool>(counts(j)));
     }
-    std::size_t k = 0;
-    for (; k + W <= packed; k += W) {
-      std::array<Batch<Real, W>, Dim> dx;
-      for (int d = 0; d < Dim; ++d)
-        dx[d] = load<W, Real>(delta[d] + k);
-      visit(index + k, load<W, Real>(distance2 + k), dx);
-    }
-    for (; k < packed; ++k) {
-      std::array<Real, Dim> dx;
-      for (int d = 0; d < Dim; ++d)
-        dx[d] = delta[d][k];
-      visit(index + k, distance2[k], dx);
-    }
+    visit_pack<W, Dim>(index, distance2, delta, packed, visit);
   }
 }
 
@@ -442,29 +442,20 @@ NumberDensityAndDivergence number_density_and_divergence_row(
       out.number_density += kernel_weight_within(density_distance2[k], re);
     if constexpr (WithDivergence) {
       // ((u_j - u_i) . r_ij) w(r_ij) / r_ij^2, as velocity_divergence_sum_row visits its pairs.
-      const auto term = [&](const std::uint32_t* j, const auto& r2, const auto& dx) {
-        using B = std::decay_t<decltype(r2)>;
-        constexpr std::size_t lanes_of = std::is_arithmetic_v<B> ? 1 : W;
-        B projection(0);
-        for (int d = 0; d < Dim; ++d)
-          projection += (gather<lanes_of, Real>(u[d].data(), j) - B(ui[d])) * dx[d];
-        return projection / r2 * kernel_weight_within(r2, re);
-      };
-      k = 0;
-      if constexpr (W > 1) {
-        for (; k + W <= packed; k += W) {
-          std::array<Batch<Real, W>, Dim> dx;
-          for (int d = 0; d < Dim; ++d)
-            dx[d] = load<W, Real>(delta[d] + k);
-          divergence_lanes += term(index + k, load<W, Real>(distance2 + k), dx);
-        }
-      }
-      for (; k < packed; ++k) {
-        std::array<Real, Dim> dx;
-        for (int d = 0; d < Dim; ++d)
-          dx[d] = delta[d][k];
-        out.divergence_sum += term(index + k, distance2[k], dx);
-      }
+      visit_pack<W, Dim>(index, distance2, delta, packed,
+                         [&](const std::uint32_t* j, const auto& r2, const auto& dx) {
+                           using B = std::decay_t<decltype(r2)>;
+                           constexpr std::size_t lanes_of = std::is_arithmetic_v<B> ? 1 : W;
+                           B projection(0);
+                           for (int d = 0; d < Dim; ++d)
+                             projection +=
+                                 (gather<lanes_of, Real>(u[d].data(), j) - B(ui[d])) * dx[d];
+                           const B term = projection / r2 * kernel_weight_within(r2, re);
+                           if constexpr (std::is_arithmetic_v<B>)
+                             out.divergence_sum += term;
+                           else
+                             divergence_lanes += term;
+                         });
     }
   }
   if constexpr (WN > 1)
