@@ -54,10 +54,6 @@ struct ListedPairs {
   std::span<const std::uint16_t> pairs_of(std::size_t i) const {
     return {positions.data() + std::size_t(slot[i]) * capacity, count[slot[i]]};
   }
-  std::size_t bytes() const noexcept {
-    return sizeof(std::uint32_t) * slot.capacity() +
-           sizeof(std::uint16_t) * (positions.capacity() + count.capacity());
-  }
 };
 
 }  // namespace mps

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <type_traits>
 
@@ -327,6 +328,44 @@ GradientLanes<Real, Dim, WithMoment> gradient_sums_listed(
   });
 }
 
+/// The sum of the mixed source term's divergence model, ((u_j - u_i) . r_ij) w(r_ij) / r_ij^2
+/// per pair, as the pack kernels hand the pairs over: add() takes W pairs (Batch<Real, W>) or
+/// one (Real), and sum() adds the lanes to the single pairs' sum at the end.
+template <std::size_t W, int Dim>
+class DivergenceSums {
+ public:
+  DivergenceSums(const std::array<std::span<const Real>, Dim>& u, std::size_t i, Real re)
+      : u_(u), re_(re) {
+    for (int d = 0; d < Dim; ++d)
+      ui_[d] = u[d][i];
+  }
+  template <class B, class Delta>
+  void add(const std::uint32_t* j, const B& r2, const Delta& dx) {
+    constexpr std::size_t lanes_of = std::is_arithmetic_v<B> ? 1 : W;
+    B projection(0);
+    for (int d = 0; d < Dim; ++d)
+      projection += (gather<lanes_of, Real>(u_[d].data(), j) - B(ui_[d])) * dx[d];
+    const B term = projection / r2 * kernel_weight_within(r2, re_);
+    if constexpr (std::is_arithmetic_v<B>)
+      rest_ += term;
+    else
+      lanes_ += term;
+  }
+  Real sum() const {
+    if constexpr (W > 1)
+      return rest_ + reduce_add(lanes_);
+    else
+      return rest_;
+  }
+
+ private:
+  const std::array<std::span<const Real>, Dim>& u_;
+  std::array<Real, Dim> ui_;
+  Real re_;
+  Batch<Real, W> lanes_ = broadcast<W>(Real(0));
+  Real rest_ = 0;
+};
+
 /// sum_j ((u_j - u_i) . r_ij) w(r_ij) / r_ij^2 over the neighbours j of particle i in
 /// `neighbors` with 0 < r_ij < re and counts(j) (for_each_packed_pair): the velocity divergence
 /// of the mixed source term, d / n0 times this sum. W = 1 gives the bits of the plain loop.
@@ -335,24 +374,11 @@ Real velocity_divergence_sum_row(const std::array<std::span<const Real>, Dim>& x
                                  const std::array<std::span<const Real>, Dim>& u, std::size_t i,
                                  std::span<const std::uint32_t> neighbors, Real re,
                                  const Counts& counts) {
-  Batch<Real, W> lanes = broadcast<W>(Real(0));
-  Real rest = 0;
+  DivergenceSums<W, Dim> sums(u, i, re);
   for_each_packed_pair<W, Dim>(
-      x, i, neighbors, re, counts, [&](const std::uint32_t* j, const auto& r2, const auto& dx) {
-        using B = std::decay_t<decltype(r2)>;
-        constexpr std::size_t lanes_of = std::is_arithmetic_v<B> ? 1 : W;
-        B projection(0);
-        for (int d = 0; d < Dim; ++d)
-          projection += (gather<lanes_of, Real>(u[d].data(), j) - B(u[d][i])) * dx[d];
-        const B term = projection / r2 * kernel_weight_within(r2, re);
-        if constexpr (std::is_arithmetic_v<B>)
-          rest += term;
-        else
-          lanes += term;
-      });
-  if constexpr (W > 1)
-    rest += reduce_add(lanes);
-  return rest;
+      x, i, neighbors, re, counts,
+      [&](const auto* j, const auto& r2, const auto& dx) { sums.add(j, r2, dx); });
+  return sums.sum();
 }
 
 /// n_i of eq. (4) and the velocity divergence sum of velocity_divergence_sum_row, from one scan
@@ -384,12 +410,9 @@ NumberDensityAndDivergence number_density_and_divergence_row(
     const std::array<std::span<const Real>, Dim>& u, std::size_t i,
     std::span<const std::uint32_t> neighbors, Real re, const InDivergence& in_divergence,
     std::span<std::uint16_t> listed = {}) {
-  std::array<Real, Dim> xi, ui{};
-  for (int d = 0; d < Dim; ++d) {
+  std::array<Real, Dim> xi;
+  for (int d = 0; d < Dim; ++d)
     xi[d] = x[d][i];
-    if constexpr (WithDivergence)
-      ui[d] = u[d][i];
-  }
   const Real re2 = re * re;
   alignas(64) Real density_distance2[pair_pack];
   alignas(64) std::uint16_t density_position[pair_pack];
@@ -397,7 +420,9 @@ NumberDensityAndDivergence number_density_and_divergence_row(
   alignas(64) Real distance2[pair_pack];
   alignas(64) Real delta[Dim][pair_pack];
   Batch<Real, WN> density_lanes = broadcast<WN>(Real(0));
-  Batch<Real, W> divergence_lanes = broadcast<W>(Real(0));
+  std::optional<DivergenceSums<W, Dim>> divergence;
+  if constexpr (WithDivergence)
+    divergence.emplace(u, i, re);
   NumberDensityAndDivergence out;
   const bool record = !listed.empty() && neighbors.size() <= 0xffff;
   if (!listed.empty() && !record)
@@ -441,27 +466,16 @@ NumberDensityAndDivergence number_density_and_divergence_row(
     for (; k < density_packed; ++k)
       out.number_density += kernel_weight_within(density_distance2[k], re);
     if constexpr (WithDivergence) {
-      // ((u_j - u_i) . r_ij) w(r_ij) / r_ij^2, as velocity_divergence_sum_row visits its pairs.
-      visit_pack<W, Dim>(index, distance2, delta, packed,
-                         [&](const std::uint32_t* j, const auto& r2, const auto& dx) {
-                           using B = std::decay_t<decltype(r2)>;
-                           constexpr std::size_t lanes_of = std::is_arithmetic_v<B> ? 1 : W;
-                           B projection(0);
-                           for (int d = 0; d < Dim; ++d)
-                             projection +=
-                                 (gather<lanes_of, Real>(u[d].data(), j) - B(ui[d])) * dx[d];
-                           const B term = projection / r2 * kernel_weight_within(r2, re);
-                           if constexpr (std::is_arithmetic_v<B>)
-                             out.divergence_sum += term;
-                           else
-                             divergence_lanes += term;
-                         });
+      // As velocity_divergence_sum_row visits its pairs.
+      visit_pack<W, Dim>(
+          index, distance2, delta, packed,
+          [&](const auto* j, const auto& r2, const auto& dx) { divergence->add(j, r2, dx); });
     }
   }
   if constexpr (WN > 1)
     out.number_density += reduce_add(density_lanes);
-  if constexpr (W > 1 && WithDivergence)
-    out.divergence_sum += reduce_add(divergence_lanes);
+  if constexpr (WithDivergence)
+    out.divergence_sum = divergence->sum();
   return out;
 }
 
