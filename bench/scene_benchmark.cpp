@@ -7,7 +7,7 @@
 ///                   [--neighbor-skin S] [--preconditioner NAME] [--preconditioner-blocks B]
 ///                   [--operator-precision double|single] [--multigrid-cycle
 ///                   v_cycle|w_cycle|automatic]
-///                   [--smoothing-radius R]
+///                   [--smoothing-radius R] [--cfl C]
 ///
 /// Reference cases (docs/performance.md):
 ///   2d  tank 1.0 x 0.6 m, water column 0.25 x 0.5 m at the left wall, l0 = 0.005 m, fixed
@@ -53,6 +53,7 @@ struct Arguments {
   std::optional<mps::Precision> operator_precision;       // empty: the default
   std::optional<mps::MultigridCycle> multigrid_cycle;     // empty: the default
   std::optional<double> smoothing_radius;                 // empty: the default
+  std::optional<double> cfl;  // empty: the default (3D only; the 2D case has a fixed dt)
 };
 
 /// One run's measurements.
@@ -97,7 +98,9 @@ const char* usage() {
          "                     (SolverOptions::operator_precision)\n"
          "  --multigrid-cycle  v_cycle, w_cycle or automatic (SolverOptions::multigrid_cycle)\n"
          "  --smoothing-radius  multigrid smoothing stencil in l0, 0 = the whole operator\n"
-         "                     (SolverOptions::multigrid_smoothing_radius)\n";
+         "                     (SolverOptions::multigrid_smoothing_radius)\n"
+         "  --cfl              Courant number of the CFL-driven 3d case\n"
+         "                     (TimeStepOptions::cfl, in (0, 1]; the 2d case keeps its fixed dt)\n";
 }
 
 [[noreturn]] void fail(const std::string& message) {
@@ -162,6 +165,10 @@ Arguments parse(int argc, char** argv) {
       args.skin = parse_number(flag, value);
       if (!(args.skin >= 0))
         fail("--neighbor-skin: must not be negative");
+    } else if (flag == "--cfl") {
+      args.cfl = parse_number(flag, value);
+      if (!(*args.cfl > 0 && *args.cfl <= 1))
+        fail("--cfl: must be in (0, 1], not " + value);
     } else if (flag == "--preconditioner") {
       args.preconditioner = mps::scene_file::value_of(mps::scene_file::preconditioner_names, value);
       if (!args.preconditioner)
@@ -253,6 +260,8 @@ Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Argume
     options.solver.multigrid_cycle = *args.multigrid_cycle;
   if (args.smoothing_radius)
     options.solver.multigrid_smoothing_radius = *args.smoothing_radius;
+  if (args.cfl && options.time_step.cfl > 0)
+    options.time_step.cfl = *args.cfl;
   mps::Simulation<Dim> simulation(scene, options);
   Result result;
   result.name = scene.name;
