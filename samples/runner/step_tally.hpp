@@ -1,5 +1,6 @@
 /// @brief What the runner's summary says of the steps: CG iterations (mean, max), steps whose
-/// solve did not converge, neighbour-list builds; added up from each step's report.
+/// solve did not converge, neighbour-list builds, and the attempts the stability guard discarded
+/// (steps retried at half the dt); added up from each step's report.
 #pragma once
 
 #include <algorithm>
@@ -15,19 +16,22 @@ struct StepTally {
   int iterations_max = 0;
   std::size_t unconverged = 0;
   std::size_t neighbor_builds = 0;
+  std::size_t guard_retries = 0;
 
   void add(const StepReport& report) {
     iterations_total += static_cast<std::size_t>(report.solver.iterations);
     iterations_max = std::max(iterations_max, report.solver.iterations);
     unconverged += report.solver.converged ? 0 : 1;
     neighbor_builds += report.neighbor_builds;
+    guard_retries += static_cast<std::size_t>(report.retries);
   }
 
-  /// The summary's solver and list lines for `steps` steps.
+  /// The summary's solver, list and guard lines for `steps` steps.
   void write_summary(std::ostream& out, std::size_t steps) const {
     out << "  CG iterations  mean " << (steps ? double(iterations_total) / double(steps) : 0.0)
         << ", max " << iterations_max << ", unconverged steps " << unconverged << "\n"
-        << "  neighbour lists built " << neighbor_builds << " times\n";
+        << "  neighbour lists built " << neighbor_builds << " times\n"
+        << "  guard retries  " << guard_retries << " (steps retried at half the dt)\n";
   }
 };
 

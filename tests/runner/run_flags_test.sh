@@ -2,7 +2,9 @@
 # The runner's list and preconditioner flags: they take effect (skin 0 rebuilds the lists at
 # every stage, the default skin far less often; both runs finish; multigrid takes fewer CG
 # iterations than Jacobi) and a bad value exits 2 with a
-# message that names the flag and the value. Arguments: MPS_RUN.
+# message that names the flag and the value. The summary counts the guard's retries: none at
+# the defaults, some where a Courant number of 1 lets particles move more than 1 l0 in a step.
+# Arguments: MPS_RUN.
 set -euo pipefail
 mps_run=$1
 work=$(mktemp -d)
@@ -28,6 +30,16 @@ amg=$(cg_mean "$work/amg.txt")
 [[ -n $jacobi && -n $amg ]] || fail "the summary has no CG mean"
 echo "CG mean: jacobi $jacobi, amg $amg"
 awk -v j="$jacobi" -v a="$amg" 'BEGIN { exit !(a < j) }' || fail "amg did not take fewer CG iterations"
+
+# The guard's retries in the summary.
+retries() { sed -n 's/.*guard retries  \([0-9]*\) .*/\1/p' "$1"; }
+calm=$(retries "$work/default.txt")
+[[ -n $calm ]] || fail "the summary has no guard-retry count"
+((calm == 0)) || fail "the default run retried $calm steps"
+run --output "$work/e" --end-time 0.3 --cfl 1 --dt-max 0.01 > "$work/cfl1.txt"
+rough=$(retries "$work/cfl1.txt")
+echo "guard retries: default $calm, cfl 1 with dt-max 0.01 $rough"
+((rough > 0)) || fail "a Courant number of 1 retried no step"
 
 expect_error() {  # flag value
   set +e
