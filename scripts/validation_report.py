@@ -137,6 +137,18 @@ class Run:
     def stopped(self):
         return self.result.get("rc") == "stopped"
 
+    @property
+    def blew_up(self):
+        """Finished, but its time step fell below the blow-up floor on the way (a run faster than
+        the watchdog's --stall-seconds ends before the watchdog can stop it)."""
+        return (not self.stopped and self.ok
+                and getattr(self, "metrics", {}).get("blowup_onset") is not None)
+
+    @property
+    def status_suffix(self):
+        """" (stopped)", " (blew up)" or nothing, for labels."""
+        return " (stopped)" if self.stopped else " (blew up)" if self.blew_up else ""
+
 
 def campaign(max_resolution):
     """All runs, cheapest first (the order in which the workers take them)."""
@@ -541,14 +553,14 @@ def plot_speed_accuracy(runs2d, run3d, hydro_runs, path):
               ("height_raw", "residual height RMS error in H")]
     for ax, (metric, title) in zip(axes[:2], panels):
         for run in runs2d + ([run3d] if run3d is not None else []):
-            if not run.ok:
+            if not run.ok or run.blew_up:  # a blown-up run's errors measure no accuracy
                 continue
             x = run.result["summary"]["wall_s"] / run.result["summary"]["sim_time"]
             y = run.metrics[metric]["rms"]
             is3d = run.scene == "dam_break_3d"
             ax.scatter(x, y, marker="*" if is3d else markers[run.resolution], s=60 if is3d else 30,
                        color="0.2" if is3d else scheme_colour(run.label), edgecolor="k", lw=0.4, zorder=3)
-            text = ("3D " if is3d else "") + f"L/{run.resolution} {run.label}" + (" (stopped)" if run.stopped else "")
+            text = ("3D " if is3d else "") + f"L/{run.resolution} {run.label}" + run.status_suffix
             ax.annotate(text, (x, y), fontsize=5.5, xytext=(3, 2 if len(ax.texts) % 2 == 0 else -6),
                         textcoords="offset points")
         log_axis(ax)
@@ -712,7 +724,8 @@ def dam_table(runs):
             continue
         s, m = run.result["summary"], run.metrics
         lines.append(table_row([
-            run.resolution, run.label + (f" (stopped at t = {s['sim_time']:.3f} s)" if run.stopped else ""),
+            run.resolution, run.label + (f" (stopped at t = {s['sim_time']:.3f} s)" if run.stopped else
+                                         f" (blew up at t = {m['blowup_onset']:.3f} s)" if run.blew_up else ""),
             f"{s['fluid']} / {s['total']}",
             fmt(m["front_raw"]["rms"]), fmt(m["front_raw"]["max"]),
             fmt(m["front_shift"]["rms"]), fmt(m["front_shift"]["max"]),
@@ -733,7 +746,7 @@ def health_table(runs):
             continue
         s, m = run.result["summary"], run.metrics
         lines.append(table_row([
-            run_name(run) + (" (stopped)" if run.stopped else ""), s["steps"],
+            run_name(run) + run.status_suffix, s["steps"],
             f"{1e3 * m['dt_min']:.3g} / {1e3 * m['dt_median']:.3g}", s["unconverged"],
             f"{m['cg_residual_max']:.1e}", percent(m["energy_gain"]),
             percent(m["energy_end"]), f"{100 * m['volume_drift_max']:.2f} %",
@@ -961,13 +974,21 @@ def anomalies(runs):
                          f"{m['kinetic_max']:.3g} J/m. Metrics use the CSV up to t = {s['sim_time']:.4f} s "
                          "(n/a where the table points lie beyond it; points after the onset are "
                          "suspect); its wall time is the process time to the stop, set-up included.")
+        if run.blew_up:
+            onset = m["blowup_onset"]
+            notes.append(f"- {name}: **blew up**: the time step first fell below 0.2 l0 / ({BLOWUP_SPEED:g} m/s) "
+                         f"at t = {onset:.4f} s (T = {onset * math.sqrt(2 * G / L):.2f}) and the run reached its "
+                         "end time before the watchdog (which waits --stall-seconds of wall time below that floor) "
+                         f"stopped it; the fluid's kinetic energy "
+                         f"reached {m['kinetic_max']:.3g} J/m. Its metrics include the blown-up part: they say "
+                         "that the run failed, not how accurate the scheme is.")
         if s["unconverged"]:
             notes.append(f"- {name}: {s['unconverged']} steps where CG did not converge "
                          f"(max relative residual {m['cg_residual_max']:.1e}).")
         if m["dt_min"] < 0.2 * m["dt_median"]:
             notes.append(f"- {name}: the time step fell to {1e3 * m['dt_min']:.3g} ms "
                          f"(median {1e3 * m['dt_median']:.3g} ms): a fast particle set the CFL bound.")
-        if m["energy_gain"] > 0.01 and not run.stopped:
+        if m["energy_gain"] > 0.01 and not run.stopped and not run.blew_up:
             gains.append(f"{name} {100 * m['energy_gain']:.1f} %")
         if m.get("escaped"):
             notes.append(f"- {name}: {m['escaped']} fluid particles outside the tank in a snapshot frame.")
@@ -1114,7 +1135,8 @@ def write_report(runs, context, reference):
                        "Figure 4: error against wall seconds per simulated second (log scale), one "
                        "labelled point per (resolution, scheme) run: left the shifted surge-front RMS "
                        "error, middle the residual-height RMS error (the 3D run is the star), right the "
-                       "hydrostatic noise (dotted: the 5 % target). Marker shape = resolution.") + "\n")
+                       "hydrostatic noise (dotted: the 5 % target). Marker shape = resolution. Runs that "
+                       "blew up are left out (see the anomalies).") + "\n")
 
     if "snap" in figures:
         out.append("## Snapshots\n")
