@@ -118,3 +118,12 @@ TEST_CASE("volume_drift: mean n/n0 - 1 over interior fluid particles", "[unit][p
   CHECK(mps::volume_drift(set.view(), n0) == Approx(0.025));
   CHECK(mps::volume_drift(HandMade{}.view(), n0) == 0.0);
 }
+
+TEST_CASE("volume_drift: undefined before the first step computes n", "[unit][probes]") {
+  // A fresh scene's particles carry n = 0 until the first step's eq. (4): the drift is NaN
+  // then, not -1 (which a CSV reader would take for a fluid that lost all its volume).
+  HandMade set;
+  set.add(0, 0, mps::ParticleKind::fluid, 0, 0, 0, 6.0);
+  set.add(0, 0, mps::ParticleKind::fluid, 0, 0, 0, 0.0);
+  CHECK(std::isnan(mps::volume_drift(set.view(), 6.0)));
+}

@@ -2,6 +2,7 @@
 #include "mps/field_probes.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "mps/error.hpp"
 #include "mps/probes.hpp"
@@ -121,6 +122,10 @@ double volume_drift(const ParticleView<Dim>& particles, double n0) {
         particles.condition[i] != PressureCondition::unknown) {
       continue;
     }
+    // An interior particle has neighbours, so n = 0 means no number density was computed
+    // yet (before the first step): the drift is undefined then, not -1.
+    if (!(particles.number_density[i] > 0))
+      return std::numeric_limits<double>::quiet_NaN();
     sum += particles.number_density[i] / n0 - 1;
     ++count;
   }

@@ -51,7 +51,9 @@ Energies fluid_energies(const ParticleView<Dim>& particles, double density, doub
                         const std::type_identity_t<Vec<Dim>>& gravity);
 
 /// Mean n / n0 - 1 of the interior fluid particles (pressure condition `unknown`): the volume
-/// the fluid has lost (positive: compressed) as the number density sees it.
+/// the fluid has lost (positive: compressed) as the number density sees it. 0 without interior
+/// fluid; NaN while an interior particle has no number density yet (n = 0: before the first
+/// step), since the drift is then undefined.
 template <int Dim>
 double volume_drift(const ParticleView<Dim>& particles, double n0);
 

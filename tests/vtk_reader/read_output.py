@@ -147,7 +147,13 @@ def check_csv(path, summary):
         check(len(row) == len(header), f"{path}:{number}: {len(row)} fields, header has "
               f"{len(header)}")
         values = [float(value) for value in row]
-        check(all(math.isfinite(v) for v in values), f"{path}:{number}: non-finite value")
+        for name, value in zip(header, values):
+            if number == 2 and name == "volume_drift":
+                # The initial state: no number density computed yet, so the drift is NaN
+                # (mps::volume_drift), where it read -1 before.
+                check(math.isnan(value), f"{path}:2: volume_drift {value} before the first step")
+            else:
+                check(math.isfinite(value), f"{path}:{number}: {name} = {value}, not finite")
     # One row for the initial state and one per step.
     check(len(rows) - 1 == summary["steps"] + 1,
           f"{path}: {len(rows) - 1} rows for {summary['steps']} steps")
