@@ -149,8 +149,23 @@ class CellList {
     for (int d = 0; d < Dim; ++d)
       xi[d] = positions[d][i];
     const CellWindow window = window_around(i, xi, radius + moved);
-    visit_window<Dim - 1>(window, 0, Real(0),
-                          [&](std::size_t c) { visit(cell_begin_[c], cell_end_[c]); });
+    // Cells that follow each other in the order (the two x halves of a Morton pair, cells
+    // between them that are empty) are visited as one range: the same candidates in the same
+    // order, in fewer and longer ranges.
+    std::uint32_t first = 0, last = 0;
+    visit_window<Dim - 1>(window, 0, Real(0), [&](std::size_t c) {
+      const std::uint32_t begin = cell_begin_[c], end = cell_end_[c];
+      if (begin == end)
+        return;
+      if (begin != last) {
+        if (first != last)
+          visit(first, last);
+        first = begin;
+      }
+      last = end;
+    });
+    if (first != last)
+      visit(first, last);
   }
 
   /// One flag per linear cell: 1 where the cell holds a particle j with marked(j).
