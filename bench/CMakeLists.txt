@@ -25,6 +25,15 @@ if(MPS_BUILD_TESTS)
   add_test(NAME bench_smoke
            COMMAND bench_kernels "--benchmark_filter=/2D/N:10000/" --benchmark_min_time=0.01)
   set_tests_properties(bench_smoke PROPERTIES LABELS unit TIMEOUT 300)
+  # The scene benchmark end to end on 20 steps of the 2D case (re-sorting at every build), and
+  # a bad flag refused with its value.
+  add_test(NAME scene_bench_smoke
+           COMMAND mps_scene_bench --case 2d --threads 1 --end-time 0.004 --resort-interval 1)
+  set_tests_properties(scene_bench_smoke PROPERTIES LABELS unit TIMEOUT 120
+                       PASS_REGULAR_EXPRESSION "  2d   1    5000    442     896    6338     20")
+  add_test(NAME scene_bench_refuses_bad_flag COMMAND mps_scene_bench --resort-interval -1)
+  set_tests_properties(scene_bench_refuses_bad_flag PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "--resort-interval: whole numbers >= 0, not -1")
 endif()
 
 # Preconditioner benchmarks live in their own folder (maintained separately).

@@ -7,7 +7,7 @@
 ///                   [--neighbor-skin S] [--preconditioner NAME] [--preconditioner-blocks B]
 ///                   [--operator-precision double|single] [--multigrid-cycle
 ///                   v_cycle|w_cycle|automatic]
-///                   [--smoothing-radius R] [--cfl C]
+///                   [--smoothing-radius R] [--cfl C] [--resort-interval N]
 ///
 /// Reference cases (docs/performance.md):
 ///   2d  tank 1.0 x 0.6 m, water column 0.25 x 0.5 m at the left wall, l0 = 0.005 m, fixed
@@ -54,6 +54,7 @@ struct Arguments {
   std::optional<mps::MultigridCycle> multigrid_cycle;     // empty: the default
   std::optional<double> smoothing_radius;                 // empty: the default
   std::optional<double> cfl;  // empty: the default (3D only; the 2D case has a fixed dt)
+  int resort_interval = -1;   // < 0: the default Options::resort_interval
 };
 
 /// One run's measurements.
@@ -81,7 +82,8 @@ const char* usage() {
          "                       [--end-time T] [--output-interval T [--output DIR]] [--csv FILE]\n"
          "                       [--neighbor-skin S] [--preconditioner NAME]\n"
          "                       [--preconditioner-blocks B] [--operator-precision P]\n"
-         "                       [--multigrid-cycle C] [--smoothing-radius R]\n"
+         "                       [--multigrid-cycle C] [--smoothing-radius R] [--cfl C]\n"
+         "                       [--resort-interval N]\n"
          "  --case             reference case(s) to run (default all)\n"
          "  --threads          worker threads, a comma list runs each (default 0 = all cores)\n"
          "  --repeat           runs per case and thread count; the row is the median wall time\n"
@@ -100,7 +102,9 @@ const char* usage() {
          "  --smoothing-radius  multigrid smoothing stencil in l0, 0 = the whole operator\n"
          "                     (SolverOptions::multigrid_smoothing_radius)\n"
          "  --cfl              Courant number of the CFL-driven 3d case\n"
-         "                     (TimeStepOptions::cfl, in (0, 1]; the 2d case keeps its fixed dt)\n";
+         "                     (TimeStepOptions::cfl, in (0, 1]; the 2d case keeps its fixed dt)\n"
+         "  --resort-interval  Morton re-sort of the storage every N cell-list builds, 0 = never\n"
+         "                     (Options::resort_interval)\n";
 }
 
 [[noreturn]] void fail(const std::string& message) {
@@ -120,7 +124,7 @@ double parse_number(const std::string& flag, const std::string& text) {
 int parse_whole(const std::string& flag, const std::string& text, int lowest) {
   const double value = parse_number(flag, text);
   if (value < lowest || value != static_cast<int>(value))
-    fail(flag + ": whole numbers >= " + std::to_string(lowest));
+    fail(flag + ": whole numbers >= " + std::to_string(lowest) + ", not " + text);
   return static_cast<int>(value);
 }
 
@@ -165,6 +169,8 @@ Arguments parse(int argc, char** argv) {
       args.skin = parse_number(flag, value);
       if (!(args.skin >= 0))
         fail("--neighbor-skin: must not be negative");
+    } else if (flag == "--resort-interval") {
+      args.resort_interval = parse_whole(flag, value, 0);
     } else if (flag == "--cfl") {
       args.cfl = parse_number(flag, value);
       if (!(*args.cfl > 0 && *args.cfl <= 1))
@@ -262,6 +268,8 @@ Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Argume
     options.solver.multigrid_smoothing_radius = *args.smoothing_radius;
   if (args.cfl && options.time_step.cfl > 0)
     options.time_step.cfl = *args.cfl;
+  if (args.resort_interval >= 0)
+    options.resort_interval = args.resort_interval;
   mps::Simulation<Dim> simulation(scene, options);
   Result result;
   result.name = scene.name;
