@@ -75,6 +75,7 @@ struct Result {
   double peak_mib = 0;
   std::size_t neighbor_builds = 0;
   std::size_t walls_listed = 0;  // wall particles holding a neighbour list at the end
+  double unknowns_mean = 0;      // pressure unknowns per step (StepReport::pressure_unknowns)
 };
 
 const char* usage() {
@@ -279,7 +280,7 @@ Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Argume
 
   std::optional<mps::VtkSeriesWriter> vtk;
   double next_frame = 0;
-  std::size_t cg_total = 0;
+  std::size_t cg_total = 0, unknowns_total = 0;
   const double cpu_start = cpu_seconds();
   const auto start = Clock::now();
   auto write_frame = [&](double t) {
@@ -296,6 +297,7 @@ Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Argume
   }
   simulation.advance_to(end_time, [&](const mps::StepReport& report) {
     cg_total += static_cast<std::size_t>(report.solver.iterations);
+    unknowns_total += report.pressure_unknowns;
     result.cg_max = std::max(result.cg_max, report.solver.iterations);
     result.unconverged += report.solver.converged ? 0 : 1;
     result.neighbor_builds += report.neighbor_builds;
@@ -318,6 +320,7 @@ Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Argume
   result.steps = simulation.step_count();
   result.simulated = simulation.time();
   result.cg_mean = result.steps ? double(cg_total) / double(result.steps) : 0.0;
+  result.unknowns_mean = result.steps ? double(unknowns_total) / double(result.steps) : 0.0;
   result.frames = vtk ? vtk->frames() : 0;
   result.peak_mib = peak_mib();
   const auto& state = mps::SimulationAccess::state(simulation);
@@ -357,7 +360,7 @@ const Column columns[] = {
     {"pstep/s", 9},     {"wall/sim", 8}, {"cg_mean", 7}, {"cg_max", 6}, {"builds", 6},
     {"neigh%", 6},      {"expl%", 5},    {"coll%", 5},   {"ndens%", 6}, {"press%", 6},
     {"corr%", 5},       {"check%", 6},   {"out%", 5},    {"other%", 6}, {"peak_MiB", 8},
-    {"wall_lists", 10},
+    {"wall_lists", 10}, {"unknowns", 8},
 };
 
 std::vector<std::string> cells_of(const Result& r) {
@@ -399,7 +402,8 @@ std::vector<std::string> cells_of(const Result& r) {
           share(r.output),
           share(other),
           fixed(r.peak_mib, 0),
-          std::to_string(r.walls_listed)};
+          std::to_string(r.walls_listed),
+          fixed(r.unknowns_mean, 0)};
 }
 
 /// One line of right-aligned cells, each padded to its column's width.
@@ -428,7 +432,7 @@ void write_csv(const std::vector<Result>& results, const std::string& file) {
          "wall_s_per_simulated_s,cg_mean,cg_max,cg_unconverged_steps,neighbor_builds,neighbors_s,"
          "explicit_forces_s,"
          "collision_s,number_density_s,pressure_solve_s,correction_s,checks_s,output_s,other_s,"
-         "frames,peak_rss_mib,walls_listed\n";
+         "frames,peak_rss_mib,walls_listed,pressure_unknowns_mean\n";
   out.precision(9);
   for (const auto& r : results) {
     const double other = r.wall - r.stages.total() - r.output;
@@ -441,7 +445,7 @@ void write_csv(const std::vector<Result>& results, const std::string& file) {
         << r.stages.explicit_forces << ',' << r.stages.collision << ',' << r.stages.number_density
         << ',' << r.stages.pressure_solve << ',' << r.stages.correction << ',' << r.stages.checks
         << ',' << r.output << ',' << other << ',' << r.frames << ',' << r.peak_mib << ','
-        << r.walls_listed << '\n';
+        << r.walls_listed << ',' << r.unknowns_mean << '\n';
   }
 }
 
