@@ -142,7 +142,7 @@ Arguments parse(int argc, char** argv) {
     const std::string value = argv[++k];
     if (flag == "--case") {
       if (value != "2d" && value != "3d" && value != "all")
-        fail("--case: 2d, 3d or all");
+        fail("--case: 2d, 3d or all, not " + value);
       args.which = value;
     } else if (flag == "--threads") {
       args.threads.clear();
@@ -157,11 +157,11 @@ Arguments parse(int argc, char** argv) {
     } else if (flag == "--end-time") {
       args.end_time = parse_number(flag, value);
       if (!(args.end_time > 0))
-        fail("--end-time: must be positive");
+        fail("--end-time: must be positive, not " + value);
     } else if (flag == "--output-interval") {
       args.output_interval = parse_number(flag, value);
       if (!(args.output_interval > 0))
-        fail("--output-interval: must be positive");
+        fail("--output-interval: must be positive, not " + value);
     } else if (flag == "--output") {
       args.output = value;
     } else if (flag == "--csv") {
@@ -169,7 +169,7 @@ Arguments parse(int argc, char** argv) {
     } else if (flag == "--neighbor-skin") {
       args.skin = parse_number(flag, value);
       if (!(args.skin >= 0))
-        fail("--neighbor-skin: must not be negative");
+        fail("--neighbor-skin: must not be negative, not " + value);
     } else if (flag == "--resort-interval") {
       args.resort_interval = parse_whole(flag, value, 0);
     } else if (flag == "--cfl") {
