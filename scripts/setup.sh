@@ -12,13 +12,14 @@ case "$mode" in
 esac
 
 # The library and the runner; the test suite also reads the output with VTK's reader
-# (python3-vtk9), runs the viewer under Xvfb and fuzzes the scene-file parser with clang.
+# (python3-vtk9 with NumPy), plots with matplotlib, runs the viewer under Xvfb and fuzzes the
+# scene-file parser with clang.
 packages=(cmake g++ make libtbb-dev libeigen3-dev libxsimd-dev libtomlplusplus-dev catch2
   libbenchmark-dev)
 configure_flags=()
 if [ "$mode" = test ]; then
-  packages+=(python3 python3-vtk9 libglfw3-dev libimgui-dev libstb-dev xvfb xauth
-    libgl1-mesa-dri clang)
+  packages+=(python3 python3-vtk9 python3-numpy python3-matplotlib libglfw3-dev libimgui-dev
+    libstb-dev xvfb xauth libgl1-mesa-dri clang)
   configure_flags+=(-DMPS_BUILD_VIEWER=ON)
 fi
 missing=()
@@ -32,6 +33,21 @@ if [ ${#missing[@]} -gt 0 ]; then
   [ "$(id -u)" -eq 0 ] || sudo=sudo
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# Every Python module that the tests and scripts import, with the Debian package that brings it,
+# checked with the interpreter the tests run (/usr/bin/python3: a python3 earlier on PATH may be
+# another one without Debian's modules). --no-install-recommends pulls no module a test needs
+# unless it is listed here.
+if [ "$mode" = test ]; then
+  python_modules=(numpy:python3-numpy matplotlib:python3-matplotlib vtk:python3-vtk9)
+  for entry in "${python_modules[@]}"; do
+    module=${entry%%:*}
+    if ! /usr/bin/python3 -c "import $module" 2>/dev/null; then
+      echo "setup: /usr/bin/python3 cannot import $module: install the Debian package ${entry#*:}" >&2
+      exit 1
+    fi
+  done
 fi
 
 build=${MPS_BUILD_DIR:-build}
