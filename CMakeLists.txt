@@ -25,6 +25,9 @@ target_include_directories(mps_xsimd_headers SYSTEM INTERFACE ${MPS_XSIMD_INCLUD
 
 add_subdirectory(engine)
 
+if(MPS_BUILD_SAMPLES OR MPS_BUILD_BENCHMARKS)
+  add_subdirectory(samples/common)
+endif()
 if(MPS_BUILD_SAMPLES)
   add_subdirectory(samples)
 endif()

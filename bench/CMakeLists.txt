@@ -7,10 +7,10 @@ add_executable(bench_kernels bench_kernels.cpp)
 target_link_libraries(bench_kernels PRIVATE mps::mps mps::engine_internals benchmark::benchmark)
 target_compile_options(bench_kernels PRIVATE -Wall -Wextra -Wpedantic)
 
-# mps_scene_bench: the reference cases end to end through the public API (the engine's
-# internals only for the scene-file names of its --preconditioner flag).
+# mps_scene_bench: the reference cases end to end through the public API, with the runner's
+# command line (samples/common).
 add_executable(mps_scene_bench scene_benchmark.cpp)
-target_link_libraries(mps_scene_bench PRIVATE mps::mps mps::engine_internals)
+target_link_libraries(mps_scene_bench PRIVATE mps_command_line mps::engine_internals)
 target_compile_options(mps_scene_bench PRIVATE -Wall -Wextra -Wpedantic)
 
 if(MPS_NATIVE)
@@ -33,7 +33,7 @@ if(MPS_BUILD_TESTS)
                        PASS_REGULAR_EXPRESSION "  2d   1    5000    442     896    6338     20")
   add_test(NAME scene_bench_refuses_bad_flag COMMAND mps_scene_bench --resort-interval -1)
   set_tests_properties(scene_bench_refuses_bad_flag PROPERTIES LABELS unit
-                       PASS_REGULAR_EXPRESSION "--resort-interval: whole numbers >= 0, not -1")
+                       PASS_REGULAR_EXPRESSION "--resort-interval = -1: .*resort_interval = -1: must be >= 0")
 endif()
 
 # Preconditioner benchmarks live in their own folder (maintained separately).

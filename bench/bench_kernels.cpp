@@ -861,7 +861,6 @@ void BM_pcg_ic(benchmark::State& state) {
   A.apply(lat.hydrostatic, b);
   const mps::SolverOptions options = lat.options.solver;
   mps::IncompleteCholeskyOptions ic;
-  ic.method = mps::IncompleteCholeskyMethod::zero_fill;
   ic.single_precision_factor = SingleFactor;
   mps::IncompleteCholeskyPreconditioner M;
   std::int64_t iterations = 0;

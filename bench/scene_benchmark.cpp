@@ -4,10 +4,7 @@
 ///
 ///   mps_scene_bench [--case 2d|3d|all] [--threads N[,M...]] [--repeat K] [--end-time T]
 ///                   [--output-interval T [--output DIR]] [--csv FILE]
-///                   [--neighbor-skin S] [--preconditioner NAME] [--preconditioner-blocks B]
-///                   [--operator-precision double|single] [--multigrid-cycle
-///                   v_cycle|w_cycle|automatic]
-///                   [--smoothing-radius R] [--cfl C] [--resort-interval N]
+///                   [--set KEY=VALUE ...] [the option table's short flags, --help lists them]
 ///
 /// Reference cases (docs/performance.md):
 ///   2d  tank 1.0 x 0.6 m, water column 0.25 x 0.5 m at the left wall, l0 = 0.005 m, fixed
@@ -31,7 +28,9 @@
 #include <thread>
 #include <vector>
 
-#include "io/scene_file_names.hpp"
+#include <CLI/CLI.hpp>
+
+#include "../samples/common/command_line.hpp"
 #include "mps/mps.hpp"
 #include "simulation_impl.hpp"
 
@@ -47,14 +46,6 @@ struct Arguments {
   double output_interval = 0;  // 0: no output
   std::string output = "scene_bench_out";
   std::string csv;
-  double skin = -1;                // < 0: the default Options::neighbor_skin
-  int preconditioner_blocks = -1;  // < 0: the default SolverOptions::preconditioner_blocks
-  std::optional<mps::PreconditionerKind> preconditioner;  // empty: the case's default
-  std::optional<mps::Precision> operator_precision;       // empty: the default
-  std::optional<mps::MultigridCycle> multigrid_cycle;     // empty: the default
-  std::optional<double> smoothing_radius;                 // empty: the default
-  std::optional<double> cfl;  // empty: the default (3D only; the 2D case has a fixed dt)
-  int resort_interval = -1;   // < 0: the default Options::resort_interval
 };
 
 /// One run's measurements.
@@ -78,126 +69,33 @@ struct Result {
   double unknowns_mean = 0;      // pressure unknowns per step (StepReport::pressure_unknowns)
 };
 
-const char* usage() {
-  return "usage: mps_scene_bench [--case 2d|3d|all] [--threads N[,M...]] [--repeat K]\n"
-         "                       [--end-time T] [--output-interval T [--output DIR]] [--csv FILE]\n"
-         "                       [--neighbor-skin S] [--preconditioner NAME]\n"
-         "                       [--preconditioner-blocks B] [--operator-precision P]\n"
-         "                       [--multigrid-cycle C] [--smoothing-radius R] [--cfl C]\n"
-         "                       [--resort-interval N]\n"
-         "  --case             reference case(s) to run (default all)\n"
-         "  --threads          worker threads, a comma list runs each (default 0 = all cores)\n"
-         "  --repeat           runs per case and thread count; the row is the median wall time\n"
-         "  --end-time         simulated time [s] instead of the case's (2d 0.2 s, 3d 0.5 s)\n"
-         "  --output-interval  write VTK frames every T simulated seconds (timed as output)\n"
-         "  --output           folder of the VTK frames (default scene_bench_out)\n"
-         "  --csv              also write the table as CSV to FILE\n"
-         "  --neighbor-skin    neighbour-list skin in l0 (default: Options::neighbor_skin)\n"
-         "  --preconditioner   pressure preconditioner, as named in scene files (automatic,\n"
-         "                     jacobi, incomplete_cholesky, ..., aggregation_multigrid)\n"
-         "  --preconditioner-blocks  IC(0) blocks (SolverOptions::preconditioner_blocks; 0 = "
-         "automatic)\n"
-         "  --operator-precision  double or single: the cached operator's stored pair weights\n"
-         "                     (SolverOptions::operator_precision)\n"
-         "  --multigrid-cycle  v_cycle, w_cycle or automatic (SolverOptions::multigrid_cycle)\n"
-         "  --smoothing-radius  multigrid smoothing stencil in l0, 0 = the whole operator\n"
-         "                     (SolverOptions::multigrid_smoothing_radius)\n"
-         "  --cfl              Courant number of the CFL-driven 3d case\n"
-         "                     (TimeStepOptions::cfl, in (0, 1]; the 2d case keeps its fixed dt)\n"
-         "  --resort-interval  Morton re-sort of the storage every N cell-list builds, 0 = never\n"
-         "                     (Options::resort_interval)\n";
-}
-
 [[noreturn]] void fail(const std::string& message) {
-  std::cerr << "mps_scene_bench: " << message << "\n" << usage();
+  std::cerr << "mps_scene_bench: " << message << "\n";
   std::exit(2);
 }
 
-double parse_number(const std::string& flag, const std::string& text) {
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0')
-    fail(flag + ": not a number: " + text);
-  return value;
-}
-
-/// A whole number of at least `lowest` (the message names the flag).
-int parse_whole(const std::string& flag, const std::string& text, int lowest) {
-  const double value = parse_number(flag, text);
-  if (value < lowest || value != static_cast<int>(value))
-    fail(flag + ": whole numbers >= " + std::to_string(lowest) + ", not " + text);
-  return static_cast<int>(value);
-}
-
-Arguments parse(int argc, char** argv) {
-  Arguments args;
-  for (int k = 1; k < argc; ++k) {
-    const std::string flag = argv[k];
-    if (flag == "--help" || flag == "-h") {
-      std::cout << usage();
-      std::exit(0);
-    }
-    if (k + 1 >= argc)
-      fail(flag + ": missing value");
-    const std::string value = argv[++k];
-    if (flag == "--case") {
-      if (value != "2d" && value != "3d" && value != "all")
-        fail("--case: 2d, 3d or all, not " + value);
-      args.which = value;
-    } else if (flag == "--threads") {
-      args.threads.clear();
-      std::stringstream list(value);
-      std::string item;
-      while (std::getline(list, item, ','))
-        args.threads.push_back(parse_whole(flag, item, 0));
-      if (args.threads.empty())
-        fail("--threads: empty list");
-    } else if (flag == "--repeat") {
-      args.repeat = parse_whole(flag, value, 1);
-    } else if (flag == "--end-time") {
-      args.end_time = parse_number(flag, value);
-      if (!(args.end_time > 0))
-        fail("--end-time: must be positive, not " + value);
-    } else if (flag == "--output-interval") {
-      args.output_interval = parse_number(flag, value);
-      if (!(args.output_interval > 0))
-        fail("--output-interval: must be positive, not " + value);
-    } else if (flag == "--output") {
-      args.output = value;
-    } else if (flag == "--csv") {
-      args.csv = value;
-    } else if (flag == "--neighbor-skin") {
-      args.skin = parse_number(flag, value);
-      if (!(args.skin >= 0))
-        fail("--neighbor-skin: must not be negative, not " + value);
-    } else if (flag == "--resort-interval") {
-      args.resort_interval = parse_whole(flag, value, 0);
-    } else if (flag == "--cfl") {
-      args.cfl = parse_number(flag, value);
-      if (!(*args.cfl > 0 && *args.cfl <= 1))
-        fail("--cfl: must be in (0, 1], not " + value);
-    } else if (flag == "--preconditioner") {
-      args.preconditioner = mps::scene_file::value_of(mps::scene_file::preconditioner_names, value);
-      if (!args.preconditioner)
-        fail("--preconditioner: unknown name " + value);
-    } else if (flag == "--operator-precision") {
-      args.operator_precision = mps::scene_file::value_of(mps::scene_file::precision_names, value);
-      if (!args.operator_precision)
-        fail("--operator-precision: unknown name " + value + " (double or single)");
-    } else if (flag == "--multigrid-cycle") {
-      args.multigrid_cycle =
-          mps::scene_file::value_of(mps::scene_file::multigrid_cycle_names, value);
-      if (!args.multigrid_cycle)
-        fail("--multigrid-cycle: unknown name " + value + " (v_cycle, w_cycle or automatic)");
-    } else if (flag == "--smoothing-radius") {
-      args.smoothing_radius = parse_number(flag, value);
-    } else if (flag == "--preconditioner-blocks") {
-      args.preconditioner_blocks = parse_whole(flag, value, 0);
-    } else {
-      fail("unknown option " + flag);
-    }
-  }
-  return args;
+void add_flags(CLI::App& app, Arguments& args) {
+  app.description(
+      "Runs the reference cases end to end and prints a table row per case and thread count. "
+      "The numerical options (--set KEY=VALUE, the short flags) apply to both cases on top of "
+      "their own: the 2d case has a fixed dt (time_step.cfl = 0), the 3d case the defaults.");
+  app.add_option("--case", args.which, "reference case(s) to run (default all)")
+      ->check(CLI::IsMember({"2d", "3d", "all"}));
+  app.add_option("--threads", args.threads,
+                 "worker threads, a comma list runs each (default 0 = all cores)")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--repeat", args.repeat,
+                 "runs per case and thread count; the row is the median wall time")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--end-time", args.end_time,
+                 "simulated time [s] instead of the case's (2d 0.2 s, 3d 0.5 s)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--output-interval", args.output_interval,
+                 "write VTK frames every T simulated seconds (timed as output)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--output", args.output, "folder of the VTK frames (default scene_bench_out)");
+  app.add_option("--csv", args.csv, "also write the table as CSV to FILE");
 }
 
 /// 2D: Koshizuka & Oka's collapse at the sizes.
@@ -255,22 +153,6 @@ template <int Dim>
 Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Arguments& args,
                 int threads) {
   options.threads = threads;
-  if (args.skin >= 0)
-    options.neighbor_skin = args.skin;
-  if (args.preconditioner_blocks >= 0)
-    options.solver.preconditioner_blocks = args.preconditioner_blocks;
-  if (args.preconditioner)
-    options.solver.preconditioner = *args.preconditioner;
-  if (args.operator_precision)
-    options.solver.operator_precision = *args.operator_precision;
-  if (args.multigrid_cycle)
-    options.solver.multigrid_cycle = *args.multigrid_cycle;
-  if (args.smoothing_radius)
-    options.solver.multigrid_smoothing_radius = *args.smoothing_radius;
-  if (args.cfl && options.time_step.cfl > 0)
-    options.time_step.cfl = *args.cfl;
-  if (args.resort_interval >= 0)
-    options.resort_interval = args.resort_interval;
   mps::Simulation<Dim> simulation(scene, options);
   Result result;
   result.name = scene.name;
@@ -452,17 +334,34 @@ void write_csv(const std::vector<Result>& results, const std::string& file) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Arguments args = parse(argc, argv);
+  const auto command_line =
+      mps::cli::make_app("mps_scene_bench: the reference cases end to end", "mps_scene_bench");
+  CLI::App& app = *command_line;
+  Arguments args;
+  add_flags(app, args);
+  const mps::cli::OptionFlags flags(app, {"threads"});
+  if (const auto code = mps::cli::parse(app, argc, argv))
+    return *code;
+  if (flags.list_requested()) {
+    std::cout << mps::option_reference_markdown();
+    return 0;
+  }
   std::vector<Result> results;
   try {
+    mps::Options options_two = options_2d(), options_three = options_3d();
+    flags.apply(options_two);
+    flags.apply(options_three);
     if (args.which == "2d" || args.which == "all") {
       for (int t : args.threads)
-        results.push_back(run_median<2>(scene_2d(), options_2d(), args, t));
+        results.push_back(run_median<2>(scene_2d(), options_two, args, t));
     }
     if (args.which == "3d" || args.which == "all") {
       for (int t : args.threads)
-        results.push_back(run_median<3>(scene_3d(), options_3d(), args, t));
+        results.push_back(run_median<3>(scene_3d(), options_three, args, t));
     }
+  } catch (const mps::InputError& error) {
+    std::cerr << "mps_scene_bench: input error: " << error.what() << "\n";
+    return 2;
   } catch (const std::exception& error) {
     std::cerr << "mps_scene_bench: " << error.what() << "\n";
     return 1;

@@ -4,7 +4,6 @@ add_library(mps
   operators/lattice_constants.cpp
   scheme/stages.cpp
   solver/incomplete_cholesky.cpp
-  solver/multicolor_ssor.cpp
   solver/aggregation_multigrid.cpp
   scheme/free_surface.cpp
   scheme/pressure_solve.cpp
@@ -26,6 +25,7 @@ add_library(mps
   io/scene_file_prescan.cpp
   io/scene_file_reader.cpp
   io/scene_file_writer.cpp
+  options/option_table.cpp
   io/scene_file_probes.cpp
   io/checkpoint.cpp
   io/checkpoint_fingerprint.cpp

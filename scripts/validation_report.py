@@ -57,6 +57,11 @@ import vtu  # noqa: E402
 G = 9.81
 L = 0.146  # column width of the dam break [m] (DamBreakParameters::column_width)
 RHO = 1000.0
+# The report's scheme labels and the runner's --scheme values.
+SCHEME_FLAG = {"default": "default", "seed": "koshizuka_oka_1996"}
+# The report's short flag values and the option table's names (mps_run --list-options).
+FLAG_VALUE = {("source", "nd"): "number_density", ("source", "hs"): "higher_order",
+              ("laplacian", "hl"): "higher_order", ("laplacian", "std"): "standard"}
 GATE_SHIFT = 0.175  # published gate-release shift in T (experiment at T vs simulation at T - 0.175)
 T_MAX = 3.0  # table points compared: T <= 3.0 (front), sqrt(2) tau <= 3.0 (height)
 TAU_MAX = T_MAX / math.sqrt(2.0)
@@ -112,16 +117,17 @@ class Run:
 
     @property
     def flags_text(self):
-        text = f"--scheme {self.base}"
-        return text + "".join(f" --{flag} {value}" for flag, value in self.changes)
+        text = f"--scheme {SCHEME_FLAG[self.base]}"
+        return text + "".join(f" --{flag} {FLAG_VALUE.get((flag, value), value)}"
+                              for flag, value in self.changes)
 
     def arguments(self, binary, work, threads):
         args = [str(binary), "--scene", self.scene, "--resolution", str(self.resolution),
                 "--end-time", f"{self.end_time:g}", "--output-interval", f"{self.output_interval:g}",
                 "--threads", str(threads), "--quiet", "--output", str(work / self.key),
-                "--scheme", self.base]
+                "--scheme", SCHEME_FLAG[self.base]]
         for flag, value in self.changes:
-            args += [f"--{flag}", value]
+            args += [f"--{flag}", FLAG_VALUE.get((flag, value), value)]
         return args
 
     @property

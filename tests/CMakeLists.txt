@@ -32,6 +32,7 @@ add_executable(mps_tests
   test_determinism.cpp
   test_long_run.cpp
   test_input_catalogue.cpp
+  test_option_table.cpp
   test_validation.cpp)
 target_include_directories(mps_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mps_tests PRIVATE mps::mps mps::engine_internals Catch2::Catch2WithMain Eigen3::Eigen)
@@ -39,6 +40,7 @@ target_compile_options(mps_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(mps_tests PRIVATE
   MPS_REFERENCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   MPS_SCENES_DIR="${PROJECT_SOURCE_DIR}/samples/scenes"
+  MPS_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs"
   MPS_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions")
 
 # The process test_checkpoint.cpp kills while it writes checkpoints.

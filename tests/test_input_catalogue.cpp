@@ -111,8 +111,6 @@ std::vector<BadInput> catalogue() {
       [](auto&, auto& o, double v) { o.solver.max_iterations = int(v); });
   add("options.solver.preconditioner_blocks", {-1.0, 5000.0},
       [](auto&, auto& o, double v) { o.solver.preconditioner_blocks = int(v); });
-  add("options.solver.ssor_omega", {0.0, 2.0, nan},
-      [](auto&, auto& o, double v) { o.solver.ssor_omega = v; });
   // dt <= 0; CFL outside [0, 1] (0 is documented: CFL control off, fixed dt = dt_max).
   add("options.time_step.dt_max", {0.0, -1e-3, nan, inf},
       [](auto&, auto& o, double v) { o.time_step.dt_max = v; });

@@ -75,7 +75,6 @@ TEST_CASE("A float IC(0) factor in double CG meets the same relative residual", 
   options.tolerance = 1e-8;
   for (const bool single : {false, true}) {
     mps::IncompleteCholeskyOptions ic;
-    ic.method = mps::IncompleteCholeskyMethod::zero_fill;
     ic.single_precision_factor = single;
     const mps::IncompleteCholeskyPreconditioner m(a, ic);
     std::vector<double> x(n, 0.0), r(n);

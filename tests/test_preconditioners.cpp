@@ -1,6 +1,6 @@
-/// @brief Preconditioners of the pressure PCG beyond Jacobi: incomplete Cholesky (the seed's
-/// ICCG, section 3), multicolour SSOR, Chebyshev and aggregation multigrid, on known small
-/// systems and on the pressure matrix eq. (13) of a dam break.
+/// @brief Preconditioners of the pressure PCG beyond Jacobi: incomplete Cholesky IC(0) (the
+/// seed's ICCG, section 3) and aggregation multigrid, on known small systems and on the pressure
+/// matrix eq. (13) of a dam break.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -24,9 +24,7 @@
 #include "operators/kernel.hpp"
 #include "operators/lattice_constants.hpp"
 #include "solver/aggregation_multigrid.hpp"
-#include "solver/chebyshev.hpp"
 #include "solver/incomplete_cholesky.hpp"
-#include "solver/multicolor_ssor.hpp"
 #include "solver/pcg.hpp"
 #include "solver/pressure_operator.hpp"
 
@@ -96,8 +94,6 @@ struct DenseRows {
 static_assert(mps::AssembledRows<DenseRows>);
 static_assert(mps::AssembledRows<mps::CachedPressureOperator<2>>);
 static_assert(mps::Preconditioner<mps::IncompleteCholeskyPreconditioner>);
-static_assert(mps::Preconditioner<mps::MulticolorSsorPreconditioner>);
-static_assert(mps::Preconditioner<mps::ChebyshevPreconditioner<mps::CachedPressureOperator<3>>>);
 static_assert(
     mps::Preconditioner<mps::AggregationMultigridPreconditioner<mps::CachedPressureOperator<2>>>);
 
@@ -233,31 +229,15 @@ TEST_CASE("Preconditioned CG solves small SPD systems: known answer from a dense
       return report.iterations;
     };
     const int jacobi = solve(mps::JacobiPreconditioner(a.diagonal()));
-    const mps::IncompleteCholeskyPreconditioner ic(a);
-    const mps::IncompleteCholeskyPreconditioner ic0(
-        a, {.method = mps::IncompleteCholeskyMethod::zero_fill});
-    const int ic_iterations = solve(ic);
+    const mps::IncompleteCholeskyPreconditioner ic0(a);
     const int ic0_iterations = solve(ic0);
-    const int ssor = solve(mps::MulticolorSsorPreconditioner(a, 1.0));
-    const int ssor_over = solve(mps::MulticolorSsorPreconditioner(a, 1.5));
-    const int chebyshev = solve(mps::ChebyshevPreconditioner<DenseRows>(a));
-    const int chebyshev_lanczos =
-        solve(mps::ChebyshevPreconditioner<DenseRows>(a, {.degree = 3, .lanczos_steps = 10}));
-    INFO("iterations: jacobi " << jacobi << ", ic " << ic_iterations << ", ic(0) " << ic0_iterations
-                               << ", ssor " << ssor << ", ssor(1.5) " << ssor_over << ", chebyshev "
-                               << chebyshev << ", chebyshev (Lanczos) " << chebyshev_lanczos);
-    CHECK(ic_iterations < jacobi);
+    INFO("iterations: jacobi " << jacobi << ", ic(0) " << ic0_iterations);
     CHECK(ic0_iterations < jacobi);
-    CHECK(ssor < jacobi);
-    CHECK(chebyshev < jacobi);
-    CHECK(chebyshev_lanczos < jacobi);
     CHECK(ic0.shift() == 0.0);
     if (c.mask_period == 7) {
       // A dense pattern leaves incomplete Cholesky nothing to drop: it is exact.
-      const std::size_t full = (ic.unknowns() * (ic.unknowns() + 1)) / 2;
-      CHECK(ic.factor_nonzeros() == full);
+      const std::size_t full = (ic0.unknowns() * (ic0.unknowns() + 1)) / 2;
       CHECK(ic0.factor_nonzeros() == full);
-      CHECK(ic_iterations <= 2);
       CHECK(ic0_iterations <= 2);
     }
   }
@@ -276,22 +256,18 @@ TEST_CASE("Incomplete Cholesky of a matrix without fill is the exact inverse",
   const DenseRows a(t, std::vector<std::uint8_t>(n, 1));
   const Vector r = random_vector(n, 1u);
   const Eigen::VectorXd expected = t.llt().solve(to_eigen(r));
-  for (const auto method :
-       {mps::IncompleteCholeskyMethod::eigen, mps::IncompleteCholeskyMethod::zero_fill}) {
-    const mps::IncompleteCholeskyPreconditioner ic(a, {.method = method});
-    Vector z(n);
-    ic.apply(r, z);
-    CHECK((to_eigen(z) - expected).norm() <= 1e-12 * expected.norm());
-    CHECK(ic.factor_nonzeros() == std::size_t(2 * n - 1));
-  }
+  const mps::IncompleteCholeskyPreconditioner ic(a);
+  Vector z(n);
+  ic.apply(r, z);
+  CHECK((to_eigen(z) - expected).norm() <= 1e-12 * expected.norm());
+  CHECK(ic.factor_nonzeros() == std::size_t(2 * n - 1));
 }
 
 TEST_CASE("IC(0) keeps the pattern of A and shifts the diagonal of a matrix without a factor",
           "[solver][preconditioner]") {
   // The 9-point M-matrix: L has exactly the lower pattern of A and L L^T = A on that pattern.
   const DenseRows a(grid_matrix(8, 2u), std::vector<std::uint8_t>(64, 1));
-  const mps::IncompleteCholeskyPreconditioner ic0(
-      a, {.method = mps::IncompleteCholeskyMethod::zero_fill});
+  const mps::IncompleteCholeskyPreconditioner ic0(a);
   std::size_t lower = 0;
   for (std::size_t i = 0; i < a.size(); ++i)
     for (const auto j : a.row_columns(i))
@@ -322,8 +298,7 @@ TEST_CASE("IC(0) keeps the pattern of A and shifts the diagonal of a matrix with
       2, 0, -2, 3;
   REQUIRE(b.llt().info() == Eigen::Success);
   const DenseRows rows(b, std::vector<std::uint8_t>(4, 1));
-  const mps::IncompleteCholeskyPreconditioner shifted(
-      rows, {.method = mps::IncompleteCholeskyMethod::zero_fill});
+  const mps::IncompleteCholeskyPreconditioner shifted(rows);
   CHECK(shifted.shift() > 0.0);
   check_symmetric_positive(shifted, rows.mask);
 }
@@ -340,8 +315,7 @@ TEST_CASE("IC(0) in the block and separator order drops no coupling and solves i
     for (std::size_t i = 0; i < n; ++i)
       for (const auto j : a.row_columns(i))
         lower += j < i;
-    const mps::IncompleteCholeskyPreconditioner ic(
-        a, {.method = mps::IncompleteCholeskyMethod::zero_fill, .blocks = blocks});
+    const mps::IncompleteCholeskyPreconditioner ic(a, {.blocks = blocks});
     CHECK(ic.blocks() == blocks);
     CHECK(ic.separators() > 0);
     CHECK(ic.separators() < n);
@@ -388,152 +362,8 @@ TEST_CASE("IC(0) in the block and separator order drops no coupling and solves i
   star(0, 1) = star(1, 0) = star(0, 2) = star(2, 0) = star(1, 2) = star(2, 1) = -1.0;
   star(3, 4) = star(4, 3) = -1.0;
   const mps::IncompleteCholeskyPreconditioner split(
-      DenseRows(star, std::vector<std::uint8_t>(5, 1)),
-      {.method = mps::IncompleteCholeskyMethod::zero_fill, .blocks = 2});
+      DenseRows(star, std::vector<std::uint8_t>(5, 1)), {.blocks = 2});
   CHECK(split.separators() == 3);
-}
-
-TEST_CASE("Multicolour SSOR is (D + wE) D^-1 (D + wE^T) / (w (2 - w)) in the colour order",
-          "[solver][preconditioner]") {
-  const DenseRows a(grid_matrix(9, 5u), mask_every(81, 10));
-  for (const std::size_t block_size : {std::size_t(1), std::size_t(5)})
-    for (const double omega : {1.0, 1.3, 0.7}) {
-      INFO("omega = " << omega << ", block size " << block_size);
-      const mps::MulticolorSsorPreconditioner ssor(a, {.omega = omega, .block_size = block_size});
-      const auto colour = ssor.colours();
-      // Blocks: block_size consecutive unknowns in index order.
-      std::vector<std::size_t> block(a.size(), 0);
-      for (std::size_t i = 0, rank = 0; i < a.size(); ++i)
-        if (a.mask[i])
-          block[i] = rank++ / block_size;
-      // A proper colouring of the blocks: coupled unknowns of one colour share a block.
-      std::size_t clashes = 0;
-      for (std::size_t i = 0; i < a.size(); ++i) {
-        if (!a.mask[i]) {
-          CHECK(colour[i] == mps::no_colour);
-          continue;
-        }
-        for (const auto j : a.row_columns(i))
-          clashes += colour[j] == colour[i] && block[j] != block[i];
-        if (i > 0 && a.mask[i - 1] && block[i - 1] == block[i])
-          CHECK(colour[i - 1] == colour[i]);
-      }
-      CHECK(clashes == 0);
-      if (block_size == 1) {
-        // Greedy needs at most max degree + 1 = 9 colours, and a 2 x 2 block is a clique.
-        CHECK(ssor.colour_count() >= 4);
-        CHECK(ssor.colour_count() <= 9);
-      }
-      CHECK(ssor.block_count() == (73 + block_size - 1) / block_size);  // 73 unknowns
-      // The dense M: E holds A_ij for j before i in the order (colour, then index).
-      const Eigen::MatrixXd full = a.masked();
-      const auto n = full.rows();
-      Eigen::MatrixXd d = Eigen::MatrixXd::Zero(n, n), e = Eigen::MatrixXd::Zero(n, n);
-      for (Eigen::Index i = 0; i < n; ++i) {
-        d(i, i) = full(i, i);
-        for (Eigen::Index j = 0; j < n; ++j)
-          if (j != i && full(i, j) != 0 &&
-              (colour[j] < colour[i] || (colour[j] == colour[i] && j < i)))
-            e(i, j) = full(i, j);
-      }
-      const Eigen::MatrixXd m =
-          (d + omega * e) * d.inverse() * (d + omega * e.transpose()) / (omega * (2 - omega));
-      const Vector r = random_rhs(a.mask, 4u);
-      Vector z(a.size());
-      ssor.apply(r, z);
-      Eigen::VectorXd expected = m.llt().solve(to_eigen(r));
-      for (Eigen::Index i = 0; i < n; ++i)
-        if (!a.mask[i])
-          expected[i] = r[i];  // identity block
-      CHECK((to_eigen(z) - expected).norm() <= 1e-12 * expected.norm());
-    }
-  // On the full 9-point grid, greedy colouring in index order finds the optimal 4 colours.
-  CHECK(mps::MulticolorSsorPreconditioner(
-            DenseRows(grid_matrix(9, 5u), std::vector<std::uint8_t>(81, 1)))
-            .colour_count() == 4);
-  // One block holding every unknown: symmetric Gauss-Seidel in the natural order, one colour.
-  CHECK(mps::MulticolorSsorPreconditioner(a, {.omega = 1.0, .block_size = 1000}).colour_count() ==
-        1);
-  CHECK_THROWS_AS(mps::MulticolorSsorPreconditioner(a, 2.0), std::invalid_argument);
-  CHECK_THROWS_AS(mps::MulticolorSsorPreconditioner(a, 0.0), std::invalid_argument);
-  CHECK_THROWS_AS(mps::MulticolorSsorPreconditioner(a, {.omega = 1.0, .block_size = 0}),
-                  std::invalid_argument);
-}
-
-TEST_CASE(
-    "Chebyshev preconditioner is p(D^-1 A) D^-1 with the Chebyshev polynomial on [lower, upper]",
-    "[solver][preconditioner]") {
-  const DenseRows a(grid_matrix(10, 8u), mask_every(100, 9));
-  for (const int degree : {0, 1, 3, 6})
-    for (const int lanczos : {0, 12}) {
-      INFO("degree = " << degree << ", Lanczos steps " << lanczos);
-      const mps::ChebyshevPreconditioner<DenseRows> cheb(
-          a, {.degree = degree, .lanczos_steps = lanczos});
-      // B = D^-1/2 A D^-1/2 on the unknowns; upper bounds its spectrum (Gershgorin), lower lies in
-      // it.
-      std::vector<Eigen::Index> unknown;
-      for (std::size_t i = 0; i < a.size(); ++i)
-        if (a.mask[i])
-          unknown.push_back(static_cast<Eigen::Index>(i));
-      const auto m = static_cast<Eigen::Index>(unknown.size());
-      Eigen::MatrixXd b(m, m);
-      for (Eigen::Index k = 0; k < m; ++k)
-        for (Eigen::Index l = 0; l < m; ++l)
-          b(k, l) = a.matrix(unknown[k], unknown[l]) /
-                    std::sqrt(a.matrix(unknown[k], unknown[k]) * a.matrix(unknown[l], unknown[l]));
-      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(b);
-      CHECK(cheb.upper() >= eig.eigenvalues().maxCoeff());
-      if (lanczos > 0) {
-        // A Ritz value: inside the spectrum.
-        CHECK(cheb.lower() >= eig.eigenvalues().minCoeff() * (1 - 1e-9));
-        CHECK(cheb.lower() < 2 * eig.eigenvalues().minCoeff());
-      } else {
-        CHECK(cheb.lower() == Approx(cheb.upper() / 30).epsilon(1e-14));
-      }
-      CHECK(cheb.lower() < cheb.upper());
-      // p(l) = (1 - T_k((theta - l) / delta) / T_k(theta / delta)) / l, k = degree + 1.
-      const double theta = (cheb.upper() + cheb.lower()) / 2,
-                   delta = (cheb.upper() - cheb.lower()) / 2;
-      auto chebyshev_t = [](int k, double x) {
-        double t0 = 1, t1 = x;
-        if (k == 0)
-          return t0;
-        for (int s = 1; s < k; ++s) {
-          const double t2 = 2 * x * t1 - t0;
-          t0 = t1;
-          t1 = t2;
-        }
-        return t1;
-      };
-      Eigen::VectorXd p(m);
-      for (Eigen::Index k = 0; k < m; ++k) {
-        const double l = eig.eigenvalues()[k];
-        p[k] = (1 - chebyshev_t(degree + 1, (theta - l) / delta) /
-                        chebyshev_t(degree + 1, theta / delta)) /
-               l;
-        CHECK(p[k] > 0);  // positive definite
-      }
-      Eigen::VectorXd inv_sqrt_d(m);
-      for (Eigen::Index k = 0; k < m; ++k)
-        inv_sqrt_d[k] = 1 / std::sqrt(a.matrix(unknown[k], unknown[k]));
-      const Vector r = random_rhs(a.mask, 6u);
-      Eigen::VectorXd rc(m);
-      for (Eigen::Index k = 0; k < m; ++k)
-        rc[k] = r[unknown[k]];
-      const Eigen::VectorXd expected =
-          inv_sqrt_d.asDiagonal() *
-          (eig.eigenvectors() *
-           (p.asDiagonal() * (eig.eigenvectors().transpose() * (inv_sqrt_d.asDiagonal() * rc))));
-      Vector z(a.size());
-      cheb.apply(r, z);
-      Eigen::VectorXd zc(m);
-      for (Eigen::Index k = 0; k < m; ++k)
-        zc[k] = z[unknown[k]];
-      CHECK((zc - expected).norm() <= 1e-10 * expected.norm());
-      for (std::size_t i = 0; i < a.size(); ++i)
-        if (!a.mask[i])
-          CHECK(z[i] == r[i]);
-    }
 }
 
 namespace {
@@ -692,49 +522,29 @@ TEST_CASE(
     CHECK(report.iterations < jacobi.iterations);
   };
   check("incomplete Cholesky (Eigen)", [&] { return mps::IncompleteCholeskyPreconditioner(a); });
-  check("IC(0)", [&] {
-    return mps::IncompleteCholeskyPreconditioner(
-        a, {.method = mps::IncompleteCholeskyMethod::zero_fill});
-  });
+  check("IC(0)", [&] { return mps::IncompleteCholeskyPreconditioner(a); });
   // The block and separator order keeps every coupling, so it costs few iterations over the
   // natural order (measured 35 -> 36 with 2 blocks here); a block-Jacobi cut that dropped the
   // couplings needed 46 (2 blocks) to 53 (32 blocks): docs/performance.md.
   Vector natural;
-  const int natural_iterations = solve(mps::IncompleteCholeskyPreconditioner(
-                                           a, {.method = mps::IncompleteCholeskyMethod::zero_fill}),
-                                       natural)
-                                     .iterations;
+  const int natural_iterations =
+      solve(mps::IncompleteCholeskyPreconditioner(a), natural).iterations;
   // blocks = 0 picks the count from the unknowns: two here (above automatic_blocks_from), one
   // for a small system.
   REQUIRE(unknowns >= mps::automatic_blocks_from);
+  CHECK(mps::IncompleteCholeskyPreconditioner(a, {.blocks = 0}).blocks() == 2);
   CHECK(mps::IncompleteCholeskyPreconditioner(
-            a, {.method = mps::IncompleteCholeskyMethod::zero_fill, .blocks = 0})
-            .blocks() == 2);
-  CHECK(mps::IncompleteCholeskyPreconditioner(
-            DenseRows(grid_matrix(8, 2u), std::vector<std::uint8_t>(64, 1)),
-            {.method = mps::IncompleteCholeskyMethod::zero_fill, .blocks = 0})
+            DenseRows(grid_matrix(8, 2u), std::vector<std::uint8_t>(64, 1)), {.blocks = 0})
             .blocks() == 1);
   for (const std::size_t blocks : {2, 4}) {
-    check("IC(0), " + std::to_string(blocks) + " blocks", [&] {
-      return mps::IncompleteCholeskyPreconditioner(
-          a, {.method = mps::IncompleteCholeskyMethod::zero_fill, .blocks = blocks});
-    });
+    check("IC(0), " + std::to_string(blocks) + " blocks",
+          [&] { return mps::IncompleteCholeskyPreconditioner(a, {.blocks = blocks}); });
     Vector x;
-    const auto report =
-        solve(mps::IncompleteCholeskyPreconditioner(
-                  a, {.method = mps::IncompleteCholeskyMethod::zero_fill, .blocks = blocks}),
-              x);
+    const auto report = solve(mps::IncompleteCholeskyPreconditioner(a, {.blocks = blocks}), x);
     INFO(blocks << " blocks: " << report.iterations << " iterations, natural order "
                 << natural_iterations);
     CHECK(report.iterations <= natural_iterations * 1.15);
   }
-  check("multicolour SSOR w = 1", [&] { return mps::MulticolorSsorPreconditioner(a, 1.0); });
-  check("multicolour SSOR w = 1.5", [&] { return mps::MulticolorSsorPreconditioner(a, 1.5); });
-  check("block multicolour SSOR w = 1.2, blocks of 64",
-        [&] { return mps::MulticolorSsorPreconditioner(a, {.omega = 1.2, .block_size = 64}); });
-  check("Chebyshev degree 4", [&] { return mps::ChebyshevPreconditioner(a, {.degree = 4}); });
-  check("Chebyshev degree 4, Lanczos",
-        [&] { return mps::ChebyshevPreconditioner(a, {.degree = 4, .lanczos_steps = 20}); });
   check("aggregation multigrid", [&] { return mps::AggregationMultigridPreconditioner(a); });
   check("aggregation multigrid, W-cycle",
         [&] { return mps::AggregationMultigridPreconditioner(a, {.cycles_per_level = 2}); });
@@ -747,7 +557,7 @@ TEST_CASE(
 namespace {
 
 /// A large 2D lattice of water with a free surface on top (the rows above `depth` are P = 0)
-/// and jittered positions: enough unknowns per colour that the sweeps run in parallel.
+/// and jittered positions: large enough that the preconditioners' loops run in parallel.
 struct LatticeSystem {
   explicit LatticeSystem(int side) {
     const double l0 = 0.01, re = 3.1 * l0;
@@ -812,21 +622,12 @@ TEST_CASE("Preconditioners give the same bits on 1 and 2 threads",
   mps::SolverOptions options;
   options.tolerance = 1e-8;
   options.max_iterations = 5000;
-  // Built and solved inside the arena: construction (colouring, Lanczos) must be deterministic too.
-  // For SSOR: the most blocks one colour has.
-  auto run = [&](int threads, const auto& make, std::size_t& widest_colour) {
+  // Built and solved inside the arena: construction must be deterministic too.
+  auto run = [&](int threads, const auto& make) {
     Vector x(n, 0.0), z(n);
     mps::SolverReport report;
     tbb::task_arena(threads).execute([&] {
       const auto pre = make();
-      if constexpr (requires { pre.colour_count(); }) {
-        std::vector<std::size_t> count(pre.colour_count(), 0);
-        for (const auto c : pre.colours())
-          if (c != mps::no_colour)
-            ++count[c];
-        widest_colour = *std::max_element(count.begin(), count.end()) * pre.block_count() /
-                        (n - std::count(system.is_unknown.begin(), system.is_unknown.end(), 0));
-      }
       report = mps::conjugate_gradient(a, pre, std::span<const double>(system.source),
                                        std::span<double>(x), options);
       pre.apply(system.source, z);
@@ -838,32 +639,15 @@ TEST_CASE("Preconditioners give the same bits on 1 and 2 threads",
   };
   auto check = [&](const std::string& name, const auto& make) {
     INFO(name);
-    std::size_t widest_colour = 0;
-    const Vector one = run(1, make, widest_colour);
-    const Vector two = run(2, make, widest_colour);
-    const Vector two_again = run(2, make, widest_colour);
+    const Vector one = run(1, make);
+    const Vector two = run(2, make);
+    const Vector two_again = run(2, make);
     CHECK(same_bits(one, two));
     CHECK(same_bits(two, two_again));
-    if (widest_colour > 0) {
-      // Some sweeps do run in parallel at this size.
-      CHECK(widest_colour > mps::parallel::serial_threshold);
-    }
   };
-  check("incomplete Cholesky (Eigen)", [&] { return mps::IncompleteCholeskyPreconditioner(a); });
-  check("IC(0)", [&] {
-    return mps::IncompleteCholeskyPreconditioner(
-        a, {.method = mps::IncompleteCholeskyMethod::zero_fill});
-  });
-  check("IC(0), 4 blocks and separators", [&] {
-    return mps::IncompleteCholeskyPreconditioner(
-        a, {.method = mps::IncompleteCholeskyMethod::zero_fill, .blocks = 4});
-  });
-  check("multicolour SSOR", [&] { return mps::MulticolorSsorPreconditioner(a, 1.2); });
-  check("block multicolour SSOR",
-        [&] { return mps::MulticolorSsorPreconditioner(a, {.omega = 1.2, .block_size = 2}); });
-  check("Chebyshev", [&] { return mps::ChebyshevPreconditioner(a, {.degree = 3}); });
-  check("Chebyshev, Lanczos",
-        [&] { return mps::ChebyshevPreconditioner(a, {.degree = 3, .lanczos_steps = 10}); });
+  check("IC(0)", [&] { return mps::IncompleteCholeskyPreconditioner(a); });
+  check("IC(0), 4 blocks and separators",
+        [&] { return mps::IncompleteCholeskyPreconditioner(a, {.blocks = 4}); });
   // 67,600 nodes: several aggregation ranges and parallel Galerkin chunks.
   REQUIRE(n > 2 * mps::multigrid_detail::aggregation_block);
   check("aggregation multigrid", [&] { return mps::AggregationMultigridPreconditioner(a); });
@@ -1176,8 +960,7 @@ TEST_CASE("Aggregation multigrid: CG iterations grow slowly with the resolution,
     };
     v_cycle.push_back(solve(mps::AggregationMultigridPreconditioner(a)));
     w_cycle.push_back(solve(mps::AggregationMultigridPreconditioner(a, {.cycles_per_level = 2})));
-    ic0.push_back(solve(mps::IncompleteCholeskyPreconditioner(
-        a, {.method = mps::IncompleteCholeskyMethod::zero_fill})));
+    ic0.push_back(solve(mps::IncompleteCholeskyPreconditioner(a)));
   }
   INFO("V-cycle " << v_cycle[0] << " / " << v_cycle[1] << " / " << v_cycle[2] << ", W-cycle "
                   << w_cycle[0] << " / " << w_cycle[1] << " / " << w_cycle[2] << ", IC(0) "

@@ -251,8 +251,8 @@ TEST_CASE("Scene files: written files read back to the same values", "[scene_fil
   region.region.vertices = {{0.1, 0.1}, {0.2, 0.1}, {0.2, 0.2}};
   region.porosity = 0.35;
   file.scene.permeable_regions.push_back(region);
-  file.options.scheme = mps::SchemeOptions::seed();
-  file.options.solver.preconditioner = mps::PreconditionerKind::chebyshev;
+  file.options.scheme = mps::SchemeOptions::koshizuka_oka_1996();
+  file.options.solver.preconditioner = mps::PreconditionerKind::jacobi;
   file.options.solver.max_iterations = 123;
   file.options.solver.preconditioner_blocks = 7;
   file.options.solver.preconditioner_precision = mps::Precision::single_precision;
@@ -284,7 +284,7 @@ TEST_CASE("Scene files: written files read back to the same values", "[scene_fil
   CHECK(back.scene.permeable_regions[0].porosity == 0.35);
   CHECK(back.options.scheme.source == mps::SourceTerm::number_density);
   CHECK_FALSE(back.options.scheme.gradient_correction);
-  CHECK(back.options.solver.preconditioner == mps::PreconditionerKind::chebyshev);
+  CHECK(back.options.solver.preconditioner == mps::PreconditionerKind::jacobi);
   CHECK(back.options.solver.max_iterations == 123);
   CHECK(back.options.solver.preconditioner_blocks == 7);
   CHECK(back.options.solver.preconditioner_precision == mps::Precision::single_precision);
@@ -301,7 +301,7 @@ TEST_CASE("Scene files: written files read back to the same values", "[scene_fil
   CHECK(back.output.frame_interval == 0.125);
 }
 
-TEST_CASE("Scene files: defaults and the seed scheme base", "[scene_file]") {
+TEST_CASE("Scene files: defaults and the Koshizuka & Oka scheme base", "[scene_file]") {
   const auto plain = as<2>(mps::parse_scene_file(minimal_2d));
   CHECK(plain.scene.name == mps::Scene<2>{}.name);
   CHECK(plain.scene.end_time == mps::Scene<2>{}.end_time);
@@ -310,11 +310,11 @@ TEST_CASE("Scene files: defaults and the seed scheme base", "[scene_file]") {
   // Integers are accepted where a number is expected.
   const auto integers = as<2>(mps::parse_scene_file(minimal_2d + "[material]\ndensity = 998\n"));
   CHECK(integers.scene.fluid.density == 998.0);
-  // base = "seed" starts from the seed's scheme; later keys modify it.
-  const auto seed = as<2>(mps::parse_scene_file(
-      minimal_2d + "[options.scheme]\nbase = \"seed\"\ngradient = \"cmps\"\n"));
-  CHECK(seed.options.scheme.source == mps::SourceTerm::number_density);
-  CHECK(seed.options.scheme.gradient == mps::GradientModel::cmps);
+  // base = "koshizuka_oka_1996" starts from that scheme; later keys modify it.
+  const auto original = as<2>(mps::parse_scene_file(
+      minimal_2d + "[options.scheme]\nbase = \"koshizuka_oka_1996\"\ngradient = \"cmps\"\n"));
+  CHECK(original.options.scheme.source == mps::SourceTerm::number_density);
+  CHECK(original.options.scheme.gradient == mps::GradientModel::cmps);
 }
 
 TEST_CASE("Scene files: errors name the key and the line", "[scene_file]") {
@@ -363,7 +363,7 @@ TEST_CASE("Scene files: errors name the key and the line", "[scene_file]") {
              Contains("options.solver.preconditioner = \"ilu\"") &&
                  Contains("expected one of automatic, jacobi") && Contains("line 5"));
   CHECK_THAT(parse_error(minimal_2d + "[options.scheme]\nbase = \"best\"\n"),
-             Contains("options.scheme.base") && Contains("seed, default"));
+             Contains("options.scheme.base") && Contains("default, koshizuka_oka_1996"));
   CHECK_THAT(parse_error(minimal_2d + "[[probes]]\ntype = \"thermometer\"\n"),
              Contains("probes[0].type") && Contains("water_level") && Contains("line 5"));
   // Missing keys: named, with the line of the table that lacks them.

@@ -53,25 +53,26 @@ Outcome run_coarse_dam_break(const mps::Options& options) {
 TEST_CASE("every scheme option runs the coarse dam break stably", "[unit][scheme]") {
   using Change = std::function<void(mps::SchemeOptions&)>;
   const std::vector<std::pair<std::string, Change>> variants = {
-      {"seed", [](mps::SchemeOptions&) {}},
-      {"seed + mixed source", [](mps::SchemeOptions& s) { s.source = mps::SourceTerm::mixed; }},
-      {"seed + higher-order source",
+      {"K&O 1996", [](mps::SchemeOptions&) {}},
+      {"K&O 1996 + mixed source", [](mps::SchemeOptions& s) { s.source = mps::SourceTerm::mixed; }},
+      {"K&O 1996 + higher-order source",
        [](mps::SchemeOptions& s) { s.source = mps::SourceTerm::higher_order; }},
-      {"seed + higher-order Laplacian",
+      {"K&O 1996 + higher-order Laplacian",
        [](mps::SchemeOptions& s) { s.laplacian = mps::LaplacianModel::higher_order; }},
-      {"seed + CMPS gradient",
+      {"K&O 1996 + CMPS gradient",
        [](mps::SchemeOptions& s) { s.gradient = mps::GradientModel::cmps; }},
-      {"seed + gradient correction", [](mps::SchemeOptions& s) { s.gradient_correction = true; }},
-      {"seed + dummy pressure", [](mps::SchemeOptions& s) { s.dummy_pressure = true; }},
-      {"seed + neighbour-count surface",
+      {"K&O 1996 + gradient correction",
+       [](mps::SchemeOptions& s) { s.gradient_correction = true; }},
+      {"K&O 1996 + dummy pressure", [](mps::SchemeOptions& s) { s.dummy_pressure = true; }},
+      {"K&O 1996 + neighbour-count surface",
        [](mps::SchemeOptions& s) { s.surface = mps::SurfaceDetection::neighbor_count; }},
-      {"seed + distribution surface",
+      {"K&O 1996 + distribution surface",
        [](mps::SchemeOptions& s) { s.surface = mps::SurfaceDetection::distribution; }},
       {"default", [](mps::SchemeOptions& s) { s = mps::SchemeOptions{}; }},
   };
   for (const auto& [name, change] : variants) {
     mps::Options options;
-    options.scheme = mps::SchemeOptions::seed();
+    options.scheme = mps::SchemeOptions::koshizuka_oka_1996();
     change(options.scheme);
     const Outcome outcome = run_coarse_dam_break(options);
     INFO(name);
@@ -89,10 +90,8 @@ TEST_CASE("every preconditioner gives the same dam break", "[unit][solver]") {
   const Outcome reference = run_coarse_dam_break(reference_options);
   REQUIRE(reference.unconverged == 0);
   const double l0 = 0.146 / 10;
-  for (const auto kind :
-       {mps::PreconditionerKind::incomplete_cholesky,
-        mps::PreconditionerKind::eigen_incomplete_cholesky,
-        mps::PreconditionerKind::multicolor_ssor, mps::PreconditionerKind::chebyshev}) {
+  for (const auto kind : {mps::PreconditionerKind::incomplete_cholesky,
+                          mps::PreconditionerKind::aggregation_multigrid}) {
     mps::Options options;
     options.solver.preconditioner = kind;
     const Outcome outcome = run_coarse_dam_break(options);

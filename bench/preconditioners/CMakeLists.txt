@@ -1,5 +1,5 @@
 # bench_preconditioners: iterations and time to tolerance 1e-8 of the pressure PCG per
-# preconditioner (Jacobi, incomplete Cholesky, multicolour SSOR, Chebyshev) on dam-break
+# preconditioner (Jacobi, incomplete Cholesky IC(0), aggregation multigrid) on dam-break
 # pressure systems (engine internals).
 find_package(benchmark REQUIRED)
 add_executable(bench_preconditioners bench_preconditioners.cpp)

@@ -1,10 +1,10 @@
 /// @brief Pressure PCG (eq. (13)) to a relative residual of 1e-8 per preconditioner: Jacobi,
-/// incomplete Cholesky (the seed's ICCG), multicolour SSOR and Chebyshev, on the pressure
+/// incomplete Cholesky IC(0) (the seed's ICCG) and aggregation multigrid, on the pressure
 /// systems of the dam break after a few steps (2D at L / l0 = 20, 40, 80; 3D at 20).
 ///
 /// Every benchmark iteration builds the preconditioner (as solve_pressure would, once per solve)
 /// and solves from x = 0. Counters: cg_iterations, setup_ms (building the preconditioner),
-/// solve_ms (the CG iterations), unknowns, colours (SSOR). The reported time is setup + solve;
+/// solve_ms (the CG iterations), unknowns. The reported time is setup + solve;
 /// apply_us: one application of the preconditioner alone. `--threads N` first sets oneTBB's thread
 /// count.
 #include <benchmark/benchmark.h>
@@ -25,9 +25,7 @@
 #include "neighbors/cell_list.hpp"
 #include "operators/kernel.hpp"
 #include "solver/aggregation_multigrid.hpp"
-#include "solver/chebyshev.hpp"
 #include "solver/incomplete_cholesky.hpp"
-#include "solver/multicolor_ssor.hpp"
 #include "solver/pcg.hpp"
 #include "solver/pressure_operator.hpp"
 
@@ -104,14 +102,12 @@ const PressureSystem<Dim>& dam_break_system(double resolution) {
   return *slot;
 }
 
-enum class Kind { jacobi, incomplete_cholesky, ssor, chebyshev, multigrid };
+enum class Kind { jacobi, incomplete_cholesky, multigrid };
 
 struct Variant {
   std::string name;
   Kind kind;
   mps::IncompleteCholeskyOptions ic;
-  mps::MulticolorSsorOptions ssor;
-  mps::ChebyshevOptions chebyshev;
   /// aggregate_size 0: 2^Dim.
   mps::AggregationMultigridOptions multigrid{.aggregate_size = 0};
 };
@@ -127,7 +123,7 @@ void solve_benchmark(benchmark::State& state, double resolution, const Variant& 
   double setup_seconds = 0, solve_seconds = 0, apply_seconds = 0;
   constexpr int applications = 20;
   int iterations = 0;
-  std::size_t colours = 0, separators = 0, levels = 0, coarse_nonzeros = 0, bytes = 0;
+  std::size_t separators = 0, levels = 0, coarse_nonzeros = 0, bytes = 0;
   bool converged = true;
   for (auto _ : state) {
     std::fill(x.begin(), x.end(), 0.0);
@@ -148,8 +144,6 @@ void solve_benchmark(benchmark::State& state, double resolution, const Variant& 
         pre.apply(std::span<const double>(system.source), std::span<double>(z));
       apply_seconds += std::chrono::duration<double>(Clock::now() - applied).count();
       benchmark::DoNotOptimize(z.data());
-      if constexpr (requires { pre.colour_count(); })
-        colours = pre.colour_count();
       if constexpr (requires { pre.separators(); })
         separators = pre.separators();
       if constexpr (requires { pre.levels(); })
@@ -165,12 +159,6 @@ void solve_benchmark(benchmark::State& state, double resolution, const Variant& 
         break;
       case Kind::incomplete_cholesky:
         solve([&] { return mps::IncompleteCholeskyPreconditioner(a, variant.ic); });
-        break;
-      case Kind::ssor:
-        solve([&] { return mps::MulticolorSsorPreconditioner(a, variant.ssor); });
-        break;
-      case Kind::chebyshev:
-        solve([&] { return mps::ChebyshevPreconditioner(a, variant.chebyshev); });
         break;
       case Kind::multigrid: {
         auto multigrid = variant.multigrid;
@@ -190,8 +178,6 @@ void solve_benchmark(benchmark::State& state, double resolution, const Variant& 
   state.counters["solve_ms"] = 1e3 * solve_seconds / runs;
   state.counters["apply_us"] = 1e6 * apply_seconds / (runs * applications);
   state.counters["unknowns"] = static_cast<double>(system.unknowns);
-  if (colours > 0)
-    state.counters["colours"] = static_cast<double>(colours);
   if (separators > 0)
     state.counters["separators"] = static_cast<double>(separators);
   if (levels > 0) {
@@ -208,29 +194,15 @@ void solve_benchmark(benchmark::State& state, double resolution, const Variant& 
 }  // namespace
 
 int main(int argc, char** argv) {
-  using mps::IncompleteCholeskyMethod;
-  Variant jacobi{"jacobi", Kind::jacobi, {}, {}, {}};
-  Variant ic_eigen{"ic_eigen", Kind::incomplete_cholesky, {}, {}, {}};
-  Variant ic0{
-      "ic0", Kind::incomplete_cholesky, {.method = IncompleteCholeskyMethod::zero_fill}, {}, {}};
-  std::vector<Variant> ic0_blocks;
+  std::vector<Variant> variants = {{"jacobi", Kind::jacobi, {}},
+                                   {"ic0", Kind::incomplete_cholesky, {}}};
   for (const std::size_t blocks : {2, 4, 8, 16}) {
-    ic0_blocks.push_back({"ic0_blocks" + std::to_string(blocks),
-                          Kind::incomplete_cholesky,
-                          {.method = IncompleteCholeskyMethod::zero_fill, .blocks = blocks},
-                          {},
-                          {}});
+    variants.push_back(
+        {"ic0_blocks" + std::to_string(blocks), Kind::incomplete_cholesky, {.blocks = blocks}});
   }
-  Variant ssor{"ssor_w1.0", Kind::ssor, {}, {.omega = 1.0, .block_size = 1}, {}};
-  Variant ssor_over{"ssor_w1.2", Kind::ssor, {}, {.omega = 1.2, .block_size = 1}, {}};
-  Variant ssor_block{"ssor_w1.2_block64", Kind::ssor, {}, {.omega = 1.2, .block_size = 64}, {}};
-  Variant chebyshev2{"chebyshev_k2", Kind::chebyshev, {}, {}, {.degree = 2}};
-  Variant chebyshev4{"chebyshev_k4", Kind::chebyshev, {}, {}, {.degree = 4}};
-  std::vector<Variant> variants = {jacobi,    ic_eigen,   ic0,        ssor,
-                                   ssor_over, ssor_block, chebyshev2, chebyshev4};
   // The default (a V-cycle, one sweep, over-correction 1.8, omega 0.95), two sweeps, no
   // over-correction, and a W-cycle.
-  Variant multigrid{"amg", Kind::multigrid, {}, {}, {}};
+  Variant multigrid{"amg", Kind::multigrid, {}};
   Variant multigrid_two_sweeps = multigrid, multigrid_plain = multigrid;
   multigrid_two_sweeps.name = "amg_s2";
   multigrid_two_sweeps.multigrid.smoothing_steps = 2;
@@ -240,7 +212,6 @@ int main(int argc, char** argv) {
   multigrid_w.name = "amg_w";
   multigrid_w.multigrid.cycles_per_level = 2;
   variants.insert(variants.end(), {multigrid, multigrid_two_sweeps, multigrid_plain, multigrid_w});
-  variants.insert(variants.begin() + 3, ic0_blocks.begin(), ic0_blocks.end());
   for (const double resolution : {20.0, 40.0, 80.0, 160.0}) {
     for (const auto& v : variants) {
       benchmark::RegisterBenchmark(

@@ -3,20 +3,18 @@
 #include <cstring>
 #include <string>
 #include <type_traits>
+#include <variant>
 
 #include "io/fnv1a.hpp"
 #include "mps/checkpoint.hpp"
+#include "mps/option_table.hpp"
 
 namespace mps {
 namespace {
 
 // A field added to one of these structs must be added to the fingerprint below (or named in
-// the comment of scene_fingerprint as left out on purpose), and the size here updated.
-static_assert(sizeof(Options) == 240, "Options changed: update checkpoint_fingerprint.cpp");
-static_assert(sizeof(SolverOptions) == 56, "SolverOptions changed: update the fingerprint");
-static_assert(sizeof(TimeStepOptions) == 24, "TimeStepOptions changed: update the fingerprint");
-static_assert(sizeof(SchemeOptions) == 48, "SchemeOptions changed: update the fingerprint");
-static_assert(sizeof(GuardOptions) == 24, "GuardOptions changed: update the fingerprint");
+// the comment of scene_fingerprint as left out on purpose), and the size here updated. Options
+// are fingerprinted from their table (mps/option_table.hpp), which guards their sizes.
 static_assert(sizeof(Material) == 16, "Material changed: update the fingerprint");
 static_assert(sizeof(PistonWave) == 40, "PistonWave changed: update the fingerprint");
 
@@ -86,8 +84,9 @@ class Fingerprint {
 }  // namespace
 
 // Left out: scene.name, scene.end_time (a run may be continued past its planned end),
-// moving_walls[].name, permeable_regions[].name, options.threads (results do not depend on it:
-// tests/test_determinism.cpp) and options.memory_budget_bytes.
+// moving_walls[].name, permeable_regions[].name, and the options the table marks as not
+// fingerprinted (threads: results do not depend on it, tests/test_determinism.cpp; the memory
+// budget).
 template <int Dim>
 std::uint64_t scene_fingerprint(const Scene<Dim>& scene) {
   Fingerprint f;
@@ -107,47 +106,10 @@ std::uint64_t scene_fingerprint(const Scene<Dim>& scene) {
 
 std::uint64_t options_fingerprint(const Options& options) {
   Fingerprint f;
-  f.add(options.re_number_density);
-  f.add(options.re_laplacian);
-  f.add(options.beta);
-  f.add(options.relaxation);
-  f.add(options.compressibility);
-  f.add(options.clamp_negative_pressure);
-  f.add(options.collision_distance);
-  f.add(options.restitution);
-  f.add(options.neighbor_skin);
-  f.add(options.resort_interval);
-  const SolverOptions& solver = options.solver;
-  f.add(solver.preconditioner);
-  f.add(solver.ssor_omega);
-  f.add(solver.tolerance);
-  f.add(solver.max_iterations);
-  f.add(solver.warm_start);
-  f.add(solver.cache_weights);
-  f.add(solver.preconditioner_precision);
-  f.add(solver.preconditioner_blocks);
-  f.add(solver.operator_precision);
-  f.add(solver.multigrid_cycle);
-  f.add(solver.multigrid_smoothing_radius);
-  const TimeStepOptions& time_step = options.time_step;
-  f.add(time_step.dt_max);
-  f.add(time_step.cfl);
-  f.add(time_step.viscous_number);
-  const SchemeOptions& scheme = options.scheme;
-  f.add(scheme.source);
-  f.add(scheme.mixed_density_weight);
-  f.add(scheme.laplacian);
-  f.add(scheme.gradient);
-  f.add(scheme.gradient_correction);
-  f.add(scheme.dummy_pressure);
-  f.add(scheme.surface);
-  f.add(scheme.neighbor_count_ratio);
-  f.add(scheme.asymmetry_ratio);
-  const GuardOptions& guard = options.guard;
-  f.add(guard.policy);
-  f.add(guard.max_retries);
-  f.add(guard.max_courant);
-  f.add(guard.check_solver);
+  for (const OptionDeclaration& option : option_declarations()) {
+    if (option.fingerprinted)
+      std::visit([&](auto value) { f.add(value); }, option.get(options));
+  }
   return f.value();
 }
 

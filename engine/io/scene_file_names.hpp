@@ -1,4 +1,5 @@
-/// @brief Names of the enumerations in scene files, shared by the reader and the writer.
+/// @brief Names of the scene enumerations in scene files, shared by the reader and the writer
+/// (the options' names live in the option table, mps/option_table.hpp).
 #pragma once
 
 #include <array>
@@ -6,7 +7,6 @@
 #include <string_view>
 #include <utility>
 
-#include "mps/options.hpp"
 #include "mps/scene.hpp"
 #include "mps/scene_file.hpp"
 
@@ -14,54 +14,6 @@ namespace mps::scene_file {
 
 template <class Enum, std::size_t N>
 using NameTable = std::array<std::pair<std::string_view, Enum>, N>;
-
-inline constexpr NameTable<PreconditionerKind, 7> preconditioner_names{{
-    {"automatic", PreconditionerKind::automatic},
-    {"jacobi", PreconditionerKind::jacobi},
-    {"incomplete_cholesky", PreconditionerKind::incomplete_cholesky},
-    {"eigen_incomplete_cholesky", PreconditionerKind::eigen_incomplete_cholesky},
-    {"multicolor_ssor", PreconditionerKind::multicolor_ssor},
-    {"chebyshev", PreconditionerKind::chebyshev},
-    {"aggregation_multigrid", PreconditionerKind::aggregation_multigrid},
-}};
-
-inline constexpr NameTable<MultigridCycle, 3> multigrid_cycle_names{{
-    {"v_cycle", MultigridCycle::v_cycle},
-    {"w_cycle", MultigridCycle::w_cycle},
-    {"automatic", MultigridCycle::automatic},
-}};
-
-inline constexpr NameTable<Precision, 2> precision_names{{
-    {"double", Precision::double_precision},
-    {"single", Precision::single_precision},
-}};
-
-inline constexpr NameTable<SourceTerm, 3> source_names{{
-    {"number_density", SourceTerm::number_density},
-    {"mixed", SourceTerm::mixed},
-    {"higher_order", SourceTerm::higher_order},
-}};
-
-inline constexpr NameTable<LaplacianModel, 2> laplacian_names{{
-    {"standard", LaplacianModel::standard},
-    {"higher_order", LaplacianModel::higher_order},
-}};
-
-inline constexpr NameTable<GradientModel, 2> gradient_names{{
-    {"minimum_pressure", GradientModel::minimum_pressure},
-    {"cmps", GradientModel::cmps},
-}};
-
-inline constexpr NameTable<SurfaceDetection, 3> surface_names{{
-    {"number_density", SurfaceDetection::number_density},
-    {"neighbor_count", SurfaceDetection::neighbor_count},
-    {"distribution", SurfaceDetection::distribution},
-}};
-
-inline constexpr NameTable<GuardPolicy, 2> guard_policy_names{{
-    {"retry_half_dt", GuardPolicy::retry_half_dt},
-    {"stop", GuardPolicy::stop},
-}};
 
 inline constexpr NameTable<PistonWave::Theory, 2> wave_theory_names{{
     {"cnoidal", PistonWave::Theory::cnoidal},

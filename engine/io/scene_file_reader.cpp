@@ -6,12 +6,14 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <string>
 
 #include "io/scene_file_names.hpp"
 #include "io/scene_file_prescan.hpp"
 #include "mps/error.hpp"
+#include "mps/option_table.hpp"
 #include "mps/scene_file.hpp"
 
 namespace mps {
@@ -115,15 +117,6 @@ int integer(const toml::node& node, const std::string& path) {
   return static_cast<int>(value->get());
 }
 
-std::size_t byte_count(const toml::node& node, const std::string& path) {
-  const auto* value = node.as_integer();
-  if (!value)
-    fail(path, node, "expected an integer number of bytes");
-  if (value->get() <= 0)
-    fail(path, node, "must be a positive number of bytes");
-  return static_cast<std::size_t>(value->get());
-}
-
 bool boolean(const toml::node& node, const std::string& path) {
   const auto* value = node.as_boolean();
   if (!value)
@@ -223,7 +216,6 @@ class Fields {
   void read(std::string_view key, double& target) { read_with(key, target, number); }
   void read(std::string_view key, int& target) { read_with(key, target, integer); }
   void read(std::string_view key, bool& target) { read_with(key, target, boolean); }
-  void read(std::string_view key, std::size_t& target) { read_with(key, target, byte_count); }
   void read(std::string_view key, std::string& target) { read_with(key, target, text); }
   template <std::size_t N>
   void read(std::string_view key, std::array<double, N>& target) {
@@ -331,73 +323,79 @@ void read_permeable_region(Fields& fields, PermeableRegion& region) {
   fields.read("quadratic_coefficient", region.quadratic_coefficient);
 }
 
-void read_solver(Fields& fields, SolverOptions& solver) {
-  fields.read("preconditioner", solver.preconditioner, preconditioner_names);
-  fields.read("ssor_omega", solver.ssor_omega);
-  fields.read("tolerance", solver.tolerance);
-  fields.read("max_iterations", solver.max_iterations);
-  fields.read("warm_start", solver.warm_start);
-  fields.read("cache_weights", solver.cache_weights);
-  fields.read("preconditioner_precision", solver.preconditioner_precision, precision_names);
-  fields.read("preconditioner_blocks", solver.preconditioner_blocks);
-  fields.read("operator_precision", solver.operator_precision, precision_names);
-  fields.read("multigrid_cycle", solver.multigrid_cycle, multigrid_cycle_names);
-  fields.read("multigrid_smoothing_radius", solver.multigrid_smoothing_radius);
-}
-
-void read_time_step(Fields& fields, TimeStepOptions& time_step) {
-  fields.read("dt_max", time_step.dt_max);
-  fields.read("cfl", time_step.cfl);
-  fields.read("viscous_number", time_step.viscous_number);
-}
-
-void read_scheme(Fields& fields, SchemeOptions& scheme) {
-  // `base` first: the other keys modify the seed's scheme or the default one.
-  if (const toml::node* base = fields.take("base")) {
-    const std::string name = text(*base, fields.path_of("base"));
-    if (name == "seed")
-      scheme = SchemeOptions::seed();
-    else if (name == "default")
-      scheme = SchemeOptions{};
-    else
-      fail(fields.path_of("base"), *base, "expected one of seed, default");
+/// One option's node as its declared type (the range is checked by validate()).
+OptionValue option_value(const OptionDeclaration& option, const toml::node& node,
+                         const std::string& path) {
+  switch (option.type) {
+    case OptionType::real:
+      return number(node, path);
+    case OptionType::integer: {
+      const auto* value = node.as_integer();
+      if (!value)
+        fail(path, node, "expected an integer");
+      if (!option.storable.contains(static_cast<double>(value->get())))
+        fail(path, node, "integer out of range");
+      return value->get();
+    }
+    case OptionType::boolean:
+      return boolean(node, path);
+    case OptionType::choice: {
+      const std::string name = text(node, path);
+      for (std::size_t k = 0; k < option.choices.size(); ++k) {
+        if (option.choices[k] == name)
+          return static_cast<std::int64_t>(k);
+      }
+      std::string allowed;
+      for (const auto& entry : option.choices)
+        allowed += (allowed.empty() ? "" : ", ") + std::string(entry);
+      fail(path, node, "expected one of " + allowed);
+    }
   }
-  fields.read("source", scheme.source, source_names);
-  fields.read("mixed_density_weight", scheme.mixed_density_weight);
-  fields.read("laplacian", scheme.laplacian, laplacian_names);
-  fields.read("gradient", scheme.gradient, gradient_names);
-  fields.read("gradient_correction", scheme.gradient_correction);
-  fields.read("dummy_pressure", scheme.dummy_pressure);
-  fields.read("surface", scheme.surface, surface_names);
-  fields.read("neighbor_count_ratio", scheme.neighbor_count_ratio);
-  fields.read("asymmetry_ratio", scheme.asymmetry_ratio);
+  fail(path, node, "unknown option type");
 }
 
-void read_guard(Fields& fields, GuardOptions& guard) {
-  fields.read("policy", guard.policy, guard_policy_names);
-  fields.read("max_retries", guard.max_retries);
-  fields.read("max_courant", guard.max_courant);
-  fields.read("check_solver", guard.check_solver);
-}
-
+/// [options] and its sub-tables, key by key from the option table; [options.scheme] may name a
+/// `base` preset, which the other keys then modify.
 void read_options(Fields& fields, Options& options) {
-  fields.read("re_number_density", options.re_number_density);
-  fields.read("re_laplacian", options.re_laplacian);
-  fields.read("beta", options.beta);
-  fields.read("relaxation", options.relaxation);
-  fields.read("compressibility", options.compressibility);
-  fields.read("clamp_negative_pressure", options.clamp_negative_pressure);
-  fields.read("collision_distance", options.collision_distance);
-  fields.read("restitution", options.restitution);
-  fields.read("neighbor_skin", options.neighbor_skin);
-  fields.read("resort_interval", options.resort_interval);
-  fields.read("threads", options.threads);
-  fields.read("memory_budget_bytes", options.memory_budget_bytes);
-  sub_table(fields, "solver", [&](Fields& solver) { read_solver(solver, options.solver); });
-  sub_table(fields, "time_step",
-            [&](Fields& time_step) { read_time_step(time_step, options.time_step); });
-  sub_table(fields, "scheme", [&](Fields& scheme) { read_scheme(scheme, options.scheme); });
-  sub_table(fields, "guard", [&](Fields& guard) { read_guard(guard, options.guard); });
+  std::vector<std::pair<std::string_view, std::unique_ptr<Fields>>> sections;
+  const auto section_fields = [&](std::string_view section) -> Fields* {
+    if (section.empty())
+      return &fields;
+    for (auto& [name, table] : sections) {
+      if (name == section)
+        return table.get();
+    }
+    const toml::node* node = fields.take(section);
+    sections.emplace_back(
+        section, node ? std::make_unique<Fields>(*node, fields.path_of(section)) : nullptr);
+    return sections.back().second.get();
+  };
+  if (Fields* scheme = section_fields("scheme")) {
+    if (const toml::node* base = scheme->take("base")) {
+      const std::string path = scheme->path_of("base");
+      const std::string name = text(*base, path);
+      std::string allowed;
+      bool known = false;
+      for (const auto preset : scheme_preset_names()) {
+        allowed += (allowed.empty() ? "" : ", ") + std::string(preset);
+        known = known || preset == name;
+      }
+      if (!known)
+        fail(path, *base, "expected one of " + allowed);
+      options.scheme = scheme_preset(name, path);
+    }
+  }
+  for (const OptionDeclaration& option : option_declarations()) {
+    Fields* table = section_fields(option.section());
+    if (!table)
+      continue;
+    if (const toml::node* node = table->take(option.name()))
+      option.put(options, option_value(option, *node, table->path_of(option.name())));
+  }
+  for (const auto& [name, table] : sections) {
+    if (table)
+      table->reject_unknown();
+  }
 }
 
 template <int Dim>

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "io/scene_file_names.hpp"
+#include "mps/option_table.hpp"
 #include "mps/scene_file.hpp"
 
 namespace mps {
@@ -92,57 +93,28 @@ class Writer {
   std::ostringstream out_;
 };
 
+/// [options] and its sub-tables from the option table, in its order.
 void write_options(Writer& w, const Options& o) {
-  w.header("options");
-  w.line("re_number_density", number(o.re_number_density));
-  w.line("re_laplacian", number(o.re_laplacian));
-  w.line("beta", number(o.beta));
-  w.line("relaxation", number(o.relaxation));
-  w.line("compressibility", number(o.compressibility));
-  w.line("clamp_negative_pressure", boolean(o.clamp_negative_pressure));
-  w.line("collision_distance", number(o.collision_distance));
-  w.line("restitution", number(o.restitution));
-  w.line("neighbor_skin", number(o.neighbor_skin));
-  w.line("resort_interval", std::to_string(o.resort_interval));
-  w.line("threads", std::to_string(o.threads));
-  w.line("memory_budget_bytes", std::to_string(o.memory_budget_bytes));
-
-  w.header("options.solver");
-  w.line("preconditioner", toml_string(name_of(preconditioner_names, o.solver.preconditioner)));
-  w.line("ssor_omega", number(o.solver.ssor_omega));
-  w.line("tolerance", number(o.solver.tolerance));
-  w.line("max_iterations", std::to_string(o.solver.max_iterations));
-  w.line("warm_start", boolean(o.solver.warm_start));
-  w.line("cache_weights", boolean(o.solver.cache_weights));
-  w.line("preconditioner_precision",
-         toml_string(name_of(precision_names, o.solver.preconditioner_precision)));
-  w.line("preconditioner_blocks", std::to_string(o.solver.preconditioner_blocks));
-  w.line("operator_precision", toml_string(name_of(precision_names, o.solver.operator_precision)));
-  w.line("multigrid_cycle", toml_string(name_of(multigrid_cycle_names, o.solver.multigrid_cycle)));
-  w.line("multigrid_smoothing_radius", number(o.solver.multigrid_smoothing_radius));
-
-  w.header("options.time_step");
-  w.line("dt_max", number(o.time_step.dt_max));
-  w.line("cfl", number(o.time_step.cfl));
-  w.line("viscous_number", number(o.time_step.viscous_number));
-
-  const SchemeOptions& s = o.scheme;
-  w.header("options.scheme");
-  w.line("source", toml_string(name_of(source_names, s.source)));
-  w.line("mixed_density_weight", number(s.mixed_density_weight));
-  w.line("laplacian", toml_string(name_of(laplacian_names, s.laplacian)));
-  w.line("gradient", toml_string(name_of(gradient_names, s.gradient)));
-  w.line("gradient_correction", boolean(s.gradient_correction));
-  w.line("dummy_pressure", boolean(s.dummy_pressure));
-  w.line("surface", toml_string(name_of(surface_names, s.surface)));
-  w.line("neighbor_count_ratio", number(s.neighbor_count_ratio));
-  w.line("asymmetry_ratio", number(s.asymmetry_ratio));
-
-  w.header("options.guard");
-  w.line("policy", toml_string(name_of(guard_policy_names, o.guard.policy)));
-  w.line("max_retries", std::to_string(o.guard.max_retries));
-  w.line("max_courant", number(o.guard.max_courant));
-  w.line("check_solver", boolean(o.guard.check_solver));
+  std::string_view section = "-";
+  for (const OptionDeclaration& option : option_declarations()) {
+    if (option.section() != section) {
+      section = option.section();
+      w.header(section.empty() ? std::string("options") : "options." + std::string(section));
+    }
+    const OptionValue value = option.get(o);
+    switch (option.type) {
+      case OptionType::real:
+        w.line(option.name(), number(std::get<double>(value)));
+        break;
+      case OptionType::choice:
+        w.line(option.name(), toml_string(format_option_value(option, value)));
+        break;
+      case OptionType::integer:
+      case OptionType::boolean:
+        w.line(option.name(), format_option_value(option, value));
+        break;
+    }
+  }
 }
 
 template <int Dim>

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mps/error.hpp"
+#include "mps/option_table.hpp"
 
 namespace mps {
 namespace {
@@ -153,54 +154,15 @@ void validate(const Scene<Dim>& scene, const Options& options) {
               "fluid block lies outside the tank");
     }
   }
-  require(std::isfinite(options.re_number_density) && options.re_number_density > 1,
-          "options.re_number_density", options.re_number_density,
-          "effective radius must be greater than l0 (ratio > 1)");
-  require(std::isfinite(options.re_laplacian) && options.re_laplacian > 1, "options.re_laplacian",
-          options.re_laplacian, "effective radius must be greater than l0 (ratio > 1)");
-  require(std::isfinite(options.beta) && options.beta > 0 && options.beta < 1, "options.beta",
-          options.beta, "must lie in (0, 1)");
-  require(std::isfinite(options.relaxation) && options.relaxation > 0 && options.relaxation <= 1,
-          "options.relaxation", options.relaxation, "must lie in (0, 1]");
-  non_negative("options.compressibility", options.compressibility);
-  require(std::isfinite(options.collision_distance) && options.collision_distance >= 0 &&
-              options.collision_distance < 1,
-          "options.collision_distance", options.collision_distance, "must lie in [0, 1)");
-  require(
-      std::isfinite(options.restitution) && options.restitution >= 0 && options.restitution <= 1,
-      "options.restitution", options.restitution, "must lie in [0, 1]");
-  non_negative("options.neighbor_skin", options.neighbor_skin);
-  require(options.resort_interval >= 0, "options.resort_interval", options.resort_interval,
-          "must not be negative");
-  require(options.threads >= 0, "options.threads", options.threads, "must not be negative");
-  require(std::isfinite(options.solver.tolerance) && options.solver.tolerance > 0 &&
-              options.solver.tolerance < 1,
-          "options.solver.tolerance", options.solver.tolerance, "must lie in (0, 1)");
-  require(options.solver.max_iterations >= 1, "options.solver.max_iterations",
-          options.solver.max_iterations, "must be at least 1");
-  require(options.solver.preconditioner_blocks >= 0 && options.solver.preconditioner_blocks <= 4096,
-          "options.solver.preconditioner_blocks", options.solver.preconditioner_blocks,
-          "must lie in [0, 4096] (0: automatic)");
-  require(std::isfinite(options.solver.ssor_omega) && options.solver.ssor_omega > 0 &&
-              options.solver.ssor_omega < 2,
-          "options.solver.ssor_omega", options.solver.ssor_omega, "must lie in (0, 2)");
+  check_option_ranges(options);
   {
     // Below 1.5 l0 the stencil loses the lattice's diagonal neighbours and the aggregation
     // stalls (singletons); beyond re_laplacian it is the whole operator.
     const double radius = options.solver.multigrid_smoothing_radius;
-    require(
-        std::isfinite(radius) && (radius == 0 || (radius >= 1.5 && radius <= options.re_laplacian)),
-        "options.solver.multigrid_smoothing_radius", radius,
-        "must be 0 (the whole operator) or lie in [1.5, re_laplacian]");
+    require(radius == 0 || (radius >= 1.5 && radius <= options.re_laplacian),
+            "options.solver.multigrid_smoothing_radius", radius,
+            "must be 0 (the whole operator) or lie in [1.5, re_laplacian]");
   }
-  positive("options.time_step.dt_max", options.time_step.dt_max);
-  require(std::isfinite(options.time_step.cfl) && options.time_step.cfl >= 0 &&
-              options.time_step.cfl <= 1,
-          "options.time_step.cfl", options.time_step.cfl, "must lie in [0, 1] (0: fixed dt)");
-  positive("options.time_step.viscous_number", options.time_step.viscous_number);
-  require(options.guard.max_retries >= 0, "options.guard.max_retries", options.guard.max_retries,
-          "must not be negative");
-  positive("options.guard.max_courant", options.guard.max_courant);
 }
 
 template void validate_motion<2>(const std::string&, const PrescribedMotion<2>&);

@@ -10,9 +10,7 @@
 #include "scheme/stage_helpers.hpp"
 #include "scheme/stages.hpp"
 #include "solver/aggregation_multigrid.hpp"
-#include "solver/chebyshev.hpp"
 #include "solver/incomplete_cholesky.hpp"
-#include "solver/multicolor_ssor.hpp"
 #include "solver/pcg.hpp"
 #include "solver/pressure_operator.hpp"
 
@@ -65,25 +63,14 @@ SolverReport solve_cached(const CachedSystem<Dim>& system, const PairWeight& wei
       choice == PreconditionerKind::aggregation_multigrid ? system.strong_radius : Real(0));
   SolverReport report;
   switch (choice) {
-    case PreconditionerKind::incomplete_cholesky:
-    case PreconditionerKind::eigen_incomplete_cholesky: {
+    case PreconditionerKind::incomplete_cholesky: {
       IncompleteCholeskyOptions ic;
-      ic.method = choice == PreconditionerKind::incomplete_cholesky
-                      ? IncompleteCholeskyMethod::zero_fill
-                      : IncompleteCholeskyMethod::eigen;
       ic.single_precision_factor = solver.preconditioner_precision == Precision::single_precision;
       ic.blocks = static_cast<std::size_t>(solver.preconditioner_blocks);  // 0: automatic
       factor.factorize(A, ic);
       report = conjugate_gradient(A, factor, b, p, solver);
       break;
     }
-    case PreconditionerKind::multicolor_ssor:
-      report =
-          conjugate_gradient(A, MulticolorSsorPreconditioner(A, solver.ssor_omega), b, p, solver);
-      break;
-    case PreconditionerKind::chebyshev:
-      report = conjugate_gradient(A, ChebyshevPreconditioner(A), b, p, solver);
-      break;
     case PreconditionerKind::aggregation_multigrid: {
       AggregationMultigridOptions multigrid;
       multigrid.aggregate_size = std::size_t{1} << Dim;  // 2 x 2 (x 2) particles

@@ -1,4 +1,4 @@
-/// @brief What the assembled preconditioners (incomplete Cholesky, multicolour SSOR, Chebyshev)
+/// @brief What the assembled preconditioners (incomplete Cholesky, aggregation multigrid)
 /// read of the pressure matrix: its rows. CachedPressureOperator satisfies it.
 #pragma once
 

@@ -4,25 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/IterativeLinearSolvers>
-#include <Eigen/SparseCore>
-
 #include "simd/interaction_kernels.hpp"
 
 namespace mps {
-
-struct IncompleteCholeskyPreconditioner::EigenFactor {
-  using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
-  Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>> ic;
-  mutable Eigen::VectorXd rhs, solution;
-};
-
-IncompleteCholeskyPreconditioner::IncompleteCholeskyPreconditioner() = default;
-IncompleteCholeskyPreconditioner::~IncompleteCholeskyPreconditioner() = default;
-IncompleteCholeskyPreconditioner::IncompleteCholeskyPreconditioner(
-    IncompleteCholeskyPreconditioner&&) noexcept = default;
-IncompleteCholeskyPreconditioner& IncompleteCholeskyPreconditioner::operator=(
-    IncompleteCholeskyPreconditioner&&) noexcept = default;
 
 namespace {
 
@@ -64,71 +48,37 @@ bool factor_zero_fill(std::size_t first, std::size_t last, const std::vector<std
 void IncompleteCholeskyPreconditioner::factorize_rows() {
   const std::size_t m = rows_.unknowns.size();
   shift_ = 0;
-  if (method_ == IncompleteCholeskyMethod::zero_fill) {
-    eigen_.reset();
-    // rows_ holds the strictly lower rows of A: the pattern of L.
-    lower_values_.resize(rows_.values.size());
-    inverse_pivot_.resize(m);
-    work_.resize(m);
-    row_.assign(m, 0);
-    const auto& bounds = rows_.block_bounds;
-    const std::size_t blocks = bounds.size() - 1;
-    std::vector<std::uint8_t> failed(blocks + 1);
-    // Block interiors share no entry: one task each; then the separators, which reference any
-    // earlier row. A failed pivot anywhere restarts everything with the next shift, so the
-    // factor does not depend on the order the blocks finish in.
-    auto factor_range = [&](std::size_t first, std::size_t last) -> std::uint8_t {
-      return !factor_zero_fill(first, last, rows_.offsets, rows_.columns, rows_.values,
-                               rows_.diagonal, shift_, lower_values_, inverse_pivot_, row_);
-    };
-    auto factor_blocks = [&] {
-      parallel::for_each_task(
-          blocks, [&](std::size_t b) { failed[b] = factor_range(bounds[b], bounds[b + 1]); });
-      failed[blocks] = factor_range(bounds[blocks], m);
-      return std::find(failed.begin(), failed.end(), 1) == failed.end();
-    };
-    for (int attempt = 0; !factor_blocks(); ++attempt) {
-      if (attempt == 30) {
-        throw std::runtime_error("IncompleteCholeskyPreconditioner: no positive IC(0) factor");
-      }
-      shift_ = shift_ == 0 ? Real(1e-3) : 2 * shift_;
+  // rows_ holds the strictly lower rows of A: the pattern of L.
+  lower_values_.resize(rows_.values.size());
+  inverse_pivot_.resize(m);
+  work_.resize(m);
+  row_.assign(m, 0);
+  const auto& bounds = rows_.block_bounds;
+  const std::size_t blocks = bounds.size() - 1;
+  std::vector<std::uint8_t> failed(blocks + 1);
+  // Block interiors share no entry: one task each; then the separators, which reference any
+  // earlier row. A failed pivot anywhere restarts everything with the next shift, so the
+  // factor does not depend on the order the blocks finish in.
+  auto factor_range = [&](std::size_t first, std::size_t last) -> std::uint8_t {
+    return !factor_zero_fill(first, last, rows_.offsets, rows_.columns, rows_.values,
+                             rows_.diagonal, shift_, lower_values_, inverse_pivot_, row_);
+  };
+  auto factor_blocks = [&] {
+    parallel::for_each_task(
+        blocks, [&](std::size_t b) { failed[b] = factor_range(bounds[b], bounds[b + 1]); });
+    failed[blocks] = factor_range(bounds[blocks], m);
+    return std::find(failed.begin(), failed.end(), 1) == failed.end();
+  };
+  for (int attempt = 0; !factor_blocks(); ++attempt) {
+    if (attempt == 30) {
+      throw std::runtime_error("IncompleteCholeskyPreconditioner: no positive IC(0) factor");
     }
-    transpose_factor();
-    if (single_precision_) {
-      lower_values_float_.assign(lower_values_.begin(), lower_values_.end());
-      upper_values_float_.assign(upper_values_.begin(), upper_values_.end());
-    }
-    return;
+    shift_ = shift_ == 0 ? Real(1e-3) : 2 * shift_;
   }
-  const HalfRows& rows = rows_;
-  eigen_ = std::make_unique<EigenFactor>();
-  const auto size = static_cast<Eigen::Index>(m);
-  eigen_->rhs.resize(size);
-  eigen_->solution.resize(size);
-  if (m == 0)
-    return;
-  // Column j of the lower triangle: the diagonal, then row j's entries right of it (rows holds
-  // the strictly upper rows).
-  if (rows.columns.size() + m > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
-    throw std::length_error("IncompleteCholeskyPreconditioner: too many entries for int indices");
-  }
-  std::vector<int> offsets(m + 1, 0), indices(rows.columns.size() + m);
-  std::vector<Real> values(rows.columns.size() + m);
-  for (std::size_t j = 0, at = 0; j < m; ++j) {
-    indices[at] = static_cast<int>(j);
-    values[at++] = rows.diagonal[j];
-    for (std::size_t e = rows.offsets[j]; e < rows.offsets[j + 1]; ++e) {
-      indices[at] = static_cast<int>(rows.columns[e]);
-      values[at++] = rows.values[e];
-    }
-    offsets[j + 1] = static_cast<int>(at);
-  }
-  const Eigen::Map<const EigenFactor::Matrix> lower(size, size,
-                                                    static_cast<Eigen::Index>(values.size()),
-                                                    offsets.data(), indices.data(), values.data());
-  eigen_->ic.compute(lower);
-  if (eigen_->ic.info() != Eigen::Success) {
-    throw std::runtime_error("IncompleteCholeskyPreconditioner: Eigen's factorisation failed");
+  transpose_factor();
+  if (single_precision_) {
+    lower_values_float_.assign(lower_values_.begin(), lower_values_.end());
+    upper_values_float_.assign(upper_values_.begin(), upper_values_.end());
   }
 }
 
@@ -201,11 +151,7 @@ void IncompleteCholeskyPreconditioner::solve_zero_fill(const Value* lower, const
 }
 
 std::size_t IncompleteCholeskyPreconditioner::factor_nonzeros() const noexcept {
-  if (method_ == IncompleteCholeskyMethod::zero_fill)
-    return rows_.columns.size() + rows_.unknowns.size();
-  return eigen_ && !rows_.unknowns.empty()
-             ? static_cast<std::size_t>(eigen_->ic.matrixL().nonZeros())
-             : 0;
+  return rows_.columns.size() + rows_.unknowns.size();
 }
 
 void IncompleteCholeskyPreconditioner::apply(std::span<const Real> r, std::span<Real> z) const {
@@ -218,21 +164,11 @@ void IncompleteCholeskyPreconditioner::apply(std::span<const Real> r, std::span<
   const std::size_t m = unknowns.size();
   if (m == 0)
     return;
-  if (method_ == IncompleteCholeskyMethod::zero_fill) {
-    if (single_precision_)
-      solve_zero_fill(lower_values_float_.data(), upper_values_float_.data(), r);
-    else
-      solve_zero_fill(lower_values_.data(), upper_values_.data(), r);
-    parallel::for_each_index(m, [&](std::size_t i) { z[unknowns[i]] = work_[i]; });
-    return;
-  }
-  Eigen::VectorXd& rhs = eigen_->rhs;
-  Eigen::VectorXd& solution = eigen_->solution;
-  for (std::size_t k = 0; k < m; ++k)
-    rhs[static_cast<Eigen::Index>(k)] = r[unknowns[k]];
-  solution = eigen_->ic.solve(rhs);
-  for (std::size_t k = 0; k < m; ++k)
-    z[unknowns[k]] = solution[static_cast<Eigen::Index>(k)];
+  if (single_precision_)
+    solve_zero_fill(lower_values_float_.data(), upper_values_float_.data(), r);
+  else
+    solve_zero_fill(lower_values_.data(), upper_values_.data(), r);
+  parallel::for_each_index(m, [&](std::size_t i) { z[unknowns[i]] = work_[i]; });
 }
 
 }  // namespace mps

@@ -1,12 +1,11 @@
-/// @brief Incomplete Cholesky preconditioner of the pressure matrix eq. (13), through Eigen: the
-/// ICCG of the seed (section 3; Meijerink & van der Vorst, Math. Comp. 31, 1977). Serial.
+/// @brief Incomplete Cholesky preconditioner IC(0) of the pressure matrix eq. (13): the ICCG of
+/// the seed (section 3; Meijerink & van der Vorst, Math. Comp. 31, 1977), by blocks in parallel.
 #pragma once
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
-#include <memory>
 #include <span>
 #include <stdexcept>
 #include <utility>
@@ -17,26 +16,14 @@
 
 namespace mps {
 
-/// How the incomplete factor is computed.
-enum class IncompleteCholeskyMethod {
-  /// Eigen::IncompleteCholesky<double, Lower, NaturalOrdering<int>>: Lin & More's
-  /// limited-memory IC (SIAM J. Sci. Comput. 21, 1999), which keeps in every column of L the p
-  /// largest entries, p = the entries of that column of A (so fill may replace pattern
-  /// entries), after scaling A to unit column norms; shifts the diagonal if a pivot fails.
-  eigen,
-  /// IC(0) of Meijerink & van der Vorst (1977): L has exactly the pattern of the lower triangle
-  /// of A (Saad 2003, Algorithm 10.4 in its symmetric form); if a pivot is not positive, the
-  /// factorisation restarts on A + s diag(A), s = 1e-3, 2e-3, ... (Manteuffel 1980). Our own
-  /// code: setup several times cheaper than Eigen's, solves on compressed rows.
-  zero_fill
-};
-
+/// IC(0) of Meijerink & van der Vorst (1977): L has exactly the pattern of the lower triangle of
+/// A (Saad 2003, Algorithm 10.4 in its symmetric form); if a pivot is not positive, the
+/// factorisation restarts on A + s diag(A), s = 1e-3, 2e-3, ... (Manteuffel 1980).
 struct IncompleteCholeskyOptions {
-  IncompleteCholeskyMethod method = IncompleteCholeskyMethod::eigen;
-  /// zero_fill: factor entries rounded to float for the triangular solves (computed in double;
-  /// the solves accumulate in double). Ignored by eigen.
+  /// Factor entries rounded to float for the triangular solves (computed in double; the solves
+  /// accumulate in double).
   bool single_precision_factor = false;
-  /// zero_fill: the unknowns (in index order) are cut into this many contiguous ranges of equal
+  /// The unknowns (in index order) are cut into this many contiguous ranges of equal
   /// size; those with a neighbour in another range (the separators) are numbered last, the
   /// others range by range (a one-level domain decomposition ordering, as in George 1973's
   /// dissection). IC(0) in that order is exact IC(0) (nothing dropped), and the interiors are
@@ -44,7 +31,7 @@ struct IncompleteCholeskyOptions {
   /// separator rows after (forward) or before (backward) them, serially. 1 = natural order;
   /// 0 = automatic: 1 below automatic_blocks_from unknowns (too small to split), else 2 (the
   /// measured best on 2 threads: docs/performance.md). The result depends on the block count
-  /// (and so on the unknown count), never on the thread count. Ignored by eigen.
+  /// (and so on the unknown count), never on the thread count.
   std::size_t blocks = 1;
 };
 
@@ -62,25 +49,20 @@ inline constexpr std::size_t automatic_blocks_from = 2048;
 class IncompleteCholeskyPreconditioner {
  public:
   /// Empty (size 0) until factorize(): a workspace member whose memory serves every step.
-  IncompleteCholeskyPreconditioner();
+  IncompleteCholeskyPreconditioner() = default;
   template <AssembledRows Rows>
   explicit IncompleteCholeskyPreconditioner(const Rows& a,
                                             const IncompleteCholeskyOptions& options = {})
       : IncompleteCholeskyPreconditioner() {
     factorize(a, options);
   }
-  ~IncompleteCholeskyPreconditioner();
-  IncompleteCholeskyPreconditioner(IncompleteCholeskyPreconditioner&&) noexcept;
-  IncompleteCholeskyPreconditioner& operator=(IncompleteCholeskyPreconditioner&&) noexcept;
 
   /// Factorises A anew, reusing the memory of the last factor (no allocation once the sizes
   /// have been reached). Throws std::runtime_error if no factor is found.
   template <AssembledRows Rows>
   void factorize(const Rows& a, const IncompleteCholeskyOptions& options = {}) {
-    method_ = options.method;
     single_precision_ = options.single_precision_factor;
-    const bool zero_fill = options.method == IncompleteCholeskyMethod::zero_fill;
-    half_rows(a, zero_fill, zero_fill ? options.blocks : 1, rows_);
+    half_rows(a, options.blocks, rows_);
     factorize_rows();
   }
 
@@ -89,8 +71,7 @@ class IncompleteCholeskyPreconditioner {
 
   std::size_t size() const noexcept { return rows_.compact.size(); }
   std::size_t unknowns() const noexcept { return rows_.unknowns.size(); }
-  IncompleteCholeskyMethod method() const noexcept { return method_; }
-  /// Blocks of the factor (1 for eigen and for plain IC(0)).
+  /// Blocks of the factor (1 for plain IC(0)).
   std::size_t blocks() const noexcept {
     return rows_.block_bounds.empty() ? 0 : rows_.block_bounds.size() - 1;
   }
@@ -100,17 +81,15 @@ class IncompleteCholeskyPreconditioner {
   }
   /// Entries of the factor L (diagonal included).
   std::size_t factor_nonzeros() const noexcept;
-  /// zero_fill: the shift s of A + s diag(A) the factorisation needed (0 for an M-matrix).
-  /// eigen: always 0 (Eigen does not report its shift).
+  /// The shift s of A + s diag(A) the factorisation needed (0 for an M-matrix).
   Real shift() const noexcept { return shift_; }
 
  private:
   static constexpr std::uint32_t not_unknown = std::numeric_limits<std::uint32_t>::max();
 
-  /// One triangle of A on the unknowns in compressed rows of compact indices: row k holds the
-  /// A_kc with c < k (lower) or c > k (upper), columns increasing; and the diagonal, and the
-  /// particle <-> compact index maps. The upper rows are the columns of the lower triangle.
-  /// zero_fill keeps the lower rows: the pattern of L. With several blocks the compact order is
+  /// The strictly lower triangle of A on the unknowns (the pattern of L) in compressed rows of
+  /// compact indices: row k holds the A_kc with c < k, columns increasing; and the diagonal,
+  /// and the particle <-> compact index maps. With several blocks the compact order is
   /// the interior of block 0, ..., of block B-1, then the separators: block b's interior is
   /// [block_bounds[b], block_bounds[b + 1]), the separators [block_bounds[B], unknown count).
   struct HalfRows {
@@ -125,21 +104,18 @@ class IncompleteCholeskyPreconditioner {
     std::vector<Real> diagonal;
   };
   template <AssembledRows Rows>
-  static void half_rows(const Rows& a, bool lower, std::size_t blocks, HalfRows& rows);
-  /// Factorises rows_ by method_.
+  static void half_rows(const Rows& a, std::size_t blocks, HalfRows& rows);
+  /// Factorises rows_.
   void factorize_rows();
   void transpose_factor();
 
-  struct EigenFactor;
-  IncompleteCholeskyMethod method_ = IncompleteCholeskyMethod::zero_fill;
   bool single_precision_ = false;
   Real shift_ = 0;
   HalfRows rows_;
-  std::unique_ptr<EigenFactor> eigen_;
-  // zero_fill: L on the pattern of rows_ (strictly lower part) and 1 / L_ii.
+  // L on the pattern of rows_ (strictly lower part) and 1 / L_ii.
   std::vector<Real> lower_values_;
   std::vector<Real> inverse_pivot_;
-  // zero_fill: rows of L^T (the columns of L), so that both triangular solves are row sums.
+  // Rows of L^T (the columns of L), so that both triangular solves are row sums.
   std::vector<std::size_t> upper_offsets_;
   std::vector<std::uint32_t> upper_columns_;
   std::vector<Real> upper_values_;
@@ -154,7 +130,7 @@ class IncompleteCholeskyPreconditioner {
 };
 
 template <AssembledRows Rows>
-void IncompleteCholeskyPreconditioner::half_rows(const Rows& a, bool lower, std::size_t blocks,
+void IncompleteCholeskyPreconditioner::half_rows(const Rows& a, std::size_t blocks,
                                                  HalfRows& rows) {
   const std::size_t n = a.size();
   const std::span<const std::uint8_t> is_unknown = a.is_unknown();
@@ -209,9 +185,7 @@ void IncompleteCholeskyPreconditioner::half_rows(const Rows& a, bool lower, std:
   } else {
     rows.block_bounds[1] = m;
   }
-  auto keep = [&](std::uint32_t c, std::size_t k) {
-    return c != not_unknown && (lower ? c < k : c > k);
-  };
+  auto keep = [&](std::uint32_t c, std::size_t k) { return c != not_unknown && c < k; };
   rows.offsets.assign(m + 1, 0);
   rows.diagonal.resize(m);
   parallel::for_each_index(m, [&](std::size_t k) {

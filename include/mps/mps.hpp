@@ -5,6 +5,7 @@
 #include "mps/checkpoint.hpp"
 #include "mps/error.hpp"
 #include "mps/field_probes.hpp"
+#include "mps/option_table.hpp"
 #include "mps/options.hpp"
 #include "mps/particles.hpp"
 #include "mps/probes.hpp"

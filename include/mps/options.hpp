@@ -10,11 +10,8 @@ enum class PreconditionerKind {
   /// Aggregation multigrid: the fastest at equal tolerance in 2D and 3D in our measurements
   /// (docs/performance.md, "Aggregation multigrid").
   automatic,
-  jacobi,               ///< M = diag(A)
-  incomplete_cholesky,  ///< IC(0) on the pattern of A (Meijerink & van der Vorst 1977), serial
-  eigen_incomplete_cholesky,  ///< Eigen's IncompleteCholesky (Lin & More 1999): the reference ICCG
-  multicolor_ssor,            ///< symmetric Gauss-Seidel, multicolour ordering, parallel per colour
-  chebyshev,                  ///< degree-4 Chebyshev polynomial in D^-1 A (Gershgorin bounds)
+  jacobi,                ///< M = diag(A)
+  incomplete_cholesky,   ///< IC(0) on the pattern of A (Meijerink & van der Vorst 1977): the ICCG
   aggregation_multigrid  ///< one V-cycle of unsmoothed aggregation multigrid (2^Dim per aggregate)
 };
 
@@ -52,8 +49,6 @@ enum class Precision {
 /// Options of the pressure solver (matrix-free preconditioned conjugate gradient).
 struct SolverOptions {
   PreconditionerKind preconditioner = PreconditionerKind::automatic;
-  /// Relaxation factor of the SSOR preconditioner, in (0, 2) (1.2 measured best).
-  double ssor_omega = 1.2;
   /// Stop when ||b - A x|| <= tolerance * ||b|| (relative residual).
   double tolerance = 1e-8;
   /// Iteration cap; a solve that reaches it reports converged = false.
@@ -148,9 +143,9 @@ enum class SurfaceDetection {
 
 /// Scheme choices; each has its formula and citation in docs/schemes.md. The defaults are the
 /// best-measured combination of docs/validation.md on hydrostatic pressure (mean and noise)
-/// and residual column height; on the dam-break surge front the seed's scheme is closer to
-/// the experiment (validation.md says by how much). `seed()` is the original scheme of the
-/// seed, the baseline of every chart.
+/// and residual column height; on the dam-break surge front the Koshizuka & Oka (1996) scheme
+/// is closer to the experiment (validation.md says by how much). `koshizuka_oka_1996()` is the
+/// original scheme of the method, the baseline of every chart.
 struct SchemeOptions {
   SourceTerm source = SourceTerm::mixed;
   /// Weight of the density-deviation part of the mixed source term (Tanaka & Masunaga 2010
@@ -164,14 +159,15 @@ struct SchemeOptions {
   bool gradient_correction = true;
   /// Give dummy particles the pressure of their wall neighbours extrapolated hydrostatically,
   /// P_d = mean_j (P_j + rho g . (r_d - r_j)), and let them complete the support of the
-  /// pressure gradient next to walls. Off: dummies count in number density only (seed).
+  /// pressure gradient next to walls. Off: dummies count in number density only (K&O 1996).
   bool dummy_pressure = true;
   SurfaceDetection surface = SurfaceDetection::distribution;
   double neighbor_count_ratio = 0.85;
   double asymmetry_ratio = 0.2;
 
-  /// The seed's scheme: number-density source, eq. (7), eq. (6) with the minimum, n* < beta n0.
-  static SchemeOptions seed() {
+  /// The scheme of Koshizuka & Oka (1996), the seed's: number-density source, eq. (7), eq. (6)
+  /// with the minimum, n* < beta n0.
+  static SchemeOptions koshizuka_oka_1996() {
     SchemeOptions scheme;
     scheme.source = SourceTerm::number_density;
     scheme.laplacian = LaplacianModel::standard;

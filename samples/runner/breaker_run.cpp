@@ -12,11 +12,10 @@
 #include "mps/wave_maker.hpp"
 #include "mps/wave_probes.hpp"
 #include "periodic_schedule.hpp"
-#include "scheme_flags.hpp"
 
 namespace mps::runner {
 
-int run_breaker(const RunOptions& run_options) {
+int run_breaker(const RunOptions& run_options, const cli::OptionFlags& flags) {
   const bool permeable = run_options.scene == "permeable_slope_2d";
   PermeableSlopeParameters parameters;
   if (!permeable)
@@ -27,9 +26,7 @@ int run_breaker(const RunOptions& run_options) {
   parameters.layer.solid = run_options.solid_layer;
   const Scene<2> scene = permeable ? permeable_slope_scene(parameters) : uniform_slope_scene(wave);
   Options options;
-  options.threads = run_options.threads;
-  apply_numeric_flags(run_options, options);
-  apply_scheme_flags(run_options, options);
+  flags.apply(options);
   Simulation<2> simulation(scene, options);
   const double end_time = run_options.end_time >= 0 ? run_options.end_time : scene.end_time;
 

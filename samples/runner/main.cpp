@@ -3,18 +3,20 @@
 /// run-up: breaker_run.cpp), shows progress and ends with a summary.
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 
+#include "../common/command_line.hpp"
 #include "breaker_run.hpp"
 #include "mps/mps.hpp"
 #include "periodic_schedule.hpp"
 #include "run_options.hpp"
 #include "scene_file_run.hpp"
-#include "scheme_flags.hpp"
 #include "step_tally.hpp"
 
 namespace {
@@ -41,15 +43,14 @@ mps::Scene<Dim> make_scene(SceneKind kind, const mps::runner::RunOptions& run_op
 }
 
 template <int Dim>
-int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
+int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options,
+        const mps::cli::OptionFlags& flags) {
   const double L = mps::DamBreakParameters{}.column_width;
   const double H = mps::HydrostaticParameters{}.depth;
   const auto scene =
       make_scene<Dim>(scene_kind, run_options, scene_kind == SceneKind::dam_break ? L : H);
   mps::Options options;
-  options.threads = run_options.threads;
-  mps::runner::apply_numeric_flags(run_options, options);
-  mps::runner::apply_scheme_flags(run_options, options);
+  flags.apply(options);
   mps::Simulation<Dim> simulation(scene, options);
   const double end_time = run_options.end_time >= 0 ? run_options.end_time : scene.end_time;
 
@@ -150,25 +151,32 @@ int run(SceneKind scene_kind, const mps::runner::RunOptions& run_options) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const auto command_line =
+      mps::cli::make_app("mps_run: a Moving Particle Semi-implicit simulation", "mps_run");
+  CLI::App& app = *command_line;
+  mps::runner::RunOptions options;
+  mps::runner::add_run_flags(app, options);
+  const mps::cli::OptionFlags flags(app);
+  if (const auto code = mps::cli::parse(app, argc, argv))
+    return *code;
+  if (flags.list_requested()) {
+    std::cout << mps::option_reference_markdown();
+    return 0;
+  }
   try {
-    const auto options =
-        mps::runner::parse_run_options(std::vector<std::string>(argv + 1, argv + argc));
-    if (options.help) {
-      std::cout << mps::runner::usage();
-      return 0;
-    }
+    mps::runner::finish_run_flags(app, options);
     if (mps::runner::is_scene_file(options.scene))
-      return mps::runner::run_scene_file(options);
+      return mps::runner::run_scene_file(options, flags);
     if (options.scene == "dam_break_2d")
-      return run<2>(SceneKind::dam_break, options);
+      return run<2>(SceneKind::dam_break, options, flags);
     if (options.scene == "dam_break_3d")
-      return run<3>(SceneKind::dam_break, options);
+      return run<3>(SceneKind::dam_break, options, flags);
     if (options.scene == "hydrostatic_2d")
-      return run<2>(SceneKind::hydrostatic, options);
+      return run<2>(SceneKind::hydrostatic, options, flags);
     if (options.scene == "hydrostatic_3d")
-      return run<3>(SceneKind::hydrostatic, options);
+      return run<3>(SceneKind::hydrostatic, options, flags);
     if (options.scene == "uniform_slope_2d" || options.scene == "permeable_slope_2d")
-      return mps::runner::run_breaker(options);
+      return mps::runner::run_breaker(options, flags);
     throw mps::InputError(
         "--scene", options.scene,
         "unknown scene (dam_break_2d, dam_break_3d, hydrostatic_2d, "

@@ -1,9 +1,13 @@
-/// @brief Command-line options of the runner, parsed with errors that name the flag and value.
+/// @brief The runner's own command-line flags (scene, resolution, output, ...); the numerical
+/// options come from the option table through mps::cli::OptionFlags.
 #pragma once
 
 #include <set>
 #include <string>
-#include <vector>
+
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace mps::runner {
 
@@ -15,23 +19,8 @@ struct RunOptions {
   double end_time = -1.0;         ///< < 0: the scene's own end time
   double output_interval = 0.02;  ///< simulated seconds between frames (0: no VTK frames)
   std::string output = "out";
-  int threads = 0;
-  double dt_max = 0.0;         ///< > 0 overrides the default
-  double cfl = -1.0;           ///< >= 0 overrides the default
-  std::string source = "";     ///< scheme: nd | mixed | hs (empty: default)
-  std::string laplacian = "";  ///< standard | hl
-  std::string gradient = "";   ///< min | cmps
-  std::string surface = "";    ///< nd | count | distribution
-  std::string scheme = "";     ///< seed | default (empty: default): the base the flags modify
-  std::string gradient_correction = "";  ///< on | off
-  std::string dummy_pressure = "";       ///< on | off
-  std::string preconditioner = "";       ///< auto | jacobi | ic | eigen-ic | ssor | chebyshev | amg
-  int resort_interval = -1;              ///< >= 0 overrides Options::resort_interval
-  double neighbor_skin = -1.0;           ///< >= 0 overrides Options::neighbor_skin
-  int preconditioner_blocks = -1;        ///< >= 0 overrides SolverOptions::preconditioner_blocks
   bool solid_layer = false;  ///< permeable_slope_2d: make the layer solid (the reference case)
   bool quiet = false;
-  bool help = false;
   /// The flags given on the command line ("--output", ...): a scene file's own values hold
   /// unless the flag overrides them.
   std::set<std::string> given;
@@ -39,12 +28,14 @@ struct RunOptions {
   bool is_given(const std::string& flag) const { return given.count(flag) > 0; }
 };
 
+/// Declares the runner's flags on `app`, bound to `run`.
+void add_run_flags(CLI::App& app, RunOptions& run);
+
+/// After parsing: records which flags were given and checks the values (InputError naming the
+/// flag and the value).
+void finish_run_flags(const CLI::App& app, RunOptions& run);
+
 /// True if `scene` names a scene file (ends in .toml) rather than a built-in scene.
 bool is_scene_file(const std::string& scene);
-
-/// Throws mps::InputError naming the flag and its value.
-RunOptions parse_run_options(const std::vector<std::string>& arguments);
-
-std::string usage();
 
 }  // namespace mps::runner

@@ -13,7 +13,6 @@
 #include "mps/mps.hpp"
 #include "mps/scene_file.hpp"
 #include "periodic_schedule.hpp"
-#include "scheme_flags.hpp"
 #include "step_tally.hpp"
 
 namespace mps::runner {
@@ -34,19 +33,12 @@ void refuse_scene_flags(const RunOptions& run_options) {
   }
 }
 
-/// The file's options with the command-line flags that were given on top.
-Options merged_options(Options options, const RunOptions& run_options) {
-  if (run_options.is_given("--threads"))
-    options.threads = run_options.threads;
-  apply_numeric_flags(run_options, options);
-  apply_scheme_flags(run_options, options);
-  return options;
-}
-
 template <int Dim>
-int run(const SceneFile<Dim>& file, const RunOptions& run_options) {
+int run(const SceneFile<Dim>& file, const RunOptions& run_options, const cli::OptionFlags& flags) {
   const Scene<Dim>& scene = file.scene;
-  Simulation<Dim> simulation(scene, merged_options(file.options, run_options));
+  Options options = file.options;  // the file's options with the command-line flags on top
+  flags.apply(options);
+  Simulation<Dim> simulation(scene, options);
   const double end_time =
       run_options.is_given("--end-time") ? run_options.end_time : scene.end_time;
   const std::filesystem::path folder =
@@ -112,10 +104,10 @@ int run(const SceneFile<Dim>& file, const RunOptions& run_options) {
 
 }  // namespace
 
-int run_scene_file(const RunOptions& run_options) {
+int run_scene_file(const RunOptions& run_options, const cli::OptionFlags& flags) {
   refuse_scene_flags(run_options);
   const AnySceneFile file = load_scene_file(run_options.scene);
-  return std::visit([&](const auto& loaded) { return run(loaded, run_options); }, file);
+  return std::visit([&](const auto& loaded) { return run(loaded, run_options, flags); }, file);
 }
 
 }  // namespace mps::runner

@@ -7,6 +7,6 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MPS_IMGUI REQUIRED IMPORTED_TARGET imgui)
 pkg_check_modules(MPS_STB REQUIRED IMPORTED_TARGET stb)
 add_executable(mps_viewer main.cpp viewer_options.cpp particle_painter.cpp screenshot.cpp)
-target_link_libraries(mps_viewer PRIVATE mps::mps glfw OpenGL::GL PkgConfig::MPS_IMGUI
+target_link_libraries(mps_viewer PRIVATE mps_command_line glfw OpenGL::GL PkgConfig::MPS_IMGUI
   PkgConfig::MPS_STB)
 target_compile_options(mps_viewer PRIVATE -Wall -Wextra -Wpedantic)

@@ -5,6 +5,8 @@
 #include <backends/imgui_impl_opengl2.h>
 #include <imgui.h>
 
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +15,7 @@
 #include <optional>
 #include <variant>
 
+#include "../common/command_line.hpp"
 #include "mps/mps.hpp"
 #include "mps/scene_file.hpp"
 #include "paddle.hpp"
@@ -84,10 +87,11 @@ class StepRate {
 };
 
 template <int Dim>
-int run_viewer(const mps::SceneFile<Dim>& file, const ViewerOptions& viewer) {
+int run_viewer(const mps::SceneFile<Dim>& file, const ViewerOptions& viewer,
+               const mps::cli::OptionFlags& flags) {
   const mps::Scene<Dim>& scene = file.scene;
-  mps::Options options = file.options;
-  options.threads = viewer.threads;
+  mps::Options options = file.options;  // the file's options with the command line on top
+  flags.apply(options);
   auto simulation = std::make_unique<mps::Simulation<Dim>>(scene, options);
   mps::viewer::ParticlePainter<Dim> painter(scene);
 
@@ -247,13 +251,20 @@ mps::AnySceneFile builtin(const ViewerOptions& viewer) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const auto command_line =
+      mps::cli::make_app("mps_viewer: a scene live in a window", "mps_viewer");
+  CLI::App& app = *command_line;
+  ViewerOptions viewer;
+  mps::viewer::add_viewer_flags(app, viewer);
+  const mps::cli::OptionFlags flags(app);
+  if (const auto code = mps::cli::parse(app, argc, argv))
+    return *code;
+  if (flags.list_requested()) {
+    std::cout << mps::option_reference_markdown();
+    return 0;
+  }
   try {
-    const ViewerOptions viewer =
-        mps::viewer::parse_viewer_options(std::vector<std::string>(argv + 1, argv + argc));
-    if (viewer.help) {
-      std::cout << mps::viewer::viewer_usage();
-      return 0;
-    }
+    mps::viewer::finish_viewer_flags(viewer);
     mps::AnySceneFile file = std::filesystem::path(viewer.scene).extension() == ".toml"
                                  ? mps::load_scene_file(viewer.scene)
                                  : builtin(viewer);
@@ -261,7 +272,7 @@ int main(int argc, char** argv) {
         [&](auto& scene_file) {
           if (viewer.paddle)
             mps::viewer::add_paddle(scene_file.scene);
-          return run_viewer(scene_file, viewer);
+          return run_viewer(scene_file, viewer, flags);
         },
         file);
   } catch (const mps::InputError& error) {

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The runner's list and preconditioner flags: they take effect (skin 0 rebuilds the lists at
+# The runner's list and preconditioner flags (short flags and --set KEY=VALUE of the option
+# table): they take effect (skin 0 rebuilds the lists at
 # every stage, the default skin far less often; both runs finish; multigrid takes fewer CG
 # iterations than Jacobi) and a bad value exits 2 with a
 # message that names the flag and the value. The summary counts the guard's retries: none at
@@ -13,8 +14,8 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 run() { "$mps_run" --resolution 10 --end-time 0.05 --output-interval 0 --quiet "$@"; }
 
 builds() { sed -n 's/.*neighbour lists built \([0-9]*\) times.*/\1/p' "$1"; }
-run --output "$work/a" --neighbor-skin 0 --preconditioner-blocks 1 > "$work/skin0.txt"
-run --output "$work/b" --preconditioner-blocks 3 > "$work/default.txt"
+run --output "$work/a" --neighbor-skin 0 --set solver.preconditioner_blocks=1 > "$work/skin0.txt"
+run --output "$work/b" --set solver.preconditioner_blocks=3 > "$work/default.txt"
 tight=$(builds "$work/skin0.txt")
 loose=$(builds "$work/default.txt")
 [[ -n $tight && -n $loose ]] || fail "the summary has no neighbour-build count"
@@ -24,7 +25,7 @@ echo "builds: skin 0 -> $tight, default skin -> $loose"
 # The preconditioner flag: multigrid (the default) needs fewer CG iterations than Jacobi.
 cg_mean() { sed -n 's/.*CG iterations  mean \([0-9.]*\).*/\1/p' "$1"; }
 run --output "$work/c" --preconditioner jacobi > "$work/jacobi.txt"
-run --output "$work/d" --preconditioner amg > "$work/amg.txt"
+run --output "$work/d" --preconditioner aggregation_multigrid > "$work/amg.txt"
 jacobi=$(cg_mean "$work/jacobi.txt")
 amg=$(cg_mean "$work/amg.txt")
 [[ -n $jacobi && -n $amg ]] || fail "the summary has no CG mean"
@@ -52,8 +53,10 @@ expect_error() {  # flag value
 }
 expect_error --neighbor-skin -0.5
 expect_error --neighbor-skin abc
-expect_error --preconditioner-blocks -1
-expect_error --preconditioner-blocks 2.5
-expect_error --preconditioner-blocks 5000
+expect_error --set solver.preconditioner_blocks=-1
+expect_error --set solver.preconditioner_blocks=2.5
+expect_error --set solver.preconditioner_blocks=5000
+expect_error --set solver.tolerence=1e-6
 expect_error --preconditioner amgx
+expect_error --cfl 1.5
 echo "ok"
