@@ -678,19 +678,23 @@ def engine_text(runs, context):
     return text
 
 
-def caption(runs, context, what):
+def runs_text(runs, context):
+    """How the runs were made (threads, processes at a time, date, command): stated once, at the top."""
     done = [r for r in runs if r is not None and r.ok]
     threads = sorted({r.result.get("threads") for r in done})
     jobs = sorted({r.result.get("jobs") for r in done})
     made_by = sorted({r.result.get("made_by") for r in done})
     dates = sorted(r.result.get("date", "") for r in done)
-    text = (f"*{what} Machine: {context['nproc']} CPUs ({context['model']}), shared with other jobs, so "
-            f"timings are noisy. Runner `--threads {', '.join(map(str, threads))}`, "
+    text = (f"Runner `--threads {', '.join(map(str, threads))}`, "
             f"{', '.join(map(str, jobs))} runner process(es) at a time. Runs made "
             f"{dates[0][:10] if dates else '?'} by `{'`, `'.join(made_by)}`")
     if context["invocation"] not in made_by:
-        text += f"; figure drawn by `{context['invocation']}` (runs reused)"
-    return text + ".*"
+        text += f"; figures and tables drawn by `{context['invocation']}` (runs reused)"
+    return text + "."
+
+
+def caption(runs, context, what):
+    return f"*{what}*"
 
 
 def run_name(run):
@@ -944,9 +948,9 @@ def discussion(runs):
         "Koshizuka & Oka (1996) and Koshizuka's textbook code; the scheme variants use the "
         "coefficients of their papers (mixed density weight 0.01 from Tanaka & Masunaga's range). "
         "The default *combination* of variants was chosen among published options by measurements "
-        "like these (hydrostatic noise and column height); the `seed` runs keep the seed's scheme "
+        "like these (hydrostatic noise and column height); the `seed` runs keep the K&O 1996 scheme "
         "choices with the same common parameters (so they use the textbook 3.1 l0 Laplacian radius, "
-        "not the seed's 4.0 l0).")
+        "not the 4.0 l0 of Koshizuka & Oka 1996).")
     return lines
 
 
@@ -1000,7 +1004,7 @@ def anomalies(runs):
             "- Kinetic + potential energy of the fluid rose more than 1 % above its initial value (a "
             "viscous flow with walls at rest can only lose energy; the runner's energies count fluid "
             "particles only): " + "; ".join(gains) + ". See the discussion (gradient correction; the "
-            "seed's pressure noise in the tank).")
+            "K&O 1996 scheme's pressure noise in the tank).")
     if wall_hits:
         first = min(wall_hits)
         notes.append(
@@ -1058,7 +1062,7 @@ def write_report(runs, context, reference):
         + f" Machine: {context['nproc']} CPUs, "
         f"{context['model']}, shared with other jobs (load average {context['load_start']} at the start "
         f"of this report run, {context['load']()} at its end): **wall times are noisy**, by tens of per "
-        f"cent between repeats. Threads: see each caption.\n")
+        f"cent between repeats. " + runs_text(runs, context) + "\n")
     out.append("## Cases and metrics\n")
     out.append(
         "- **Dam break 2D** (`--scene dam_break_2d`): a water column L = 0.146 m wide and 2L high in a "
@@ -1084,9 +1088,9 @@ def write_report(runs, context, reference):
         "`mps::SchemeOptions{}` (mixed source, Tanaka & Masunaga 2010 / Lee et al. 2011; higher-order "
         "Laplacian, Khayyer & Gotoh 2010/2012; eq. (6) gradient with the minimum and the corrective "
         "matrix, Randles & Libersky 1996 / Khayyer & Gotoh 2011; dummy-particle pressure; "
-        "distribution-based free surface, Khayyer, Gotoh & Shao 2009), `seed` is "
-        "`SchemeOptions::seed()` (`--scheme seed`: number-density source eq. (13), Laplacian eq. (7), "
-        "gradient eq. (6) with the minimum, n* < 0.97 n0; Koshizuka & Oka 1996). Ablations change one "
+        "distribution-based free surface, Khayyer, Gotoh & Shao 2009), `seed` is the Koshizuka & Oka "
+        "(1996) scheme, K&O 1996 (`--scheme seed` of the runner that made these runs: number-density "
+        "source eq. (13), Laplacian eq. (7), gradient eq. (6) with the minimum, n* < 0.97 n0). Ablations change one "
         "option: `+mixed` / `+hs` (`--source mixed|hs`; hs = Khayyer & Gotoh 2009 with the "
         "error-compensating terms of Khayyer & Gotoh 2011), `+hl` (`--laplacian hl`), `+cmps` "
         "(`--gradient cmps`, Khayyer & Gotoh 2008), `+gc` / `-gc` (`--gradient-correction on|off`), "
@@ -1094,7 +1098,7 @@ def write_report(runs, context, reference):
         "`+std lap` (`--laplacian std`).\n")
 
     out.append("## Targets\n")
-    out.append("At L/40 (hydrostatic: H/40), 2D, default scheme; the seed's figure beside it for comparison.\n")
+    out.append("At L/40 (hydrostatic: H/40), 2D, default scheme; the Koshizuka & Oka (1996) scheme's figure (column `seed`) beside it for comparison.\n")
     out.append(table_row(["target", "default", "seed", "default: verdict"]))
     out.append(table_row(["---"] * 4))
     for row in targets(runs):
@@ -1106,7 +1110,7 @@ def write_report(runs, context, reference):
     out.append(f"{n_dam} finished runs. " + caption(dam2d, context, "Table: all 2D dam-break runs.") + "\n")
     out.append(f"![front]({rel(figures['front'])})\n")
     out.append(caption(main2d + ([run3d] if run3d else []), context,
-                       "Figure 1: surge front Z(T) of the default (top) and the seed (bottom) scheme at "
+                       "Figure 1: surge front Z(T) of the default (top) and the K&O 1996 (bottom) scheme at "
                        "each resolution (and the 3D run at L/10, top) against Martin & Moyce (1952); "
                        "left raw, right with the simulation shifted by +0.175 in T. The dotted line "
                        "marks T = 3, the last table point compared.") + "\n")
@@ -1125,7 +1129,7 @@ def write_report(runs, context, reference):
     out.append(hydro_table(sorted(hydro, key=lambda r: (r.resolution, r.base != "default"))) + "\n")
     out.append(f"![hydrostatic]({rel(figures['hydro'])})\n")
     out.append(caption(hydro, context,
-                       "Figure 3: bottom-centre pressure / (rho g H) against time, default and seed, at "
+                       "Figure 3: bottom-centre pressure / (rho g H) against time, default and K&O 1996, at "
                        "H/l0 = 20 and 40; the shaded window t in [1, 5] s is averaged, the dotted lines "
                        "are +-2 %.") + "\n")
 
@@ -1148,7 +1152,7 @@ def write_report(runs, context, reference):
                 extra.append(f"{run.base}: {run.metrics['escaped']} fluid particles outside the tank; "
                              f"front.csv {'identical to' if same else 'differs from'} the metric run's")
         out.append(caption(snaps, context,
-                           "Figure 5: particles at t = 0.1, 0.2, 0.3 s, default (top) and seed (bottom) at "
+                           "Figure 5: particles at t = 0.1, 0.2, 0.3 s, default (top) and K&O 1996 (bottom) at "
                            "L/40, fluid coloured by pressure (walls and dummies grey); from the two "
                            "snapshot runs (`--output-interval 0.1`). Checks: " + "; ".join(extra) + ".")
                    + "\n")
