@@ -631,7 +631,7 @@ void BM_read(benchmark::State& state) {
 /// and then one loop over 6,400 doubles, the size of the 2D reference case, whose work is a
 /// microsecond or two. Loops (range(1)): 0 the loop serial too (the baseline), 1
 /// parallel::for_each_index on oneTBB, 2 a LoopTeam's. The difference to the baseline is what
-/// a join costs after serial work of that length (docs/performance.md, "Session 11").
+/// a join costs after serial work of that length (docs/performance.md, "The 2D target").
 void BM_join_after_serial(benchmark::State& state) {
   const auto passes = static_cast<int>(state.range(0));
   const auto loops = state.range(1);

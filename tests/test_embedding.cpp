@@ -1,4 +1,4 @@
-/// @brief The embedding API (issue 7): advancing by a step, to a time or for a wall-clock
+/// @brief The embedding API: advancing by a step, to a time or for a wall-clock
 /// budget, progress and cancellation, observers, scene changes while running (gravity,
 /// emitter, sink, moving a wall), and two simulations side by side on different threads.
 #include <catch2/catch.hpp>

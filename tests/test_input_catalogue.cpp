@@ -1,4 +1,4 @@
-/// @brief The catalogue of bad inputs (issue 6, item 1): each one is refused at the API boundary
+/// @brief The catalogue of bad inputs: each one is refused at the API boundary
 /// (the Simulation constructor, the writers) with an InputError that names the field and the
 /// value; the process never aborts.
 #include <catch2/catch.hpp>

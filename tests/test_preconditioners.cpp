@@ -658,7 +658,7 @@ TEST_CASE("Preconditioners give the same bits on 1 and 2 threads",
 TEST_CASE(
     "CG on a LoopTeam gives the bits of CG on oneTBB's loops, and the engine's solve takes it",
     "[solver][preconditioner][parallel]") {
-  // The engine's pairing (docs/performance.md, "Session 11"): the cached operator with float
+  // The engine's pairing (docs/performance.md, "The 2D target"): the cached operator with float
   // weights, the multigrid on its strong couplings; and the double operator with a multigrid on
   // itself. Both run their whole CG on a team.
   static_assert(mps::runs_on_loop_team<
@@ -1341,7 +1341,7 @@ TEST_CASE("Multigrid on the strong couplings: M = M^T > 0, CG reaches the same p
           "[unit][solver][multigrid]") {
   // Smoothing and coarsening on the pairs within 1.9 l0 (SolverOptions::
   // multigrid_smoothing_radius): measured 14.5 CG iterations per step on the 2D reference case
-  // against 13.6 with the whole operator, 13 against 15 in 3D (docs/performance.md, "Session 7").
+  // against 13.6 with the whole operator, 13 against 15 in 3D (docs/performance.md, "Smoothing radius 1.9 l0").
   const auto system = dam_break_system<2>(40, 20);
   Vector filled;
   const auto a = system->gathered(1.9, filled);

@@ -179,7 +179,7 @@ void check_velocity_divergence(int side) {
   const auto counts = [](std::uint32_t j) { return j % 7 != 0; };
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const auto row = cloud.neighbors.neighbors(i);
-    // The plain loop of the mixed source term (scheme/pressure_solve.cpp before session 12).
+    // The plain loop of the mixed source term (the form scheme/pressure_solve.cpp once had).
     double reference = 0, magnitude = 0;
     std::size_t pairs = 0;
     cloud.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, double r2, const auto& delta) {

@@ -54,7 +54,7 @@ TEST_CASE("Fluid resting on a 1:10 slope has the full number density n0", "[slop
         continue;  // away from the toe, the far wall and the free surface
       const double above_bed = z - slope * (x - toe);
       if (view.kind[i] == mps::ParticleKind::fluid && above_bed < 1.5 * l0) {
-        // Eq. (4) at a fluid particle touching the staircase: within 1% of n0 (issue 5).
+        // Eq. (4) at a fluid particle touching the staircase: within 1% of n0.
         CHECK(number_density(view, i, re) == Approx(n0).epsilon(0.01));
         ++fluid_on_slope;
       }

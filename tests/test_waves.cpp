@@ -207,7 +207,7 @@ TEST_CASE("Uniform slope: the wave at the flat-bed gauge has the target height",
           "[validation][waves]") {
   // Seed section 5.2 at full resolution (l0 = 1 cm), until the crest has passed the gauge
   // 10 cm before the toe (about t = 1.0 s): the single cnoidal wave of H = 9.0 cm, within 10%
-  // (issue 5). The wave has not broken yet, so the summary's height is the crest's.
+  // The wave has not broken yet, so the summary's height is the crest's.
   const mps::SlopeWaveParameters p;
   const auto summary = run_breaker(mps::uniform_slope_scene(p), p, 1.3);
   CHECK_FALSE(summary.broke);

@@ -1,7 +1,7 @@
 /// @brief A team of the arena's threads for a region of many short parallel loops (a CG solve):
 /// between loops the helpers spin on the team instead of going back to oneTBB, so that a loop
 /// costs a publication and a wait rather than a task spawn, steal and join, and no worker falls
-/// asleep between the loops (docs/performance.md, "Session 11"). The loops have the contracts,
+/// asleep between the loops (docs/performance.md, "The 2D target"). The loops have the contracts,
 /// and the reductions the bits, of parallel.hpp's.
 #pragma once
 

@@ -20,9 +20,9 @@ inline constexpr std::size_t reduction_block = 1024;
 inline constexpr std::size_t loop_grain = 512;
 
 /// tbb::parallel_for over [0, count) in pieces of at least `grain`, split adaptively (pieces
-/// balance by stealing). Session 11 split loops of up to 16,384 indices statically, one piece per
-/// thread; once CG ran on a LoopTeam that no longer paid, and it lost whenever one core ran
-/// slower than the other (docs/performance.md, "Session 12").
+/// balance by stealing). An earlier version split loops of up to 16,384 indices statically, one
+/// piece per thread; once CG ran on a LoopTeam that no longer paid, and it lost whenever one core
+/// ran slower than the other (docs/performance.md, "Machine").
 template <class Piece>
 void run_pieces(std::size_t count, std::size_t grain, const Piece& piece) {
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, grain),

@@ -78,7 +78,7 @@ namespace {
 /// Coarse loops run in parallel from this many rows, in pieces of coarse_grain. Their rows hold
 /// tens of entries, yet below the vectors' threshold a join of the threads still costs more
 /// than it saves: from 512 rows the 2D reference case ran 2-4 % slower (docs/performance.md,
-/// "Session 11").
+/// "Tried and not kept").
 constexpr std::size_t coarse_parallel_from = 2048;
 constexpr std::size_t coarse_grain = 128;
 

@@ -31,7 +31,7 @@ enum class MultigridCycle {
 /// Unknowns from which MultigridCycle::automatic takes the W-cycle: on the lattice tank of
 /// bench_kernels' BM_step the W-cycle is 1.43x faster per step at 1e6 particles in 2D and 1.23x
 /// in 3D, 1.1x / even at 1e5, and slower on the 2D reference case (4,500 unknowns) and the 3D
-/// one (60,000); docs/performance.md, "Session 9".
+/// one (60,000); docs/performance.md, "Why the default is the V-cycle".
 inline constexpr std::size_t w_cycle_from_unknowns = 131072;
 
 /// Whether a solve of `unknowns` unknowns runs the W-cycle under `cycle`.
@@ -81,7 +81,7 @@ struct SolverOptions {
   /// operator's pairs within it, each row keeping its sum (the longer pairs' weights move to the
   /// diagonal). CG still iterates on the whole operator, so the solution and its tolerance are
   /// unchanged; the 3 x 3 (x 3) stencil of 1.9 l0 makes each smoothing product 3-5x cheaper and
-  /// took no more CG iterations than the whole operator (docs/performance.md, "Session 7").
+  /// took no more CG iterations than the whole operator (docs/performance.md, "Smoothing radius 1.9 l0").
   /// 0 = smooth on the whole operator; otherwise in [1.5, re_laplacian].
   double multigrid_smoothing_radius = 1.9;
 };
