@@ -25,6 +25,8 @@ add_library(mps
   io/scene_file_prescan.cpp
   io/scene_file_reader.cpp
   io/scene_file_writer.cpp
+  io/builtin_scene_files.cpp
+  io/probe_recorder.cpp
   options/option_table.cpp
   io/scene_file_probes.cpp
   io/checkpoint.cpp

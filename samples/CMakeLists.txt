@@ -1,5 +1,4 @@
-add_executable(mps_run runner/main.cpp runner/run_options.cpp runner/breaker_run.cpp
-                       runner/scene_file_run.cpp)
+add_executable(mps_run runner/main.cpp runner/run_options.cpp runner/scene_run.cpp)
 target_link_libraries(mps_run PRIVATE mps_command_line)
 target_compile_options(mps_run PRIVATE -Wall -Wextra -Wpedantic)
 

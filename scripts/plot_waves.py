@@ -4,7 +4,7 @@ vectors at the seed's instants after breaking, and the gauge / run-up time serie
 
 usage: plot_waves.py RUN_DIR [RUN_DIR ...] --out docs/img/waves
 Each RUN_DIR is an mps_run output folder of uniform_slope_2d or permeable_slope_2d
-(particles.pvd, waves.csv, summary.csv).
+(particles.pvd, probes.csv, summary.csv).
 """
 import argparse
 import csv
@@ -34,7 +34,7 @@ def read_summary(folder):
 
 
 def read_series(folder):
-    with open(os.path.join(folder, "waves.csv")) as f:
+    with open(os.path.join(folder, "probes.csv")) as f:
         rows = list(csv.DictReader(f))
     return {key: np.array([float(r[key]) if r[key] else np.nan for r in rows]) for key in rows[0]}
 
@@ -47,9 +47,9 @@ def snapshots(folder, out, vectors):
     summary = read_summary(folder)
     name = summary["scene"]
     frames = vtu.read_pvd(os.path.join(folder, "particles.pvd"))
-    t_b = float(summary["breaking_time"])
-    x_b = float(summary["breaking_x"])
-    h = float(summary["depth"])
+    t_b = float(summary["breaker_breaking_time"])
+    x_b = float(summary["breaker_breaking_x"])
+    h = float(summary["breaker_still_water_level"])
     offsets = OFFSETS.get(name, OFFSETS["uniform_slope_2d"])
     fig, axes = plt.subplots(len(offsets), 1, figsize=(9, 1.9 * len(offsets)), sharex=True)
     for ax, offset in zip(axes, offsets):
@@ -70,7 +70,7 @@ def snapshots(folder, out, vectors):
         else:
             q = ax.scatter(p[sel, 0], p[sel, 1], s=2.5, c=speed[sel], cmap="viridis", vmin=0,
                            vmax=2.0, lw=0)
-        toe = float(summary["toe_x"])
+        toe = float(summary["breaker_toe"])
         xs = np.array([x_b - 0.6, x_b + 1.0])
         ax.plot(xs, 0.1 * np.maximum(xs - toe, 0), color="0.3", lw=0.6, ls="--")  # slope surface
         ax.set_xlim(x_b - 0.6, x_b + 1.0)
@@ -93,11 +93,11 @@ def series(folders, out):
     for folder in folders:
         summary = read_summary(folder)
         s = read_series(folder)
-        t_b = float(summary["breaking_time"])
+        t_b = float(summary["breaker_breaking_time"])
         label = summary["scene"]
-        a.plot(s["t"], s["gauge_eta"] / float(summary["target_height"]), label=label)
-        b.plot(s["t"] - t_b, s["run_up"], label=label + " run-up")
-        b.plot(s["t"] - t_b, s["bore"], ls="--", label=label + " bore")
+        a.plot(s["t"], s["breaker_gauge_eta"] / float(summary["piston_wave_height"]), label=label)
+        b.plot(s["t"] - t_b, s["breaker_run_up"], label=label + " run-up")
+        b.plot(s["t"] - t_b, s["breaker_bore"], ls="--", label=label + " bore")
     a.axhline(1.0, color="k", lw=0.6)
     a.axhspan(0.9, 1.1, color="0.9")
     a.set_xlabel("t [s]")

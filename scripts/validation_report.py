@@ -43,6 +43,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from numpy.lib import recfunctions
 
 import matplotlib
 
@@ -57,6 +58,7 @@ import vtu  # noqa: E402
 G = 9.81
 L = 0.146  # column width of the dam break [m] (DamBreakParameters::column_width)
 RHO = 1000.0
+HYDRO_DEPTH = 0.5  # H of the hydrostatic tank [m] (HydrostaticParameters::depth)
 # The report's scheme labels and the runner's --scheme values.
 SCHEME_FLAG = {"default": "default", "seed": "koshizuka_oka_1996"}
 # The report's short flag values and the option table's names (mps_run --list-options).
@@ -224,7 +226,7 @@ def last_csv_row(path):
 
 def csv_summary(run, folder, seconds):
     """The summary's numbers from the CSV and the first stderr line, for a run stopped early."""
-    data = read_csv(folder / ("probes.csv" if run.scene.startswith("hydro") else "front.csv"))
+    data = read_csv(folder / "probes.csv")
     stderr = (folder / "stderr.txt").read_text()
     match = re.search(r"(\d+) fluid \+ (\d+) wall \+ (\d+) dummy particles", stderr)
     fluid, wall, dummy = (int(x) for x in match.groups()) if match else (0, 0, 0)
@@ -261,7 +263,7 @@ def execute(run, args, context):
         record_path.unlink()
     reference_length = L if run.scene.startswith("dam") else 0.5
     dt_floor = 0.2 * (reference_length / run.resolution) / context["blowup_speed"]
-    csv_path = folder / ("probes.csv" if run.scene.startswith("hydro") else "front.csv")
+    csv_path = folder / "probes.csv"
     started = time.time()
     stopped = None
     below_since = None
@@ -349,11 +351,27 @@ def read_reference():
 
 
 def read_csv(path):
-    """A runner CSV; a run stopped by the watchdog may end in a half-written line (dropped)."""
+    """A runner's probes.csv; a run stopped by the watchdog may end in a half-written line
+    (dropped). The dam break's probes (surge_front, column_height [m]) gain Martin & Moyce's
+    dimensionless T, Z, tau, H; the tank's p_bottom gains p_bottom_over_rho_g_H; the energies
+    are also named kinetic and potential."""
     lines = Path(path).read_text().splitlines(keepends=True)
     if lines and not lines[-1].endswith("\n"):
         lines = lines[:-1]
-    return np.genfromtxt(lines, delimiter=",", names=True)
+    data = np.genfromtxt(lines, delimiter=",", names=True)
+    names, columns = [], []
+    if "surge_front" in data.dtype.names:
+        t = data["t"]
+        names += ["T", "Z", "tau", "H"]
+        columns += [t * math.sqrt(2 * G / L), data["surge_front"] / L, t * math.sqrt(G / L),
+                    data["column_height"] / (2 * L)]
+    if "p_bottom" in data.dtype.names:
+        names.append("p_bottom_over_rho_g_H")
+        columns.append(data["p_bottom"] / (RHO * G * HYDRO_DEPTH))
+    if "energies_kinetic" in data.dtype.names:
+        names += ["kinetic", "potential"]
+        columns += [data["energies_kinetic"], data["energies_potential"]]
+    return recfunctions.append_fields(data, names, columns, usemask=False) if names else data
 
 
 def error_stats(simulated, measured):
@@ -370,7 +388,7 @@ def interp_or_nan(x, xs, ys):
 
 
 def dam_metrics(run, reference):
-    data = read_csv(run.folder / "front.csv")
+    data = read_csv(run.folder / "probes.csv")
     front_ref, height_ref = reference
     fr = front_ref[front_ref[:, 0] <= T_MAX + 1e-9]
     hr = height_ref[height_ref[:, 0] <= TAU_MAX + 1e-9]
@@ -477,12 +495,12 @@ def plot_front_height(runs2d, run3d, reference, kind, path):
             for run in runs2d:
                 if run.base != scheme or not run.ok:
                     continue
-                data = read_csv(run.folder / "front.csv")
+                data = read_csv(run.folder / "probes.csv")
                 x = data[xcol] + (shift if shifted else 0.0)
                 ax.plot(x, data[ycol], color=RES_COLOURS[run.resolution], lw=1.3,
                         label=f"2D L/{run.resolution}")
             if scheme == "default" and run3d is not None and run3d.ok:
-                data = read_csv(run3d.folder / "front.csv")
+                data = read_csv(run3d.folder / "probes.csv")
                 x = data[xcol] + (shift if shifted else 0.0)
                 ax.plot(x, data[ycol], color="0.3", lw=1.3, ls="--", label="3D L/10")
             title = f"{scheme} scheme, " + (f"simulation shifted by +{shift:.3f}" if shifted else "raw")
@@ -1035,7 +1053,7 @@ def write_report(runs, context, reference):
             run.metrics["escaped"] = max(escaped_particles(a, run.resolution) for _, a in snapshot_frames(run))
             twin = find(runs, run.scene, run.resolution, run.base)
             if twin:
-                same = (run.folder / "front.csv").read_bytes() == (twin.folder / "front.csv").read_bytes()
+                same = (run.folder / "probes.csv").read_bytes() == (twin.folder / "probes.csv").read_bytes()
                 run.metrics["same_as_metric_run"] = same
     dam2d = [r for r in runs if r.scene == "dam_break_2d" and r.role == "metric"]
     main2d = [r for r in dam2d if not r.changes]
@@ -1062,7 +1080,7 @@ def write_report(runs, context, reference):
         "`/usr/bin/python3 scripts/validation_report.py --reuse` to regenerate it from the finished "
         "runs). Every number below comes from one `mps_run` process per (resolution, scheme) "
         f"combination; the runs live in `{os.path.relpath(context['work'], ROOT)}/<run>/` "
-        "(front.csv / probes.csv, the runner's summary in stdout.txt, run.json).\n")
+        "(probes.csv, the runner's summary in stdout.txt, run.json).\n")
     out.append(
         engine_text(runs, context)
         + f" Machine: {context['nproc']} CPUs, "
@@ -1156,7 +1174,7 @@ def write_report(runs, context, reference):
             if run.ok:
                 same = run.metrics.get("same_as_metric_run")
                 extra.append(f"{run.base}: {run.metrics['escaped']} fluid particles outside the tank; "
-                             f"front.csv {'identical to' if same else 'differs from'} the metric run's")
+                             f"probes.csv {'identical to' if same else 'differs from'} the metric run's")
         out.append(caption(snaps, context,
                            "Figure 5: particles at t = 0.1, 0.2, 0.3 s, default (top) and K&O 1996 (bottom) at "
                            "L/40, fluid coloured by pressure (walls and dummies grey); from the two "

@@ -102,10 +102,13 @@ if(TARGET mps_run)
             ${PROJECT_SOURCE_DIR}/samples/scenes)
   add_test(NAME "unit: runner rejects a bad scene file with key and line"
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runner/run_bad_scene_file_test.sh $<TARGET_FILE:mps_run>)
+  add_test(NAME "unit: runner restarts from its checkpoint bit for bit"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runner/run_restart_test.sh $<TARGET_FILE:mps_run>)
   add_test(NAME "unit: runner list and preconditioner flags take effect and refuse bad values"
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runner/run_flags_test.sh $<TARGET_FILE:mps_run>)
   set_tests_properties("unit: runner runs a scene file"
     "unit: runner rejects a bad scene file with key and line"
+    "unit: runner restarts from its checkpoint bit for bit"
     "unit: runner list and preconditioner flags take effect and refuse bad values"
     PROPERTIES LABELS unit TIMEOUT 60)
 endif()

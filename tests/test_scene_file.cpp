@@ -10,6 +10,7 @@
 #include <variant>
 
 #include "fuzz/scene_file_property.hpp"
+#include "mps/checkpoint.hpp"
 #include "mps/error.hpp"
 #include "mps/scene_file.hpp"
 #include "mps/simulation.hpp"
@@ -154,6 +155,36 @@ TEST_CASE("Scene files: each shipped file gives its built-in scene", "[scene_fil
   CHECK(as<2>(dam_2d).options.solver.tolerance == defaults.solver.tolerance);
 }
 
+TEST_CASE("Built-in scene files hold the builders' scenes and the shipped files' probes",
+          "[scene_file]") {
+  const std::filesystem::path scenes_dir(MPS_SCENES_DIR);
+  for (const auto& name : mps::builtin_scene_names()) {
+    INFO(name);
+    const auto shipped = mps::load_scene_file(scenes_dir / (name + ".toml"));
+    const auto builtin = mps::builtin_scene_file(name);
+    REQUIRE(shipped.index() == builtin.index());
+    std::visit(
+        [&](const auto& file) {
+          using File = std::decay_t<decltype(file)>;
+          const auto& built = std::get<File>(builtin);
+          check_same_scene(file.scene, built.scene);
+          CHECK(mps::probe_columns(file.probes) == mps::probe_columns(built.probes));
+          CHECK(file.output.frame_interval == built.output.frame_interval);
+          CHECK(file.output.probe_interval == built.output.probe_interval);
+          CHECK(mps::options_fingerprint(file.options) == mps::options_fingerprint(built.options));
+        },
+        shipped);
+  }
+  // The size: L / l0 or a spacing, and the solid layer of the permeable slope only.
+  const auto fine = std::get<mps::SceneFile<2>>(mps::builtin_scene_file("dam_break_2d", {40.0}));
+  CHECK(fine.scene.l0 == mps::dam_break_scene<2>({.resolution = 40.0}).l0);
+  const auto coarse =
+      std::get<mps::SceneFile<2>>(mps::builtin_scene_file("uniform_slope_2d", {.l0 = 0.02}));
+  CHECK(coarse.scene.l0 == 0.02);
+  CHECK_THROWS_AS(mps::builtin_scene_file("dam_break_2d", {.solid_layer = true}), mps::InputError);
+  CHECK_THROWS_AS(mps::builtin_scene_file("dam_break_4d"), mps::InputError);
+}
+
 TEST_CASE("Scene files: a shipped file builds a simulation with the built-in's particles",
           "[scene_file]") {
   const auto file = mps::load_scene_file(scenes_dir / "dam_break_2d.toml");
@@ -267,7 +298,8 @@ TEST_CASE("Scene files: written files read back to the same values", "[scene_fil
   file.probes.push_back(mps::WallForceProbe<3>{"f", {{0, 0, 0}, {1, 1, 1}}, {1, 0, 0}});
   file.probes.push_back(mps::FrontProbe{"front", mps::FrontProbe::Quantity::column_height, 2, 3});
   file.probes.push_back(mps::FluidProbe{"e", mps::FluidProbe::Quantity::energies});
-  file.output = {"results/run 1", 0.125};
+  file.probes.push_back(mps::BreakerProbe{"b", 0.63, 0.125, 0.2, 0.53});
+  file.output = {"results/run 1", 0.125, 0.0125};
 
   const std::string text = mps::write_scene_file(file);
   const auto back = as<3>(mps::parse_scene_file(text));
@@ -294,11 +326,18 @@ TEST_CASE("Scene files: written files read back to the same values", "[scene_fil
   CHECK(back.options.time_step.dt_max == 0.1 + 0.2);
   CHECK(back.options.threads == 2);
   CHECK(back.options.memory_budget_bytes == std::size_t{3} << 30);
-  REQUIRE(back.probes.size() == 5);
+  REQUIRE(back.probes.size() == 6);
   CHECK(std::get<mps::PressureProbe<3>>(back.probes[1]).point[1] == 0.2);
   CHECK(std::get<mps::FrontProbe>(back.probes[3]).max_gap == 3);
+  const auto& breaker = std::get<mps::BreakerProbe>(back.probes[5]);
+  CHECK(breaker.name == "b");
+  CHECK(breaker.toe == 0.63);
+  CHECK(breaker.slope == 0.125);
+  CHECK(breaker.still_water_level == 0.2);
+  CHECK(breaker.gauge == 0.53);
   CHECK(back.output.folder == "results/run 1");
   CHECK(back.output.frame_interval == 0.125);
+  CHECK(back.output.probe_interval == 0.0125);
 }
 
 TEST_CASE("Scene files: defaults and the Koshizuka & Oka scheme base", "[scene_file]") {

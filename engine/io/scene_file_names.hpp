@@ -24,6 +24,7 @@ inline constexpr NameTable<PistonWave::Theory, 2> wave_theory_names{{
 inline constexpr std::string_view water_level_type = "water_level";
 inline constexpr std::string_view pressure_type = "pressure";
 inline constexpr std::string_view wall_force_type = "wall_force";
+inline constexpr std::string_view breaker_type = "breaker";
 
 inline constexpr NameTable<FrontProbe::Quantity, 2> front_probe_types{{
     {"surge_front", FrontProbe::Quantity::surge_front},

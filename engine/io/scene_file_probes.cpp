@@ -1,11 +1,13 @@
 /// @brief The probes of a scene file evaluated on particles: one CSV column each (vectors and
 /// energies have several), by the functions of probes.hpp and field_probes.hpp.
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "mps/field_probes.hpp"
 #include "mps/probes.hpp"
 #include "mps/scene_file.hpp"
+#include "mps/wave_probes.hpp"
 
 namespace mps {
 namespace {
@@ -14,6 +16,19 @@ namespace {
 constexpr double default_radius_in_l0 = 1.1;
 
 }  // namespace
+
+template <int Dim>
+BreakerProbes breaker_probes(const BreakerProbe& probe, const Scene<Dim>& scene) {
+  BreakerProbes where;
+  where.l0 = scene.l0;
+  where.slope.toe = probe.toe;
+  where.slope.slope = probe.slope;
+  where.slope.floor = scene.tank.lo[Dim - 1];
+  where.slope.still_water_level = probe.still_water_level;
+  where.gauge = probe.gauge;
+  where.x_end = scene.tank.hi[0];
+  return where;
+}
 
 template <int Dim>
 std::vector<std::string> probe_columns(const std::vector<Probe<Dim>>& probes) {
@@ -26,6 +41,9 @@ std::vector<std::string> probe_columns(const std::vector<Probe<Dim>>& probes) {
                fluid && fluid->quantity == FluidProbe::Quantity::energies) {
       columns.push_back(fluid->name + "_kinetic");
       columns.push_back(fluid->name + "_potential");
+    } else if (const auto* breaker = std::get_if<BreakerProbe>(&probe)) {
+      for (const char* part : {"_gauge_eta", "_run_up", "_highest", "_bore", "_jet_x", "_jet_z"})
+        columns.push_back(breaker->name + part);
     } else {
       columns.push_back(std::visit([](const auto& p) { return p.name; }, probe));
     }
@@ -69,11 +87,19 @@ std::vector<double> probe_values(const std::vector<Probe<Dim>>& probes,
       } else {
         values.push_back(volume_drift(particles, n0));
       }
+    } else if (const auto* breaker = std::get_if<BreakerProbe>(&probe)) {
+      const BreakerSample sample = sample_breaker(particles, 0.0, breaker_probes(*breaker, scene));
+      const double none = std::numeric_limits<double>::quiet_NaN();
+      values.insert(values.end(),
+                    {sample.gauge_elevation, sample.run_up, sample.highest, sample.bore,
+                     sample.jet ? (*sample.jet)[0] : none, sample.jet ? (*sample.jet)[1] : none});
     }
   }
   return values;
 }
 
+template BreakerProbes breaker_probes<2>(const BreakerProbe&, const Scene<2>&);
+template BreakerProbes breaker_probes<3>(const BreakerProbe&, const Scene<3>&);
 template std::vector<std::string> probe_columns<2>(const std::vector<Probe<2>>&);
 template std::vector<std::string> probe_columns<3>(const std::vector<Probe<3>>&);
 template std::vector<double> probe_values<2>(const std::vector<Probe<2>>&, const ParticleView<2>&,

@@ -423,6 +423,16 @@ Probe<Dim> read_probe(Fields& fields) {
     probe.normal = point<Dim>(fields.require("normal"), fields.path_of("normal"));
     return probe;
   }
+  if (type == breaker_type) {
+    BreakerProbe probe;
+    fields.read("name", probe.name);
+    probe.toe = number(fields.require("toe"), fields.path_of("toe"));
+    fields.read("slope", probe.slope);
+    probe.still_water_level =
+        number(fields.require("still_water_level"), fields.path_of("still_water_level"));
+    probe.gauge = number(fields.require("gauge"), fields.path_of("gauge"));
+    return probe;
+  }
   for (const auto& [name, quantity] : front_probe_types) {
     if (type == name) {
       FrontProbe probe;
@@ -445,7 +455,7 @@ Probe<Dim> read_probe(Fields& fields) {
   }
   fail(fields.path_of("type"), type_node,
        "expected one of water_level, pressure, wall_force, surge_front, column_height, "
-       "energies, volume_drift");
+       "energies, volume_drift, breaker");
 }
 
 template <int Dim>
@@ -481,6 +491,7 @@ SceneFile<Dim> read_scene_file(Fields& root) {
   sub_table(root, "output", [&](Fields& output) {
     output.read("folder", file.output.folder);
     output.read("frame_interval", file.output.frame_interval);
+    output.read("probe_interval", file.output.probe_interval);
   });
   return file;
 }

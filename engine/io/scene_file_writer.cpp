@@ -143,6 +143,13 @@ void write_probe(Writer& w, const Probe<Dim>& probe) {
   } else if (const auto* p = std::get_if<FluidProbe>(&probe)) {
     w.line("type", toml_string(name_of(fluid_probe_types, p->quantity)));
     w.line("name", toml_string(p->name));
+  } else if (const auto* p = std::get_if<BreakerProbe>(&probe)) {
+    w.line("type", toml_string(breaker_type));
+    w.line("name", toml_string(p->name));
+    w.line("toe", number(p->toe));
+    w.line("slope", number(p->slope));
+    w.line("still_water_level", number(p->still_water_level));
+    w.line("gauge", number(p->gauge));
   }
 }
 
@@ -210,6 +217,7 @@ std::string write_scene_file(const SceneFile<Dim>& file) {
   w.header("output");
   w.line("folder", toml_string(file.output.folder));
   w.line("frame_interval", number(file.output.frame_interval));
+  w.line("probe_interval", number(file.output.probe_interval));
   return w.str();
 }
 

@@ -8,6 +8,7 @@
 #include "mps/option_table.hpp"
 #include "mps/options.hpp"
 #include "mps/particles.hpp"
+#include "mps/probe_recorder.hpp"
 #include "mps/probes.hpp"
 #include "mps/report.hpp"
 #include "mps/run_control.hpp"

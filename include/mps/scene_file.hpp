@@ -11,6 +11,7 @@
 #include "mps/options.hpp"
 #include "mps/particles.hpp"
 #include "mps/scene.hpp"
+#include "mps/wave_probes.hpp"
 
 namespace mps {
 
@@ -57,15 +58,28 @@ struct FluidProbe {
   Quantity quantity = Quantity::energies;
 };
 
-/// What a runner records at every step, one CSV column (or one per component) each.
+/// A breaking wave on a slope (mps/wave_probes.hpp, sample_breaker()): the water level at a
+/// gauge over the flat bed, run-up, highest fluid, bore height and the overturning jet, each
+/// sample; over the whole record, the breaking point (summarize_breaker()). The bed is the
+/// tank's floor up to `toe`, then rises with `slope`; the bore is scanned to the right wall.
+struct BreakerProbe {
+  std::string name = "breaker";
+  double toe = 0.0;                ///< x of the slope's toe [m]
+  double slope = 0.1;              ///< rise over run
+  double still_water_level = 0.0;  ///< height of the still water surface [m]
+  double gauge = 0.0;              ///< x of the wave gauge [m]
+};
+
+/// What a runner records at every probe row, one CSV column (or one per component) each.
 template <int Dim>
-using Probe =
-    std::variant<WaterLevelProbe, PressureProbe<Dim>, WallForceProbe<Dim>, FrontProbe, FluidProbe>;
+using Probe = std::variant<WaterLevelProbe, PressureProbe<Dim>, WallForceProbe<Dim>, FrontProbe,
+                           FluidProbe, BreakerProbe>;
 
 /// Where and how often a runner writes its results.
 struct OutputSettings {
   std::string folder = "out";
   double frame_interval = 0.02;  ///< simulated seconds between VTK frames; 0: no frames
+  double probe_interval = 0.0;   ///< simulated seconds between probe rows; 0: every step
 };
 
 /// Everything one scene file holds.
@@ -81,8 +95,9 @@ struct SceneFile {
 using AnySceneFile = std::variant<SceneFile<2>, SceneFile<3>>;
 
 /// CSV column names of the probes, in order: one per probe, except a wall force (one
-/// column per axis: name_0, name_1[, name_2]) and energies
-/// (name_kinetic, name_potential).
+/// column per axis: name_0, name_1[, name_2]), energies (name_kinetic, name_potential) and a
+/// breaker (name_gauge_eta, name_run_up, name_highest, name_bore, name_jet_x, name_jet_z; the
+/// jet's are NaN while there is none).
 template <int Dim>
 std::vector<std::string> probe_columns(const std::vector<Probe<Dim>>& probes);
 
@@ -92,6 +107,29 @@ template <int Dim>
 std::vector<double> probe_values(const std::vector<Probe<Dim>>& probes,
                                  const ParticleView<Dim>& particles, const Scene<Dim>& scene,
                                  double n0);
+
+/// Where a breaker probe looks in `scene`: its floor, its spacing, the bore scanned to the right
+/// wall.
+template <int Dim>
+BreakerProbes breaker_probes(const BreakerProbe& probe, const Scene<Dim>& scene);
+
+/// How big a built-in scene is built.
+struct BuiltinSceneSize {
+  /// Reference length over l0: the column width L of a dam break, the depth H of a
+  /// hydrostatic tank (at least 2).
+  double resolution = 20.0;
+  /// > 0: the particle spacing [m] instead: of a wave scene (whose own is 0.01 m), or of a dam
+  /// break or tank (the reference length over it must then be a whole number).
+  double l0 = 0.0;
+  bool solid_layer = false;  ///< permeable_slope_2d: the layer made solid (the reference)
+};
+
+/// A built-in scene (builtin_scene_names()) as the scene file that runs it
+/// (samples/scenes/NAME.toml holds the same scene at the default size): the scene from its builder
+/// (dam_break_scene() ...), default options, the probes its experiment measures and an output
+/// folder "out". InputError naming `scene` if there is no such scene, or the size field that is out
+/// of range.
+AnySceneFile builtin_scene_file(std::string_view name, const BuiltinSceneSize& size = {});
 
 /// Parses a scene file. Syntax errors, unknown keys, wrong types and wrong shapes (a box with
 /// three numbers in 2D) throw InputError naming the key's full dotted path (e.g.
@@ -106,6 +144,8 @@ AnySceneFile parse_scene_file(std::string_view text, std::string_view source_nam
 template <int Dim>
 std::string write_scene_file(const SceneFile<Dim>& file);
 
+extern template BreakerProbes breaker_probes<2>(const BreakerProbe&, const Scene<2>&);
+extern template BreakerProbes breaker_probes<3>(const BreakerProbe&, const Scene<3>&);
 extern template std::vector<std::string> probe_columns<2>(const std::vector<Probe<2>>&);
 extern template std::vector<std::string> probe_columns<3>(const std::vector<Probe<3>>&);
 extern template std::vector<double> probe_values<2>(const std::vector<Probe<2>>&,

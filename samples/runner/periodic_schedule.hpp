@@ -1,9 +1,11 @@
 /// @brief When the runner writes something every `interval` of simulated time (frames, probe
-/// rows): the next due time, advanced past the current time once it is reached; and its
-/// progress line every tenth of the run.
+/// rows, checkpoints): the next due time, advanced past the current time once it is reached;
+/// and its progress line.
 #pragma once
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <iostream>
 
 #include "mps/report.hpp"
@@ -12,8 +14,13 @@ namespace mps::runner {
 
 class PeriodicSchedule {
  public:
-  /// Due first at `interval` (the caller writes time zero itself); never due if interval <= 0.
-  explicit PeriodicSchedule(double interval) : interval_(interval), next_(interval) {}
+  /// Due first at the first multiple of `interval` after `start` (the caller writes the start
+  /// itself); never due if interval <= 0.
+  explicit PeriodicSchedule(double interval, double start = 0.0) : interval_(interval) {
+    next_ = interval;
+    while (interval > 0 && next_ <= start + 1e-12)
+      next_ += interval;
+  }
 
   /// True once per step that reaches the next due time; a long step that passes several due
   /// times is due once (one frame or row per step at most).
@@ -27,28 +34,49 @@ class PeriodicSchedule {
 
  private:
   double interval_;
-  double next_;
+  double next_ = 0;
 };
 
-/// The runner's plain progress line (scene files, wave scenes): one line on stderr each time the
-/// run passes another tenth of its end time, none when quiet.
-class TenthsProgress {
+/// The runner's progress on stderr: on a terminal one line rewritten as the run goes (time,
+/// percent, steps per second, ETA, CG iterations); otherwise a line each time the run passes
+/// another tenth; nothing when quiet.
+class Progress {
  public:
-  TenthsProgress(double end_time, bool quiet) : end_time_(end_time), quiet_(quiet) {}
+  Progress(double start_time, double end_time, bool plain, bool quiet)
+      : start_time_(start_time), end_time_(end_time), plain_(plain), quiet_(quiet) {}
 
   void step(const StepReport& report) {
-    const int tenth = static_cast<int>(10 * report.time / std::max(end_time_, 1e-300));
-    if (quiet_ || tenth == last_tenth_)
+    ++steps_;
+    if (quiet_)
       return;
-    last_tenth_ = tenth;
-    std::cerr << "t = " << report.time << " s, step " << report.step << ", CG "
-              << report.solver.iterations << "\n";
+    const double span = std::max(end_time_ - start_time_, 1e-300);
+    const double done = std::clamp((report.time - start_time_) / span, 0.0, 1.0);
+    const int mark = plain_ ? static_cast<int>(10 * done) : static_cast<int>(100 * done);
+    if (mark == last_mark_)
+      return;
+    last_mark_ = mark;
+    const double wall = std::chrono::duration<double>(Clock::now() - start_).count();
+    char line[200];
+    std::snprintf(line, sizeof line, "t = %.4f s  %3d%%  step %zu  %.1f steps/s  ETA %.0f s  CG %d",
+                  report.time, static_cast<int>(100 * done), report.step,
+                  double(steps_) / std::max(wall, 1e-9), done > 0 ? wall * (1 - done) / done : 0.0,
+                  report.solver.iterations);
+    std::cerr << (plain_ ? "" : "\r") << line << (plain_ ? "\n" : "") << std::flush;
+  }
+
+  /// Ends the rewritten line.
+  void finish() const {
+    if (!quiet_ && !plain_ && last_mark_ >= 0)
+      std::cerr << '\n';
   }
 
  private:
-  double end_time_;
-  bool quiet_;
-  int last_tenth_ = -1;
+  using Clock = std::chrono::steady_clock;
+  double start_time_, end_time_;
+  bool plain_, quiet_;
+  int last_mark_ = -1;
+  std::size_t steps_ = 0;  ///< steps of this run (a restart counts from its checkpoint)
+  Clock::time_point start_ = Clock::now();
 };
 
 }  // namespace mps::runner

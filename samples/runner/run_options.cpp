@@ -3,6 +3,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <string>
+#include <utility>
+
 #include "mps/error.hpp"
 
 namespace mps::runner {
@@ -32,6 +35,12 @@ void add_run_flags(CLI::App& app, RunOptions& run) {
   app.add_flag("--solid-layer", run.solid_layer,
                "permeable_slope_2d: the layer made solid (the impermeable reference)");
   app.add_flag("--quiet", run.quiet, "no progress line");
+  app.add_option("--checkpoint-interval", run.checkpoint_interval,
+                 "write OUTPUT/checkpoint.mpsckpt every S simulated seconds (0: never)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--restart", run.restart,
+                 "start from this checkpoint (of the same scene and options): the run continues "
+                 "bit for bit as the one that wrote it");
 }
 
 void finish_run_flags(const CLI::App& app, RunOptions& run) {
@@ -47,8 +56,33 @@ void finish_run_flags(const CLI::App& app, RunOptions& run) {
   }
 }
 
-bool is_scene_file(const std::string& scene) {
-  return scene.size() > 5 && scene.compare(scene.size() - 5, 5, ".toml") == 0;
+AnySceneFile scene_to_run(const RunOptions& run) {
+  const std::string& scene = run.scene;
+  if (scene.size() > 5 && scene.compare(scene.size() - 5, 5, ".toml") == 0) {
+    // A file fixes the lattice and the solids: these are refused rather than silently ignored.
+    const std::pair<const char*, std::string> lattice_flags[] = {
+        {"--resolution", std::to_string(run.resolution)},
+        {"--l0", std::to_string(run.l0)},
+        {"--solid-layer", "on"}};
+    for (const auto& [flag, value] : lattice_flags) {
+      if (run.is_given(flag))
+        throw InputError(flag, value,
+                         "does not apply to a scene file (" + scene +
+                             " fixes l0 and the solids: edit the file instead)");
+    }
+    return load_scene_file(scene);
+  }
+  BuiltinSceneSize size;
+  size.resolution = run.resolution;
+  size.l0 = run.l0;
+  size.solid_layer = run.solid_layer;
+  try {
+    return builtin_scene_file(scene, size);
+  } catch (const InputError& error) {
+    if (error.field() == "scene")
+      throw InputError("--scene", scene, std::string(error.what()) + ", or a .toml scene file");
+    throw;
+  }
 }
 
 }  // namespace mps::runner

@@ -5,6 +5,8 @@
 #include <set>
 #include <string>
 
+#include "mps/scene_file.hpp"
+
 namespace CLI {
 class App;
 }  // namespace CLI
@@ -21,6 +23,8 @@ struct RunOptions {
   std::string output = "out";
   bool solid_layer = false;  ///< permeable_slope_2d: make the layer solid (the reference case)
   bool quiet = false;
+  double checkpoint_interval = 0.0;  ///< simulated seconds between checkpoints (0: none)
+  std::string restart;               ///< a checkpoint to start from (empty: the scene's start)
   /// The flags given on the command line ("--output", ...): a scene file's own values hold
   /// unless the flag overrides them.
   std::set<std::string> given;
@@ -35,7 +39,8 @@ void add_run_flags(CLI::App& app, RunOptions& run);
 /// flag and the value).
 void finish_run_flags(const CLI::App& app, RunOptions& run);
 
-/// True if `scene` names a scene file (ends in .toml) rather than a built-in scene.
-bool is_scene_file(const std::string& scene);
+/// The scene file to run: FILE.toml read (--resolution, --l0 and --solid-layer are refused: the
+/// file fixes the lattice), or the built-in scene of that name at the size the flags give.
+AnySceneFile scene_to_run(const RunOptions& run);
 
 }  // namespace mps::runner

@@ -223,31 +223,6 @@ int run_viewer(const mps::SceneFile<Dim>& file, const ViewerOptions& viewer,
   return 0;
 }
 
-template <int Dim>
-mps::SceneFile<Dim> with_default_options(mps::Scene<Dim> scene) {
-  mps::SceneFile<Dim> file;
-  file.scene = std::move(scene);
-  return file;
-}
-
-/// A built-in scene as a scene file with default options.
-mps::AnySceneFile builtin(const ViewerOptions& viewer) {
-  const std::string& name = viewer.scene;
-  mps::DamBreakParameters dam_break;
-  dam_break.resolution = viewer.resolution;
-  mps::HydrostaticParameters hydrostatic;
-  hydrostatic.resolution = viewer.resolution;
-  if (name == "dam_break_2d")
-    return with_default_options(mps::dam_break_scene<2>(dam_break));
-  if (name == "dam_break_3d")
-    return with_default_options(mps::dam_break_scene<3>(dam_break));
-  if (name == "hydrostatic_2d")
-    return with_default_options(mps::hydrostatic_scene<2>(hydrostatic));
-  if (name == "hydrostatic_3d")
-    return with_default_options(mps::hydrostatic_scene<3>(hydrostatic));
-  throw mps::InputError("--scene", name, "neither a built-in scene nor a .toml scene file");
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -265,9 +240,11 @@ int main(int argc, char** argv) {
   }
   try {
     mps::viewer::finish_viewer_flags(viewer);
+    mps::BuiltinSceneSize size;
+    size.resolution = viewer.resolution;
     mps::AnySceneFile file = std::filesystem::path(viewer.scene).extension() == ".toml"
                                  ? mps::load_scene_file(viewer.scene)
-                                 : builtin(viewer);
+                                 : mps::builtin_scene_file(viewer.scene, size);
     return std::visit(
         [&](auto& scene_file) {
           if (viewer.paddle)

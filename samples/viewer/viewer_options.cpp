@@ -15,9 +15,11 @@ void add_viewer_flags(CLI::App& app, ViewerOptions& options) {
       "Runs a scene live in a window. Keys: space pause/run, s single step, r reset; the panel "
       "has the same controls.");
   app.add_option("--scene", options.scene,
-                 "built-in scene (dam_break_2d, dam_break_3d, hydrostatic_2d, hydrostatic_3d) or "
-                 "a scene file FILE.toml (docs/scene-format.md)");
-  app.add_option("--resolution", options.resolution, "L / l0 of a built-in scene (default 20)");
+                 "built-in scene (dam_break_2d, dam_break_3d, hydrostatic_2d, hydrostatic_3d, "
+                 "uniform_slope_2d, permeable_slope_2d) or a scene file FILE.toml "
+                 "(docs/scene-format.md)");
+  app.add_option("--resolution", options.resolution,
+                 "L / l0 of a dam break, H / l0 of a hydrostatic tank (default 20)");
   app.add_option("--steps-per-frame", options.steps_per_frame,
                  "simulation steps between two frames (default 1)")
       ->check(CLI::NonNegativeNumber);

@@ -159,6 +159,19 @@ def check_csv(path, summary):
           f"{path}: {len(rows) - 1} rows for {summary['steps']} steps")
 
 
+def check_summary_csv(path, summary):
+    """summary.csv: key,value rows that agree with the printed summary."""
+    with open(path, newline="") as handle:
+        rows = list(csv.reader(handle))
+    check(rows and rows[0] == ["key", "value"], f"{path}: header {rows[:1]}, expected key,value")
+    values = {row[0]: row[1] for row in rows[1:]}
+    for key in ("fluid", "wall", "dummy", "steps"):
+        check(key in values and int(values[key]) == summary[key],
+              f"{path}: {key} = {values.get(key)}, the summary says {summary[key]}")
+    check(abs(float(values["end_time"]) - summary["end_time"]) <= 1e-9 * max(1.0, summary["end_time"]),
+          f"{path}: end_time {values['end_time']}, the summary says {summary['end_time']}")
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
@@ -176,12 +189,12 @@ def main():
     check(times[-1] <= summary["end_time"] + 1e-9, f"frame after the end time: {times[-1]}")
     for entry, time in zip(datasets, times):
         check_frame(collections[0].parent / entry.get("file"), time, summary)
-    csv_files = list(output.glob("*.csv"))
-    check(csv_files, f"{output}: no CSV probe file")
-    for path in csv_files:
-        check_csv(path, summary)
-    print(f"read {len(datasets)} frames of {summary['total']} particles and "
-          f"{len(csv_files)} CSV file(s) with VTK {vtk.vtkVersion.GetVTKVersion()}: all checks pass")
+    probes = pathlib.Path(summary["csv"])
+    check(probes.parent == output and probes.exists(), f"{probes}: not the run's probe file")
+    check_csv(probes, summary)
+    check_summary_csv(output / "summary.csv", summary)
+    print(f"read {len(datasets)} frames of {summary['total']} particles, {probes.name} and "
+          f"summary.csv with VTK {vtk.vtkVersion.GetVTKVersion()}: all checks pass")
 
 
 if __name__ == "__main__":
