@@ -33,7 +33,6 @@
 
 #include "io/scene_file_names.hpp"
 #include "mps/mps.hpp"
-#include "simulation_impl.hpp"
 
 namespace {
 
@@ -323,11 +322,7 @@ Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Argume
   result.unknowns_mean = result.steps ? double(unknowns_total) / double(result.steps) : 0.0;
   result.frames = vtk ? vtk->frames() : 0;
   result.peak_mib = peak_mib();
-  const auto& state = mps::SimulationAccess::state(simulation);
-  const auto view = simulation.particles();
-  for (std::size_t i = 0; i < view.size(); ++i)
-    if (view.kind[i] == mps::ParticleKind::wall && !state.neighbors.neighbors(i).empty())
-      ++result.walls_listed;
+  result.walls_listed = simulation.neighbor_statistics().listed.wall;
   return result;
 }
 

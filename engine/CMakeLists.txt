@@ -1,6 +1,7 @@
 add_library(mps
   storage/column_registry.cpp
   neighbors/cell_list.cpp
+  neighbors/neighbor_cache.cpp
   operators/lattice_constants.cpp
   scheme/stages.cpp
   solver/incomplete_cholesky.cpp
@@ -11,6 +12,7 @@ add_library(mps
   scheme/pressure_gradient.cpp
   scheme/moving_walls.cpp
   scheme/permeable_drag.cpp
+  scheme/step_guard.cpp
   waves/elliptic.cpp
   waves/wave_maker.cpp
   waves/wave_probes.cpp

@@ -81,13 +81,13 @@ AdvanceResult Simulation<Dim>::advance_to(double end_time,
                                           const std::function<void(const StepReport&)>& on_step,
                                           RunControl* control) {
   const auto start = std::chrono::steady_clock::now();
-  const double start_time = impl_->time;
+  const double start_time = impl_->clock.time;
   AdvanceResult result;
   result.status = AdvanceStatus::reached;
   // Stop within a billionth of dt_max of the end: accumulated rounding of time += dt must not
   // cost an extra step.
   const double tolerance = 1e-9 * impl_->options.time_step.dt_max;
-  while (impl_->time < end_time - tolerance) {
+  while (impl_->clock.time < end_time - tolerance) {
     if (control && control->cancel_requested()) {
       result.status = AdvanceStatus::cancelled;
       break;
@@ -98,10 +98,10 @@ AdvanceResult Simulation<Dim>::advance_to(double end_time,
       on_step(report);
     if (control && control->on_progress) {
       const double span = end_time - start_time;
-      control->on_progress(span > 0 ? std::min(1.0, (impl_->time - start_time) / span) : 1.0);
+      control->on_progress(span > 0 ? std::min(1.0, (impl_->clock.time - start_time) / span) : 1.0);
     }
   }
-  result.time = impl_->time;
+  result.time = impl_->clock.time;
   result.wall_seconds = seconds_since(start);
   return result;
 }
@@ -129,7 +129,7 @@ AdvanceResult Simulation<Dim>::advance_for(double wall_seconds, RunControl* cont
       control->on_progress(wall_seconds > 0 ? std::min(1.0, seconds_since(start) / wall_seconds)
                                             : 1.0);
   }
-  result.time = impl_->time;
+  result.time = impl_->clock.time;
   result.wall_seconds = seconds_since(start);
   return result;
 }
@@ -145,7 +145,7 @@ ObserverId Simulation<Dim>::add_frame_observer(double interval, FrameObserver ob
     throw InputError("add_frame_observer.interval", std::to_string(interval),
                      "must be a positive, finite number of seconds");
   }
-  return impl_->observers.add_frame(interval, impl_->time, std::move(observer));
+  return impl_->observers.add_frame(interval, impl_->clock.time, std::move(observer));
 }
 
 template <int Dim>
@@ -170,7 +170,7 @@ std::size_t Simulation<Dim>::add_fluid(const Box<Dim>& region, const Vec<Dim>& v
       add_fluid_particles<Dim>(impl_->particles, impl_->scene, region, velocity,
                                impl_->options.collision_distance * impl_->scene.l0);
   if (added > 0)
-    impl_->builds = 0;  // the lists describe the old particle set
+    impl_->neighbors.invalidate();  // the lists describe the old particle set
   return added;
 }
 
@@ -178,7 +178,7 @@ template <int Dim>
 std::size_t Simulation<Dim>::remove_fluid(const Box<Dim>& sink) {
   const std::size_t removed = remove_fluid_particles<Dim>(impl_->particles, sink);
   if (removed > 0)
-    impl_->builds = 0;
+    impl_->neighbors.invalidate();
   return removed;
 }
 
@@ -204,7 +204,7 @@ template <int Dim>
 Vec<Dim> Simulation<Dim>::wall_displacement(std::size_t wall) const {
   const auto& motions = impl_->wall_motions;
   return wall_state<Dim>(motions[checked_wall("wall_displacement.wall", wall, motions.size())],
-                         impl_->time)
+                         impl_->clock.time)
       .displacement;
 }
 
@@ -212,7 +212,7 @@ template <int Dim>
 Vec<Dim> Simulation<Dim>::wall_velocity(std::size_t wall) const {
   const auto& motions = impl_->wall_motions;
   return wall_state<Dim>(motions[checked_wall("wall_velocity.wall", wall, motions.size())],
-                         impl_->time)
+                         impl_->clock.time)
       .velocity;
 }
 
@@ -235,9 +235,9 @@ template <int Dim>
 void Simulation<Dim>::set_wall_motion(std::size_t wall, PrescribedMotion<Dim> motion) {
   checked_wall("set_wall_motion.wall", wall, impl_->wall_motions.size());
   validate_motion<Dim>("set_wall_motion.motion", motion);
-  if (replace_wall_motion<Dim>(impl_->particles, impl_->wall_motions, impl_->time, wall,
+  if (replace_wall_motion<Dim>(impl_->particles, impl_->wall_motions, impl_->clock.time, wall,
                                WallMotion<Dim>{std::move(motion), std::nullopt}))
-    impl_->builds = 0;  // the lists describe the wall where it was
+    impl_->neighbors.invalidate();  // the lists describe the wall where it was
 }
 
 template <int Dim>
@@ -249,17 +249,18 @@ void Simulation<Dim>::drive_wall(std::size_t wall, const Vec<Dim>& velocity) {
                        std::to_string(velocity[d]), "must be a finite number");
     }
   }
-  replace_wall_motion<Dim>(impl_->particles, impl_->wall_motions, impl_->time, wall,
-                           driven_from<Dim>(impl_->wall_motions[wall], impl_->time, velocity));
+  replace_wall_motion<Dim>(
+      impl_->particles, impl_->wall_motions, impl_->clock.time, wall,
+      driven_from<Dim>(impl_->wall_motions[wall], impl_->clock.time, velocity));
 }
 
 template <int Dim>
 double Simulation<Dim>::time() const noexcept {
-  return impl_->time;
+  return impl_->clock.time;
 }
 template <int Dim>
 std::size_t Simulation<Dim>::step_count() const noexcept {
-  return impl_->step_index;
+  return impl_->clock.step;
 }
 template <int Dim>
 ParticleView<Dim> Simulation<Dim>::particles() const {
@@ -280,6 +281,30 @@ const Options& Simulation<Dim>::options() const noexcept {
 template <int Dim>
 const LatticeConstants& Simulation<Dim>::constants() const noexcept {
   return impl_->constants;
+}
+
+template <int Dim>
+NeighborStatistics Simulation<Dim>::neighbor_statistics() const {
+  const NeighborList<Dim>& lists = impl_->neighbors.lists();
+  const auto kind = std::as_const(impl_->particles).kind();
+  NeighborStatistics statistics;
+  statistics.pairs = lists.pair_count();
+  for (std::size_t i = 0; i < lists.size() && i < kind.size(); ++i) {
+    if (lists.neighbors(i).empty())
+      continue;
+    switch (kind[i]) {
+      case ParticleKind::fluid:
+        ++statistics.listed.fluid;
+        break;
+      case ParticleKind::wall:
+        ++statistics.listed.wall;
+        break;
+      case ParticleKind::dummy:
+        ++statistics.listed.dummy;
+        break;
+    }
+  }
+  return statistics;
 }
 
 template class Simulation<2>;

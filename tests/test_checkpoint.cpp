@@ -48,7 +48,7 @@ mps::Scene<Dim> small_dam_break(double resolution) {
 
 template <int Dim>
 const mps::ColumnRegistry& columns_of(const mps::Simulation<Dim>& simulation) {
-  return mps::SimulationAccess::state(simulation).particles.columns();
+  return mps::SimulationAccess::columns(simulation);
 }
 
 /// Every column of both simulations holds the same bytes (names checked too).

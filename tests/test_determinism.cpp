@@ -34,7 +34,7 @@ Run run(int threads, int steps) {
   Run result;
   for (int s = 0; s < steps; ++s)
     result.iterations.push_back(simulation.step().solver.iterations);
-  result.columns = mps::SimulationAccess::state(simulation).particles.columns();
+  result.columns = mps::SimulationAccess::columns(simulation);
   result.time = simulation.time();
   return result;
 }

@@ -36,7 +36,7 @@ TEST_CASE("Dry free-surface walls hold no list, wet walls and moving-wall scenes
     const auto scene = mps::dam_break_scene<3>(parameters);
     mps::Simulation<3> simulation(scene);
     simulation.advance_to(0.1, [](const mps::StepReport&) {});
-    const auto& state = mps::SimulationAccess::state(simulation);
+    const auto& lists = mps::SimulationAccess::neighbor_lists(simulation);
     const auto view = simulation.particles();
     const double reach = simulation.options().re_laplacian * scene.l0;  // the widest stage radius
     std::size_t walls = 0, without_list = 0, wet_without_list = 0, unknown_without_list = 0;
@@ -44,7 +44,7 @@ TEST_CASE("Dry free-surface walls hold no list, wet walls and moving-wall scenes
       if (view.kind[i] != mps::ParticleKind::wall)
         continue;
       ++walls;
-      if (!state.neighbors.neighbors(i).empty())
+      if (!lists.neighbors(i).empty())
         continue;
       ++without_list;
       if (fluid_within<3>(view, i, reach))
@@ -62,11 +62,11 @@ TEST_CASE("Dry free-surface walls hold no list, wet walls and moving-wall scenes
     REQUIRE_FALSE(scene.moving_walls.empty());
     mps::Simulation<2> simulation(scene);
     simulation.advance_to(0.05, [](const mps::StepReport&) {});
-    const auto& state = mps::SimulationAccess::state(simulation);
+    const auto& lists = mps::SimulationAccess::neighbor_lists(simulation);
     const auto view = simulation.particles();
     std::size_t walls_without_list = 0;
     for (std::size_t i = 0; i < view.size(); ++i)
-      if (view.kind[i] == mps::ParticleKind::wall && state.neighbors.neighbors(i).empty())
+      if (view.kind[i] == mps::ParticleKind::wall && lists.neighbors(i).empty())
         ++walls_without_list;
     CHECK(walls_without_list == 0);
   }

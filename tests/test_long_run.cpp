@@ -136,9 +136,8 @@ void run_dam_break_to_two_seconds(double resolution) {
       retries += std::size_t(report.retries);
       unconverged += !report.solver.converged;
       escaped += report.escaped_particles;
-      contained.add(
-          simulation.particles(), scene.tank, scene.l0, lid,
-          std::as_const(mps::SimulationAccess::state(simulation).particles).over_wall_top());
+      contained.add(simulation.particles(), scene.tank, scene.l0, lid,
+                    std::as_const(mps::SimulationAccess::particles(simulation)).over_wall_top());
     });
   } catch (const mps::SimulationError& error) {
     FAIL("L/" << resolution << ": the guard fired: " << error.what());
@@ -190,7 +189,7 @@ TEST_CASE("long run: a block of water thrown at a wall at several m/s does not p
   block.hi = {0.4, 0.3};
   scene.fluid_blocks.push_back(block);
   mps::Simulation<2> simulation(scene);
-  auto& particles = mps::SimulationAccess::state(simulation).particles;
+  auto& particles = mps::SimulationAccess::particles(simulation);
   for (std::size_t i = 0; i < particles.size(); ++i) {
     if (particles.kind()[i] == mps::ParticleKind::fluid)
       particles.velocity(0)[i] = -speed;

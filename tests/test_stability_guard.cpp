@@ -107,7 +107,7 @@ TEST_CASE("guard: splash that flies over a wall is removed and counted, not an e
   // ballistic, it is above the right wall (3L = 0.44 m high) at about 0.9 m when it reaches it
   // (t = 0.15 s) and leaves the domain sideways above it.
   mps::Simulation<2> simulation(coarse_dam_break());
-  auto& particles = mps::SimulationAccess::state(simulation).particles;
+  auto& particles = mps::SimulationAccess::particles(simulation);
   std::size_t top = 0;
   double best = -1e9;
   for (std::size_t i = 0; i < particles.size(); ++i) {
@@ -134,7 +134,7 @@ TEST_CASE("guard: a particle below the floor is a domain failure", "[unit][guard
   mps::Options options;
   options.guard.policy = mps::GuardPolicy::stop;
   mps::Simulation<2> simulation(coarse_dam_break(), options);
-  auto& particles = mps::SimulationAccess::state(simulation).particles;
+  auto& particles = mps::SimulationAccess::particles(simulation);
   std::size_t fluid_index = 0;
   while (particles.kind()[fluid_index] != mps::ParticleKind::fluid)
     ++fluid_index;

@@ -224,8 +224,9 @@ CheckpointHeader read_checkpoint_header(const std::filesystem::path& file) {
 
 template <int Dim>
 void write_checkpoint(const Simulation<Dim>& simulation, const std::filesystem::path& file) {
-  const auto& state = SimulationAccess::state(simulation);
-  const ColumnRegistry& columns = state.particles.columns();
+  const ColumnRegistry& columns = SimulationAccess::columns(simulation);
+  const typename NeighborCache<Dim>::SavedState lists =
+      SimulationAccess::neighbor_state(simulation);
   ByteWriter out;
   out.put(magic);
   out.put(checkpoint_format_version);
@@ -234,10 +235,10 @@ void write_checkpoint(const Simulation<Dim>& simulation, const std::filesystem::
   out.put(static_cast<std::uint32_t>(sizeof(Real)));
   out.put(std::uint64_t{0});  // file_bytes, patched below
   out.put(static_cast<std::uint64_t>(columns.size()));
-  out.put(state.time);
-  out.put(static_cast<std::uint64_t>(state.step_index));
-  out.put(scene_fingerprint(state.scene));
-  out.put(options_fingerprint(state.options));
+  out.put(simulation.time());
+  out.put(static_cast<std::uint64_t>(simulation.step_count()));
+  out.put(scene_fingerprint(simulation.scene()));
+  out.put(options_fingerprint(simulation.options()));
   out.put(static_cast<std::uint32_t>(columns.column_count()));
   out.put(std::uint32_t{0});  // reserved
   // Every column of the registry, by name and value type, so that columns added later are
@@ -251,11 +252,11 @@ void write_checkpoint(const Simulation<Dim>& simulation, const std::filesystem::
     out.put_bytes(columns.column_bytes(c));
   }
   // The stepping state: what the next step reads besides the columns.
-  out.put(static_cast<std::uint64_t>(state.builds));
-  out.put(state.displacement_since_build);
-  out.put(static_cast<std::uint64_t>(state.list_positions[0].size()));
+  out.put(lists.builds);
+  out.put(lists.displacement);
+  out.put(static_cast<std::uint64_t>(lists.list_positions[0].size()));
   for (int d = 0; d < Dim; ++d)
-    out.put_bytes(std::as_bytes(std::span(state.list_positions[d])));
+    out.put_bytes(std::as_bytes(std::span(lists.list_positions[d])));
 
   out.patch(file_bytes_offset, static_cast<std::uint64_t>(out.bytes().size() + checksum_bytes));
   out.put(checksum_of(out.bytes()));
@@ -265,7 +266,6 @@ void write_checkpoint(const Simulation<Dim>& simulation, const std::filesystem::
 template <int Dim>
 void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path& file,
                         CheckpointMatch match) {
-  auto& state = SimulationAccess::state(simulation);
   const VerifiedFile verified = read_verified(file);
   const CheckpointHeader& h = verified.header;
   if (h.dimension != Dim) {
@@ -276,12 +276,12 @@ void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path
     refuse("checkpoint.scalar_bytes", std::to_string(h.scalar_bytes),
            "this build's scalar has " + std::to_string(sizeof(Real)) + " bytes");
   }
-  const std::uint64_t scene = scene_fingerprint(state.scene);
+  const std::uint64_t scene = scene_fingerprint(simulation.scene());
   if (h.scene_fingerprint != scene) {
     refuse("checkpoint.scene_fingerprint", hex(h.scene_fingerprint),
            "written for another scene (this simulation's: " + hex(scene) + ")");
   }
-  const std::uint64_t options = options_fingerprint(state.options);
+  const std::uint64_t options = options_fingerprint(simulation.options());
   if (match == CheckpointMatch::scene_and_options && h.options_fingerprint != options) {
     refuse("checkpoint.options_fingerprint", hex(h.options_fingerprint),
            "written with other options (this simulation's: " + hex(options) +
@@ -295,7 +295,7 @@ void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path
   ByteReader in(data, header_bytes - 8);
   const auto column_count = in.get<std::uint32_t>("column_count");
   in.get<std::uint32_t>("reserved");
-  ColumnRegistry columns = state.particles.columns();
+  ColumnRegistry columns = SimulationAccess::columns(simulation);
   if (column_count != columns.column_count()) {
     refuse("checkpoint.column_count", std::to_string(column_count),
            "the simulation has " + std::to_string(columns.column_count()) + " columns");
@@ -324,33 +324,28 @@ void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path
     if (!source.empty())
       std::memcpy(target.data(), source.data(), target.size());
   }
-  const auto builds = in.get<std::uint64_t>("builds");
-  const auto displacement = in.get<double>("displacement_since_build");
+  typename NeighborCache<Dim>::SavedState lists;
+  lists.builds = in.get<std::uint64_t>("builds");
+  lists.displacement = in.get<double>("displacement_since_build");
   const auto list_count = in.get<std::uint64_t>("list position count");
   if (list_count != 0 && list_count != h.particle_count) {
     refuse("checkpoint.list_positions", std::to_string(list_count),
            "must be 0 or the particle count " + std::to_string(h.particle_count));
   }
-  std::array<std::vector<Real>, Dim> list_positions;
   for (int d = 0; d < Dim; ++d) {
-    list_positions[d].resize(list_count);
+    lists.list_positions[d].resize(list_count);
     const auto source = in.take(list_count * sizeof(Real), "list positions");
     if (!source.empty())  // memcpy from or to a null pointer is undefined even for 0 bytes
-      std::memcpy(list_positions[d].data(), source.data(), source.size());
+      std::memcpy(lists.list_positions[d].data(), source.data(), source.size());
   }
   if (in.offset() != data.size()) {
     refuse("checkpoint.layout", std::to_string(data.size() - in.offset()) + " bytes",
            "left over after the stepping state");
   }
 
-  state.particles.columns() = std::move(columns);
-  state.time = h.time;
-  state.step_index = h.step;
-  state.builds = builds;
-  state.displacement_since_build = displacement;
-  state.list_positions = std::move(list_positions);
-  if (state.builds > 0)
-    state.arena.execute([&] { state.rebuild_lists_from_recorded_positions(); });
+  SimulationAccess::restore(simulation, std::move(columns),
+                            SimulationClock{h.time, static_cast<std::size_t>(h.step)},
+                            std::move(lists));
 }
 
 template void write_checkpoint<2>(const Simulation<2>&, const std::filesystem::path&);

@@ -168,14 +168,14 @@ class CellList {
       visit(first, last);
   }
 
-  /// One flag per linear cell: 1 where the cell holds a particle j with marked(j).
+  /// One flag per linear cell into `flags` (its allocation reused): 1 where the cell holds a
+  /// particle j with marked(j).
   template <class Marked>
-  std::vector<std::uint8_t> cells_holding(const Marked& marked) const {
-    std::vector<std::uint8_t> flags(cell_begin_.size(), 0);
+  void cells_holding(const Marked& marked, std::vector<std::uint8_t>& flags) const {
+    flags.assign(cell_begin_.size(), 0);
     for (std::size_t j = 0; j < particle_cell_.size(); ++j)
       if (marked(j))
         flags[particle_cell_[j]] = 1;
-    return flags;
   }
 
   /// Whether one of the (2 reach + 1)^Dim cells around particle i's cell is flagged

@@ -25,6 +25,13 @@ struct LatticeConstants {
   double surface_asymmetry = 0.0;
 };
 
+/// What the neighbour lists of the last build hold (Simulation::neighbor_statistics): the
+/// dry-wall and dummy policies leave rows empty (docs/design.md, the neighbour cache).
+struct NeighborStatistics {
+  ParticleCounts listed;  ///< particles of each kind with a non-empty row
+  std::size_t pairs = 0;  ///< entries in all rows
+};
+
 /// An MPS simulation in Dim = 2 or 3 dimensions. Owns all its state: several simulations can
 /// run side by side in one process, each on its own threads.
 template <int Dim>
@@ -98,9 +105,10 @@ class Simulation {
   const Scene<Dim>& scene() const noexcept;
   const Options& options() const noexcept;
   const LatticeConstants& constants() const noexcept;
+  NeighborStatistics neighbor_statistics() const;
 
  private:
-  friend struct SimulationAccess;  // engine-internal (checkpoints); not part of the API
+  friend struct SimulationAccess;  // engine-internal (checkpoints, test hooks); not the API
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
