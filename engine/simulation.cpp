@@ -29,11 +29,16 @@ const char* to_string(TimeStepLimit limit) noexcept {
   return "?";
 }
 
-template <int Dim>
-ParticleCounts count_by_kind(const ParticleView<Dim>& particles) {
+namespace {
+
+/// The particles i with counted(i), by kind.
+template <class Counted>
+ParticleCounts count_kinds(std::span<const ParticleKind> kinds, const Counted& counted) {
   ParticleCounts counts;
-  for (const ParticleKind kind : particles.kind) {
-    switch (kind) {
+  for (std::size_t i = 0; i < kinds.size(); ++i) {
+    if (!counted(i))
+      continue;
+    switch (kinds[i]) {
       case ParticleKind::fluid:
         ++counts.fluid;
         break;
@@ -46,6 +51,13 @@ ParticleCounts count_by_kind(const ParticleView<Dim>& particles) {
     }
   }
   return counts;
+}
+
+}  // namespace
+
+template <int Dim>
+ParticleCounts count_by_kind(const ParticleView<Dim>& particles) {
+  return count_kinds(particles.kind, [](std::size_t) { return true; });
 }
 
 template <int Dim>
@@ -286,25 +298,11 @@ const LatticeConstants& Simulation<Dim>::constants() const noexcept {
 template <int Dim>
 NeighborStatistics Simulation<Dim>::neighbor_statistics() const {
   const NeighborList<Dim>& lists = impl_->neighbors.lists();
-  const auto kind = std::as_const(impl_->particles).kind();
-  NeighborStatistics statistics;
-  statistics.pairs = lists.pair_count();
-  for (std::size_t i = 0; i < lists.size() && i < kind.size(); ++i) {
-    if (lists.neighbors(i).empty())
-      continue;
-    switch (kind[i]) {
-      case ParticleKind::fluid:
-        ++statistics.listed.fluid;
-        break;
-      case ParticleKind::wall:
-        ++statistics.listed.wall;
-        break;
-      case ParticleKind::dummy:
-        ++statistics.listed.dummy;
-        break;
-    }
-  }
-  return statistics;
+  const auto kinds = std::as_const(impl_->particles).kind();
+  const auto listed = [&](std::size_t i) {
+    return i < lists.size() && !lists.neighbors(i).empty();
+  };
+  return NeighborStatistics{count_kinds(kinds, listed), lists.pair_count()};
 }
 
 template class Simulation<2>;

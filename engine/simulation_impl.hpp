@@ -129,14 +129,14 @@ struct Simulation<Dim>::Impl {
       seconds.collision += timer.lap();
       neighbors.refresh(particles, report);  // a hard collision may have moved particles far
       seconds.neighbors += timer.lap();
-      compute_number_density(ctx);  // n*, eq. (4)
+      const NumberDensityResult density = compute_number_density(ctx);  // n*, eq. (4)
       report.free_surface_particles = set_pressure_conditions(ctx);
       seconds.number_density += timer.lap();
-      const PressureSolveResult pressure = solve_pressure(ctx, choice.dt);  // eq. (13)
+      const PressureSolveResult pressure = solve_pressure(ctx, density, choice.dt);  // eq. (13)
       report.solver = pressure.solver;
       report.pressure_unknowns = pressure.unknowns;
       seconds.pressure_solve += timer.lap();
-      correct_with_pressure_gradient(ctx, choice.dt);  // eq. (12)
+      correct_with_pressure_gradient(ctx, choice.dt, &density.listed_pairs);  // eq. (12)
       seconds.correction += timer.lap();
     });
   }

@@ -312,7 +312,7 @@ TEST_CASE("pressure correction eq. (12) stays finite with two coincident particl
   mps::StepWorkspace workspace;
   const mps::StepContext<2> context{store,   neighbors, options, water,
                                     gravity, constants, l0,      workspace};
-  mps::correct_with_pressure_gradient(context, dt);
+  mps::correct_with_pressure_gradient(context, dt, nullptr);
   std::size_t non_finite = 0;
   for (std::size_t i = 0; i < store.size(); ++i) {
     for (int d = 0; d < 2; ++d) {

@@ -8,7 +8,7 @@
 
 #include <cmath>
 #include <random>
-#include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "mps/mps.hpp"
@@ -78,10 +78,10 @@ template <int Dim>
 void check_divergence_from_number_density() {
   StirredTank<Dim> tank(mps::SourceTerm::mixed);
   const auto context = tank.context();
-  // Without the number-density stage there is no divergence to read.
-  REQUIRE_THROWS_AS(mps::solve_pressure(context, 1e-4), std::logic_error);
-  mps::compute_number_density(context);
-  const auto& divergence = tank.workspace.velocity_divergence;
+  // Without the number-density stage there is no divergence to read: solve_pressure takes it.
+  STATIC_REQUIRE_FALSE(std::is_invocable_v<decltype(&mps::solve_pressure<Dim>),
+                                           const mps::StepContext<Dim>&, double>);
+  const auto divergence = mps::compute_number_density(context).velocity_divergence;
   REQUIRE(divergence.size() == tank.store.size());
   const auto x = tank.positions();
   const auto kind = std::as_const(tank.store).kind();
@@ -131,8 +131,7 @@ TEST_CASE("the number-density stage leaves no divergence for the other source te
   for (const auto source : {mps::SourceTerm::number_density, mps::SourceTerm::higher_order}) {
     StirredTank<2> tank(source);
     tank.workspace.velocity_divergence.assign(3, 1.0);  // a stale one from another scheme
-    mps::compute_number_density(tank.context());
-    CHECK(tank.workspace.velocity_divergence.empty());
+    CHECK(mps::compute_number_density(tank.context()).velocity_divergence.empty());
     CHECK(tank.store.number_density()[0] >= 0.0);
   }
 }
@@ -148,8 +147,7 @@ void check_listed_pairs() {
         1000.0 * (0.6 - tank.store.position(Dim - 1)[i]) + 300.0 * tank.store.position(0)[i];
   }
   const auto context = tank.context();
-  mps::compute_number_density(context);
-  const mps::ListedPairs& listed = tank.workspace.listed_pairs;
+  mps::ListedPairs& listed = mps::compute_number_density(context).listed_pairs;
   REQUIRE(listed.valid);
   const auto x = tank.positions();
   const auto kind = std::as_const(tank.store).kind();
@@ -183,10 +181,10 @@ void check_listed_pairs() {
     twin.store.pressure()[i] = tank.store.pressure()[i];
   const auto twin_context = twin.context();
   mps::compute_number_density(twin_context);
-  twin.workspace.listed_pairs.valid = false;  // the whole-row scan
   const double dt = 1e-4;
-  const double moved = mps::correct_with_pressure_gradient(context, dt);
-  const double twin_moved = mps::correct_with_pressure_gradient(twin_context, dt);
+  const double moved = mps::correct_with_pressure_gradient(context, dt, &listed);
+  // The whole-row scan: no listed pairs.
+  const double twin_moved = mps::correct_with_pressure_gradient(twin_context, dt, nullptr);
   CHECK_FALSE(listed.valid);  // read once: the particles have moved
   CHECK(moved == twin_moved);
   CHECK(moved > 0);

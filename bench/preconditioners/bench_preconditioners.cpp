@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "mps/mps.hpp"
-#include "neighbors/cell_list.hpp"
-#include "operators/kernel.hpp"
+#include "scheme/pressure_solve.hpp"
+#include "simulation_impl.hpp"
 #include "solver/aggregation_multigrid.hpp"
 #include "solver/chebyshev.hpp"
 #include "solver/incomplete_cholesky.hpp"
@@ -35,53 +35,32 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// The pressure system of eq. (13) rebuilt from a simulation's particles as solve_pressure
-/// builds it (unknowns from the last step's conditions, source from n*).
+/// The engine's own pressure system of eq. (13) at a simulation's state after a few steps: n*,
+/// div u* and the conditions at the current positions over the simulation's lists, then
+/// assemble_pressure_system and the operator solve_pressure_system gathers (the default scheme:
+/// mixed source term, the unknowns alone), without a strong part.
 template <int Dim>
 struct PressureSystem {
-  PressureSystem(const mps::Simulation<Dim>& sim, double dt) {
-    const auto view = sim.particles();
-    const std::size_t n = view.size();
-    const double l0 = sim.scene().l0;
-    const double re = sim.options().re_laplacian * l0;
-    const auto& constants = sim.constants();
-    const double rho = sim.scene().fluid.density;
-    const double coefficient = 2.0 * Dim / (constants.lambda * constants.n0_laplacian);
-    mps::Vec<Dim> lo, hi;
-    for (int d = 0; d < Dim; ++d) {
-      positions[d].assign(view.position[d].begin(), view.position[d].end());
-      columns[d] = positions[d];
-      lo[d] = *std::min_element(positions[d].begin(), positions[d].end());
-      hi[d] = *std::max_element(positions[d].begin(), positions[d].end());
-    }
-    cells.build(columns, mps::CellGrid<Dim>::covering(lo, hi, re));
-    is_unknown.assign(n, 0);
-    diagonal.assign(n, 0.0);
-    source.assign(n, 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (view.condition[i] != mps::PressureCondition::unknown)
-        continue;
-      is_unknown[i] = 1;
-      double weights = 0;
-      cells.for_each_neighbor(columns, i, re,
-                              [&](std::uint32_t j, double r2, const mps::Vec<Dim>&) {
-                                if (view.kind[j] != mps::ParticleKind::dummy)
-                                  weights += mps::kernel_weight_squared(r2, re);
-                              });
-      diagonal[i] = coefficient * weights + sim.options().compressibility * rho / (dt * dt);
-      source[i] = sim.options().relaxation * rho / (dt * dt) *
-                  (view.number_density[i] - constants.n0_number_density) /
-                  constants.n0_number_density;
-      ++unknowns;
-    }
-    op = std::make_unique<mps::CachedPressureOperator<Dim>>(cells, columns, is_unknown, diagonal,
-                                                            re, coefficient);
+  PressureSystem(mps::Simulation<Dim>& sim, double dt) {
+    const mps::StepContext<Dim> context{mps::SimulationAccess::particles(sim),
+                                        mps::SimulationAccess::neighbor_lists(sim),
+                                        sim.options(),
+                                        sim.scene().fluid,
+                                        sim.scene().gravity,
+                                        sim.constants(),
+                                        sim.scene().l0,
+                                        workspace};
+    const mps::NumberDensityResult density = mps::compute_number_density(context);
+    mps::set_pressure_conditions(context);
+    mps::assemble_pressure_system(context, density, dt, assembled);
+    op.reset(new mps::CachedPressureOperator<Dim>(
+        mps::gather_pressure_operator(context, assembled, 0.0)));
+    source = assembled.unknown_source;
+    unknowns = assembled.unknown_count;
   }
-  std::array<std::vector<double>, Dim> positions;
-  mps::PositionColumns<Dim> columns;
-  mps::CellList<Dim> cells;
-  std::vector<std::uint8_t> is_unknown;
-  std::vector<double> diagonal, source;
+  mps::StepWorkspace workspace;
+  mps::PressureSystem assembled;
+  std::vector<double> source;
   std::size_t unknowns = 0;
   std::unique_ptr<mps::CachedPressureOperator<Dim>> op;
 };

@@ -29,7 +29,7 @@ struct ListedPairs {
   std::vector<std::uint16_t> count;
   std::size_t capacity = 0;
   /// Set by compute_number_density; the gradient stage that reads the pairs clears it, so that
-  /// no later stage reads them at other positions.
+  /// they are read once, at the positions they were listed at.
   bool valid = false;
 
   /// Slots for the fluid particles of `is_fluid` (n flags), capacity pairs each.

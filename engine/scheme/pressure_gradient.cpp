@@ -12,7 +12,8 @@
 
 namespace mps {
 template <int Dim>
-Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
+Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt,
+                                    ListedPairs* listed_pairs) {
   auto& store = context.particles;
   const auto x = context.positions();
   const auto kind = std::as_const(store).kind();
@@ -42,7 +43,7 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
 
   // The pairs within re that compute_number_density listed at these positions (read once: the
   // particles move below).
-  ListedPairs& listed = context.workspace.listed_pairs;
+  const auto listed = [&](std::size_t i) { return listed_pairs && listed_pairs->listed(i); };
   std::array<std::vector<Real>, Dim> velocity_change;
   for (auto& dv : velocity_change)
     dv.assign(n, 0);
@@ -89,9 +90,9 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
       constexpr std::size_t width = simd::engine_width;
       const auto sums = [&](auto with_moment) {
         constexpr bool moment_too = decltype(with_moment)::value;
-        if (listed.listed(i)) {
-          return simd::gradient_sums_listed<width, Dim, moment_too>(x, pressure.data(), i, row,
-                                                                    listed.pairs_of(i), re, counts);
+        if (listed(i)) {
+          return simd::gradient_sums_listed<width, Dim, moment_too>(
+              x, pressure.data(), i, row, listed_pairs->pairs_of(i), re, counts);
         }
         return simd::gradient_sums_row<width, Dim, moment_too>(x, pressure.data(), i, row, re,
                                                                counts);
@@ -111,7 +112,8 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
     for (int d = 0; d < Dim; ++d)
       velocity_change[d][i] = -dt / rho * gradient[d];
   });
-  listed.valid = false;
+  if (listed_pairs)
+    listed_pairs->valid = false;
   return parallel::maximum(n, Real(0), [&](std::size_t i) {
     if (!is_fluid(kind[i]))
       return Real(0);
@@ -125,7 +127,7 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt) {
   });
 }
 
-template Real correct_with_pressure_gradient<2>(const StepContext<2>&, Real);
-template Real correct_with_pressure_gradient<3>(const StepContext<3>&, Real);
+template Real correct_with_pressure_gradient<2>(const StepContext<2>&, Real, ListedPairs*);
+template Real correct_with_pressure_gradient<3>(const StepContext<3>&, Real, ListedPairs*);
 
 }  // namespace mps

@@ -1,14 +1,13 @@
-/// @brief The pressure Poisson equation (13) and its source-term and Laplacian variants,
-/// assembled matrix-free and solved by PCG.
+/// @brief The pressure Poisson equation (13) and its source-term and Laplacian variants:
+/// assembled, solved by PCG (cached rows or matrix-free) and extrapolated to the dummies.
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <vector>
 
 #include "operators/laplacian_weight.hpp"
 #include "parallel/parallel.hpp"
+#include "scheme/pressure_solve.hpp"
 #include "scheme/stage_helpers.hpp"
-#include "scheme/stages.hpp"
 #include "solver/aggregation_multigrid.hpp"
 #include "solver/chebyshev.hpp"
 #include "solver/incomplete_cholesky.hpp"
@@ -108,53 +107,51 @@ SolverReport solve_cached(const CachedSystem<Dim>& system, const PairWeight& wei
 }  // namespace
 
 template <int Dim>
-PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
-  auto& store = context.particles;
+void assemble_pressure_system(const StepContext<Dim>& context, const NumberDensityResult& density,
+                              Real dt, PressureSystem& system) {
+  const auto& store = std::as_const(context.particles);
   const auto x = context.positions();
-  const auto kind = std::as_const(store).kind();
-  const auto condition = std::as_const(store).condition();
-  const auto number_density = std::as_const(store).number_density();
-  auto pressure = store.pressure();
+  const auto kind = store.kind();
+  const auto condition = store.condition();
+  const auto number_density = store.number_density();
+  const auto pressure = store.pressure();
   const std::size_t n = store.size();
-  const auto& constants = context.constants;
   const auto& scheme = context.options.scheme;
   const Real rho = context.fluid.density;
-  const Real n0 = constants.n0_number_density;
+  const Real n0 = context.constants.n0_number_density;
   const Real re = context.re_laplacian();
-  const LaplacianPairWeight weight{scheme.laplacian, Dim, re, constants.lambda,
-                                   constants.n0_laplacian};
-  const Real compressibility = context.options.compressibility * rho / (dt * dt);
-
-  std::vector<std::uint8_t> is_unknown(n);
-  std::vector<Real> source(n, 0), solution(n, 0);
+  const LaplacianPairWeight weight = pressure_pair_weight(context);
+  system.shift = context.options.compressibility * rho / (dt * dt);
+  auto& is_unknown = system.is_unknown;
+  auto& source = system.source;
+  auto& solution = system.solution;
+  is_unknown.resize(n);
+  source.assign(n, 0);
+  solution.assign(n, 0);
   // Over all particles for the matrix-free operator only; the cached one has its own, on the
   // unknowns.
-  std::vector<Real> diagonal(context.options.solver.cache_weights ? 0 : n, 0);
+  auto& diagonal = system.diagonal;
+  diagonal.assign(context.options.solver.cache_weights ? 0 : n, 0);
   parallel::for_each_index(n, [&](std::size_t i) {
     is_unknown[i] = condition[i] == PressureCondition::unknown ? 1 : 0;
   });
   // Diagonal: every fluid or wall neighbour, unknown or free surface (P = 0 moves nothing to
   // the right-hand side); dummies carry no pressure. The cached operator fills it in the pass
   // that gathers its rows; the matrix-free one needs it here.
-  const auto in_diagonal = [&](std::uint32_t j) { return !is_dummy(kind[j]); };
   if (!context.options.solver.cache_weights) {
     parallel::for_each_index(n, [&](std::size_t i) {
       if (!is_unknown[i])
         return;
       Real weights = 0;
       context.neighbors.for_each_neighbor(x, i, re, [&](std::uint32_t j, Real r2, const Vec<Dim>&) {
-        if (in_diagonal(j))
+        if (!is_dummy(kind[j]))
           weights += weight(r2);
       });
-      diagonal[i] = weights + compressibility;
+      diagonal[i] = weights + system.shift;
     });
   }
   // The mixed source term's div u*, summed in compute_number_density's pass over the rows.
-  const std::span<const Real> divergence(context.workspace.velocity_divergence);
-  if (scheme.source == SourceTerm::mixed && divergence.size() != n)
-    throw std::logic_error(
-        "solve_pressure: the mixed source term needs the velocity divergence "
-        "of compute_number_density at the same particles");
+  const std::span<const Real> divergence = density.velocity_divergence;
   parallel::for_each_index(n, [&](std::size_t i) {
     if (!is_unknown[i])
       return;
@@ -179,7 +176,34 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
     }
     solution[i] = context.options.solver.warm_start ? pressure[i] : Real(0);
   });
-  PressureSolveResult result;
+  system.unknown_count = 0;
+  for (auto flag : is_unknown)
+    system.unknown_count += flag;
+  if (!context.options.solver.cache_weights)
+    return;
+  // CG and its preconditioner on the unknowns alone (no rows or vector entries for walls,
+  // dummies and the free surface).
+  UnknownNumbering& unknowns = system.unknowns;
+  unknowns.assign(is_unknown);
+  const std::size_t m = unknowns.size();
+  system.unknown_diagonal.assign(m, 0);
+  system.unknown_source.assign(m, 0);
+  system.unknown_solution.assign(m, 0);
+  parallel::for_each_index(m, [&](std::size_t u) {
+    system.unknown_source[u] = source[unknowns.particle[u]];
+    system.unknown_solution[u] = solution[unknowns.particle[u]];
+  });
+}
+
+template <int Dim>
+SolverReport solve_pressure_system(const StepContext<Dim>& context, PressureSystem& system) {
+  const auto x = context.positions();
+  const auto kind = std::as_const(context.particles).kind();
+  const Real re = context.re_laplacian();
+  const LaplacianPairWeight weight = pressure_pair_weight(context);
+  const auto in_diagonal = [&](std::uint32_t j) { return !is_dummy(kind[j]); };
+  auto& solution = system.solution;
+  SolverReport report;
   const auto& solver = context.options.solver;
   PreconditionerKind choice = solver.preconditioner;
   if (choice == PreconditionerKind::automatic)
@@ -187,72 +211,93 @@ PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt) {
   if (!solver.cache_weights)
     choice = PreconditionerKind::jacobi;  // the others need assembled rows
   if (solver.cache_weights) {
-    // CG and its preconditioner on the unknowns alone (no rows or vector entries for walls,
-    // dummies and the free surface).
-    UnknownNumbering& unknowns = context.workspace.unknowns;
-    unknowns.assign(is_unknown);
-    const std::size_t m = unknowns.size();
-    std::vector<Real> unknown_diagonal(m), unknown_source(m), unknown_solution(m);
-    parallel::for_each_index(m, [&](std::size_t u) {
-      unknown_source[u] = source[unknowns.particle[u]];
-      unknown_solution[u] = solution[unknowns.particle[u]];
-    });
-    const CachedSystem<Dim> system{context.neighbors,
+    const UnknownNumbering& unknowns = system.unknowns;
+    const CachedSystem<Dim> cached{context.neighbors,
                                    x,
                                    unknowns,
-                                   unknown_diagonal,
+                                   system.unknown_diagonal,
                                    re,
-                                   compressibility,
+                                   system.shift,
                                    solver.multigrid_smoothing_radius * context.l0};
-    const std::span<const Real> unknown_b(unknown_source);
-    const std::span<Real> unknown_p(unknown_solution);
-    if (solver.operator_precision == Precision::single_precision)
-      result.solver = solve_cached(system, weight, in_diagonal, choice, unknown_b, unknown_p,
-                                   solver, context.workspace.pressure_operator_single,
-                                   context.workspace.incomplete_cholesky);
-    else
-      result.solver =
-          solve_cached(system, weight, in_diagonal, choice, unknown_b, unknown_p, solver,
-                       context.workspace.pressure_operator, context.workspace.incomplete_cholesky);
-    parallel::for_each_index(
-        m, [&](std::size_t u) { solution[unknowns.particle[u]] = unknown_solution[u]; });
+    const std::span<const Real> unknown_b(system.unknown_source);
+    const std::span<Real> unknown_p(system.unknown_solution);
+    const auto solve_with = [&](auto& storage) {
+      return solve_cached(cached, weight, in_diagonal, choice, unknown_b, unknown_p, solver,
+                          storage, context.workspace.incomplete_cholesky);
+    };
+    report = solver.operator_precision == Precision::single_precision
+                 ? solve_with(context.workspace.pressure_operator_single)
+                 : solve_with(context.workspace.pressure_operator);
+    parallel::for_each_index(unknowns.size(), [&](std::size_t u) {
+      solution[unknowns.particle[u]] = system.unknown_solution[u];
+    });
   } else {
-    const JacobiPreconditioner M(diagonal);
+    const JacobiPreconditioner M(system.diagonal);
     const PressureOperator<Dim, NeighborList<Dim>, LaplacianPairWeight> A(
-        context.neighbors, x, is_unknown, diagonal, re, weight);
-    result.solver = conjugate_gradient(A, M, std::span<const Real>(source),
-                                       std::span<Real>(solution), context.options.solver);
+        context.neighbors, x, system.is_unknown, system.diagonal, re, weight);
+    report = conjugate_gradient(A, M, std::span<const Real>(system.source),
+                                std::span<Real>(solution), solver);
   }
   const bool clamp = context.options.clamp_negative_pressure;
-  parallel::for_each_index(n, [&](std::size_t i) {
-    pressure[i] = is_unknown[i] ? (clamp ? std::max(solution[i], Real(0)) : solution[i]) : Real(0);
+  auto pressure = context.particles.pressure();
+  parallel::for_each_index(context.particles.size(), [&](std::size_t i) {
+    pressure[i] =
+        system.is_unknown[i] ? (clamp ? std::max(solution[i], Real(0)) : solution[i]) : Real(0);
   });
-  if (scheme.dummy_pressure) {
-    const Real re_wall = context.re_number_density();
-    parallel::for_each_index(n, [&](std::size_t i) {
-      if (!is_dummy(kind[i]))
-        return;
-      Real sum = 0;
-      std::size_t walls = 0;
-      context.neighbors.for_each_neighbor(
-          x, i, re_wall, [&](std::uint32_t j, Real, const Vec<Dim>& delta) {
-            if (kind[j] != ParticleKind::wall)
-              return;
-            Real head = 0;  // rho g . (r_i - r_j), delta = r_j - r_i
-            for (int d = 0; d < Dim; ++d)
-              head -= rho * context.gravity[d] * delta[d];
-            sum += pressure[j] + head;
-            ++walls;
-          });
-      pressure[i] = walls > 0 ? std::max(sum / Real(walls), Real(0)) : Real(0);
-    });
-  }
-  for (auto flag : is_unknown)
-    result.unknowns += flag;
+  return report;
+}
+
+template <int Dim>
+void extrapolate_dummy_pressure(const StepContext<Dim>& context) {
+  if (!context.options.scheme.dummy_pressure)
+    return;
+  const auto x = context.positions();
+  const auto kind = std::as_const(context.particles).kind();
+  auto pressure = context.particles.pressure();
+  const Real rho = context.fluid.density;
+  const Real re_wall = context.re_number_density();
+  parallel::for_each_index(context.particles.size(), [&](std::size_t i) {
+    if (!is_dummy(kind[i]))
+      return;
+    Real sum = 0;
+    std::size_t walls = 0;
+    context.neighbors.for_each_neighbor(x, i, re_wall,
+                                        [&](std::uint32_t j, Real, const Vec<Dim>& delta) {
+                                          if (kind[j] != ParticleKind::wall)
+                                            return;
+                                          Real head = 0;  // rho g . (r_i - r_j), delta = r_j - r_i
+                                          for (int d = 0; d < Dim; ++d)
+                                            head -= rho * context.gravity[d] * delta[d];
+                                          sum += pressure[j] + head;
+                                          ++walls;
+                                        });
+    pressure[i] = walls > 0 ? std::max(sum / Real(walls), Real(0)) : Real(0);
+  });
+}
+
+template <int Dim>
+PressureSolveResult solve_pressure(const StepContext<Dim>& context,
+                                   const NumberDensityResult& density, Real dt) {
+  PressureSystem& system = context.workspace.pressure_system;
+  assemble_pressure_system(context, density, dt, system);
+  PressureSolveResult result;
+  result.solver = solve_pressure_system(context, system);
+  extrapolate_dummy_pressure(context);
+  result.unknowns = system.unknown_count;
   return result;
 }
 
-template PressureSolveResult solve_pressure<2>(const StepContext<2>&, Real);
-template PressureSolveResult solve_pressure<3>(const StepContext<3>&, Real);
+template void assemble_pressure_system<2>(const StepContext<2>&, const NumberDensityResult&, Real,
+                                          PressureSystem&);
+template void assemble_pressure_system<3>(const StepContext<3>&, const NumberDensityResult&, Real,
+                                          PressureSystem&);
+template SolverReport solve_pressure_system<2>(const StepContext<2>&, PressureSystem&);
+template SolverReport solve_pressure_system<3>(const StepContext<3>&, PressureSystem&);
+template void extrapolate_dummy_pressure<2>(const StepContext<2>&);
+template void extrapolate_dummy_pressure<3>(const StepContext<3>&);
+template PressureSolveResult solve_pressure<2>(const StepContext<2>&, const NumberDensityResult&,
+                                               Real);
+template PressureSolveResult solve_pressure<3>(const StepContext<3>&, const NumberDensityResult&,
+                                               Real);
 
 }  // namespace mps

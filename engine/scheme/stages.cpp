@@ -12,8 +12,6 @@
 #include "simd/interaction_kernels.hpp"
 
 namespace mps {
-namespace {}  // namespace
-
 template <int Dim>
 TimeStepChoice choose_time_step(const StepContext<Dim>& context) {
   const auto& store = std::as_const(context.particles);
@@ -146,7 +144,7 @@ CollisionResult collide(const StepContext<Dim>& context, Real dt) {
 }
 
 template <int Dim>
-void compute_number_density(const StepContext<Dim>& context) {
+NumberDensityResult compute_number_density(const StepContext<Dim>& context) {
   auto& store = context.particles;
   const auto x = context.positions();
   const auto kind = std::as_const(store).kind();
@@ -200,6 +198,7 @@ void compute_number_density(const StepContext<Dim>& context) {
     }
   });
   listed.valid = true;
+  return NumberDensityResult{divergence, listed};
 }
 
 template TimeStepChoice choose_time_step<2>(const StepContext<2>&);
@@ -208,7 +207,7 @@ template Real explicit_forces_and_move<2>(const StepContext<2>&, Real);
 template Real explicit_forces_and_move<3>(const StepContext<3>&, Real);
 template CollisionResult collide<2>(const StepContext<2>&, Real);
 template CollisionResult collide<3>(const StepContext<3>&, Real);
-template void compute_number_density<2>(const StepContext<2>&);
-template void compute_number_density<3>(const StepContext<3>&);
+template NumberDensityResult compute_number_density<2>(const StepContext<2>&);
+template NumberDensityResult compute_number_density<3>(const StepContext<3>&);
 
 }  // namespace mps

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "mps/report.hpp"
@@ -34,32 +35,44 @@ struct CollisionResult {
 template <int Dim>
 CollisionResult collide(const StepContext<Dim>& context, Real dt);
 
+/// What the number-density scan of the rows hands to the later stages of the same step, at the
+/// same positions and velocities (its arrays live in the StepWorkspace): the mixed source
+/// term's div u* per particle for solve_pressure (empty for the other source terms), and each
+/// fluid particle's pairs within re for the gradient eq. (6).
+struct NumberDensityResult {
+  std::span<const Real> velocity_divergence;
+  ListedPairs& listed_pairs;
+};
+
 /// Eq. (4) at r*: n* of every fluid and wall particle (dummy particles count as neighbours).
 /// With the mixed source term (SchemeOptions::source) the same scan of each row also sums the
-/// velocity divergence of u* that solve_pressure reads (StepWorkspace::velocity_divergence).
+/// velocity divergence of u*, d/n0 sum (u_j - u_i) . r_ij / r^2 w.
 template <int Dim>
-void compute_number_density(const StepContext<Dim>& context);
+NumberDensityResult compute_number_density(const StepContext<Dim>& context);
 
 /// Seed section 4: fluid and wall particles with n* < beta n0 are free surface (P = 0),
 /// dummies carry no unknown. Returns the number of free-surface particles.
 template <int Dim>
 std::size_t set_pressure_conditions(const StepContext<Dim>& context);
 
-/// Eq. (13) with relaxation and compressibility, solved by matrix-free PCG. The free-surface
-/// rows and columns are eliminated (P = 0 there), so the system stays symmetric positive
-/// definite. Writes the pressure column. The mixed source term reads the velocity divergence
-/// that compute_number_density left at the same positions and velocities (std::logic_error
-/// if there is none for these particles).
+/// Eq. (13) with relaxation and compressibility, solved by PCG, then the dummies' pressure:
+/// assemble_pressure_system, solve_pressure_system and extrapolate_dummy_pressure
+/// (scheme/pressure_solve.hpp). Writes the pressure column. The mixed source term reads the
+/// divergence of `density`, the number-density stage's result at the same particles.
 struct PressureSolveResult {
   SolverReport solver;
   std::size_t unknowns = 0;
 };
 template <int Dim>
-PressureSolveResult solve_pressure(const StepContext<Dim>& context, Real dt);
+PressureSolveResult solve_pressure(const StepContext<Dim>& context,
+                                   const NumberDensityResult& density, Real dt);
 
 /// Eq. (12): u += -dt/rho grad P, r += dt (-dt/rho grad P) for fluid particles, gradient
-/// eq. (6). Returns the largest displacement.
+/// eq. (6), summed over `listed_pairs` where they hold a particle's pairs (then marked read:
+/// the particles move), else (or with none) over the whole row. Returns the largest
+/// displacement.
 template <int Dim>
-Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt);
+Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt,
+                                    ListedPairs* listed_pairs);
 
 }  // namespace mps

@@ -15,17 +15,27 @@
 
 namespace mps {
 
-/// Memory a stage keeps from one step to the next (never state: contents are rebuilt each
+/// The pressure system of eq. (13) as assemble_pressure_system leaves it for
+/// solve_pressure_system (scheme/pressure_solve.hpp).
+struct PressureSystem {
+  std::vector<std::uint8_t> is_unknown;  ///< per particle: 1 where P is solved for
+  std::vector<Real> source, solution;    ///< per particle: b, and the start, then P
+  std::vector<Real> diagonal;            ///< per particle, for the matrix-free operator only
+  UnknownNumbering unknowns;             ///< the unknowns, numbered for CG (cached weights)
+  std::vector<Real> unknown_source, unknown_solution, unknown_diagonal;  ///< on the unknowns
+  Real shift = 0;  ///< the compressibility term on the diagonal
+  std::size_t unknown_count = 0;
+};
+
+/// Memory the stages keep from one step to the next (never state: contents are rebuilt each
 /// step, only the allocations are reused). Owned by the Simulation.
 struct StepWorkspace {
   CachedOperatorStorage<double> pressure_operator;
   CachedOperatorStorage<float> pressure_operator_single;  ///< SolverOptions::operator_precision
   IncompleteCholeskyPreconditioner incomplete_cholesky;
-  UnknownNumbering unknowns;  ///< the pressure system's unknowns, numbered for CG
-  /// div u* at r* per particle (the divergence model d/n0 sum (u_j - u_i) . r_ij / r^2 w), left
-  /// by compute_number_density for the mixed source term (empty for the other source terms).
+  PressureSystem pressure_system;
+  /// The arrays of compute_number_density's result (NumberDensityResult).
   std::vector<Real> velocity_divergence;
-  /// The fluid particles' pairs within re_number_density at r*, for the gradient eq. (6).
   ListedPairs listed_pairs;
 };
 
