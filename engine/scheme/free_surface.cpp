@@ -51,7 +51,8 @@ std::size_t set_pressure_conditions(const StepContext<Dim>& context) {
     return few_neighbours || one_sided >= asymmetry_threshold;
   };
 
-  std::vector<std::uint8_t> surface(store.size(), 0);
+  auto& surface = context.workspace.flags;
+  surface.assign(store.size(), 0);
   parallel::for_each_index(store.size(), [&](std::size_t i) {
     if (is_dummy(kind[i])) {
       condition[i] = PressureCondition::not_solved;

@@ -29,7 +29,8 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt,
   // Minimum pressure of each neighbourhood (fluid and wall particles, itself included), a pass
   // of its own for CMPS, which needs it at every neighbour; eq. (6) finds it in its own pass.
   const bool cmps = scheme.gradient == GradientModel::cmps;
-  std::vector<Real> minimum(cmps ? n : 0, 0);
+  auto& minimum = context.workspace.per_particle;
+  minimum.assign(cmps ? n : 0, 0);
   parallel::for_each_index(cmps ? n : 0, [&](std::size_t i) {
     if (!is_fluid(kind[i]) && !counts(i))
       return;
@@ -44,9 +45,9 @@ Real correct_with_pressure_gradient(const StepContext<Dim>& context, Real dt,
   // The pairs within re that compute_number_density listed at these positions (read once: the
   // particles move below).
   const auto listed = [&](std::size_t i) { return listed_pairs && listed_pairs->listed(i); };
-  std::array<std::vector<Real>, Dim> velocity_change;
-  for (auto& dv : velocity_change)
-    dv.assign(n, 0);
+  auto& velocity_change = context.workspace.per_axis;
+  for (int d = 0; d < Dim; ++d)
+    velocity_change[d].assign(n, 0);
   parallel::for_each_index(n, [&](std::size_t i) {
     if (!is_fluid(kind[i]))
       return;

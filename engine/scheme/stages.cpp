@@ -56,9 +56,9 @@ Real explicit_forces_and_move(const StepContext<Dim>& context, Real dt) {
   const auto& constants = context.constants;
   // Eq. (9): viscosity from the Laplacian eq. (7) of each velocity component (walls and
   // dummies take part with their own velocity), then gravity.
-  std::array<std::vector<Real>, Dim> acceleration;
-  for (auto& a : acceleration)
-    a.assign(n, 0);
+  auto& acceleration = context.workspace.per_axis;
+  for (int d = 0; d < Dim; ++d)
+    acceleration[d].assign(n, 0);
   PositionColumns<Dim> velocity;
   for (int d = 0; d < Dim; ++d)
     velocity[d] = std::as_const(store).velocity(d);
@@ -98,13 +98,15 @@ CollisionResult collide(const StepContext<Dim>& context, Real dt) {
   // Read old velocities, write new ones (Jacobi update: the result does not depend on the
   // order in which particles are visited, hence not on threads). Equal masses: every particle
   // carries the same mass, so the exchange is (1 + e) / 2 of the approach velocity.
-  std::array<std::vector<Real>, Dim> velocity_after;
+  auto& velocity_after = context.workspace.per_axis;
   for (int d = 0; d < Dim; ++d) {
     const auto v = std::as_const(store).velocity(d);
     velocity_after[d].assign(v.begin(), v.end());
   }
-  std::vector<std::uint32_t> pairs(n, 0);     // pairs counted once each
-  std::vector<std::uint8_t> corrected(n, 0);  // particles whose velocity changed
+  auto& pairs = context.workspace.counts;  // pairs counted once each
+  pairs.assign(n, 0);
+  auto& corrected = context.workspace.flags;  // particles whose velocity changed
+  corrected.assign(n, 0);
   parallel::for_each_index(n, [&](std::size_t i) {
     if (!is_fluid(kind[i]))
       return;

@@ -1,6 +1,8 @@
 /// @brief What every stage of a step reads: the particles, the cell list and the constants.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -37,6 +39,13 @@ struct StepWorkspace {
   /// The arrays of compute_number_density's result (NumberDensityResult).
   std::vector<Real> velocity_divergence;
   ListedPairs listed_pairs;
+  /// Scratch of the stage that runs, first Dim axes (eq. (9)'s acceleration, the velocities
+  /// after a collision, eq. (12)'s velocity change), a value per particle (CMPS's minimum),
+  /// counts and flags per particle (collisions, free surface).
+  std::array<std::vector<Real>, 3> per_axis;
+  std::vector<Real> per_particle;
+  std::vector<std::uint32_t> counts;
+  std::vector<std::uint8_t> flags;
 };
 
 /// Passed into each stage (never fetched from a global): a stage is a function of its inputs.
