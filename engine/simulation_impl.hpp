@@ -4,9 +4,6 @@
 /// mps/simulation.hpp; checkpoints reach the owners through SimulationAccess.
 #pragma once
 
-#include <chrono>
-#include <limits>
-#include <optional>
 #include <utility>
 #include <vector>
 
@@ -23,25 +20,12 @@
 #include "scene/validation.hpp"
 #include "scheme/moving_walls.hpp"
 #include "scheme/permeable_drag.hpp"
+#include "scheme/stage_timer.hpp"
 #include "scheme/stages.hpp"
 #include "scheme/step_guard.hpp"
 #include "storage/particle_store.hpp"
 
 namespace mps {
-
-/// Seconds since the last lap.
-class StageTimer {
- public:
-  double lap() {
-    const auto now = std::chrono::steady_clock::now();
-    const double seconds = std::chrono::duration<double>(now - last_).count();
-    last_ = now;
-    return seconds;
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
 
 /// Simulated time and the steps taken to reach it.
 struct SimulationClock {
@@ -141,38 +125,27 @@ struct Simulation<Dim>::Impl {
     });
   }
 
-  /// A step the guard accepts: a failed attempt is discarded (the state before the step comes
-  /// back) and retried with the guard's dt, or reported.
+  /// A step the guard accepts (StepGuard::run: a failed attempt is discarded, the state before
+  /// the step back, and retried or reported), the splash over the walls removed, the clock on.
   StepReport step() {
     StageTimer timer;
     saved.copy_values_from(particles.columns());
-    Real dt_cap = std::numeric_limits<Real>::infinity();
-    for (int retries = 0;; ++retries) {
-      StepReport report;
-      report.seconds.checks += timer.lap();
-      attempt(report, dt_cap);
-      timer.lap();
-      const std::optional<StepFailure> failure = guard.check(particles, report.solver, report.dt);
-      report.seconds.checks += timer.lap();
-      if (!failure) {
-        report.retries = retries;
-        if (!guard.escaped().empty()) {
-          report.escaped_particles = remove_particles<Dim>(particles, guard.escaped());
+    StepReport report = guard.run(
+        particles, timer, clock.step + 1, clock.time,
+        [&](StepReport& attempted, Real dt_cap) { attempt(attempted, dt_cap); },
+        [&] {
+          particles.columns().copy_values_from(saved);
           neighbors.invalidate();
-        }
-        guard.mark_over_wall_top(particles);
-        clock.time += report.dt;
-        report.time = clock.time;
-        report.step = ++clock.step;
-        return report;
-      }
-      particles.columns().copy_values_from(saved);
+        });
+    if (!guard.escaped().empty()) {
+      report.escaped_particles = remove_particles<Dim>(particles, guard.escaped());
       neighbors.invalidate();
-      const std::optional<Real> retry = guard.retry_dt(report.dt, retries);
-      if (!retry)
-        throw StepGuard<Dim>::error(*failure, clock.step + 1, clock.time, report.dt, retries);
-      dt_cap = *retry;
     }
+    guard.mark_over_wall_top(particles);
+    clock.time += report.dt;
+    report.time = clock.time;
+    report.step = ++clock.step;
+    return report;
   }
 
   Scene<Dim> scene;
