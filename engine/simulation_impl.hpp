@@ -4,6 +4,7 @@
 /// mps/simulation.hpp; checkpoints reach the owners through SimulationAccess.
 #pragma once
 
+#include <algorithm>
 #include <utility>
 #include <vector>
 
@@ -70,15 +71,15 @@ struct Simulation<Dim>::Impl {
   void record_dry_surface_walls() {
     if (!wall_motions.empty())
       return;
-    neighbors.list_every_wall(particles);
     const std::vector<Real> number_density(particles.number_density().begin(),
                                            particles.number_density().end());
     const std::vector<PressureCondition> conditions(particles.condition().begin(),
                                                     particles.condition().end());
-    const auto ctx = context();
-    compute_number_density(ctx);
-    set_pressure_conditions(ctx);
-    neighbors.record_dry_surface_walls(particles);
+    neighbors.record_dry_surface_walls(particles, [&] {
+      const auto ctx = context();
+      compute_number_density(ctx);
+      set_pressure_conditions(ctx);
+    });
     std::copy(number_density.begin(), number_density.end(), particles.number_density().begin());
     std::copy(conditions.begin(), conditions.end(), particles.condition().begin());
   }

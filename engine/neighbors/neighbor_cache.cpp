@@ -139,7 +139,7 @@ void NeighborCache<Dim>::list_every_wall(const ParticleStore<Dim>& particles) {
 }
 
 template <int Dim>
-void NeighborCache<Dim>::record_dry_surface_walls(const ParticleStore<Dim>& particles) {
+void NeighborCache<Dim>::mark_dry_surface_walls(const ParticleStore<Dim>& particles) {
   const auto kind = particles.kind();
   const auto id = particles.id();
   const auto condition = particles.condition();

@@ -39,11 +39,16 @@ class NeighborCache {
   const NeighborList<Dim>& lists() const noexcept { return lists_; }
 
   /// The dry-wall policy, recorded once at construction with static walls: lists every wall at
-  /// the current positions (no build counted) for the stages that set the pressure conditions;
-  /// then record_dry_surface_walls marks each wall that is free surface with no fluid in the
-  /// cells around it. Such a wall gets no list while it stays dry (build_lists).
-  void list_every_wall(const ParticleStore<Dim>& particles);
-  void record_dry_surface_walls(const ParticleStore<Dim>& particles);
+  /// the current positions (no build counted), calls set_conditions() (the stages that set the
+  /// pressure conditions over lists()), and marks each wall then free surface with no fluid in
+  /// the cells around it. Such a wall gets no list while it stays dry (build_lists).
+  template <class SetConditions>
+  void record_dry_surface_walls(const ParticleStore<Dim>& particles,
+                                const SetConditions& set_conditions) {
+    list_every_wall(particles);
+    set_conditions();
+    mark_dry_surface_walls(particles);
+  }
 
   SavedState saved_state() const;
   /// Takes a saved state for the particles restored with it and rebuilds the lists it
@@ -54,6 +59,8 @@ class NeighborCache {
   void build(ParticleStore<Dim>& particles, StepReport& report);
   void build_lists(const ParticleStore<Dim>& particles, const PositionColumns<Dim>& x);
   Real displacement_since_build(const ParticleStore<Dim>& particles) const;
+  void list_every_wall(const ParticleStore<Dim>& particles);
+  void mark_dry_surface_walls(const ParticleStore<Dim>& particles);
   bool is_dry_surface_wall(std::uint32_t id) const {
     return id < dry_surface_wall_by_id_.size() && dry_surface_wall_by_id_[id] != 0;
   }
