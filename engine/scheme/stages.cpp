@@ -12,8 +12,6 @@
 #include "simd/interaction_kernels.hpp"
 
 namespace mps {
-namespace {}  // namespace
-
 template <int Dim>
 TimeStepChoice choose_time_step(const StepContext<Dim>& context) {
   const auto& store = std::as_const(context.particles);
@@ -58,9 +56,9 @@ Real explicit_forces_and_move(const StepContext<Dim>& context, Real dt) {
   const auto& constants = context.constants;
   // Eq. (9): viscosity from the Laplacian eq. (7) of each velocity component (walls and
   // dummies take part with their own velocity), then gravity.
-  std::array<std::vector<Real>, Dim> acceleration;
-  for (auto& a : acceleration)
-    a.assign(n, 0);
+  auto& acceleration = context.workspace.per_axis;
+  for (int d = 0; d < Dim; ++d)
+    acceleration[d].assign(n, 0);
   PositionColumns<Dim> velocity;
   for (int d = 0; d < Dim; ++d)
     velocity[d] = std::as_const(store).velocity(d);
@@ -100,13 +98,15 @@ CollisionResult collide(const StepContext<Dim>& context, Real dt) {
   // Read old velocities, write new ones (Jacobi update: the result does not depend on the
   // order in which particles are visited, hence not on threads). Equal masses: every particle
   // carries the same mass, so the exchange is (1 + e) / 2 of the approach velocity.
-  std::array<std::vector<Real>, Dim> velocity_after;
+  auto& velocity_after = context.workspace.per_axis;
   for (int d = 0; d < Dim; ++d) {
     const auto v = std::as_const(store).velocity(d);
     velocity_after[d].assign(v.begin(), v.end());
   }
-  std::vector<std::uint32_t> pairs(n, 0);     // pairs counted once each
-  std::vector<std::uint8_t> corrected(n, 0);  // particles whose velocity changed
+  auto& pairs = context.workspace.counts;  // pairs counted once each
+  pairs.assign(n, 0);
+  auto& corrected = context.workspace.flags;  // particles whose velocity changed
+  corrected.assign(n, 0);
   parallel::for_each_index(n, [&](std::size_t i) {
     if (!is_fluid(kind[i]))
       return;
@@ -146,7 +146,7 @@ CollisionResult collide(const StepContext<Dim>& context, Real dt) {
 }
 
 template <int Dim>
-void compute_number_density(const StepContext<Dim>& context) {
+NumberDensityResult compute_number_density(const StepContext<Dim>& context) {
   auto& store = context.particles;
   const auto x = context.positions();
   const auto kind = std::as_const(store).kind();
@@ -200,6 +200,7 @@ void compute_number_density(const StepContext<Dim>& context) {
     }
   });
   listed.valid = true;
+  return NumberDensityResult{divergence, listed};
 }
 
 template TimeStepChoice choose_time_step<2>(const StepContext<2>&);
@@ -208,7 +209,7 @@ template Real explicit_forces_and_move<2>(const StepContext<2>&, Real);
 template Real explicit_forces_and_move<3>(const StepContext<3>&, Real);
 template CollisionResult collide<2>(const StepContext<2>&, Real);
 template CollisionResult collide<3>(const StepContext<3>&, Real);
-template void compute_number_density<2>(const StepContext<2>&);
-template void compute_number_density<3>(const StepContext<3>&);
+template NumberDensityResult compute_number_density<2>(const StepContext<2>&);
+template NumberDensityResult compute_number_density<3>(const StepContext<3>&);
 
 }  // namespace mps
