@@ -1113,13 +1113,13 @@ def write_report(runs, context, reference):
         "Laplacian, Khayyer & Gotoh 2010/2012; eq. (6) gradient with the minimum and the corrective "
         "matrix, Randles & Libersky 1996 / Khayyer & Gotoh 2011; dummy-particle pressure; "
         "distribution-based free surface, Khayyer, Gotoh & Shao 2009), `seed` is the Koshizuka & Oka "
-        "(1996) scheme, K&O 1996 (`--scheme seed` of the runner that made these runs: number-density "
+        "(1996) scheme, K&O 1996 (`--scheme koshizuka_oka_1996`: number-density "
         "source eq. (13), Laplacian eq. (7), gradient eq. (6) with the minimum, n* < 0.97 n0). Ablations change one "
-        "option: `+mixed` / `+hs` (`--source mixed|hs`; hs = Khayyer & Gotoh 2009 with the "
-        "error-compensating terms of Khayyer & Gotoh 2011), `+hl` (`--laplacian hl`), `+cmps` "
+        "option: `+mixed` / `+hs` (`--source mixed|higher_order`; hs = Khayyer & Gotoh 2009 with the "
+        "error-compensating terms of Khayyer & Gotoh 2011), `+hl` (`--laplacian higher_order`), `+cmps` "
         "(`--gradient cmps`, Khayyer & Gotoh 2008), `+gc` / `-gc` (`--gradient-correction on|off`), "
-        "`+dist` (`--surface distribution`), `+dummyP` (`--dummy-pressure on`), `+nd` (`--source nd`), "
-        "`+std lap` (`--laplacian std`).\n")
+        "`+dist` (`--surface distribution`), `+dummyP` (`--dummy-pressure on`), `+nd` (`--source number_density`), "
+        "`+std lap` (`--laplacian standard`).\n")
 
     out.append("## Targets\n")
     out.append("At L/40 (hydrostatic: H/40), 2D, default scheme; the Koshizuka & Oka (1996) scheme's figure (column `seed`) beside it for comparison.\n")
