@@ -335,12 +335,8 @@ int main(int argc, char** argv) {
   Arguments args;
   add_flags(app, args);
   const mps::cli::OptionFlags flags(app, {"threads"});
-  if (const auto code = mps::cli::parse(app, argc, argv))
+  if (const auto code = mps::cli::parse(app, flags, argc, argv))
     return *code;
-  if (flags.list_requested()) {
-    std::cout << mps::option_reference_markdown();
-    return 0;
-  }
   std::vector<Result> results;
   try {
     mps::Options options_two = options_2d(), options_three = options_3d();

@@ -97,7 +97,7 @@ std::unique_ptr<CLI::App> make_app(const std::string& description, const std::st
   return app;
 }
 
-std::optional<int> parse(CLI::App& app, int argc, char** argv) {
+std::optional<int> parse(CLI::App& app, const OptionFlags& flags, int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& help) {
@@ -105,6 +105,10 @@ std::optional<int> parse(CLI::App& app, int argc, char** argv) {
   } catch (const CLI::ParseError& error) {
     std::cerr << app.get_name() << ": input error: " << error.what() << " (see --help)\n";
     return 2;
+  }
+  if (flags.list_) {
+    std::cout << option_reference_markdown();
+    return 0;
   }
   return std::nullopt;
 }

@@ -34,10 +34,8 @@ class OptionFlags {
   /// is the text given.
   void apply(Options& options) const;
 
-  /// Whether `--list-options` was given (the caller prints option_reference_markdown()).
-  bool list_requested() const noexcept { return list_; }
-
  private:
+  friend std::optional<int> parse(CLI::App&, const OptionFlags&, int, char**);
   struct ShortFlag {
     const OptionDeclaration* option = nullptr;
     std::string text;
@@ -53,8 +51,8 @@ class OptionFlags {
 std::unique_ptr<CLI::App> make_app(const std::string& description, const std::string& name);
 
 /// Parses the command line. Returns the exit code when the program should stop now (0 after
-/// --help, 2 after a flag CLI11 refuses, with the message on stderr naming the flag), nothing
-/// when it should go on.
-std::optional<int> parse(CLI::App& app, int argc, char** argv);
+/// --help, or after --list-options has printed the option reference; 2 after a flag CLI11
+/// refuses, with the message on stderr naming the flag), nothing when it should go on.
+std::optional<int> parse(CLI::App& app, const OptionFlags& flags, int argc, char** argv);
 
 }  // namespace mps::cli

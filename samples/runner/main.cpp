@@ -17,12 +17,8 @@ int main(int argc, char** argv) {
   mps::runner::RunOptions options;
   mps::runner::add_run_flags(app, options);
   const mps::cli::OptionFlags flags(app);
-  if (const auto code = mps::cli::parse(app, argc, argv))
+  if (const auto code = mps::cli::parse(app, flags, argc, argv))
     return *code;
-  if (flags.list_requested()) {
-    std::cout << mps::option_reference_markdown();
-    return 0;
-  }
   try {
     mps::runner::finish_run_flags(app, options);
     return mps::runner::run_scene(mps::runner::scene_to_run(options), options, flags);

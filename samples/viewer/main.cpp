@@ -232,12 +232,8 @@ int main(int argc, char** argv) {
   ViewerOptions viewer;
   mps::viewer::add_viewer_flags(app, viewer);
   const mps::cli::OptionFlags flags(app);
-  if (const auto code = mps::cli::parse(app, argc, argv))
+  if (const auto code = mps::cli::parse(app, flags, argc, argv))
     return *code;
-  if (flags.list_requested()) {
-    std::cout << mps::option_reference_markdown();
-    return 0;
-  }
   try {
     mps::viewer::finish_viewer_flags(viewer);
     mps::BuiltinSceneSize size;
