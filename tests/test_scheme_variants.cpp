@@ -16,6 +16,7 @@ struct Outcome {
   std::size_t bad_particles = 0;  ///< non-finite or outside the tank (open top)
   std::size_t fluid = 0;
   std::size_t unconverged = 0;
+  std::size_t cg_iterations = 0;  ///< summed over the steps
   double front = 0;
 };
 
@@ -28,6 +29,7 @@ Outcome run_coarse_dam_break(const mps::Options& options) {
   simulation.advance_to(0.3, [&](const mps::StepReport& report) {
     if (!report.solver.converged)
       ++outcome.unconverged;
+    outcome.cg_iterations += static_cast<std::size_t>(report.solver.iterations);
   });
   const auto view = simulation.particles();
   const double slack = 0.5 * scene.l0;
@@ -100,5 +102,31 @@ TEST_CASE("every preconditioner gives the same dam break", "[unit][solver]") {
     CHECK(outcome.bad_particles == 0);
     // Each solve meets the same 1e-8 relative residual: the fronts agree to a particle spacing.
     CHECK(std::abs(outcome.front - reference.front) <= l0);
+  }
+}
+
+TEST_CASE("the matrix-free operator gives the dam break of the cached one", "[unit][solver]") {
+  // SolverOptions::cache_weights = false recomputes the weights a w_ij from the positions in
+  // every product (PressureOperator) instead of gathering them once per solve
+  // (CachedPressureOperator); with double weights both are the same operator, summed in
+  // another order. Each preconditioner that the engine pairs with it runs.
+  for (const auto kind : {mps::PreconditionerKind::jacobi, mps::PreconditionerKind::automatic}) {
+    mps::Options cached_options;
+    cached_options.solver.preconditioner = kind;
+    cached_options.solver.operator_precision = mps::Precision::double_precision;
+    mps::Options matrix_free_options = cached_options;
+    matrix_free_options.solver.cache_weights = false;
+    const Outcome cached = run_coarse_dam_break(cached_options);
+    const Outcome matrix_free = run_coarse_dam_break(matrix_free_options);
+    INFO("preconditioner " << static_cast<int>(kind));
+    CHECK(matrix_free.unconverged == 0);
+    CHECK(matrix_free.bad_particles == 0);
+    CHECK(matrix_free.fluid == cached.fluid);
+    // The same systems to a relative residual of 1e-8: the fronts agree to a tenth of l0.
+    CHECK(std::abs(matrix_free.front - cached.front) <= 0.1 * 0.146 / 10);
+    // Without assembled rows the matrix-free solve preconditions with Jacobi: under `automatic`
+    // it takes more iterations than the cached operator's multigrid (the path did change).
+    if (kind == mps::PreconditionerKind::automatic)
+      CHECK(matrix_free.cg_iterations > cached.cg_iterations);
   }
 }

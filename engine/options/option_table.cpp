@@ -159,7 +159,8 @@ const std::array<OptionDeclaration, 38>& table() {
                                            "start CG from the previous step's pressure"),
       declare<&O::solver, &So::cache_weights>(
           "solver.cache_weights", "", any,
-          "gather the Laplacian weights once per solve (false: recompute in every product)"),
+          "gather the Laplacian weights once per solve (false: recompute them in every product, "
+          "with Jacobi; 2.4-3x less memory)"),
       declare<&O::solver, &So::preconditioner_precision>(
           "solver.preconditioner_precision", "", any,
           "precision of the stored IC(0) factor (incomplete_cholesky only)",

@@ -56,7 +56,10 @@ struct SolverOptions {
   /// Start CG from the previous step's pressure instead of zero.
   bool warm_start = true;
   /// Gather the Laplacian weights a w_ij once per solve (true), or recompute them from the
-  /// positions in every operator product (false: the strictly matrix-free form).
+  /// positions in every operator product (false: the strictly matrix-free form, preconditioned
+  /// by Jacobi since no rows are assembled). Cached products are 8-14x cheaper; matrix-free holds
+  /// 2.4x (2D) to 3x (3D) fewer bytes per particle: the choice when memory is the limit
+  /// (docs/performance.md, "Cached against matrix-free operator").
   bool cache_weights = true;
   /// Precision of the stored IC(0) factor (incomplete_cholesky only): single keeps the
   /// factorisation and the CG iteration in double and rounds only the factor's entries, a
