@@ -6,6 +6,8 @@
 
 #include "mps/error.hpp"
 #include "mps/probes.hpp"
+#include "mps/scene.hpp"
+#include "mps/simulation_probes.hpp"
 #include "storage/particle_store.hpp"
 
 namespace {
@@ -129,9 +131,39 @@ TEST_CASE("probes reject bad options with InputError", "[probes]") {
   options.l0 = 0;
   CHECK_THROWS_AS(mps::surge_front(store.view(), options), mps::InputError);
   options = where();
-  options.band = -1;
+  options.rule.band = -1;
   CHECK_THROWS_AS(mps::column_height(store.view(), options), mps::InputError);
   options = where();
-  options.max_gap = 0;
+  options.rule.max_gap = 0;
   CHECK_THROWS_AS(mps::surge_front(store.view(), options), mps::InputError);
+}
+
+TEST_CASE("probes on a simulation read its scene: the particle-view probes' figures", "[probes]") {
+  // A dam break with its tank moved off the origin: the floor, the wall and the spacing the
+  // simulation probes use are the scene's, not zeros.
+  auto scene = mps::dam_break_scene<2>({.resolution = 10});
+  const mps::Vec<2> offset{0.3, -0.2};
+  for (int d = 0; d < 2; ++d) {
+    scene.tank.lo[d] += offset[d];
+    scene.tank.hi[d] += offset[d];
+    scene.fluid_blocks[0].lo[d] += offset[d];
+    scene.fluid_blocks[0].hi[d] += offset[d];
+  }
+  mps::Simulation<2> simulation(scene);
+  simulation.advance_to(0.1);
+  const auto view = simulation.particles();
+  mps::FrontProbeOptions where{scene.l0, scene.tank.lo[1], scene.tank.lo[0], {1.5, 2.5}};
+  CHECK(mps::surge_front(simulation) == mps::surge_front(view, where));
+  CHECK(mps::column_height(simulation) == mps::column_height(view, where));
+  CHECK(mps::surge_front(simulation) > 0.146);  // from the moved wall: spread beyond L
+  where.rule = {2.0, 3.0};
+  CHECK(mps::surge_front(simulation, {2.0, 3.0}) == mps::surge_front(view, where));
+  CHECK(mps::water_level(simulation, scene.tank.lo[0] + 0.05) ==
+        mps::water_level(view, scene.tank.lo[0] + 0.05, scene.tank.lo[1], scene.l0));
+  const auto energies = mps::fluid_energies(simulation);
+  const auto by_hand = mps::fluid_energies(view, scene.fluid.density, scene.l0, scene.gravity);
+  CHECK(energies.kinetic == by_hand.kinetic);
+  CHECK(energies.potential == by_hand.potential);
+  CHECK(mps::volume_drift(simulation) ==
+        mps::volume_drift(view, simulation.constants().n0_number_density));
 }

@@ -296,7 +296,7 @@ TEST_CASE("Scene files: written files read back to the same values", "[scene_fil
   file.probes.push_back(mps::WaterLevelProbe{"gauge", 0.25});
   file.probes.push_back(mps::PressureProbe<3>{"p", {0.1, 0.2, 0.0}, 0.01, true});
   file.probes.push_back(mps::WallForceProbe<3>{"f", {{0, 0, 0}, {1, 1, 1}}, {1, 0, 0}});
-  file.probes.push_back(mps::FrontProbe{"front", mps::FrontProbe::Quantity::column_height, 2, 3});
+  file.probes.push_back(mps::FrontProbe{"front", mps::FrontProbe::Quantity::column_height, {2, 3}});
   file.probes.push_back(mps::FluidProbe{"e", mps::FluidProbe::Quantity::energies});
   file.probes.push_back(mps::BreakerProbe{"b", 0.63, 0.125, 0.2, 0.53});
   file.output = {"results/run 1", 0.125, 0.0125};
@@ -328,7 +328,7 @@ TEST_CASE("Scene files: written files read back to the same values", "[scene_fil
   CHECK(back.options.memory_budget_bytes == std::size_t{3} << 30);
   REQUIRE(back.probes.size() == 6);
   CHECK(std::get<mps::PressureProbe<3>>(back.probes[1]).point[1] == 0.2);
-  CHECK(std::get<mps::FrontProbe>(back.probes[3]).max_gap == 3);
+  CHECK(std::get<mps::FrontProbe>(back.probes[3]).rule.max_gap == 3);
   const auto& breaker = std::get<mps::BreakerProbe>(back.probes[5]);
   CHECK(breaker.name == "b");
   CHECK(breaker.toe == 0.63);

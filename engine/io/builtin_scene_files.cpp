@@ -29,8 +29,8 @@ template <int Dim>
 SceneFile<Dim> dam_break_file(const BuiltinSceneSize& size) {
   DamBreakParameters parameters;
   parameters.resolution = resolution_of(size, parameters.column_width);
-  FrontProbe front{"surge_front", FrontProbe::Quantity::surge_front};
-  FrontProbe height{"column_height", FrontProbe::Quantity::column_height};
+  const FrontProbe front{"surge_front", FrontProbe::Quantity::surge_front, {}};
+  const FrontProbe height{"column_height", FrontProbe::Quantity::column_height, {}};
   return with_probes(dam_break_scene<Dim>(parameters), {front, height});
 }
 

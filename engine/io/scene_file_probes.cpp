@@ -73,8 +73,7 @@ std::vector<double> probe_values(const std::vector<Probe<Dim>>& probes,
       where.l0 = scene.l0;
       where.floor = floor;
       where.wall = scene.tank.lo[0];
-      where.band = front->band;
-      where.max_gap = front->max_gap;
+      where.rule = front->rule;
       values.push_back(front->quantity == FrontProbe::Quantity::surge_front
                            ? surge_front(particles, where)
                            : column_height(particles, where));

@@ -439,8 +439,8 @@ Probe<Dim> read_probe(Fields& fields) {
       probe.name = std::string(name);
       probe.quantity = quantity;
       fields.read("name", probe.name);
-      fields.read("band", probe.band);
-      fields.read("max_gap", probe.max_gap);
+      fields.read("band", probe.rule.band);
+      fields.read("max_gap", probe.rule.max_gap);
       return probe;
     }
   }

@@ -138,8 +138,8 @@ void write_probe(Writer& w, const Probe<Dim>& probe) {
   } else if (const auto* p = std::get_if<FrontProbe>(&probe)) {
     w.line("type", toml_string(name_of(front_probe_types, p->quantity)));
     w.line("name", toml_string(p->name));
-    w.line("band", number(p->band));
-    w.line("max_gap", number(p->max_gap));
+    w.line("band", number(p->rule.band));
+    w.line("max_gap", number(p->rule.max_gap));
   } else if (const auto* p = std::get_if<FluidProbe>(&probe)) {
     w.line("type", toml_string(name_of(fluid_probe_types, p->quantity)));
     w.line("name", toml_string(p->name));

@@ -50,8 +50,8 @@ double water_level(const ParticleView<Dim>& particles, double gauge, double floo
   where.l0 = l0;
   where.floor = floor;
   where.wall = gauge - 0.5 * l0;  // the band [gauge - l0/2, gauge + l0/2) around the gauge
-  where.band = 1.0;
-  where.max_gap = max_gap;
+  where.rule.band = 1.0;
+  where.rule.max_gap = max_gap;
   return column_height(particles, where);
 }
 

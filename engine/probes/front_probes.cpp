@@ -42,10 +42,11 @@ Real connected_extent(const std::vector<Real>& sorted, Real origin, Real l0, Rea
 void check(const FrontProbeOptions& where) {
   if (!(where.l0 > 0))
     throw InputError("FrontProbeOptions.l0", std::to_string(where.l0), "must be positive");
-  if (!(where.band > 0))
-    throw InputError("FrontProbeOptions.band", std::to_string(where.band), "must be positive");
-  if (!(where.max_gap > 0)) {
-    throw InputError("FrontProbeOptions.max_gap", std::to_string(where.max_gap),
+  if (!(where.rule.band > 0))
+    throw InputError("FrontProbeOptions.rule.band", std::to_string(where.rule.band),
+                     "must be positive");
+  if (!(where.rule.max_gap > 0)) {
+    throw InputError("FrontProbeOptions.rule.max_gap", std::to_string(where.rule.max_gap),
                      "must be positive");
   }
 }
@@ -55,15 +56,15 @@ void check(const FrontProbeOptions& where) {
 template <int Dim>
 double surge_front(const ParticleView<Dim>& particles, const FrontProbeOptions& where) {
   check(where);
-  const auto xs = band_coordinates(particles, 0, Dim - 1, where.floor, where.band * where.l0);
-  return connected_extent(xs, where.wall, where.l0, where.max_gap * where.l0);
+  const auto xs = band_coordinates(particles, 0, Dim - 1, where.floor, where.rule.band * where.l0);
+  return connected_extent(xs, where.wall, where.l0, where.rule.max_gap * where.l0);
 }
 
 template <int Dim>
 double column_height(const ParticleView<Dim>& particles, const FrontProbeOptions& where) {
   check(where);
-  const auto ys = band_coordinates(particles, Dim - 1, 0, where.wall, where.band * where.l0);
-  return connected_extent(ys, where.floor, where.l0, where.max_gap * where.l0);
+  const auto ys = band_coordinates(particles, Dim - 1, 0, where.wall, where.rule.band * where.l0);
+  return connected_extent(ys, where.floor, where.l0, where.rule.max_gap * where.l0);
 }
 
 template double surge_front<2>(const ParticleView<2>&, const FrontProbeOptions&);

@@ -15,6 +15,7 @@
 #include "mps/scene.hpp"
 #include "mps/scene_file.hpp"
 #include "mps/simulation.hpp"
+#include "mps/simulation_probes.hpp"
 #include "mps/types.hpp"
 #include "mps/vtk_writer.hpp"
 #include "mps/wave_maker.hpp"

@@ -10,6 +10,7 @@
 
 #include "mps/options.hpp"
 #include "mps/particles.hpp"
+#include "mps/probes.hpp"
 #include "mps/scene.hpp"
 #include "mps/wave_probes.hpp"
 
@@ -46,8 +47,7 @@ struct FrontProbe {
   enum class Quantity { surge_front, column_height };
   std::string name = "front";
   Quantity quantity = Quantity::surge_front;
-  double band = 1.5;     ///< in l0 (FrontProbeOptions::band)
-  double max_gap = 2.5;  ///< in l0 (FrontProbeOptions::max_gap)
+  FrontRule rule;  ///< the keys band and max_gap
 };
 
 /// Kinetic and potential energy of the fluid (fluid_energies()) or the volume drift

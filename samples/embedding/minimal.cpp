@@ -5,14 +5,9 @@
 int main() {
   mps::Simulation<2> simulation(mps::dam_break_scene<2>(), mps::Options{});  // L/l0 = 20
   simulation.add_frame_observer(0.05, [](const mps::Simulation<2>& sim, std::size_t frame) {
-    const auto energy = mps::fluid_energies<2>(sim.particles(), sim.scene().fluid.density,
-                                               sim.scene().l0, sim.scene().gravity);
-    std::cout << "frame " << frame << " t = " << sim.time() << " s, kinetic " << energy.kinetic
-              << " J/m\n";
+    std::cout << "frame " << frame << " t = " << sim.time() << " s, kinetic "
+              << mps::fluid_energies(sim).kinetic << " J/m\n";
   });
   const mps::AdvanceResult run = simulation.advance_to(0.2);
-  mps::FrontProbeOptions probe;
-  probe.l0 = simulation.scene().l0;
-  std::cout << run.steps << " steps; front at " << mps::surge_front(simulation.particles(), probe)
-            << " m\n";
+  std::cout << run.steps << " steps; front at " << mps::surge_front(simulation) << " m\n";
 }

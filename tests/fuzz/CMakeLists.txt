@@ -9,7 +9,8 @@ add_executable(fuzz_scene_file
   fuzz_scene_file.cpp
   ${PROJECT_SOURCE_DIR}/engine/io/scene_file_prescan.cpp
   ${PROJECT_SOURCE_DIR}/engine/io/scene_file_reader.cpp
-  ${PROJECT_SOURCE_DIR}/engine/io/scene_file_writer.cpp)
+  ${PROJECT_SOURCE_DIR}/engine/io/scene_file_writer.cpp
+  ${PROJECT_SOURCE_DIR}/engine/options/option_table.cpp)
 target_compile_features(fuzz_scene_file PRIVATE cxx_std_20)
 target_include_directories(fuzz_scene_file PRIVATE ${PROJECT_SOURCE_DIR}/include
   ${PROJECT_SOURCE_DIR}/engine ${MPS_TOML_INCLUDE_DIRS})
