@@ -12,6 +12,7 @@
 
 #include "editing/fluid_edits.hpp"
 #include "editing/observer_set.hpp"
+#include "mps/checkpoint.hpp"
 #include "mps/simulation.hpp"
 #include "neighbors/neighbor_cache.hpp"
 #include "operators/lattice_constants.hpp"
@@ -44,7 +45,8 @@ struct Simulation<Dim>::Impl {
                                          options.re_laplacian * scene.l0)),
         domain(scene_domain(scene, options)),
         neighbors(cell_grid(domain), domain.cell_size, scene.l0, options),
-        guard(scene, domain, options.guard) {
+        guard(scene, domain, options.guard),
+        built_scene_fingerprint(scene_fingerprint(scene)) {
     arena.execute([&] { build_particles(scene, options, particles); });
     wall_motions = resolve_wall_motions(scene);
     place_walls<Dim>(particles, wall_motions, clock.time);
@@ -162,6 +164,9 @@ struct Simulation<Dim>::Impl {
   std::vector<WallMotion<Dim>> wall_motions;  ///< of scene.moving_walls, waves resolved
   SimulationClock clock;
   ObserverSet<Simulation<Dim>> observers;
+  /// Of the scene as the simulation was built, before any run-time edit (set_gravity): what a
+  /// checkpoint names and a restore requires; the edits travel as the run-time state.
+  std::uint64_t built_scene_fingerprint;
 };
 
 /// The engine-internal door to a Simulation's owners (a friend of Simulation): checkpoints
@@ -175,13 +180,31 @@ struct SimulationAccess {
   static typename NeighborCache<Dim>::SavedState neighbor_state(const Simulation<Dim>& simulation) {
     return simulation.impl_->neighbors.saved_state();
   }
-  /// Puts back what write_checkpoint saved: the columns, the clock and the lists' state.
+  /// What the run changed of its scene: gravity (set_gravity) and the moving walls' motions
+  /// (drive_wall, set_wall_motion; waves resolved into tables).
+  template <int Dim>
+  struct RunTimeState {
+    Vec<Dim> gravity{};
+    std::vector<WallMotion<Dim>> wall_motions;
+  };
+  template <int Dim>
+  static std::uint64_t built_scene_fingerprint(const Simulation<Dim>& simulation) {
+    return simulation.impl_->built_scene_fingerprint;
+  }
+  template <int Dim>
+  static RunTimeState<Dim> run_time_state(const Simulation<Dim>& simulation) {
+    return {simulation.impl_->scene.gravity, simulation.impl_->wall_motions};
+  }
+  /// Puts back what write_checkpoint saved: the columns, the clock, the lists' state and the
+  /// run-time state.
   template <int Dim>
   static void restore(Simulation<Dim>& simulation, ColumnRegistry columns, SimulationClock clock,
-                      typename NeighborCache<Dim>::SavedState lists) {
+                      typename NeighborCache<Dim>::SavedState lists, RunTimeState<Dim> run) {
     auto& state = *simulation.impl_;
     state.particles.columns() = std::move(columns);
     state.clock = clock;
+    state.scene.gravity = run.gravity;
+    state.wall_motions = std::move(run.wall_motions);
     state.arena.execute([&] { state.neighbors.restore(std::move(lists), state.particles); });
   }
   template <int Dim>

@@ -366,3 +366,41 @@ TEST_CASE("checkpoint: a kill during a write leaves the previous checkpoint inta
   CHECK(restores == kills - 1);
   CHECK(last_step > 0);
 }
+
+TEST_CASE("checkpoint: run-time edits (gravity, a driven wall) are part of the restored state",
+          "[unit][checkpoint]") {
+  TempDir dir;
+  auto scene = small_dam_break<2>(10);
+  mps::MovingWall<2> paddle;
+  paddle.name = "paddle";
+  paddle.box = {{0.4, 0.0}, {0.43, 0.2}};
+  scene.moving_walls.push_back(paddle);
+  const fs::path file = dir.path / "edited.mpsckpt";
+
+  mps::Simulation<2> edited(scene);
+  for (int s = 0; s < 5; ++s)
+    edited.step();
+  edited.set_gravity({1.5, -9.81});
+  edited.drive_wall(0, {-0.2, 0.0});
+  for (int s = 0; s < 5; ++s)
+    edited.step();
+  mps::write_checkpoint(edited, file);
+  // The header names the scene as built (gravity as the scene file says).
+  CHECK(mps::read_checkpoint_header(file).scene_fingerprint == mps::scene_fingerprint(scene));
+  for (int s = 0; s < 20; ++s)
+    edited.step();
+
+  mps::Simulation<2> restarted(scene);  // built from the unedited scene
+  mps::restore_checkpoint(restarted, file);
+  CHECK(restarted.scene().gravity[0] == 1.5);
+  CHECK(restarted.wall_velocity(0)[0] == -0.2);
+  for (int s = 0; s < 20; ++s)
+    restarted.step();
+  require_identical_columns(restarted, edited);
+  CHECK(restarted.wall_displacement(0)[0] == edited.wall_displacement(0)[0]);
+  CHECK(restarted.wall_displacement(0)[0] < -0.001);  // the wall did move
+
+  // A simulation with another set of moving walls is refused naming them.
+  mps::Simulation<2> no_paddle(small_dam_break<2>(10));
+  CHECK(refused_field(no_paddle, file) == "checkpoint.scene_fingerprint");
+}

@@ -237,7 +237,7 @@ void write_checkpoint(const Simulation<Dim>& simulation, const std::filesystem::
   out.put(static_cast<std::uint64_t>(columns.size()));
   out.put(simulation.time());
   out.put(static_cast<std::uint64_t>(simulation.step_count()));
-  out.put(scene_fingerprint(simulation.scene()));
+  out.put(SimulationAccess::built_scene_fingerprint(simulation));
   out.put(options_fingerprint(simulation.options()));
   out.put(static_cast<std::uint32_t>(columns.column_count()));
   out.put(std::uint32_t{0});  // reserved
@@ -257,6 +257,23 @@ void write_checkpoint(const Simulation<Dim>& simulation, const std::filesystem::
   out.put(static_cast<std::uint64_t>(lists.list_positions[0].size()));
   for (int d = 0; d < Dim; ++d)
     out.put_bytes(std::as_bytes(std::span(lists.list_positions[d])));
+  // The run-time state: gravity and every moving wall's motion as the run left them, so that a
+  // restart continues a run that set_gravity, drive_wall or set_wall_motion changed.
+  const auto run = SimulationAccess::run_time_state(simulation);
+  out.put(run.gravity);
+  out.put(static_cast<std::uint64_t>(run.wall_motions.size()));
+  for (const WallMotion<Dim>& motion : run.wall_motions) {
+    out.put(static_cast<std::uint64_t>(motion.table.time.size()));
+    out.put_bytes(std::as_bytes(std::span(motion.table.time)));
+    out.put_bytes(std::as_bytes(std::span(motion.table.displacement)));
+    out.put_bytes(std::as_bytes(std::span(motion.table.velocity)));
+    out.put(static_cast<std::uint8_t>(motion.ramp.has_value()));
+    if (motion.ramp) {
+      out.put(motion.ramp->start);
+      out.put(motion.ramp->displacement);
+      out.put(motion.ramp->velocity);
+    }
+  }
 
   out.patch(file_bytes_offset, static_cast<std::uint64_t>(out.bytes().size() + checksum_bytes));
   out.put(checksum_of(out.bytes()));
@@ -276,7 +293,7 @@ void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path
     refuse("checkpoint.scalar_bytes", std::to_string(h.scalar_bytes),
            "this build's scalar has " + std::to_string(sizeof(Real)) + " bytes");
   }
-  const std::uint64_t scene = scene_fingerprint(simulation.scene());
+  const std::uint64_t scene = SimulationAccess::built_scene_fingerprint(simulation);
   if (h.scene_fingerprint != scene) {
     refuse("checkpoint.scene_fingerprint", hex(h.scene_fingerprint),
            "written for another scene (this simulation's: " + hex(scene) + ")");
@@ -338,6 +355,37 @@ void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path
     if (!source.empty())  // memcpy from or to a null pointer is undefined even for 0 bytes
       std::memcpy(lists.list_positions[d].data(), source.data(), source.size());
   }
+  SimulationAccess::RunTimeState<Dim> run;
+  run.gravity = in.get<Vec<Dim>>("gravity");
+  const auto wall_count = in.get<std::uint64_t>("moving wall count");
+  if (wall_count != simulation.moving_wall_count()) {
+    refuse(
+        "checkpoint.wall_motions", std::to_string(wall_count),
+        "the simulation has " + std::to_string(simulation.moving_wall_count()) + " moving walls");
+  }
+  run.wall_motions.resize(wall_count);
+  for (WallMotion<Dim>& motion : run.wall_motions) {
+    const auto rows = in.get<std::uint64_t>("motion table rows");
+    if (rows > data.size() / sizeof(double)) {  // more rows than the file has bytes for
+      refuse("checkpoint.wall_motions.rows", std::to_string(rows), "longer than the file");
+    }
+    const auto read_rows = [&](auto& values, const char* what) {
+      values.resize(rows);
+      const auto source = in.take(rows * sizeof(values[0]), what);
+      if (!source.empty())
+        std::memcpy(values.data(), source.data(), source.size());
+    };
+    read_rows(motion.table.time, "motion times");
+    read_rows(motion.table.displacement, "motion displacements");
+    read_rows(motion.table.velocity, "motion velocities");
+    if (in.get<std::uint8_t>("motion ramp") != 0) {
+      typename WallMotion<Dim>::Ramp ramp;
+      ramp.start = in.get<double>("ramp start");
+      ramp.displacement = in.get<Vec<Dim>>("ramp displacement");
+      ramp.velocity = in.get<Vec<Dim>>("ramp velocity");
+      motion.ramp = ramp;
+    }
+  }
   if (in.offset() != data.size()) {
     refuse("checkpoint.layout", std::to_string(data.size() - in.offset()) + " bytes",
            "left over after the stepping state");
@@ -345,7 +393,7 @@ void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path
 
   SimulationAccess::restore(simulation, std::move(columns),
                             SimulationClock{h.time, static_cast<std::size_t>(h.step)},
-                            std::move(lists));
+                            std::move(lists), std::move(run));
 }
 
 template void write_checkpoint<2>(const Simulation<2>&, const std::filesystem::path&);

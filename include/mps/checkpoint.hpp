@@ -12,7 +12,7 @@
 namespace mps {
 
 /// The format this build writes and the only one it reads.
-inline constexpr std::uint32_t checkpoint_format_version = 1;
+inline constexpr std::uint32_t checkpoint_format_version = 2;
 
 /// A checkpoint that cannot be read or does not belong to the simulation. field() names what is
 /// wrong ("checkpoint.version", "checkpoint.checksum", "checkpoint.fingerprint", ...) and value()
@@ -52,9 +52,12 @@ enum class CheckpointMatch {
   scene_only
 };
 
-/// Writes the simulation's state to `file` atomically: into a temporary file in the same folder,
-/// flushed to disk (fsync), then renamed over `file`, so that a crash or a kill at any moment
-/// leaves either the previous checkpoint or the new one. Throws CheckpointError (field
+/// Writes the simulation's state to `file` atomically (the particles, the clock, the lists' state
+/// and what the run changed of its scene: gravity and the moving walls' motions, so that a
+/// restart continues a run that set_gravity, drive_wall or set_wall_motion edited; the scene
+/// fingerprint is that of the scene as the simulation was built): into a temporary file in the same
+/// folder, flushed to disk (fsync), then renamed over `file`, so that a crash or a kill at any
+/// moment leaves either the previous checkpoint or the new one. Throws CheckpointError (field
 /// "checkpoint file") if the folder cannot be written.
 template <int Dim>
 void write_checkpoint(const Simulation<Dim>& simulation, const std::filesystem::path& file);
