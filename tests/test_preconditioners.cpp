@@ -1341,7 +1341,8 @@ TEST_CASE("Multigrid on the strong couplings: M = M^T > 0, CG reaches the same p
           "[unit][solver][multigrid]") {
   // Smoothing and coarsening on the pairs within 1.9 l0 (SolverOptions::
   // multigrid_smoothing_radius): measured 14.5 CG iterations per step on the 2D reference case
-  // against 13.6 with the whole operator, 13 against 15 in 3D (docs/performance.md, "Smoothing radius 1.9 l0").
+  // against 13.6 with the whole operator, 13 against 15 in 3D (docs/performance.md, "Smoothing
+  // radius 1.9 l0").
   const auto system = dam_break_system<2>(40, 20);
   Vector filled;
   const auto a = system->gathered(1.9, filled);

@@ -101,7 +101,8 @@ class NeighborList {
 
   /// Scratch indices that grow without zero-filling: a vector's resize would write every new
   /// entry once more before the candidates overwrite it (a block's rows in a std::vector, grown
-  /// by each candidate range, cost 40 % of the 3D build; docs/performance.md, "Tried and not kept").
+  /// by each candidate range, cost 40 % of the 3D build; docs/performance.md, "Tried and not
+  /// kept").
   class Scratch {
    public:
     /// Room for `n` entries, keeping the first size() of them.

@@ -183,8 +183,8 @@ class RowwiseProducts {
 /// pairs, so that every row keeps its sum (a Laplacian of the short stencil with the same
 /// free-surface and compressibility terms). Symmetric (a pair is kept or dropped by its r_ij on
 /// both sides) and diagonally dominant with a positive diagonal, hence positive definite. The
-/// multigrid smooths and coarsens on it (docs/performance.md, "Smoothing radius 1.9 l0"); CG still iterates on
-/// the whole operator. A view: the operator must outlive it.
+/// multigrid smooths and coarsens on it (docs/performance.md, "Smoothing radius 1.9 l0"); CG still
+/// iterates on the whole operator. A view: the operator must outlive it.
 template <int Dim, class Weight>
 class StrongCouplings : public RowwiseProducts<StrongCouplings<Dim, Weight>> {
  public:

@@ -84,8 +84,8 @@ struct SolverOptions {
   /// operator's pairs within it, each row keeping its sum (the longer pairs' weights move to the
   /// diagonal). CG still iterates on the whole operator, so the solution and its tolerance are
   /// unchanged; the 3 x 3 (x 3) stencil of 1.9 l0 makes each smoothing product 3-5x cheaper and
-  /// took no more CG iterations than the whole operator (docs/performance.md, "Smoothing radius 1.9 l0").
-  /// 0 = smooth on the whole operator; otherwise in [1.5, re_laplacian].
+  /// took no more CG iterations than the whole operator (docs/performance.md, "Smoothing radius 1.9
+  /// l0"). 0 = smooth on the whole operator; otherwise in [1.5, re_laplacian].
   double multigrid_smoothing_radius = 1.9;
 };
 
