@@ -5,6 +5,8 @@ find_package(benchmark REQUIRED)
 # bench_kernels: Google Benchmark micro benchmarks of the engine's kernels (engine internals).
 add_executable(bench_kernels bench_kernels.cpp)
 target_link_libraries(bench_kernels PRIVATE mps::mps mps::engine_internals benchmark::benchmark)
+# The scalar reference operators it measures the fused kernels against (tests/support).
+target_include_directories(bench_kernels PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(bench_kernels PRIVATE -Wall -Wextra -Wpedantic)
 
 # mps_scene_bench: the reference cases end to end through the public API, with the runner's

@@ -39,7 +39,6 @@
 #include "neighbors/neighbor_list.hpp"
 #include "operators/laplacian_weight.hpp"
 #include "operators/lattice_constants.hpp"
-#include "operators/particle_operators.hpp"
 #include "parallel/loop_team.hpp"
 #include "parallel/parallel.hpp"
 #include "scene/particle_builder.hpp"
@@ -51,6 +50,7 @@
 #include "solver/pcg.hpp"
 #include "solver/pressure_operator.hpp"
 #include "storage/particle_store.hpp"
+#include "support/reference_operators.hpp"
 
 namespace {
 

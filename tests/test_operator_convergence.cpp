@@ -13,7 +13,7 @@
 
 #include "neighbors/cell_list.hpp"
 #include "operators/lattice_constants.hpp"
-#include "operators/particle_operators.hpp"
+#include "support/reference_operators.hpp"
 
 namespace {
 
@@ -109,7 +109,7 @@ TEST_CASE("operators on a perturbed lattice: error against l0 and perturbation s
       CHECK(row[b].laplacian < row[b + 1].laplacian);
     }
     // ... and the corrective matrix makes the difference form exact for linear fields at every
-    // perturbation (the minimum form keeps its offset term: see particle_operators.hpp).
+    // perturbation (the minimum form keeps its offset term: see support/reference_operators.hpp).
     for (const auto& e : row)
       CHECK(e.corrected_gradient < 1e-10);
   }

@@ -12,8 +12,8 @@
 #include "neighbors/cell_list.hpp"
 #include "operators/kernel.hpp"
 #include "operators/lattice_constants.hpp"
-#include "operators/particle_operators.hpp"
 #include "simd/interaction_kernels.hpp"
+#include "support/reference_operators.hpp"
 
 namespace {
 

@@ -14,11 +14,11 @@
 #include "neighbors/cell_list.hpp"
 #include "neighbors/neighbor_list.hpp"
 #include "operators/lattice_constants.hpp"
-#include "operators/particle_operators.hpp"
 #include "scene/particle_builder.hpp"
 #include "scheme/stages.hpp"
 #include "scheme/step_context.hpp"
 #include "storage/particle_store.hpp"
+#include "support/reference_operators.hpp"
 
 namespace {
 

@@ -16,8 +16,8 @@
 #include "neighbors/neighbor_list.hpp"
 #include "operators/kernel.hpp"
 #include "operators/laplacian_weight.hpp"
-#include "operators/particle_operators.hpp"
 #include "simd/interaction_kernels.hpp"
+#include "support/reference_operators.hpp"
 
 namespace {
 

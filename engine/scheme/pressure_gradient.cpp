@@ -3,8 +3,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "operators/corrective_matrix.hpp"
 #include "operators/kernel.hpp"
-#include "operators/particle_operators.hpp"
 #include "parallel/parallel.hpp"
 #include "scheme/stage_helpers.hpp"
 #include "scheme/stages.hpp"

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <type_traits>
 
-#include "operators/particle_operators.hpp"
 #include "parallel/parallel.hpp"
 #include "simd/interaction_kernels.hpp"
 

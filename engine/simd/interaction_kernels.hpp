@@ -66,28 +66,6 @@ B kernel_weight_lanes(const B& r2, Real re) {
   return select(inside, B(re) / simd::sqrt(r2) - B(1), zero);
 }
 
-/// n_i = sum_j w(|x_j - x_i|), eq. (4), over the neighbour list row `neighbors` of particle i.
-template <std::size_t W, int Dim>
-Real number_density_row(const PositionColumns<Dim>& x, std::size_t i,
-                        std::span<const std::uint32_t> neighbors, Real re) {
-  const Vec<Dim> xi = position_of<Dim>(x, i);
-  const std::uint32_t* row = neighbors.data();
-  const std::size_t count = neighbors.size();
-  std::size_t k = 0;
-  Real sum = 0;
-  if constexpr (W > 1) {
-    Batch<Real, W> lanes = broadcast<W>(Real(0));
-    std::array<Batch<Real, W>, Dim> delta;
-    for (; k + W <= count; k += W)
-      lanes += kernel_weight_lanes(squared_distance<W, Dim>(x, xi, row + k, delta), re);
-    sum = reduce_add(lanes);
-  }
-  std::array<Real, Dim> delta;
-  for (; k < count; ++k)
-    sum += kernel_weight_lanes(squared_distance<1, Dim>(x, xi, row + k, delta), re);
-  return sum;
-}
-
 /// sum_j (phi_j - phi_i) w(|x_j - x_i|) for every component phi = u_0 .. u_{Dim-1} at once: the
 /// sum of the Laplacian eq. (7) of a vector field (the viscous term of eq. (9)), one pass over
 /// the neighbour list row instead of Dim.
@@ -137,9 +115,10 @@ B kernel_weight_within(const B& r2, Real re) {
 /// r_ij = sum_j phi_j c_ij r_ij - phi_min sum_j c_ij r_ij with c_ij = w(r_ij) / r_ij^2, phi_min
 /// the smallest phi over i and the same pairs, so that no separate pass finds the minimum first
 /// (the two sums lose about log10(phi / (phi - phi_min)) digits to cancellation, two in a 2D tank
-/// of 100 l0 depth: gradient_at's two-pass value to about 1e-13). Where WithMoment, also the
-/// moment sum_j c_ij r_ij r_ij^T of the corrective matrix, moment[a * Dim + b]; with B = Real
-/// its entries are add_to_moment's (operators/particle_operators.hpp), bit for bit.
+/// of 100 l0 depth: the scalar two-pass gradient of tests/support/reference_operators.hpp to
+/// about 1e-13). Where WithMoment, also the moment sum_j c_ij r_ij r_ij^T of the corrective
+/// matrix, moment[a * Dim + b]; with B = Real its entries are add_to_moment's
+/// (operators/corrective_matrix.hpp), bit for bit.
 template <class B, int Dim, bool WithMoment>
 struct GradientLanes {
   std::array<B, Dim> weighted, plain;
@@ -358,22 +337,8 @@ class DivergenceSums {
   Real rest_ = 0;
 };
 
-/// sum_j ((u_j - u_i) . r_ij) w(r_ij) / r_ij^2 over the neighbours j of particle i in
-/// `neighbors` with 0 < r_ij < re and counts(j) (for_each_packed_pair): the velocity divergence
-/// of the mixed source term, d / n0 times this sum. W = 1 gives the bits of the plain loop.
-template <std::size_t W, int Dim, class Counts>
-Real velocity_divergence_sum_row(const PositionColumns<Dim>& x,
-                                 const std::array<std::span<const Real>, Dim>& u, std::size_t i,
-                                 std::span<const std::uint32_t> neighbors, Real re,
-                                 const Counts& counts) {
-  DivergenceSums<W, Dim> sums(u, i, re);
-  for_each_packed_pair<W, Dim>(
-      x, i, neighbors, re, counts,
-      [&](const auto* j, const auto& r2, const auto& dx) { sums.add(j, r2, dx); });
-  return sums.sum();
-}
-
-/// n_i of eq. (4) and the velocity divergence sum of velocity_divergence_sum_row, from one scan
+/// n_i of eq. (4) and the velocity divergence sum of velocity_divergence_sum_row (the two scans
+/// it fuses are in tests/support/reference_operators.hpp), from one scan
 /// of the row (the mixed source term needs both at r*, u*), and how many of the row's pairs
 /// within re were recorded for for_each_listed_pair.
 struct NumberDensityAndDivergence {

@@ -1,6 +1,8 @@
-/// @brief The particle interaction models of the seed at one particle: number density eq. (4),
-/// gradient eq. (6), Laplacian eq. (7). Each takes a neighbour source (CellList or NeighborList:
-/// anything with for_each_neighbor) and a predicate choosing which neighbours count.
+/// @brief The seed's interaction models at one particle, written as the equations read: number
+/// density eq. (4), gradient eq. (6), Laplacian eq. (7) and the corrective matrix. The engine
+/// computes them in fused SIMD kernels over neighbour-list rows; the tests hold those kernels to
+/// these scalar forms. Each takes a neighbour source (CellList or NeighborList: anything with
+/// for_each_neighbor) and a predicate choosing which neighbours count.
 #pragma once
 
 #include <Eigen/Dense>
@@ -8,7 +10,9 @@
 #include <span>
 
 #include "neighbors/cell_list.hpp"
+#include "operators/corrective_matrix.hpp"
 #include "operators/kernel.hpp"
+#include "simd/interaction_kernels.hpp"
 
 namespace mps {
 
@@ -69,35 +73,6 @@ Vec<Dim> gradient_at(const Neighbors& cells, const PositionColumns<Dim>& x, std:
   return gradient;
 }
 
-/// The moment sum_j w r_ij r_ij^T / r^2 of one neighbourhood, accumulated pair by pair (so that
-/// a stage can gather it in the same pass as another sum over the same pairs).
-template <int Dim>
-void add_to_moment(Eigen::Matrix<Real, Dim, Dim>& moment, Real r2, const Vec<Dim>& delta, Real re) {
-  const Real scale = kernel_weight_squared(r2, re) / r2;
-  for (int a = 0; a < Dim; ++a) {
-    for (int b = 0; b < Dim; ++b)
-      moment(a, b) += scale * delta[a] * delta[b];
-  }
-}
-
-/// C_i from its moment sum (see corrective_matrix_at): (d/n0 moment)^-1, or the identity where
-/// that matrix is near singular (det < 0.25) or, with min_eigenvalue > 0, where its smallest
-/// eigenvalue is below min_eigenvalue (a neighbourhood missing on one side).
-template <int Dim>
-Eigen::Matrix<Real, Dim, Dim> corrective_matrix_from_moment(Eigen::Matrix<Real, Dim, Dim> moment,
-                                                            Real n0, Real min_eigenvalue = 0) {
-  moment *= Real(Dim) / n0;
-  if (moment.determinant() < Real(0.25))
-    return Eigen::Matrix<Real, Dim, Dim>::Identity();
-  if (min_eigenvalue > 0) {
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<Real, Dim, Dim>> eigen;
-    eigen.computeDirect(moment, Eigen::EigenvaluesOnly);
-    if (eigen.eigenvalues().minCoeff() < min_eigenvalue)
-      return Eigen::Matrix<Real, Dim, Dim>::Identity();
-  }
-  return moment.inverse();
-}
-
 /// Corrective matrix C_i = (d/n0 sum w r_ij r_ij^T / r^2)^-1 over counted neighbours
 /// (Randles & Libersky 1996; Khayyer & Gotoh 2011): C_i <grad phi>_i is exact for linear
 /// fields on any distribution. The identity where the moment matrix is near singular
@@ -114,4 +89,46 @@ Eigen::Matrix<Real, Dim, Dim> corrective_matrix_at(const Neighbors& cells,
   return corrective_matrix_from_moment<Dim>(moment, n0);
 }
 
+namespace simd {
+
+/// The two scans that number_density_and_divergence_row fuses into one, each over a whole
+/// neighbour-list row: its number density and its divergence sum have these bits.
+/// n_i = sum_j w(|x_j - x_i|), eq. (4), over the neighbour list row `neighbors` of particle i.
+template <std::size_t W, int Dim>
+Real number_density_row(const PositionColumns<Dim>& x, std::size_t i,
+                        std::span<const std::uint32_t> neighbors, Real re) {
+  const Vec<Dim> xi = position_of<Dim>(x, i);
+  const std::uint32_t* row = neighbors.data();
+  const std::size_t count = neighbors.size();
+  std::size_t k = 0;
+  Real sum = 0;
+  if constexpr (W > 1) {
+    Batch<Real, W> lanes = broadcast<W>(Real(0));
+    std::array<Batch<Real, W>, Dim> delta;
+    for (; k + W <= count; k += W)
+      lanes += kernel_weight_lanes(squared_distance<W, Dim>(x, xi, row + k, delta), re);
+    sum = reduce_add(lanes);
+  }
+  std::array<Real, Dim> delta;
+  for (; k < count; ++k)
+    sum += kernel_weight_lanes(squared_distance<1, Dim>(x, xi, row + k, delta), re);
+  return sum;
+}
+
+/// sum_j ((u_j - u_i) . r_ij) w(r_ij) / r_ij^2 over the neighbours j of particle i in
+/// `neighbors` with 0 < r_ij < re and counts(j) (for_each_packed_pair): the velocity divergence
+/// of the mixed source term, d / n0 times this sum. W = 1 gives the bits of the plain loop.
+template <std::size_t W, int Dim, class Counts>
+Real velocity_divergence_sum_row(const PositionColumns<Dim>& x,
+                                 const std::array<std::span<const Real>, Dim>& u, std::size_t i,
+                                 std::span<const std::uint32_t> neighbors, Real re,
+                                 const Counts& counts) {
+  DivergenceSums<W, Dim> sums(u, i, re);
+  for_each_packed_pair<W, Dim>(
+      x, i, neighbors, re, counts,
+      [&](const auto* j, const auto& r2, const auto& dx) { sums.add(j, r2, dx); });
+  return sums.sum();
+}
+
+}  // namespace simd
 }  // namespace mps
