@@ -1,6 +1,7 @@
 /// @brief mps_scene_bench: runs the reference cases end to end through the public API and
 /// prints one table row per case and thread count: particles by kind, steps, simulated and
-/// wall time, throughput, CG iterations, the share of wall time per stage and peak memory.
+/// wall time, throughput, CG iterations, the share of wall time per stage, peak memory and how
+/// deep the fluid reached past the tank's faces.
 ///
 ///   mps_scene_bench [--case 2d|3d|all] [--threads N[,M...]] [--repeat K] [--end-time T]
 ///                   [--output-interval T [--output DIR]] [--csv FILE]
@@ -22,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -66,7 +68,29 @@ struct Result {
   std::size_t neighbor_builds = 0;
   std::size_t walls_listed = 0;  // wall particles holding a neighbour list at the end
   double unknowns_mean = 0;      // pressure unknowns per step (StepReport::pressure_unknowns)
+  /// Deepest fluid centre past a face of the tank (a side or the floor) after any step, in l0;
+  /// negative when none reached a face. Half a spacing is the wall layer's centre line.
+  double deepest_reach = -std::numeric_limits<double>::infinity();
 };
+
+/// The deepest fluid centre past the tank's sides and floor, in l0 (the open top excluded).
+template <int Dim>
+double deepest_reach(const mps::Simulation<Dim>& simulation) {
+  const auto particles = simulation.particles();
+  const mps::Box<Dim>& tank = simulation.scene().tank;
+  double deepest = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    if (particles.kind[i] != mps::ParticleKind::fluid)
+      continue;
+    for (int d = 0; d < Dim; ++d) {
+      const double x = particles.position[d][i];
+      deepest = std::max(deepest, tank.lo[d] - x);
+      if (d + 1 < Dim)
+        deepest = std::max(deepest, x - tank.hi[d]);
+    }
+  }
+  return deepest / simulation.scene().l0;
+}
 
 [[noreturn]] void fail(const std::string& message) {
   std::cerr << "mps_scene_bench: " << message << "\n";
@@ -191,6 +215,7 @@ Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Argume
     result.stages.pressure_solve += s.pressure_solve;
     result.stages.correction += s.correction;
     result.stages.checks += s.checks;
+    result.deepest_reach = std::max(result.deepest_reach, deepest_reach(simulation));
     if (vtk && report.time >= next_frame - 1e-12) {
       write_frame(report.time);
       while (next_frame <= report.time + 1e-12)
@@ -233,12 +258,12 @@ struct Column {
 };
 
 const Column columns[] = {
-    {"case", 4},        {"thr", 3},      {"fluid", 7},   {"wall", 6},   {"dummy", 7},
-    {"total", 7},       {"steps", 6},    {"sim_s", 6},   {"wall_s", 8}, {"cpu_s", 8},
-    {"pstep/s", 9},     {"wall/sim", 8}, {"cg_mean", 7}, {"cg_max", 6}, {"builds", 6},
-    {"neigh%", 6},      {"expl%", 5},    {"coll%", 5},   {"ndens%", 6}, {"press%", 6},
-    {"corr%", 5},       {"check%", 6},   {"out%", 5},    {"other%", 6}, {"peak_MiB", 8},
-    {"wall_lists", 10}, {"unknowns", 8},
+    {"case", 4},        {"thr", 3},      {"fluid", 7},    {"wall", 6},   {"dummy", 7},
+    {"total", 7},       {"steps", 6},    {"sim_s", 6},    {"wall_s", 8}, {"cpu_s", 8},
+    {"pstep/s", 9},     {"wall/sim", 8}, {"cg_mean", 7},  {"cg_max", 6}, {"builds", 6},
+    {"neigh%", 6},      {"expl%", 5},    {"coll%", 5},    {"ndens%", 6}, {"press%", 6},
+    {"corr%", 5},       {"check%", 6},   {"out%", 5},     {"other%", 6}, {"peak_MiB", 8},
+    {"wall_lists", 10}, {"unknowns", 8}, {"reach_l0", 8},
 };
 
 std::vector<std::string> cells_of(const Result& r) {
@@ -281,7 +306,8 @@ std::vector<std::string> cells_of(const Result& r) {
           share(other),
           fixed(r.peak_mib, 0),
           std::to_string(r.walls_listed),
-          fixed(r.unknowns_mean, 0)};
+          fixed(r.unknowns_mean, 0),
+          fixed(r.deepest_reach, 2)};
 }
 
 /// One line of right-aligned cells, each padded to its column's width.
@@ -310,7 +336,7 @@ void write_csv(const std::vector<Result>& results, const std::string& file) {
          "wall_s_per_simulated_s,cg_mean,cg_max,cg_unconverged_steps,neighbor_builds,neighbors_s,"
          "explicit_forces_s,"
          "collision_s,number_density_s,pressure_solve_s,correction_s,checks_s,output_s,other_s,"
-         "frames,peak_rss_mib,walls_listed,pressure_unknowns_mean\n";
+         "frames,peak_rss_mib,walls_listed,pressure_unknowns_mean,deepest_wall_reach_l0\n";
   out.precision(9);
   for (const auto& r : results) {
     const double other = r.wall - r.stages.total() - r.output;
@@ -323,7 +349,7 @@ void write_csv(const std::vector<Result>& results, const std::string& file) {
         << r.stages.explicit_forces << ',' << r.stages.collision << ',' << r.stages.number_density
         << ',' << r.stages.pressure_solve << ',' << r.stages.correction << ',' << r.stages.checks
         << ',' << r.output << ',' << other << ',' << r.frames << ',' << r.peak_mib << ','
-        << r.walls_listed << ',' << r.unknowns_mean << '\n';
+        << r.walls_listed << ',' << r.unknowns_mean << ',' << r.deepest_reach << '\n';
   }
 }
 
