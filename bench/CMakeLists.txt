@@ -33,6 +33,12 @@ if(MPS_BUILD_TESTS)
            COMMAND mps_scene_bench --case 2d --threads 1 --end-time 0.004 --resort-interval 1)
   set_tests_properties(scene_bench_smoke PROPERTIES LABELS unit TIMEOUT 120
                        PASS_REGULAR_EXPRESSION "  2d   1    5000    442     896    6338     20")
+  # A traced particle: fluid id 1400 sits 1.5 l0 above the floor, 2 l0 from the floor's wall
+  # layer, for the 5 steps of 1 ms.
+  add_test(NAME scene_bench_traces_a_particle
+           COMMAND mps_scene_bench --case 2d --threads 1 --end-time 0.001 --trace-particle 1400)
+  set_tests_properties(scene_bench_traces_a_particle PROPERTIES LABELS unit TIMEOUT 120
+                       PASS_REGULAR_EXPRESSION "trace step 5 t 0.001 x 0.0625[0-9]* 0.0074[0-9]* u .* nearest_wall_l0 1.99")
   add_test(NAME scene_bench_refuses_bad_flag COMMAND mps_scene_bench --resort-interval -1)
   set_tests_properties(scene_bench_refuses_bad_flag PROPERTIES LABELS unit
                        PASS_REGULAR_EXPRESSION "--resort-interval = -1: .*resort_interval = -1: must be >= 0")

@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -47,6 +48,7 @@ struct Arguments {
   double output_interval = 0;  // 0: no output
   std::string output = "scene_bench_out";
   std::string csv;
+  long long trace_particle = -1;  // fluid particle id traced on stderr at every step; -1: none
 };
 
 /// One run's measurements.
@@ -92,6 +94,46 @@ double deepest_reach(const mps::Simulation<Dim>& simulation) {
   return deepest / simulation.scene().l0;
 }
 
+/// One line on stderr for the fluid particle `id` after a step: position, velocity, pressure,
+/// n*, surface condition, and its nearest wall particle (distance in l0, largest wall pressure
+/// within re_number_density): what a wall does to a particle that reaches it.
+template <int Dim>
+void trace_particle(const mps::Simulation<Dim>& simulation, const mps::StepReport& report,
+                    long long id) {
+  const auto particles = simulation.particles();
+  std::size_t me = particles.size();
+  for (std::size_t i = 0; i < particles.size() && me == particles.size(); ++i) {
+    if (particles.id[i] == static_cast<std::uint32_t>(id))
+      me = i;
+  }
+  if (me == particles.size())
+    return;
+  const double l0 = simulation.scene().l0;
+  const double re = simulation.options().re_number_density * l0;
+  double nearest = std::numeric_limits<double>::infinity(), wall_pressure = 0;
+  for (std::size_t j = 0; j < particles.size(); ++j) {
+    if (particles.kind[j] != mps::ParticleKind::wall)
+      continue;
+    double r2 = 0;
+    for (int d = 0; d < Dim; ++d) {
+      const double delta = particles.position[d][j] - particles.position[d][me];
+      r2 += delta * delta;
+    }
+    nearest = std::min(nearest, std::sqrt(r2));
+    if (r2 < re * re)
+      wall_pressure = std::max(wall_pressure, particles.pressure[j]);
+  }
+  std::cerr << "trace step " << report.step << " t " << report.time << " x";
+  for (int d = 0; d < Dim; ++d)
+    std::cerr << ' ' << particles.position[d][me];
+  std::cerr << " u";
+  for (int d = 0; d < Dim; ++d)
+    std::cerr << ' ' << particles.velocity[d][me];
+  std::cerr << " p " << particles.pressure[me] << " n " << particles.number_density[me]
+            << " surface " << (particles.condition[me] == mps::PressureCondition::free_surface)
+            << " nearest_wall_l0 " << nearest / l0 << " wall_p_max " << wall_pressure << "\n";
+}
+
 [[noreturn]] void fail(const std::string& message) {
   std::cerr << "mps_scene_bench: " << message << "\n";
   std::exit(2);
@@ -119,6 +161,10 @@ void add_flags(CLI::App& app, Arguments& args) {
       ->check(CLI::PositiveNumber);
   app.add_option("--output", args.output, "folder of the VTK frames (default scene_bench_out)");
   app.add_option("--csv", args.csv, "also write the table as CSV to FILE");
+  app.add_option("--trace-particle", args.trace_particle,
+                 "print the fluid particle with this id after every step on stderr (position, "
+                 "velocity, pressure, n*, its nearest wall particle)")
+      ->check(CLI::Range(0LL, 4294967295LL));
 }
 
 /// 2D: a column 0.25 m wide and 0.5 m high in a 1 m x 0.6 m tank, l0 = 5 mm (5,000 fluid
@@ -216,6 +262,8 @@ Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Argume
     result.stages.correction += s.correction;
     result.stages.checks += s.checks;
     result.deepest_reach = std::max(result.deepest_reach, deepest_reach(simulation));
+    if (args.trace_particle >= 0)
+      trace_particle(simulation, report, args.trace_particle);
     if (vtk && report.time >= next_frame - 1e-12) {
       write_frame(report.time);
       while (next_frame <= report.time + 1e-12)
