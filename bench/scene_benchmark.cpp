@@ -73,6 +73,7 @@ struct Result {
   /// Deepest fluid centre past a face of the tank (a side or the floor) after any step, in l0;
   /// negative when none reached a face. Half a spacing is the wall layer's centre line.
   double deepest_reach = -std::numeric_limits<double>::infinity();
+  std::size_t wall_crossings = 0;  // fluid put back on a wall's face (StepReport::wall_crossings)
 };
 
 /// The deepest fluid centre past the tank's sides and floor, in l0 (the open top excluded).
@@ -262,6 +263,7 @@ Result run_once(const mps::Scene<Dim>& scene, mps::Options options, const Argume
     result.stages.correction += s.correction;
     result.stages.checks += s.checks;
     result.deepest_reach = std::max(result.deepest_reach, deepest_reach(simulation));
+    result.wall_crossings += report.wall_crossings;
     if (args.trace_particle >= 0)
       trace_particle(simulation, report, args.trace_particle);
     if (vtk && report.time >= next_frame - 1e-12) {
@@ -311,7 +313,7 @@ const Column columns[] = {
     {"pstep/s", 9},     {"wall/sim", 8}, {"cg_mean", 7},  {"cg_max", 6}, {"builds", 6},
     {"neigh%", 6},      {"expl%", 5},    {"coll%", 5},    {"ndens%", 6}, {"press%", 6},
     {"corr%", 5},       {"check%", 6},   {"out%", 5},     {"other%", 6}, {"peak_MiB", 8},
-    {"wall_lists", 10}, {"unknowns", 8}, {"reach_l0", 8},
+    {"wall_lists", 10}, {"unknowns", 8}, {"reach_l0", 8}, {"held", 4},
 };
 
 std::vector<std::string> cells_of(const Result& r) {
@@ -355,7 +357,8 @@ std::vector<std::string> cells_of(const Result& r) {
           fixed(r.peak_mib, 0),
           std::to_string(r.walls_listed),
           fixed(r.unknowns_mean, 0),
-          fixed(r.deepest_reach, 2)};
+          fixed(r.deepest_reach, 2),
+          std::to_string(r.wall_crossings)};
 }
 
 /// One line of right-aligned cells, each padded to its column's width.
@@ -384,7 +387,8 @@ void write_csv(const std::vector<Result>& results, const std::string& file) {
          "wall_s_per_simulated_s,cg_mean,cg_max,cg_unconverged_steps,neighbor_builds,neighbors_s,"
          "explicit_forces_s,"
          "collision_s,number_density_s,pressure_solve_s,correction_s,checks_s,output_s,other_s,"
-         "frames,peak_rss_mib,walls_listed,pressure_unknowns_mean,deepest_wall_reach_l0\n";
+         "frames,peak_rss_mib,walls_listed,pressure_unknowns_mean,deepest_wall_reach_l0,"
+         "wall_crossings\n";
   out.precision(9);
   for (const auto& r : results) {
     const double other = r.wall - r.stages.total() - r.output;
@@ -397,7 +401,8 @@ void write_csv(const std::vector<Result>& results, const std::string& file) {
         << r.stages.explicit_forces << ',' << r.stages.collision << ',' << r.stages.number_density
         << ',' << r.stages.pressure_solve << ',' << r.stages.correction << ',' << r.stages.checks
         << ',' << r.output << ',' << other << ',' << r.frames << ',' << r.peak_mib << ','
-        << r.walls_listed << ',' << r.unknowns_mean << ',' << r.deepest_reach << '\n';
+        << r.walls_listed << ',' << r.unknowns_mean << ',' << r.deepest_reach << ','
+        << r.wall_crossings << '\n';
   }
 }
 

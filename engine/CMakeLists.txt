@@ -12,6 +12,7 @@ add_library(mps
   scheme/moving_walls.cpp
   scheme/permeable_drag.cpp
   scheme/step_guard.cpp
+  scheme/wall_containment.cpp
   waves/elliptic.cpp
   waves/wave_maker.cpp
   waves/wave_probes.cpp

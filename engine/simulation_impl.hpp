@@ -25,6 +25,7 @@
 #include "scheme/stage_timer.hpp"
 #include "scheme/stages.hpp"
 #include "scheme/step_guard.hpp"
+#include "scheme/wall_containment.hpp"
 #include "storage/particle_store.hpp"
 
 namespace mps {
@@ -46,6 +47,7 @@ struct Simulation<Dim>::Impl {
         domain(scene_domain(scene, options)),
         neighbors(cell_grid(domain), domain.cell_size, scene.l0, options),
         guard(scene, domain, options.guard),
+        containment(scene, domain, options.restitution),
         built_scene_fingerprint(scene_fingerprint(scene)) {
     arena.execute([&] { build_particles(scene, options, particles); });
     wall_motions = resolve_wall_motions(scene);
@@ -124,6 +126,7 @@ struct Simulation<Dim>::Impl {
       report.pressure_unknowns = pressure.unknowns;
       seconds.pressure_solve += timer.lap();
       correct_with_pressure_gradient(ctx, choice.dt, &density.listed_pairs);  // eq. (12)
+      report.wall_crossings = containment.hold(particles);
       seconds.correction += timer.lap();
     });
   }
@@ -160,6 +163,7 @@ struct Simulation<Dim>::Impl {
   ColumnRegistry saved;  ///< the state before the step, for a discarded attempt
   NeighborCache<Dim> neighbors;
   StepGuard<Dim> guard;
+  WallContainment<Dim> containment;
   StepWorkspace workspace;
   std::vector<WallMotion<Dim>> wall_motions;  ///< of scene.moving_walls, waves resolved
   SimulationClock clock;

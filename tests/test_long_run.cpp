@@ -42,6 +42,9 @@ class Stopwatch {
 struct Containment {
   std::size_t non_finite = 0;
   double deepest = -std::numeric_limits<double>::infinity();
+  /// Fluid the engine put back on a wall's face (StepReport::wall_crossings): zero when the
+  /// particle walls held the fluid themselves, which is what these runs check.
+  std::size_t wall_crossings = 0;
   /// `over_wall_top` (open tank): the engine's mark of splash that went over a wall; such a
   /// particle falling outside the tank has not passed through the wall.
   void add(const mps::ParticleView<2>& view, const mps::Box<2>& tank, double l0,
@@ -96,6 +99,7 @@ TEST_CASE("long run: hydrostatic tank, H/l0 = 20, 10 s: nothing lost, finite, en
       middle_kinetic = std::max(middle_kinetic, kinetic);
     if (report.time >= 6.25)
       late_kinetic = std::max(late_kinetic, kinetic);
+    contained.wall_crossings += report.wall_crossings;
     contained.add(view, scene.tank, scene.l0);
     retries += std::size_t(report.retries);
   });
@@ -108,6 +112,7 @@ TEST_CASE("long run: hydrostatic tank, H/l0 = 20, 10 s: nothing lost, finite, en
   CHECK(simulation.counts().fluid == fluid);
   CHECK(contained.non_finite == 0);
   CHECK(contained.deepest < 0.5);
+  CHECK(contained.wall_crossings == 0);
   CHECK(retries == 0);
   // Small: spurious speeds below a tenth of sqrt(g H) (ratio below 1 %).
   CHECK(max_kinetic < 1e-2 * potential_scale);
@@ -140,6 +145,7 @@ void run_dam_break_to_two_seconds(double resolution) {
       retries += std::size_t(report.retries);
       unconverged += !report.solver.converged;
       escaped += report.escaped_particles;
+      contained.wall_crossings += report.wall_crossings;
       contained.add(simulation.particles(), scene.tank, scene.l0, lid,
                     std::as_const(mps::SimulationAccess::particles(simulation)).over_wall_top());
     });
@@ -153,6 +159,7 @@ void run_dam_break_to_two_seconds(double resolution) {
   CHECK(unconverged == 0);
   CHECK(contained.non_finite == 0);
   CHECK(contained.deepest < 0.5);
+  CHECK(contained.wall_crossings == 0);
   // Splash thrown over the 3L walls of the open tank leaves the scene (the jet up the right
   // wall reaches about twice its height): counted, and a small part of the water.
   CHECK(simulation.counts().fluid + escaped == fluid);
@@ -206,6 +213,7 @@ TEST_CASE("long run: a block of water thrown at a wall at several m/s does not p
   // wall, its impact on the lid and its fall back.
   simulation.advance_to(0.4, [&](const mps::StepReport& report) {
     retries += std::size_t(report.retries);
+    contained.wall_crossings += report.wall_crossings;
     contained.add(simulation.particles(), scene.tank, scene.l0, lid.lo[1]);
   });
   std::cout << "wall impact at " << speed << " m/s: " << simulation.step_count()
@@ -213,6 +221,7 @@ TEST_CASE("long run: a block of water thrown at a wall at several m/s does not p
             << " l0, guard retries " << retries << ", " << clock.seconds() << " s wall\n";
   CHECK(contained.non_finite == 0);
   CHECK(contained.deepest < 0.5);
+  CHECK(contained.wall_crossings == 0);
   CHECK(simulation.counts().fluid == fluid);
   CHECK(simulation.time() >= 0.4 - 1e-9);
 }
@@ -274,6 +283,7 @@ TEST_CASE(
   Containment contained;
   simulation.advance_to(scene.end_time, [&](const mps::StepReport& report) {
     retries += std::size_t(report.retries);
+    contained.wall_crossings += report.wall_crossings;
     contained.add(simulation.particles(), scene.tank, scene.l0, lid.lo[1]);
     const double gain = (energy() - start) / releasable;
     if (gain > highest) {
@@ -292,6 +302,7 @@ TEST_CASE(
   CHECK(simulation.counts().fluid == fluid);
   CHECK(contained.non_finite == 0);
   CHECK(contained.deepest < 0.5);
+  CHECK(contained.wall_crossings == 0);
   // Bounded: the sloshing has lost most of the releasable energy in the last 5 s. The total
   // energy rises above its start once, during the collapse, before the surge reaches the far
   // wall (measured: by 5.6 % of the releasable energy at t = 0.16 s, default scheme), work a
@@ -328,6 +339,7 @@ TEST_CASE("long run: particles trapped in a narrow slot's corners stay out of it
   simulation.advance_to(scene.end_time, [&](const mps::StepReport& report) {
     retries += std::size_t(report.retries);
     const auto view = simulation.particles();
+    contained.wall_crossings += report.wall_crossings;
     contained.add(view, scene.tank, scene.l0, lid.lo[1]);
     into_block = std::max(into_block, deepest_into_boxes(view, {block}, scene.l0));
     std::size_t in_slot = 0;
@@ -344,6 +356,7 @@ TEST_CASE("long run: particles trapped in a narrow slot's corners stay out of it
   CHECK(simulation.counts().fluid == fluid);
   CHECK(contained.non_finite == 0);
   CHECK(contained.deepest < 0.5);
+  CHECK(contained.wall_crossings == 0);
   CHECK(into_block < 0.5);
   CHECK(simulation.time() >= scene.end_time - 1e-9);
 }
@@ -377,6 +390,7 @@ TEST_CASE("long run: run-up and backwash of a thin film on the 1:10 slope stay a
     retries += std::size_t(report.retries);
     escaped += report.escaped_particles;
     const auto view = simulation.particles();
+    contained.wall_crossings += report.wall_crossings;
     contained.add(view, scene.tank, l0, std::numeric_limits<double>::infinity(),
                   std::as_const(mps::SimulationAccess::particles(simulation)).over_wall_top());
     for (std::size_t i = 0; i < view.size(); ++i) {
@@ -402,6 +416,7 @@ TEST_CASE("long run: run-up and backwash of a thin film on the 1:10 slope stay a
   CHECK(deepest_below_bed < 1.5);
   CHECK(contained.non_finite == 0);
   CHECK(contained.deepest < 0.5);
+  CHECK(contained.wall_crossings == 0);
   CHECK(simulation.counts().fluid + escaped == fluid);
   CHECK(simulation.time() >= parameters.end_time - 1e-9);
 }

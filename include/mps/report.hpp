@@ -54,6 +54,9 @@ struct StepReport {
   /// Fluid particles removed after the step because they flew over a wall of the tank and
   /// out of the domain (splash lost to the scene; see docs/reliability.md).
   std::size_t escaped_particles = 0;
+  /// Fluid particles put back on a wall's face after passing half a spacing into a box wall
+  /// (a droplet that a dry wall of particles did not stop; docs/reliability.md).
+  std::size_t wall_crossings = 0;
   StageTimes seconds;  ///< where the step's wall time went
 };
 
