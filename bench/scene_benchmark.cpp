@@ -417,8 +417,8 @@ int main(int argc, char** argv) {
   const mps::cli::OptionFlags flags(app, {"threads"});
   if (const auto code = mps::cli::parse(app, flags, argc, argv))
     return *code;
-  std::vector<Result> results;
-  try {
+  return mps::cli::exit_code_of("mps_scene_bench", [&] {
+    std::vector<Result> results;
     mps::Options options_two = options_2d(), options_three = options_3d();
     flags.apply(options_two);
     flags.apply(options_three);
@@ -430,15 +430,9 @@ int main(int argc, char** argv) {
       for (int t : args.threads)
         results.push_back(run_median<3>(scene_3d(), options_three, args, t));
     }
-  } catch (const mps::InputError& error) {
-    std::cerr << "mps_scene_bench: input error: " << error.what() << "\n";
-    return 2;
-  } catch (const std::exception& error) {
-    std::cerr << "mps_scene_bench: " << error.what() << "\n";
-    return 1;
-  }
-  print_table(results, std::cout);
-  if (!args.csv.empty())
-    write_csv(results, args.csv);
-  return 0;
+    print_table(results, std::cout);
+    if (!args.csv.empty())
+      write_csv(results, args.csv);
+    return 0;
+  });
 }

@@ -3,12 +3,16 @@
 /// flags the table declares (`--cfl 0.3`), `--scheme PRESET` and `--list-options`.
 #pragma once
 
+#include <exception>
 #include <initializer_list>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "mps/error.hpp"
 #include "mps/option_table.hpp"
 #include "mps/options.hpp"
 
@@ -54,5 +58,20 @@ std::unique_ptr<CLI::App> make_app(const std::string& description, const std::st
 /// --help, or after --list-options has printed the option reference; 2 after a flag CLI11
 /// refuses, with the message on stderr naming the flag), nothing when it should go on.
 std::optional<int> parse(CLI::App& app, const OptionFlags& flags, int argc, char** argv);
+
+/// The exit code of a program's work `body` (an int): an InputError is 2, with "PROGRAM: input
+/// error: ..." on stderr; any other exception 1, with "PROGRAM: ...".
+template <class Body>
+int exit_code_of(std::string_view program, const Body& body) {
+  try {
+    return body();
+  } catch (const InputError& error) {
+    std::cerr << program << ": input error: " << error.what() << "\n";
+    return 2;
+  } catch (const std::exception& error) {
+    std::cerr << program << ": " << error.what() << "\n";
+    return 1;
+  }
+}
 
 }  // namespace mps::cli

@@ -19,14 +19,8 @@ int main(int argc, char** argv) {
   const mps::cli::OptionFlags flags(app);
   if (const auto code = mps::cli::parse(app, flags, argc, argv))
     return *code;
-  try {
+  return mps::cli::exit_code_of("mps_run", [&] {
     mps::runner::finish_run_flags(app, options);
     return mps::runner::run_scene(mps::runner::scene_to_run(options), options, flags);
-  } catch (const mps::InputError& error) {
-    std::cerr << "mps_run: input error: " << error.what() << "\n";
-    return 2;
-  } catch (const std::exception& error) {
-    std::cerr << "mps_run: " << error.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -234,7 +234,7 @@ int main(int argc, char** argv) {
   const mps::cli::OptionFlags flags(app);
   if (const auto code = mps::cli::parse(app, flags, argc, argv))
     return *code;
-  try {
+  return mps::cli::exit_code_of("mps_viewer", [&] {
     mps::viewer::finish_viewer_flags(viewer);
     mps::BuiltinSceneSize size;
     size.resolution = viewer.resolution;
@@ -248,11 +248,5 @@ int main(int argc, char** argv) {
           return run_viewer(scene_file, viewer, flags);
         },
         file);
-  } catch (const mps::InputError& error) {
-    std::cerr << "mps_viewer: input error: " << error.what() << "\n";
-    return 2;
-  } catch (const std::exception& error) {
-    std::cerr << "mps_viewer: " << error.what() << "\n";
-    return 1;
-  }
+  });
 }
