@@ -17,6 +17,8 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(xsimd REQUIRED)
 # Scene files (TOML); Debian libtomlplusplus-dev ships a CMake package.
 find_package(tomlplusplus REQUIRED)
+# Triangle meshes (STL, OBJ): Debian libassimp-dev.
+find_package(assimp REQUIRED)
 # Debian's xsimd 8 target names a library "xtl" that the header-only use does not need: take
 # only its include directories.
 get_target_property(MPS_XSIMD_INCLUDE_DIRS xsimd INTERFACE_INCLUDE_DIRECTORIES)

@@ -13,6 +13,8 @@ add_library(mps
   scheme/permeable_drag.cpp
   scheme/step_guard.cpp
   scheme/wall_containment.cpp
+  geometry/triangle_mesh.cpp
+  geometry/mesh_distance.cpp
   waves/elliptic.cpp
   waves/wave_maker.cpp
   waves/wave_probes.cpp
@@ -43,7 +45,7 @@ target_include_directories(mps
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mps PRIVATE TBB::tbb Eigen3::Eigen $<BUILD_INTERFACE:mps_xsimd_headers>
-  tomlplusplus::tomlplusplus)
+  tomlplusplus::tomlplusplus assimp::assimp)
 # -fno-math-errno: nothing reads errno after a math call, and without it every std::sqrt of the
 # pair loops keeps a branch to the library call that would set it (the same results bit for bit).
 target_compile_options(mps PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)

@@ -15,7 +15,7 @@ esac
 # (python3-vtk9 with NumPy), plots with matplotlib, runs the viewer under Xvfb and fuzzes the
 # scene-file parser with clang.
 packages=(cmake g++ make libtbb-dev libeigen3-dev libxsimd-dev libtomlplusplus-dev libcli11-dev
-  catch2 libbenchmark-dev)
+  libassimp-dev catch2 libbenchmark-dev)
 configure_flags=()
 if [ "$mode" = test ]; then
   packages+=(python3 python3-vtk9 python3-numpy python3-matplotlib libglfw3-dev libimgui-dev

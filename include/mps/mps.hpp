@@ -17,6 +17,7 @@
 #include "mps/scene_file.hpp"
 #include "mps/simulation.hpp"
 #include "mps/simulation_probes.hpp"
+#include "mps/triangle_mesh.hpp"
 #include "mps/types.hpp"
 #include "mps/vtk_writer.hpp"
 #include "mps/wave_maker.hpp"
