@@ -21,6 +21,7 @@ add_executable(mps_tests
   test_stability_guard.cpp
   test_wall_containment.cpp
   test_triangle_mesh.cpp
+  test_mesh_walls.cpp
   test_embedding.cpp
   test_scene_file.cpp
   test_wave_maker.cpp

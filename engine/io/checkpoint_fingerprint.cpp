@@ -98,6 +98,15 @@ std::uint64_t scene_fingerprint(const Scene<Dim>& scene) {
   f.add(scene.tank);
   f.add(scene.obstacles);
   f.add(scene.solids);
+  if (!scene.meshes.empty())
+    f.add(scene.meshes.size());  // (a scene without meshes keeps the fingerprint it had)
+  for (const SolidMesh& solid : scene.meshes) {
+    f.add(solid.mesh.vertices);
+    for (const auto& triangle : solid.mesh.triangles) {
+      for (std::uint32_t index : triangle)
+        f.add(std::uint64_t{index});
+    }
+  }
   f.add(scene.moving_walls);
   f.add(scene.permeable_regions);
   f.add(scene.fluid_blocks);

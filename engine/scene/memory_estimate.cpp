@@ -70,6 +70,17 @@ MemoryEstimate estimate_memory(const Scene<Dim>& scene, const Options& options) 
     estimate.particles += points_in_box<Dim>(obstacle, scene, cells);
   for (const auto& wall : scene.moving_walls)
     estimate.particles += points_in_box<Dim>(wall.box, scene, cells);
+  for (const SolidMesh& solid : scene.meshes) {  // at most every point of its bounding box
+    Box<Dim> bounds;
+    for (int d = 0; d < Dim; ++d) {
+      bounds.lo[d] = bounds.hi[d] = solid.mesh.vertices.empty() ? 0 : solid.mesh.vertices[0][d];
+      for (const auto& v : solid.mesh.vertices) {
+        bounds.lo[d] = std::min(bounds.lo[d], v[d]);
+        bounds.hi[d] = std::max(bounds.hi[d], v[d]);
+      }
+    }
+    estimate.particles += points_in_box<Dim>(bounds, scene, cells);
+  }
 
   const double list_neighbors = lattice_neighbors<Dim>(
       std::max(options.re_number_density, options.re_laplacian) + options.neighbor_skin);

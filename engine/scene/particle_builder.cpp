@@ -1,5 +1,5 @@
-/// @brief Lattice particle generation for tanks, obstacles, solid profiles (slopes), moving
-/// walls and fluid blocks.
+/// @brief Lattice particle generation for tanks, obstacles, solid profiles (slopes), triangle
+/// meshes, moving walls and fluid blocks.
 #include "scene/particle_builder.hpp"
 
 #include <algorithm>
@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/mesh_distance.hpp"
 #include "mps/error.hpp"
 #include "scene/profile_geometry.hpp"
 
@@ -196,6 +197,42 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
     });
   }
 
+  // Triangle meshes (3D): interior lattice points inside one, by their depth below its surface
+  // (the signed distance): within one spacing a wall particle, then dummies down to `layers`
+  // spacings, as a box of the same surface has them.
+  std::vector<MeshDistance> meshes;
+  for (const SolidMesh& solid : scene.meshes)
+    meshes.emplace_back(solid.mesh);
+  const auto inside_a_mesh = [&](const Vec<Dim>& p) {
+    if constexpr (Dim == 3) {
+      for (const MeshDistance& mesh : meshes) {
+        if (mesh.signed_distance(p) < 0)
+          return true;
+      }
+    }
+    return false;
+  };
+  if constexpr (Dim == 3) {
+    for (const MeshDistance& mesh : meshes) {
+      Index lo_k{0, 0, 0}, hi_k{0, 0, 0};
+      for (int d = 0; d < 3; ++d) {
+        const Real from = (mesh.lo()[d] - scene.tank.lo[d]) / l0 - Real(0.5);
+        const Real to = (mesh.hi()[d] - scene.tank.lo[d]) / l0 - Real(0.5);
+        lo_k[d] = std::clamp(static_cast<long>(std::floor(from)), 0L, cells[d] - 1);
+        hi_k[d] = std::clamp(static_cast<long>(std::ceil(to)), 0L, cells[d] - 1);
+      }
+      for_each_index<3>(lo_k, hi_k, [&](const Index& k) {
+        const Vec<3> p = centre_of(scene, k);
+        const Real distance = mesh.signed_distance(p);
+        if (distance >= 0)
+          return;
+        const long depth = static_cast<long>(std::floor(-distance / l0)) + 1;
+        if (depth <= layers)
+          particles.append(p, depth == 1 ? ParticleKind::wall : ParticleKind::dummy);
+      });
+    }
+  }
+
   for (std::size_t b = 0; b < scene.moving_walls.size(); ++b)
     add_box(scene.moving_walls[b].box, static_cast<std::int32_t>(b));
 
@@ -220,8 +257,8 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
                          "overlaps a fluid block", "fluid and walls may not share space");
       }
     }
-    if (mask.solid(k[0], k[up]))
-      return;  // the fluid block is carved by the solid profiles
+    if (mask.solid(k[0], k[up]) || inside_a_mesh(p))
+      return;  // the fluid block is carved by the solid profiles and meshes
     particles.append(p, ParticleKind::fluid);
     ++fluid;
   });

@@ -111,6 +111,14 @@ void validate(const Scene<Dim>& scene, const Options& options) {
   }
   for (std::size_t s = 0; s < scene.solids.size(); ++s)
     well_formed_polygon(indexed("scene.solids", s), scene.solids[s].vertices);
+  for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
+    const std::string field = indexed("scene.meshes", m);
+    require(Dim == 3, field, double(Dim), "triangle meshes bound solids of 3D scenes only");
+    TriangleMesh checked = scene.meshes[m].mesh;  // a mesh built in code is checked here
+    check_triangle_mesh(checked, field + ".mesh");
+    require(!checked.reversed, field + ".mesh", 1.0,
+            "the triangles face inward: reverse them (check_triangle_mesh does)");
+  }
   for (std::size_t w = 0; w < scene.moving_walls.size(); ++w) {
     const auto& wall = scene.moving_walls[w];
     const std::string field = indexed("scene.moving_walls", w);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "mps/triangle_mesh.hpp"
 #include "mps/types.hpp"
 
 namespace mps {
@@ -33,6 +34,15 @@ using ProfilePoint = std::array<double, 2>;
 /// it within the wall and dummy depth of its surface become wall and dummy particles.
 struct SolidProfile {
   std::vector<ProfilePoint> vertices;
+};
+
+/// A solid bounded by a closed triangle mesh (3D scenes): a lattice point inside it becomes a
+/// wall particle within one spacing of its surface, a dummy particle deeper down to the wall
+/// and dummy depth, and nothing deeper; fluid blocks are carved by it. `file` is where the mesh
+/// was read from (load_triangle_mesh), which a scene file names; empty for a mesh built in code.
+struct SolidMesh {
+  std::string file;
+  TriangleMesh mesh;
 };
 
 /// Prescribed rigid motion of a wall body, tabulated: displacement from the initial position
@@ -96,6 +106,7 @@ struct Scene {
   Box<Dim> tank;                     ///< interior of the container; its top is open
   std::vector<Box<Dim>> obstacles;   ///< solid boxes inside the tank
   std::vector<SolidProfile> solids;  ///< solid polygons in the profile plane (slopes)
+  std::vector<SolidMesh> meshes;     ///< solids bounded by triangle meshes (3D only)
   std::vector<MovingWall<Dim>> moving_walls;
   std::vector<PermeableRegion> permeable_regions;
   std::vector<Box<Dim>> fluid_blocks;

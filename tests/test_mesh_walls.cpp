@@ -1,0 +1,140 @@
+/// Particle walls from triangle meshes (Scene::meshes): the seed's wall and dummy layers placed
+/// on the lattice by the signed distance to the mesh. A box mesh must give the particles, and so
+/// the run, of the box obstacle it bounds; a sphere read from an STL file must hold a dam break.
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+
+#include "geometry/mesh_distance.hpp"
+#include "mps/mps.hpp"
+#include "support/meshes.hpp"
+
+namespace {
+
+constexpr double l0 = 0.01;
+
+/// A 3D tank 0.2 x 0.1 x 0.15 m with a water column 5 x 10 x 10 cm at its left wall.
+mps::Scene<3> tank_scene() {
+  mps::Scene<3> scene;
+  scene.name = "mesh_walls";
+  scene.l0 = l0;
+  scene.gravity = {0.0, 0.0, -9.81};
+  scene.tank.hi = {0.2, 0.1, 0.15};
+  scene.fluid_blocks.push_back(mps::Box<3>{{0.0, 0.0, 0.0}, {0.05, 0.1, 0.1}});
+  return scene;
+}
+
+void write_binary_stl(const mps::TriangleMesh& mesh, const std::filesystem::path& file) {
+  std::ofstream out(file, std::ios::binary);
+  const std::string header(80, ' ');
+  out.write(header.data(), 80);
+  const auto count = static_cast<std::uint32_t>(mesh.triangles.size());
+  out.write(reinterpret_cast<const char*>(&count), 4);
+  for (const auto& t : mesh.triangles) {
+    float values[12] = {};
+    for (int c = 0; c < 3; ++c) {
+      for (int d = 0; d < 3; ++d)
+        values[3 + 3 * c + d] = static_cast<float>(mesh.vertices[t[c]][d]);
+    }
+    out.write(reinterpret_cast<const char*>(values), sizeof values);
+    const std::uint16_t attributes = 0;
+    out.write(reinterpret_cast<const char*>(&attributes), 2);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("A box mesh builds the particles and the run of the box obstacle it bounds",
+          "[mesh][walls]") {
+  const mps::Box<3> box{{0.12, 0.0, 0.0}, {0.16, 0.1, 0.05}};  // on the floor, wall to wall
+  mps::Scene<3> with_box = tank_scene(), with_mesh = tank_scene();
+  with_box.obstacles.push_back(box);
+  with_mesh.meshes.push_back({"", mps::test::box_mesh(box.lo, box.hi)});
+  mps::Simulation<3> a(with_box), b(with_mesh);
+  REQUIRE(a.counts().wall == b.counts().wall);
+  REQUIRE(a.counts().dummy == b.counts().dummy);
+  REQUIRE(a.counts().fluid == b.counts().fluid);
+  // Built in the same order (tank, the box, fluid), so the runs agree bit for bit.
+  a.advance_to(0.05);
+  b.advance_to(0.05);
+  REQUIRE(a.step_count() == b.step_count());
+  const auto pa = a.particles(), pb = b.particles();
+  REQUIRE(pa.size() == pb.size());
+  for (int d = 0; d < 3; ++d) {
+    CHECK(std::equal(pa.position[d].begin(), pa.position[d].end(), pb.position[d].begin()));
+    CHECK(std::equal(pa.velocity[d].begin(), pa.velocity[d].end(), pb.velocity[d].begin()));
+  }
+  CHECK(std::equal(pa.pressure.begin(), pa.pressure.end(), pb.pressure.begin()));
+}
+
+TEST_CASE("A dam break meets a sphere read from an STL file and stays out of it", "[mesh][walls]") {
+  // A sphere of radius 3 cm resting 1 cm above the floor, in the surge's path.
+  mps::TriangleMesh sphere = mps::test::icosphere(3);
+  for (auto& v : sphere.vertices)
+    v = {0.12 + 0.03 * v[0], 0.05 + 0.03 * v[1], 0.04 + 0.03 * v[2]};
+  const auto file = std::filesystem::temp_directory_path() / "mps_test_mesh_walls_sphere.stl";
+  write_binary_stl(sphere, file);
+  mps::Scene<3> scene = tank_scene();
+  scene.meshes.push_back({file.string(), mps::load_triangle_mesh(file, "scene.meshes[0]")});
+  const mps::MeshDistance distance(scene.meshes[0].mesh);
+  mps::Simulation<3> simulation(scene);
+  // Its particles: a wall layer within one spacing of the surface and dummies below it.
+  const auto start = simulation.particles();
+  std::size_t walls_inside = 0, dummies_inside = 0;
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    const mps::Vec<3> p{start.position[0][i], start.position[1][i], start.position[2][i]};
+    if (start.kind[i] == mps::ParticleKind::fluid)
+      continue;
+    const double depth = -distance.signed_distance(p) / l0;
+    if (depth <= 0)
+      continue;  // the tank's
+    if (start.kind[i] == mps::ParticleKind::wall) {
+      CHECK(depth <= 1.0);
+      ++walls_inside;
+    } else {
+      CHECK(depth > 1.0);
+      ++dummies_inside;
+    }
+  }
+  CHECK(walls_inside > 100);  // about 4 pi r^2 / l0^2 = 113
+  CHECK(dummies_inside > 0);
+  // The surge reaches the sphere at about 0.1 s; no fluid centre gets past its wall layer.
+  double deepest = -1e300;
+  simulation.advance_to(0.2, [&](const mps::StepReport&) {
+    const auto view = simulation.particles();
+    for (std::size_t i = 0; i < view.size(); ++i) {
+      if (view.kind[i] != mps::ParticleKind::fluid)
+        continue;
+      const mps::Vec<3> p{view.position[0][i], view.position[1][i], view.position[2][i]};
+      deepest = std::max(deepest, -distance.signed_distance(p) / l0);
+    }
+  });
+  INFO("deepest fluid centre below the sphere's surface: " << deepest << " l0");
+  CHECK(deepest > -1.0);  // the water did reach the sphere
+  CHECK(deepest < 0.5);
+}
+
+TEST_CASE("Triangle meshes are refused in 2D scenes and when inside-out", "[mesh][walls]") {
+  mps::Scene<2> flat;
+  flat.l0 = l0;
+  flat.tank.hi = {0.2, 0.1};
+  flat.fluid_blocks.push_back(mps::Box<2>{{0.0, 0.0}, {0.05, 0.05}});
+  flat.meshes.push_back({"", mps::test::box_mesh({0.1, 0.0, 0.0}, {0.15, 0.05, 0.05})});
+  CHECK_THROWS_WITH(mps::Simulation<2>(flat), Catch::Contains("3D scenes only"));
+
+  mps::Scene<3> scene = tank_scene();
+  mps::TriangleMesh inside_out = mps::test::box_mesh({0.12, 0.0, 0.0}, {0.16, 0.1, 0.05});
+  for (auto& t : inside_out.triangles)
+    std::swap(t[1], t[2]);
+  scene.meshes.push_back({"", inside_out});
+  try {
+    mps::Simulation<3> simulation(scene);
+    FAIL("no InputError");
+  } catch (const mps::InputError& error) {
+    CHECK(error.field() == "scene.meshes[0].mesh");
+    CHECK_THAT(error.what(), Catch::Contains("face inward"));
+  }
+}
