@@ -138,3 +138,46 @@ TEST_CASE("Triangle meshes are refused in 2D scenes and when inside-out", "[mesh
     CHECK_THAT(error.what(), Catch::Contains("face inward"));
   }
 }
+
+TEST_CASE("Scene files name meshes by file, relative to the scene file", "[mesh][scene_file]") {
+  const std::filesystem::path scene_path =
+      std::filesystem::path(MPS_SCENES_DIR) / "dam_break_3d_pier.toml";
+  const auto loaded = std::get<mps::SceneFile<3>>(mps::load_scene_file(scene_path));
+  REQUIRE(loaded.scene.meshes.size() == 1);
+  CHECK(loaded.scene.meshes[0].file == "meshes/pier.stl");
+  CHECK(loaded.scene.meshes[0].mesh.triangles.size() == 64);  // a 16-sided prism
+  const mps::Simulation<3> simulation(loaded.scene, loaded.options);
+  CHECK(simulation.counts().fluid == 15 * 30 * 30);
+
+  // Written back, the file is named as it was read.
+  const std::string written = mps::write_scene_file(loaded);
+  CHECK_THAT(written, Catch::Contains("[[meshes]]\nfile = \"meshes/pier.stl\""));
+  // From text no file is read: the mesh stays empty and the simulation says so.
+  const auto parsed = std::get<mps::SceneFile<3>>(mps::parse_scene_file(written, "pier"));
+  REQUIRE(parsed.scene.meshes.size() == 1);
+  CHECK(parsed.scene.meshes[0].mesh.triangles.empty());
+  try {
+    mps::Simulation<3> refused(parsed.scene, parsed.options);
+    FAIL("no InputError");
+  } catch (const mps::InputError& error) {
+    CHECK(error.field() == "scene.meshes[0].file");
+    CHECK(error.value() == "meshes/pier.stl");
+  }
+  // A mesh built in code names no file to write.
+  mps::SceneFile<3> in_code = loaded;
+  in_code.scene.meshes[0].file.clear();
+  CHECK_THROWS_AS(mps::write_scene_file(in_code), mps::InputError);
+  // A missing mesh file is named in the error.
+  const auto dir = std::filesystem::temp_directory_path() / "mps_test_mesh_walls";
+  std::filesystem::create_directories(dir);
+  std::string text = written;
+  text.replace(text.find("meshes/pier.stl"), std::string("meshes/pier.stl").size(), "gone.stl");
+  std::ofstream(dir / "scene.toml") << text;
+  try {
+    mps::load_scene_file(dir / "scene.toml");
+    FAIL("no InputError");
+  } catch (const mps::InputError& error) {
+    CHECK(error.field() == "meshes[0].file");
+    CHECK(error.value() == (dir / "gone.stl").string());
+  }
+}

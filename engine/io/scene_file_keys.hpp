@@ -93,6 +93,12 @@ struct Keys<SolidProfile> {
   static constexpr auto all = std::tuple{Key<&SolidProfile::vertices>{"vertices", required}};
 };
 
+/// The mesh itself is read from `file` by load_scene_file, not by the parser.
+template <>
+struct Keys<SolidMesh> {
+  static constexpr auto all = std::tuple{Key<&SolidMesh::file>{"file", required}};
+};
+
 /// Its [moving_walls.motion] and [moving_walls.wave] sub-tables are read and written apart.
 template <int Dim>
 struct Keys<MovingWall<Dim>> {

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "io/scene_file_keys.hpp"
@@ -19,6 +20,7 @@
 #include "mps/error.hpp"
 #include "mps/option_table.hpp"
 #include "mps/scene_file.hpp"
+#include "mps/triangle_mesh.hpp"
 
 namespace mps {
 namespace {
@@ -410,6 +412,7 @@ SceneFile<Dim> read_scene_file(Fields& root) {
   }
   read_tables(root, "obstacles", scene.obstacles);
   read_tables(root, "solids", scene.solids);
+  read_tables(root, "meshes", scene.meshes);
   each_table(root, "moving_walls",
              [&](Fields& wall) { read_moving_wall<Dim>(wall, scene.moving_walls.emplace_back()); });
   read_tables(root, "permeable_regions", scene.permeable_regions);
@@ -453,7 +456,19 @@ AnySceneFile load_scene_file(const std::filesystem::path& path) {
     throw InputError("scene file", path.string(), "could not be opened");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_scene_file(text.str(), path.string());
+  AnySceneFile file = parse_scene_file(text.str(), path.string());
+  // Each mesh from its file, named relative to the scene file's folder.
+  std::visit(
+      [&](auto& scene_file) {
+        auto& meshes = scene_file.scene.meshes;
+        for (std::size_t m = 0; m < meshes.size(); ++m) {
+          const std::filesystem::path named(meshes[m].file);
+          const auto mesh_path = named.is_absolute() ? named : path.parent_path() / named;
+          meshes[m].mesh = load_triangle_mesh(mesh_path, "meshes[" + std::to_string(m) + "].file");
+        }
+      },
+      file);
+  return file;
 }
 
 }  // namespace mps

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "io/scene_file_keys.hpp"
+#include "mps/error.hpp"
 #include "mps/option_table.hpp"
 #include "mps/scene_file.hpp"
 
@@ -132,6 +133,13 @@ std::string write_scene_file(const SceneFile<Dim>& file) {
   w.table("tank", scene.tank);
   w.tables("obstacles", scene.obstacles);
   w.tables("solids", scene.solids);
+  for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
+    if (scene.meshes[m].file.empty()) {
+      throw InputError("scene.meshes[" + std::to_string(m) + "].file", "\"\"",
+                       "a mesh built in code names no file a scene file could read");
+    }
+  }
+  w.tables("meshes", scene.meshes);
   for (const auto& wall : scene.moving_walls) {
     w.array_header("moving_walls");
     w.keys(wall);

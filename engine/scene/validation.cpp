@@ -114,6 +114,11 @@ void validate(const Scene<Dim>& scene, const Options& options) {
   for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
     const std::string field = indexed("scene.meshes", m);
     require(Dim == 3, field, double(Dim), "triangle meshes bound solids of 3D scenes only");
+    if (scene.meshes[m].mesh.triangles.empty() && !scene.meshes[m].file.empty()) {
+      throw InputError(field + ".file", scene.meshes[m].file,
+                       "the mesh was not read from its file (load_scene_file reads it, "
+                       "parse_scene_file does not)");
+    }
     TriangleMesh checked = scene.meshes[m].mesh;  // a mesh built in code is checked here
     check_triangle_mesh(checked, field + ".mesh");
     require(!checked.reversed, field + ".mesh", 1.0,

@@ -147,9 +147,12 @@ AnySceneFile builtin_scene_file(std::string_view name, const BuiltinSceneSize& s
 /// Parses a scene file. Syntax errors, unknown keys, wrong types and wrong shapes (a box with
 /// three numbers in 2D) throw InputError naming the key's full dotted path (e.g.
 /// "moving_walls[0].wave.height") and the line. Ranges are checked later, by the Simulation.
+/// The [[meshes]] it names are read from their files (relative to the scene file's folder,
+/// load_triangle_mesh).
 AnySceneFile load_scene_file(const std::filesystem::path& path);
 
-/// Same, from text; `source_name` names the document in error messages.
+/// Same, from text; `source_name` names the document in error messages. Reads no other file:
+/// a [[meshes]] table keeps its `file` and an empty mesh, which the Simulation refuses.
 AnySceneFile parse_scene_file(std::string_view text, std::string_view source_name = "scene");
 
 /// Writes a scene file that parse_scene_file() reads back to the same values, bit for bit.
