@@ -27,24 +27,6 @@ mps::Scene<3> tank_scene() {
   return scene;
 }
 
-void write_binary_stl(const mps::TriangleMesh& mesh, const std::filesystem::path& file) {
-  std::ofstream out(file, std::ios::binary);
-  const std::string header(80, ' ');
-  out.write(header.data(), 80);
-  const auto count = static_cast<std::uint32_t>(mesh.triangles.size());
-  out.write(reinterpret_cast<const char*>(&count), 4);
-  for (const auto& t : mesh.triangles) {
-    float values[12] = {};
-    for (int c = 0; c < 3; ++c) {
-      for (int d = 0; d < 3; ++d)
-        values[3 + 3 * c + d] = static_cast<float>(mesh.vertices[t[c]][d]);
-    }
-    out.write(reinterpret_cast<const char*>(values), sizeof values);
-    const std::uint16_t attributes = 0;
-    out.write(reinterpret_cast<const char*>(&attributes), 2);
-  }
-}
-
 }  // namespace
 
 TEST_CASE("A box mesh builds the particles and the run of the box obstacle it bounds",
@@ -76,7 +58,7 @@ TEST_CASE("A dam break meets a sphere read from an STL file and stays out of it"
   for (auto& v : sphere.vertices)
     v = {0.12 + 0.03 * v[0], 0.05 + 0.03 * v[1], 0.04 + 0.03 * v[2]};
   const auto file = std::filesystem::temp_directory_path() / "mps_test_mesh_walls_sphere.stl";
-  write_binary_stl(sphere, file);
+  mps::test::write_binary_stl(sphere, file);
   mps::Scene<3> scene = tank_scene();
   scene.meshes.push_back({file.string(), mps::load_triangle_mesh(file, "scene.meshes[0]")});
   const mps::MeshDistance distance(scene.meshes[0].mesh);

@@ -55,24 +55,6 @@ void write_ascii_stl(const TriangleMesh& mesh, const std::filesystem::path& file
   out << "endsolid box\n";
 }
 
-void write_binary_stl(const TriangleMesh& mesh, const std::filesystem::path& file) {
-  std::ofstream out(file, std::ios::binary);
-  const std::string header(80, ' ');
-  out.write(header.data(), 80);
-  const auto count = static_cast<std::uint32_t>(mesh.triangles.size());
-  out.write(reinterpret_cast<const char*>(&count), 4);
-  for (const auto& t : mesh.triangles) {
-    float values[12] = {};
-    for (int c = 0; c < 3; ++c) {
-      for (int d = 0; d < 3; ++d)
-        values[3 + 3 * c + d] = static_cast<float>(mesh.vertices[t[c]][d]);
-    }
-    out.write(reinterpret_cast<const char*>(values), sizeof values);
-    const std::uint16_t attributes = 0;
-    out.write(reinterpret_cast<const char*>(&attributes), 2);
-  }
-}
-
 void write_obj(const TriangleMesh& mesh, const std::filesystem::path& file) {
   std::ofstream out(file);
   out.precision(17);
@@ -164,7 +146,7 @@ TEST_CASE("A box read from ASCII STL, binary STL and OBJ gives the same solid", 
   const TriangleMesh box = box_mesh(lo, hi);
   const auto dir = scratch_dir();
   write_ascii_stl(box, dir / "box_ascii.stl");
-  write_binary_stl(box, dir / "box_binary.stl");
+  mps::test::write_binary_stl(box, dir / "box_binary.stl");
   write_obj(box, dir / "box.obj");
   for (const char* name : {"box_ascii.stl", "box_binary.stl", "box.obj"}) {
     INFO(name);

@@ -5,7 +5,10 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <map>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -68,6 +71,26 @@ inline TriangleMesh icosphere(int levels) {
     mesh.triangles = std::move(finer);
   }
   return mesh;
+}
+
+/// `mesh` as a binary STL file (80-byte header, triangle count, then per triangle a normal left
+/// zero, three float vertices and an attribute word).
+inline void write_binary_stl(const mps::TriangleMesh& mesh, const std::filesystem::path& file) {
+  std::ofstream out(file, std::ios::binary);
+  const std::string header(80, ' ');
+  out.write(header.data(), 80);
+  const auto count = static_cast<std::uint32_t>(mesh.triangles.size());
+  out.write(reinterpret_cast<const char*>(&count), 4);
+  for (const auto& t : mesh.triangles) {
+    float values[12] = {};
+    for (int c = 0; c < 3; ++c) {
+      for (int d = 0; d < 3; ++d)
+        values[3 + 3 * c + d] = static_cast<float>(mesh.vertices[t[c]][d]);
+    }
+    out.write(reinterpret_cast<const char*>(values), sizeof values);
+    const std::uint16_t attributes = 0;
+    out.write(reinterpret_cast<const char*>(&attributes), 2);
+  }
 }
 
 }  // namespace mps::test
