@@ -31,6 +31,7 @@ add_library(mps
   editing/fluid_edits.cpp
   io/scene_file_prescan.cpp
   io/scene_file_reader.cpp
+  io/scene_file_load.cpp
   io/scene_file_writer.cpp
   io/builtin_scene_files.cpp
   io/probe_recorder.cpp

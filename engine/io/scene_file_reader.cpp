@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <charconv>
-#include <fstream>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -12,7 +11,6 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
-#include <variant>
 #include <vector>
 
 #include "io/scene_file_keys.hpp"
@@ -20,7 +18,6 @@
 #include "mps/error.hpp"
 #include "mps/option_table.hpp"
 #include "mps/scene_file.hpp"
-#include "mps/triangle_mesh.hpp"
 
 namespace mps {
 namespace {
@@ -447,27 +444,6 @@ AnySceneFile parse_scene_file(std::string_view document, std::string_view source
     fail("dimension", dimension_node, "must be 2 or 3");
   }
   root.reject_unknown();
-  return file;
-}
-
-AnySceneFile load_scene_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError("scene file", path.string(), "could not be opened");
-  std::ostringstream text;
-  text << in.rdbuf();
-  AnySceneFile file = parse_scene_file(text.str(), path.string());
-  // Each mesh from its file, named relative to the scene file's folder.
-  std::visit(
-      [&](auto& scene_file) {
-        auto& meshes = scene_file.scene.meshes;
-        for (std::size_t m = 0; m < meshes.size(); ++m) {
-          const std::filesystem::path named(meshes[m].file);
-          const auto mesh_path = named.is_absolute() ? named : path.parent_path() / named;
-          meshes[m].mesh = load_triangle_mesh(mesh_path, "meshes[" + std::to_string(m) + "].file");
-        }
-      },
-      file);
   return file;
 }
 
