@@ -206,7 +206,10 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
   const auto inside_a_mesh = [&](const Vec<Dim>& p) {
     if constexpr (Dim == 3) {
       for (const MeshDistance& mesh : meshes) {
-        if (mesh.signed_distance(p) < 0)
+        bool in_bounds = true;  // outside its bounding box a point is outside the mesh
+        for (int d = 0; d < 3; ++d)
+          in_bounds = in_bounds && p[d] >= mesh.lo()[d] && p[d] <= mesh.hi()[d];
+        if (in_bounds && mesh.signed_distance(p) < 0)
           return true;
       }
     }
