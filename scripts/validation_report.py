@@ -217,7 +217,7 @@ class Run:
         return text + "".join(f" --{flag} {FLAG_VALUE.get((flag, value), value)}"
                               for flag, value in self.changes)
 
-    def arguments(self, binary, work, threads):
+    def arguments(self, binary, work, threads, runner_args=()):
         if self.scene == IMPACT:
             scene_args = ["--scene", str(self.scene_path(work))]
         else:
@@ -225,7 +225,7 @@ class Run:
         args = [str(binary)] + scene_args + [
                 "--end-time", f"{self.end_time:g}", "--output-interval", f"{self.output_interval:g}",
                 "--threads", str(threads), "--quiet", "--output", str(work / self.key),
-                "--scheme", SCHEME_FLAG[self.base]]
+                "--scheme", SCHEME_FLAG[self.base]] + list(runner_args)
         for flag, value in self.changes:
             args += [f"--{flag}", FLAG_VALUE.get((flag, value), value)]
         return args
@@ -445,7 +445,7 @@ def run_all(runs, context):
     with concurrent.futures.ThreadPoolExecutor(max_workers=context["jobs"]) as pool:
         futures = []
         for run in runs:
-            args = run.arguments(context["binary"], context["work"], context["threads"])
+            args = run.arguments(context["binary"], context["work"], context["threads"], context["runner_args"])
             futures.append(pool.submit(guarded_execute, run, args, context))
         for done, future in enumerate(concurrent.futures.as_completed(futures), 1):
             run, how = future.result()
@@ -1881,6 +1881,9 @@ def main():
                         help="stop a run whose dt stays below 0.2 l0 / this speed [m/s] (default 50: 20x the dam break's)")
     parser.add_argument("--stall-seconds", type=float, default=30.0,
                         help="... for this many wall seconds (default 30)")
+    parser.add_argument("--runner-args", default="",
+                        help="runner flags given to every run after --scheme and before the run's own changes "
+                             "(e.g. '--dt-max 2e-3 --cfl 0.3': the whole campaign at another time step)")
     parser.add_argument("--docs", default="docs", help="where validation.md and img/validation/ go (default docs)")
     args = parser.parse_args()
     if not 1 <= args.jobs <= 2:
@@ -1913,7 +1916,7 @@ def main():
 
     context = {"work": work, "binary": binary, "docs": docs, "reuse": args.reuse or args.no_run or bool(args.only),
                "no_run": args.no_run, "only": args.only, "jobs": args.jobs,
-               "threads": threads, "timeout": args.timeout, "blowup_speed": args.blowup_speed,
+               "threads": threads, "runner_args": shlex.split(args.runner_args), "timeout": args.timeout, "blowup_speed": args.blowup_speed,
                "stall_seconds": args.stall_seconds, "invocation": invocation, "nproc": nproc,
                "model": model, "load": load, "load_start": load(), "log": log, "git": git_state()}
     runs = campaign(args.max_resolution)
