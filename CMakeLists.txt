@@ -7,6 +7,7 @@ option(MPS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(MPS_NATIVE "Compile for the host CPU (-march=native)" OFF)
 option(MPS_BUILD_FUZZERS "Build the libFuzzer targets (clang only; scripts/fuzz.sh)" OFF)
 option(MPS_BUILD_VIEWER "Build the interactive viewer sample (GLFW, OpenGL, Dear ImGui)" OFF)
+option(MPS_BUILD_PYTHON "Build the Python module mps (pybind11, NumPy)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -25,6 +26,13 @@ get_target_property(MPS_XSIMD_INCLUDE_DIRS xsimd INTERFACE_INCLUDE_DIRECTORIES)
 add_library(mps_xsimd_headers INTERFACE)
 target_include_directories(mps_xsimd_headers SYSTEM INTERFACE ${MPS_XSIMD_INCLUDE_DIRS})
 
+if(MPS_BUILD_PYTHON)
+  # The module links the static engine into a shared object. No semantic interposition: the
+  # engine's calls stay direct and inlinable as in a non-PIC build.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 add_subdirectory(engine)
 
 if(MPS_BUILD_SAMPLES OR MPS_BUILD_BENCHMARKS)
@@ -35,6 +43,9 @@ if(MPS_BUILD_SAMPLES)
 endif()
 if(MPS_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(MPS_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(MPS_BUILD_TESTS)
   enable_testing()

@@ -11,16 +11,17 @@ case "$mode" in
   *) echo "usage: scripts/setup.sh run|test [options]" >&2; exit 2 ;;
 esac
 
-# The library and the runner; the test suite also reads the output with VTK's reader
-# (python3-vtk9 with NumPy), plots with matplotlib, runs the viewer under Xvfb and fuzzes the
-# scene-file parser with clang.
+# The library and the runner; the test suite also builds the Python module (pybind11, NumPy,
+# pytest), reads the output with VTK's reader (python3-vtk9 with NumPy), plots with matplotlib,
+# runs the viewer under Xvfb and fuzzes the scene-file parser with clang.
 packages=(cmake g++ make libtbb-dev libeigen3-dev libxsimd-dev libtomlplusplus-dev libcli11-dev
   libassimp-dev catch2 libbenchmark-dev)
 configure_flags=()
 if [ "$mode" = test ]; then
-  packages+=(python3 python3-vtk9 python3-numpy python3-matplotlib libglfw3-dev libimgui-dev
-    libstb-dev xvfb xauth libgl1-mesa-dri clang)
-  configure_flags+=(-DMPS_BUILD_VIEWER=ON)
+  packages+=(python3 python3-dev pybind11-dev python3-pytest python3-vtk9 python3-numpy
+    python3-matplotlib python3-pil libglfw3-dev libimgui-dev libstb-dev xvfb xauth libgl1-mesa-dri
+    clang)
+  configure_flags+=(-DMPS_BUILD_VIEWER=ON -DMPS_BUILD_PYTHON=ON)
 fi
 missing=()
 for package in "${packages[@]}"; do
@@ -40,7 +41,8 @@ fi
 # another one without Debian's modules). --no-install-recommends pulls no module a test needs
 # unless it is listed here.
 if [ "$mode" = test ]; then
-  python_modules=(numpy:python3-numpy matplotlib:python3-matplotlib vtk:python3-vtk9)
+  python_modules=(numpy:python3-numpy matplotlib:python3-matplotlib vtk:python3-vtk9
+    pytest:python3-pytest PIL:python3-pil)
   for entry in "${python_modules[@]}"; do
     module=${entry%%:*}
     if ! /usr/bin/python3 -c "import $module" 2>/dev/null; then

@@ -117,3 +117,27 @@ if(TARGET mps_run)
     "unit: runner list and preconditioner flags take effect and refuse bad values"
     PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+
+# The Python module (-DMPS_BUILD_PYTHON=ON): each pytest file one test, run with the interpreter
+# Debian's pybind11 and NumPy belong to, importing the package from the build tree.
+if(TARGET mps_python AND TARGET mps_run)
+  set(MPS_PYTHON_TEST_FILES test_options test_scenes test_simulation test_threads test_output
+    test_readme)
+  foreach(name IN LISTS MPS_PYTHON_TEST_FILES)
+    add_test(NAME "unit: python ${name}"
+      COMMAND ${MPS_TEST_PYTHON} -m pytest -q -p no:cacheprovider
+              ${CMAKE_CURRENT_SOURCE_DIR}/python/${name}.py)
+    set_tests_properties("unit: python ${name}" PROPERTIES LABELS unit TIMEOUT 300
+      ENVIRONMENT "MPS_PYTHON_DIR=${PROJECT_BINARY_DIR}/python;MPS_RUN=$<TARGET_FILE:mps_run>")
+  endforeach()
+  add_test(NAME "unit: python package installs and imports from the prefix"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_installed_test.sh ${PROJECT_BINARY_DIR}
+            ${MPS_PYTHON_INSTALL_DIR} ${MPS_TEST_PYTHON})
+  set_tests_properties("unit: python package installs and imports from the prefix" PROPERTIES
+    LABELS unit TIMEOUT 300)
+  add_test(NAME "unit: python samples plot the front, the sweep and the wave"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_samples_test.sh ${PROJECT_BINARY_DIR}
+            ${MPS_TEST_PYTHON})
+  set_tests_properties("unit: python samples plot the front, the sweep and the wave" PROPERTIES
+    LABELS unit TIMEOUT 300)
+endif()
