@@ -32,3 +32,22 @@ def martin_moyce():
             .read_text().splitlines() if line and not line.startswith("#")][1:]
     front = numpy.array([(float(t), float(z)) for kind, t, z in rows if kind == "front"])
     return front[:, 0], front[:, 1]
+
+
+GATE_SHIFT = 0.175  # the published gate-release shift in T
+T_MAX = 3.0  # the experiment's points compared (docs/validation.md): T <= 3.0
+
+
+def front_errors(t, front, L=0.146, g=9.81):
+    """RMS error of Z = front / L at Martin & Moyce's points with T <= 3, raw and with the
+    simulation shifted by +0.175 in T: the figures of docs/validation.md."""
+    import math
+    import numpy
+    T = numpy.asarray(t) * math.sqrt(2 * g / L)
+    Z = numpy.asarray(front) / L
+    T_ref, Z_ref = martin_moyce()
+    keep = T_ref <= T_MAX + 1e-9
+    T_ref, Z_ref = T_ref[keep], Z_ref[keep]
+    raw = numpy.interp(T_ref, T, Z) - Z_ref
+    shifted = numpy.interp(T_ref - GATE_SHIFT, T, Z) - Z_ref
+    return math.sqrt(numpy.mean(raw ** 2)), math.sqrt(numpy.mean(shifted ** 2))

@@ -4,8 +4,8 @@
 
 Runs the built-in dam_break_2d (column L = 0.146 m, 2L high) to t = 0.3 s, reads the front
 after every step and plots Z = x / L against T = t sqrt(2 g / L) over the experiment's points,
-with the RMS error of Z at the experiment's times (raw, and with the usual +0.175 shift in T
-for the gate's release).
+with the RMS error of Z at the experiment's times T <= 3 (raw, and with the usual +0.175 shift
+in T for the gate's release): the figures of docs/validation.md.
 """
 
 import argparse
@@ -13,7 +13,7 @@ import math
 
 import numpy
 
-from _find_mps import import_mps, martin_moyce
+from _find_mps import front_errors, import_mps, martin_moyce
 
 mps = import_mps()
 
@@ -39,11 +39,7 @@ def main():
     T = numpy.array(t) * math.sqrt(2 * G / L)
     Z = numpy.array(front) / L
     T_ref, Z_ref = martin_moyce()
-    inside = T_ref <= T[-1]
-    raw = math.sqrt(numpy.mean((numpy.interp(T_ref[inside], T, Z) - Z_ref[inside]) ** 2))
-    shifted_inside = T_ref - 0.175 <= T[-1]
-    shifted = math.sqrt(numpy.mean(
-        (numpy.interp(T_ref[shifted_inside] - 0.175, T, Z) - Z_ref[shifted_inside]) ** 2))
+    raw, shifted = front_errors(t, front)
 
     import matplotlib
     matplotlib.use("Agg")

@@ -4,19 +4,13 @@ surge front's RMS error against Martin & Moyce (1952) over the wall time of each
     /usr/bin/python3 samples/python/resolution_sweep.py [--resolutions 10 20 40] [--scheme default koshizuka_oka_1996]
 
 Each run is the built-in dam_break_2d to t = 0.3 s on --threads threads; the error is that of
-Z = x / L at the experiment's times T (raw). Writes a PNG and prints the table.
+Z = x / L at the experiment's times T <= 3 (raw), as docs/validation.md has it. Writes a PNG and prints the table.
 """
 
 import argparse
-import math
-
-import numpy
-
-from _find_mps import import_mps, martin_moyce
+from _find_mps import front_errors, import_mps
 
 mps = import_mps()
-
-G, L = 9.81, 0.146
 
 
 def front_error(resolution, scheme, threads, end_time):
@@ -28,11 +22,7 @@ def front_error(resolution, scheme, threads, end_time):
     t, front = [0.0], [simulation.surge_front()]
     simulation.add_step_observer(lambda sim, report: (t.append(sim.time), front.append(sim.surge_front())))
     run = simulation.advance_to(end_time)
-    T = numpy.array(t) * math.sqrt(2 * G / L)
-    T_ref, Z_ref = martin_moyce()
-    inside = T_ref <= T[-1]
-    error = math.sqrt(numpy.mean((numpy.interp(T_ref[inside], T, numpy.array(front) / L)
-                                  - Z_ref[inside]) ** 2))
+    error = front_errors(t, front)[0]
     return run.wall_seconds, error, run.steps
 
 

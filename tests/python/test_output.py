@@ -74,3 +74,21 @@ def test_a_checkpoint_of_another_scene_is_refused(tmp_path):
     assert isinstance(error.value, mps.InputError)
     assert error.value.field.startswith("checkpoint.")
     assert other.time == 0.0
+
+
+def test_probe_values_match_the_cpp_runner_step_by_step(tmp_path, mps_run):
+    # The runner writes a probes.csv row after every step (10 significant digits); the same
+    # scene stepped from Python gives the same values at the same steps.
+    subprocess.run([mps_run, "--scene", "dam_break_2d", "--resolution", "10", "--threads", "1",
+                    "--end-time", "0.05", "--output-interval", "0", "--quiet",
+                    "--output", str(tmp_path)], check=True, stdout=subprocess.DEVNULL)
+    rows = numpy.genfromtxt(tmp_path / "probes.csv", delimiter=",", names=True)
+    simulation = dam_break()
+    python_rows = [(0.0, simulation.probes())]
+    simulation.add_step_observer(lambda sim, report: python_rows.append((sim.time, sim.probes())))
+    simulation.advance_to(0.05)
+    assert len(python_rows) == len(rows)
+    for row, (t, values) in zip(rows, python_rows):
+        assert row["t"] == pytest.approx(t, rel=1e-9, abs=1e-12)
+        for column in ("surge_front", "column_height", "energies_kinetic", "energies_potential"):
+            assert row[column] == pytest.approx(values[column], rel=1e-9, abs=1e-12), column
