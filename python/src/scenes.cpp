@@ -86,35 +86,66 @@ py::list from_boxes(const std::vector<Box<Dim>>& boxes) {
   return list;
 }
 
-/// A read-write property over a field of Scene<Dim>, converted by `get` and `set`.
-template <class Get, class Set>
-void scene_property(py::class_<SceneHandle>& type, const char* name, Get get, Set set,
-                    const char* doc) {
-  type.def_property(
-      name,
-      [get](const SceneHandle& self) {
-        return visit(self, [&](const auto& file) -> py::object { return get(file); });
-      },
-      [set](SceneHandle& self, py::handle value) {
-        visit(self, [&](auto& file) { set(file, value); });
-      },
-      doc);
-}
-
-/// Dim of a SceneFile<Dim> type.
-template <class File>
-struct DimensionOf;
-template <int Dim>
-struct DimensionOf<SceneFile<Dim>> {
-  static constexpr int value = Dim;
-};
-
-double number(py::handle value, const char* field) {
+double number(py::handle value, const std::string& field) {
   try {
     return value.cast<double>();
   } catch (const py::cast_error&) {
     throw InputError(field, py::repr(value).cast<std::string>(), "expected a number");
   }
+}
+
+/// A scene field as Python sees it, and back (InputError naming `field` for a bad value).
+py::object to_python(double value) {
+  return py::float_(value);
+}
+py::object to_python(const std::string& value) {
+  return py::str(value);
+}
+template <std::size_t Dim>  // Vec<Dim> is std::array<Real, Dim>: its size deduces as std::size_t
+py::object to_python(const std::array<Real, Dim>& value) {
+  return from_vec<int(Dim)>(value);
+}
+template <int Dim>
+py::object to_python(const Box<Dim>& value) {
+  return from_box<Dim>(value);
+}
+template <int Dim>
+py::object to_python(const std::vector<Box<Dim>>& value) {
+  return from_boxes<Dim>(value);
+}
+void assign(double& target, py::handle value, const std::string& field) {
+  target = number(value, field);
+}
+void assign(std::string& target, py::handle value, const std::string&) {
+  target = py::str(value).cast<std::string>();
+}
+template <std::size_t Dim>
+void assign(std::array<Real, Dim>& target, py::handle value, const std::string& field) {
+  target = to_vec<int(Dim)>(value, field);
+}
+template <int Dim>
+void assign(Box<Dim>& target, py::handle value, const std::string& field) {
+  target = to_box<Dim>(value, field);
+}
+template <int Dim>
+void assign(std::vector<Box<Dim>>& target, py::handle value, const std::string& field) {
+  target = to_boxes<Dim>(value, field);
+}
+
+/// A read-write property over the member that `member(file)` names in a scene file of either
+/// dimension (a generic lambda returning a reference); `field` names it in errors.
+template <class Member>
+void field_property(py::class_<SceneHandle>& type, const char* name, const char* field,
+                    Member member, const char* doc) {
+  type.def_property(
+      name,
+      [member](const SceneHandle& self) {
+        return visit(self, [&](const auto& file) { return to_python(member(file)); });
+      },
+      [member, field](SceneHandle& self, py::handle value) {
+        visit(self, [&](auto& file) { assign(member(file), value, field); });
+      },
+      doc);
 }
 
 }  // namespace
@@ -136,89 +167,52 @@ void bind_scenes(py::module_& module) {
            "An empty scene of that dimension (default options, no probes): set l0, tank, "
            "fluid_blocks and gravity before building a Simulation.");
   type.def_property_readonly("dimension", &SceneHandle::dimension);
-  scene_property(
-      type, "name", [](const auto& file) { return py::str(file.scene.name); },
-      [](auto& file, py::handle value) { file.scene.name = py::str(value).cast<std::string>(); },
+  field_property(
+      type, "name", "scene.name", [](auto& file) -> auto& { return file.scene.name; },
       "name of the scene");
-  scene_property(
-      type, "l0", [](const auto& file) { return py::float_(file.scene.l0); },
-      [](auto& file, py::handle value) { file.scene.l0 = number(value, "scene.l0"); },
+  field_property(
+      type, "l0", "scene.l0", [](auto& file) -> auto& { return file.scene.l0; },
       "particle spacing [m]");
-  scene_property(
-      type, "end_time", [](const auto& file) { return py::float_(file.scene.end_time); },
-      [](auto& file, py::handle value) { file.scene.end_time = number(value, "scene.end_time"); },
+  field_property(
+      type, "end_time", "scene.end_time", [](auto& file) -> auto& { return file.scene.end_time; },
       "default simulated time [s]");
-  scene_property(
-      type, "density", [](const auto& file) { return py::float_(file.scene.fluid.density); },
-      [](auto& file, py::handle value) {
-        file.scene.fluid.density = number(value, "scene.fluid.density");
-      },
-      "fluid density rho [kg/m^3]");
-  scene_property(
-      type, "viscosity", [](const auto& file) { return py::float_(file.scene.fluid.viscosity); },
-      [](auto& file, py::handle value) {
-        file.scene.fluid.viscosity = number(value, "scene.fluid.viscosity");
-      },
+  field_property(
+      type, "density", "scene.fluid.density",
+      [](auto& file) -> auto& { return file.scene.fluid.density; }, "fluid density rho [kg/m^3]");
+  field_property(
+      type, "viscosity", "scene.fluid.viscosity",
+      [](auto& file) -> auto& { return file.scene.fluid.viscosity; },
       "kinematic viscosity nu [m^2/s]");
-  scene_property(
-      type, "gravity",
-      [](const auto& file) -> py::object {
-        constexpr int Dim = DimensionOf<std::decay_t<decltype(file)>>::value;
-        return from_vec<Dim>(file.scene.gravity);
-      },
-      [](auto& file, py::handle value) {
-        constexpr int Dim = DimensionOf<std::decay_t<decltype(file)>>::value;
-        file.scene.gravity = to_vec<Dim>(value, "scene.gravity");
-      },
+  field_property(
+      type, "gravity", "scene.gravity", [](auto& file) -> auto& { return file.scene.gravity; },
       "gravity [m/s^2], the last axis up");
-  scene_property(
-      type, "tank",
-      [](const auto& file) -> py::object {
-        constexpr int Dim = DimensionOf<std::decay_t<decltype(file)>>::value;
-        return from_box<Dim>(file.scene.tank);
-      },
-      [](auto& file, py::handle value) {
-        constexpr int Dim = DimensionOf<std::decay_t<decltype(file)>>::value;
-        file.scene.tank = to_box<Dim>(value, "scene.tank");
-      },
+  field_property(
+      type, "tank", "scene.tank", [](auto& file) -> auto& { return file.scene.tank; },
       "interior of the container (lo, hi); its top is open");
-  scene_property(
-      type, "fluid_blocks",
-      [](const auto& file) -> py::object {
-        constexpr int Dim = DimensionOf<std::decay_t<decltype(file)>>::value;
-        return from_boxes<Dim>(file.scene.fluid_blocks);
-      },
-      [](auto& file, py::handle value) {
-        constexpr int Dim = DimensionOf<std::decay_t<decltype(file)>>::value;
-        file.scene.fluid_blocks = to_boxes<Dim>(value, "scene.fluid_blocks");
-      },
+  field_property(
+      type, "fluid_blocks", "scene.fluid_blocks",
+      [](auto& file) -> auto& { return file.scene.fluid_blocks; },
       "boxes (lo, hi) filled with fluid on the lattice");
-  scene_property(
-      type, "obstacles",
-      [](const auto& file) -> py::object {
-        constexpr int Dim = DimensionOf<std::decay_t<decltype(file)>>::value;
-        return from_boxes<Dim>(file.scene.obstacles);
-      },
-      [](auto& file, py::handle value) {
-        constexpr int Dim = DimensionOf<std::decay_t<decltype(file)>>::value;
-        file.scene.obstacles = to_boxes<Dim>(value, "scene.obstacles");
-      },
+  field_property(
+      type, "obstacles", "scene.obstacles",
+      [](auto& file) -> auto& { return file.scene.obstacles; },
       "solid boxes (lo, hi) inside the tank");
-  scene_property(
-      type, "options", [](const auto& file) { return py::cast(file.options); },
-      [](auto& file, py::handle value) { file.options = value.cast<Options>(); },
-      "the scene file's options (a copy: assign it back after changing it)");
-  scene_property(
-      type, "output_folder", [](const auto& file) { return py::str(file.output.folder); },
-      [](auto& file, py::handle value) { file.output.folder = py::str(value).cast<std::string>(); },
-      "the scene file's output folder");
-  scene_property(
-      type, "frame_interval",
-      [](const auto& file) { return py::float_(file.output.frame_interval); },
-      [](auto& file, py::handle value) {
-        file.output.frame_interval = number(value, "output.frame_interval");
-      },
+  field_property(
+      type, "output_folder", "output.folder",
+      [](auto& file) -> auto& { return file.output.folder; }, "the scene file's output folder");
+  field_property(
+      type, "frame_interval", "output.frame_interval",
+      [](auto& file) -> auto& { return file.output.frame_interval; },
       "simulated seconds between VTK frames (0: none)");
+  type.def_property(
+      "options",
+      [](const SceneHandle& self) {
+        return visit(self, [](const auto& file) { return py::cast(file.options); });
+      },
+      [](SceneHandle& self, const Options& options) {
+        visit(self, [&](auto& file) { file.options = options; });
+      },
+      "the scene file's options (a copy: assign it back after changing it)");
   type.def_property_readonly(
       "probe_columns",
       [](const SceneHandle& self) {
