@@ -1,7 +1,6 @@
 /// @brief ProbeRecorder: probe rows and the breakers' records.
 #include "mps/probe_recorder.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -46,8 +45,7 @@ template <int Dim>
 void ProbeRecorder<Dim>::observe_step(const ParticleView<Dim>& particles, double begin,
                                       double end) {
   // Without wall particles (distance-field walls) the face reads the fluid beside it.
-  const bool wall_particles = std::any_of(particles.kind.begin(), particles.kind.end(),
-                                          [](ParticleKind k) { return k != ParticleKind::fluid; });
+  const bool wall_particles = has_wall_particles(particles.kind);
   for (SensorState& sensor : sensors_) {
     const FaceReading reading =
         wall_particles ? face_pressure(particles, sensor.probe->face, scene_.l0)

@@ -1,6 +1,5 @@
 /// @brief The probes of a scene file evaluated on particles: one CSV column each (vectors and
 /// energies have several), by the functions of probes.hpp and field_probes.hpp.
-#include <algorithm>
 #include <limits>
 #include <string>
 #include <vector>
@@ -61,8 +60,7 @@ std::vector<double> probe_values(const std::vector<Probe<Dim>>& probes,
   const double floor = scene.tank.lo[Dim - 1];
   // Without wall particles (distance-field walls) a pressure probe reads the wall's surface
   // pressure from the fluid beside it (surface_pressure_at).
-  const bool wall_particles = std::any_of(particles.kind.begin(), particles.kind.end(),
-                                          [](ParticleKind k) { return k != ParticleKind::fluid; });
+  const bool wall_particles = has_wall_particles(particles.kind);
   for (const auto& probe : probes) {
     if (const auto* level = std::get_if<WaterLevelProbe>(&probe)) {
       values.push_back(water_level(particles, level->x, floor, scene.l0));

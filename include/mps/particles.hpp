@@ -1,6 +1,7 @@
 /// @brief Read-only views of the particle columns (no copies).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -39,5 +40,12 @@ struct ParticleCounts {
 
 template <int Dim>
 ParticleCounts count_by_kind(const ParticleView<Dim>& particles);
+
+/// Whether any particle is a wall or dummy particle: false under distance-field walls, which
+/// have none (probes then read a wall's pressure from the fluid beside it).
+inline bool has_wall_particles(std::span<const ParticleKind> kinds) noexcept {
+  return std::any_of(kinds.begin(), kinds.end(),
+                     [](ParticleKind kind) { return kind != ParticleKind::fluid; });
+}
 
 }  // namespace mps
