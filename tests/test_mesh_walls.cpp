@@ -156,3 +156,152 @@ TEST_CASE("Scene files name meshes by file, relative to the scene file", "[mesh]
     CHECK(error.value() == (dir / "gone.stl").string());
   }
 }
+
+namespace {
+
+/// A paddle moving along x at 0.2 m/s for 0.1 s, then resting.
+mps::PrescribedMotion<3> paddle_motion() {
+  mps::PrescribedMotion<3> motion;
+  motion.time = {0.0, 0.1, 0.2};
+  motion.displacement = {{0.0, 0.0, 0.0}, {0.02, 0.0, 0.0}, {0.02, 0.0, 0.0}};
+  motion.velocity = {{0.2, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+  return motion;
+}
+
+}  // namespace
+
+TEST_CASE("A moving box mesh builds the particles and the run of the moving box wall",
+          "[mesh][walls][moving_walls]") {
+  const mps::Box<3> box{{0.12, 0.0, 0.0}, {0.14, 0.1, 0.05}};
+  mps::Scene<3> with_box = tank_scene(), with_mesh = tank_scene();
+  with_box.moving_walls.push_back({"paddle", box, {}, paddle_motion(), {}});
+  with_mesh.moving_walls.push_back(
+      {"paddle", box, {"", mps::test::box_mesh(box.lo, box.hi)}, paddle_motion(), {}});
+  mps::Simulation<3> a(with_box), b(with_mesh);
+  REQUIRE(a.counts().wall == b.counts().wall);
+  REQUIRE(a.counts().dummy == b.counts().dummy);
+  REQUIRE(a.counts().fluid == b.counts().fluid);
+  a.advance_to(0.05);
+  b.advance_to(0.05);
+  REQUIRE(a.step_count() == b.step_count());
+  CHECK(b.wall_displacement(0)[0] == Approx(0.01).margin(0.002));
+  const auto pa = a.particles(), pb = b.particles();
+  REQUIRE(pa.size() == pb.size());
+  for (int d = 0; d < 3; ++d) {
+    CHECK(std::equal(pa.position[d].begin(), pa.position[d].end(), pb.position[d].begin()));
+    CHECK(std::equal(pa.velocity[d].begin(), pa.velocity[d].end(), pb.velocity[d].begin()));
+  }
+  CHECK(std::equal(pa.pressure.begin(), pa.pressure.end(), pb.pressure.begin()));
+}
+
+TEST_CASE("A sphere mesh body moves rigidly through the water and keeps it out",
+          "[mesh][walls][moving_walls]") {
+  // A sphere of radius 2.5 cm in a tank full to 10 cm, pushed 2 cm along x in 0.1 s.
+  constexpr double radius = 0.025;
+  const mps::Vec<3> centre{0.09, 0.05, 0.05};
+  mps::TriangleMesh sphere = mps::test::icosphere(3);
+  for (auto& v : sphere.vertices)
+    v = {centre[0] + radius * v[0], centre[1] + radius * v[1], centre[2] + radius * v[2]};
+  mps::Scene<3> scene = tank_scene();
+  scene.fluid_blocks = {mps::Box<3>{{0.0, 0.0, 0.0}, {0.2, 0.1, 0.1}}};
+  const mps::Box<3> region{{0.06, 0.02, 0.02}, {0.12, 0.08, 0.08}};
+  scene.moving_walls.push_back({"ball", region, {"", sphere}, paddle_motion(), {}});
+  mps::Simulation<3> simulation(scene);
+  const auto start = simulation.particles();
+  std::vector<std::array<double, 3>> body_start(start.size());
+  std::size_t body_particles = 0;
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    const double r = std::hypot(start.position[0][i] - centre[0], start.position[1][i] - centre[1],
+                                start.position[2][i] - centre[2]);
+    if (start.body[i] == 0) {
+      ++body_particles;
+      CHECK(r < radius);  // built inside the sphere
+      CHECK(start.kind[i] != mps::ParticleKind::fluid);
+    } else if (start.kind[i] == mps::ParticleKind::fluid) {
+      CHECK(r >= radius);  // the fluid block is carved by the body
+    }
+  }
+  // Nearly every lattice point of its volume (4/3 pi r^3 / l0^3 = 65; the icosphere lies just
+  // inside the sphere).
+  CHECK(body_particles >= 52);
+  std::vector<std::uint32_t> ids;
+  std::vector<mps::Vec<3>> positions;
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    if (start.body[i] == 0) {
+      ids.push_back(start.id[i]);
+      positions.push_back({start.position[0][i], start.position[1][i], start.position[2][i]});
+    }
+  }
+  // The deepest fluid centre inside the moving sphere after any step, in l0 below its surface.
+  double deepest = -1e300;
+  simulation.advance_to(0.1, [&](const mps::StepReport&) {
+    const auto view = simulation.particles();
+    const mps::Vec<3> d = simulation.wall_displacement(0);
+    for (std::size_t i = 0; i < view.size(); ++i) {
+      if (view.kind[i] != mps::ParticleKind::fluid)
+        continue;
+      const double r =
+          std::hypot(view.position[0][i] - centre[0] - d[0], view.position[1][i] - centre[1] - d[1],
+                     view.position[2][i] - centre[2] - d[2]);
+      deepest = std::max(deepest, (radius - r) / l0);
+    }
+  });
+  // A moving body's wall layer is overrun by part of a spacing where it pushes into the water
+  // (a box body of this motion in the same flow: 0.86 l0, docs/reliability.md); no fluid centre
+  // gets through the layer into the dummies, a spacing deep.
+  INFO("deepest fluid centre inside the moving sphere: " << deepest << " l0");
+  CHECK(deepest > -1.0);  // the water is at the sphere
+  CHECK(deepest < 1.0);
+  const mps::Vec<3> moved = simulation.wall_displacement(0);
+  CHECK(moved[0] == Approx(0.02).margin(1e-3));
+  const auto end = simulation.particles();
+  std::size_t found = 0;
+  for (std::size_t i = 0; i < end.size(); ++i) {
+    const auto k = std::find(ids.begin(), ids.end(), end.id[i]);
+    if (k != ids.end()) {  // rigid: every body particle displaced by the body's displacement
+      ++found;
+      for (int d = 0; d < 3; ++d)
+        CHECK(end.position[d][i] ==
+              Approx(positions[std::size_t(k - ids.begin())][d] + moved[d]).margin(1e-12));
+    }
+  }
+  CHECK(found == ids.size());
+}
+
+TEST_CASE("Scene files name a mesh body's file, and 2D or unread mesh bodies are refused",
+          "[mesh][scene_file][moving_walls]") {
+  const auto dir = std::filesystem::temp_directory_path() / "mps_test_mesh_body";
+  std::filesystem::create_directories(dir);
+  mps::test::write_binary_stl(mps::test::box_mesh({0.12, 0.0, 0.0}, {0.14, 0.1, 0.05}),
+                              dir / "paddle.stl");
+  mps::SceneFile<3> file;
+  file.scene = tank_scene();
+  file.scene.moving_walls.push_back(
+      {"paddle", {{0.12, 0.0, 0.0}, {0.14, 0.1, 0.05}}, {"paddle.stl", {}}, paddle_motion(), {}});
+  const std::string text = mps::write_scene_file(file);
+  CHECK_THAT(text, Catch::Contains("mesh = \"paddle.stl\""));
+  std::ofstream(dir / "scene.toml") << text;
+  const auto loaded = std::get<mps::SceneFile<3>>(mps::load_scene_file(dir / "scene.toml"));
+  REQUIRE(loaded.scene.moving_walls.size() == 1);
+  CHECK(loaded.scene.moving_walls[0].mesh.mesh.triangles.size() == 12);
+  const mps::Simulation<3> simulation(loaded.scene, loaded.options);
+  CHECK(simulation.moving_wall_count() == 1);
+
+  // Parsed from text, the mesh is not read: the simulation names the field.
+  const auto parsed = std::get<mps::SceneFile<3>>(mps::parse_scene_file(text, "scene"));
+  try {
+    mps::Simulation<3> refused(parsed.scene, parsed.options);
+    FAIL("no InputError");
+  } catch (const mps::InputError& error) {
+    CHECK(error.field() == "scene.moving_walls[0].mesh");
+    CHECK(error.value() == "paddle.stl");
+  }
+  // A 2D scene has no mesh bodies.
+  mps::Scene<2> flat = mps::dam_break_scene<2>();
+  flat.moving_walls.push_back({"paddle",
+                               {{0.3, 0.0}, {0.32, 0.1}},
+                               {"", mps::test::box_mesh({0.3, 0.0, 0.0}, {0.32, 0.1, 0.1})},
+                               {},
+                               {}});
+  CHECK_THROWS_WITH(mps::Simulation<2>(flat), Catch::Contains("3D scenes only"));
+}

@@ -52,9 +52,18 @@ class Fingerprint {
       add(v);
   }
   void add(const SolidProfile& solid) { add(solid.vertices); }
+  void add(const TriangleMesh& mesh) {
+    add(mesh.vertices);
+    for (const auto& triangle : mesh.triangles) {
+      for (std::uint32_t index : triangle)
+        add(std::uint64_t{index});
+    }
+  }
   template <int Dim>
   void add(const MovingWall<Dim>& wall) {
     add(wall.box);
+    if (!wall.mesh.mesh.triangles.empty())
+      add(wall.mesh.mesh);  // (a box body keeps the fingerprint it had)
     add(wall.motion.time);
     add(wall.motion.displacement);
     add(wall.motion.velocity);
@@ -100,13 +109,8 @@ std::uint64_t scene_fingerprint(const Scene<Dim>& scene) {
   f.add(scene.solids);
   if (!scene.meshes.empty())
     f.add(scene.meshes.size());  // (a scene without meshes keeps the fingerprint it had)
-  for (const SolidMesh& solid : scene.meshes) {
-    f.add(solid.mesh.vertices);
-    for (const auto& triangle : solid.mesh.triangles) {
-      for (std::uint32_t index : triangle)
-        f.add(std::uint64_t{index});
-    }
-  }
+  for (const SolidMesh& solid : scene.meshes)
+    f.add(solid.mesh);
   f.add(scene.moving_walls);
   f.add(scene.permeable_regions);
   f.add(scene.fluid_blocks);

@@ -103,9 +103,9 @@ struct Keys<SolidMesh> {
 template <int Dim>
 struct Keys<MovingWall<Dim>> {
   using W = MovingWall<Dim>;
-  static constexpr auto all =
-      std::tuple{Key<&W::name>{"name"}, Key<&W::box, &Box<Dim>::lo>{"lo", required},
-                 Key<&W::box, &Box<Dim>::hi>{"hi", required}};
+  static constexpr auto all = std::tuple{
+      Key<&W::name>{"name"}, Key<&W::box, &Box<Dim>::lo>{"lo", required},
+      Key<&W::box, &Box<Dim>::hi>{"hi", required}, Key<&W::mesh, &SolidMesh::file>{"mesh"}};
 };
 
 template <int Dim>

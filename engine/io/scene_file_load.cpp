@@ -21,11 +21,18 @@ AnySceneFile load_scene_file(const std::filesystem::path& path) {
   // Each mesh from its file, named relative to the scene file's folder.
   std::visit(
       [&](auto& scene_file) {
+        const auto load = [&](SolidMesh& solid, const std::string& field) {
+          const std::filesystem::path named(solid.file);
+          solid.mesh =
+              load_triangle_mesh(named.is_absolute() ? named : path.parent_path() / named, field);
+        };
         auto& meshes = scene_file.scene.meshes;
-        for (std::size_t m = 0; m < meshes.size(); ++m) {
-          const std::filesystem::path named(meshes[m].file);
-          const auto mesh_path = named.is_absolute() ? named : path.parent_path() / named;
-          meshes[m].mesh = load_triangle_mesh(mesh_path, "meshes[" + std::to_string(m) + "].file");
+        for (std::size_t m = 0; m < meshes.size(); ++m)
+          load(meshes[m], "meshes[" + std::to_string(m) + "].file");
+        auto& walls = scene_file.scene.moving_walls;
+        for (std::size_t w = 0; w < walls.size(); ++w) {
+          if (!walls[w].mesh.file.empty())
+            load(walls[w].mesh, "moving_walls[" + std::to_string(w) + "].mesh");
         }
       },
       file);

@@ -140,6 +140,13 @@ std::string write_scene_file(const SceneFile<Dim>& file) {
     }
   }
   w.tables("meshes", scene.meshes);
+  for (std::size_t m = 0; m < scene.moving_walls.size(); ++m) {
+    const SolidMesh& body = scene.moving_walls[m].mesh;
+    if (body.file.empty() && !body.mesh.triangles.empty()) {
+      throw InputError("scene.moving_walls[" + std::to_string(m) + "].mesh", "\"\"",
+                       "a mesh built in code names no file a scene file could read");
+    }
+  }
   for (const auto& wall : scene.moving_walls) {
     w.array_header("moving_walls");
     w.keys(wall);

@@ -206,10 +206,18 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
 
   // Triangle meshes (3D): interior lattice points inside one, by their depth below its surface
   // (the signed distance): within one spacing a wall particle, then dummies down to `layers`
-  // spacings, as a box of the same surface has them.
-  std::vector<MeshDistance> meshes;
+  // spacings, as a box of the same surface has them. A moving body's mesh is built within its
+  // box and tagged with its body.
+  const auto is_mesh_body = [](const MovingWall<Dim>& wall) {
+    return !wall.mesh.mesh.triangles.empty();
+  };
+  std::vector<MeshDistance> meshes;  // Scene::meshes, then the mesh bodies
   for (const SolidMesh& solid : scene.meshes)
     meshes.emplace_back(solid.mesh);
+  for (const MovingWall<Dim>& wall : scene.moving_walls) {
+    if (is_mesh_body(wall))
+      meshes.emplace_back(wall.mesh.mesh);
+  }
   const auto inside_a_mesh = [&](const Vec<Dim>& p) {
     if constexpr (Dim == 3) {
       for (const MeshDistance& mesh : meshes) {
@@ -222,10 +230,8 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
     }
     return false;
   };
-  if constexpr (Dim == 3) {
-    for (const MeshDistance& mesh : meshes) {
-      if (!particle_walls)
-        break;  // distance-field walls: the mesh carves the fluid only
+  const auto add_mesh = [&](const MeshDistance& mesh, const Box<Dim>* within, std::int32_t body) {
+    if constexpr (Dim == 3) {
       Index lo_k{0, 0, 0}, hi_k{0, 0, 0};
       for (int d = 0; d < 3; ++d) {
         const Real from = (mesh.lo()[d] - scene.tank.lo[d]) / l0 - Real(0.5);
@@ -235,18 +241,29 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
       }
       for_each_index<3>(lo_k, hi_k, [&](const Index& k) {
         const Vec<3> p = centre_of(scene, k);
+        if (within && !inside_box<3>(*within, p))
+          return;
         const Real distance = mesh.signed_distance(p);
         if (distance >= 0)
           return;
         const long depth = static_cast<long>(std::floor(-distance / l0)) + 1;
         if (depth <= layers)
-          particles.append(p, depth == 1 ? ParticleKind::wall : ParticleKind::dummy);
+          particles.append(p, depth == 1 ? ParticleKind::wall : ParticleKind::dummy, body);
       });
     }
+  };
+  if (particle_walls) {  // distance-field walls: the meshes carve the fluid only
+    for (std::size_t m = 0; m < scene.meshes.size(); ++m)
+      add_mesh(meshes[m], nullptr, ParticleStore<Dim>::no_body);
   }
 
-  for (std::size_t b = 0; b < scene.moving_walls.size(); ++b)
-    add_box(scene.moving_walls[b].box, static_cast<std::int32_t>(b));
+  for (std::size_t b = 0, mesh_body = scene.meshes.size(); b < scene.moving_walls.size(); ++b) {
+    const auto body = static_cast<std::int32_t>(b);
+    if (is_mesh_body(scene.moving_walls[b]))
+      add_mesh(meshes[mesh_body++], &scene.moving_walls[b].box, body);
+    else
+      add_box(scene.moving_walls[b].box, body);
+  }
 
   // Fluid: interior lattice points inside a block and outside every solid profile.
   std::size_t fluid = 0;
@@ -264,13 +281,13 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
       }
     }
     for (std::size_t b = 0; b < scene.moving_walls.size(); ++b) {
-      if (inside_box<Dim>(scene.moving_walls[b].box, p)) {
+      if (!is_mesh_body(scene.moving_walls[b]) && inside_box<Dim>(scene.moving_walls[b].box, p)) {
         throw InputError("scene.moving_walls[" + std::to_string(b) + "].box",
                          "overlaps a fluid block", "fluid and walls may not share space");
       }
     }
     if (mask.solid(k[0], k[up]) || inside_a_mesh(p))
-      return;  // the fluid block is carved by the solid profiles and meshes
+      return;  // the fluid block is carved by the solid profiles and meshes (mesh bodies too)
     particles.append(p, ParticleKind::fluid);
     ++fluid;
   });

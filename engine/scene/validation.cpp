@@ -111,23 +111,30 @@ void validate(const Scene<Dim>& scene, const Options& options) {
   }
   for (std::size_t s = 0; s < scene.solids.size(); ++s)
     well_formed_polygon(indexed("scene.solids", s), scene.solids[s].vertices);
-  for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
-    const std::string field = indexed("scene.meshes", m);
+  // A mesh read by load_scene_file, or built in code (checked here).
+  const auto validate_mesh = [](const SolidMesh& solid, const std::string& field,
+                                const std::string& file_field) {
     require(Dim == 3, field, double(Dim), "triangle meshes bound solids of 3D scenes only");
-    if (scene.meshes[m].mesh.triangles.empty() && !scene.meshes[m].file.empty()) {
-      throw InputError(field + ".file", scene.meshes[m].file,
+    if (solid.mesh.triangles.empty() && !solid.file.empty()) {
+      throw InputError(file_field, solid.file,
                        "the mesh was not read from its file (load_scene_file reads it, "
                        "parse_scene_file does not)");
     }
-    TriangleMesh checked = scene.meshes[m].mesh;  // a mesh built in code is checked here
+    TriangleMesh checked = solid.mesh;
     check_triangle_mesh(checked, field + ".mesh");
     require(!checked.reversed, field + ".mesh", 1.0,
             "the triangles face inward: reverse them (check_triangle_mesh does)");
+  };
+  for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
+    const std::string field = indexed("scene.meshes", m);
+    validate_mesh(scene.meshes[m], field, field + ".file");
   }
   for (std::size_t w = 0; w < scene.moving_walls.size(); ++w) {
     const auto& wall = scene.moving_walls[w];
     const std::string field = indexed("scene.moving_walls", w);
     validate_box<Dim>(field + ".box", wall.box);
+    if (!wall.mesh.file.empty() || !wall.mesh.mesh.triangles.empty())
+      validate_mesh(wall.mesh, field, field + ".mesh");
     for (int d = 0; d < Dim; ++d) {
       require(wall.box.lo[d] >= scene.tank.lo[d] - 1e-9 * scene.l0, indexed(field + ".box.lo", d),
               wall.box.lo[d], "moving wall lies outside the tank");

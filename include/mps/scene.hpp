@@ -69,13 +69,20 @@ struct PistonWave {
   double start_time = 0.0;  ///< the piston starts moving at this time [s]
 };
 
-/// A wall body that moves (a piston wave maker, a paddle): a box of wall particles (the layer
-/// on its surface) and dummy particles (deeper), all following `motion` rigidly. Its wall
-/// particles take part in the pressure solve and in the viscous term with their own velocity.
+/// A wall body that moves (a piston wave maker, a paddle, a hull): a box of wall particles (the
+/// layer on its surface) and dummy particles (deeper), or in 3D the solid a closed triangle mesh
+/// bounds (layered by the signed distance as Scene::meshes are), all following `motion`
+/// rigidly. Its wall particles take part in the pressure solve and in the viscous term with
+/// their own velocity.
 template <int Dim>
 struct MovingWall {
   std::string name = "moving_wall";
-  Box<Dim> box;  ///< initial position
+  /// Initial position: the body itself, or, with a mesh, the region in which the mesh's solid
+  /// is built (lattice points inside both).
+  Box<Dim> box;
+  /// 3D: the body is the solid this mesh bounds (within `box`) instead of the whole box; empty
+  /// (no triangles, no file) for a box body. A scene file names its file (`mesh`).
+  SolidMesh mesh;
   /// The motion: a table, or (when `wave` is set) generated from wave theory, not both.
   PrescribedMotion<Dim> motion;
   std::optional<PistonWave> wave;
