@@ -143,3 +143,28 @@ def test_bad_option_in_a_scene_is_refused_at_construction():
     with pytest.raises(mps.InputError) as error:
         mps.Simulation(scene)
     assert error.value.field == "options.beta"
+
+
+def test_progress_true_drives_a_tqdm_bar(monkeypatch):
+    # tqdm may not be installed: a stand-in module records what the bar is told.
+    import sys
+    import types
+
+    bars = []
+
+    class Bar:
+        def __init__(self, total, **kwargs):
+            self.total, self.n, self.closed = total, 0, False
+            bars.append(self)
+
+        def update(self, count):
+            self.n += count
+
+        def close(self):
+            self.closed = True
+
+    monkeypatch.setitem(sys.modules, "tqdm", types.SimpleNamespace(tqdm=Bar))
+    simulation = mps.Simulation(small_dam_break())
+    simulation.advance_to(0.02, progress=True)
+    assert len(bars) == 1 and bars[0].closed
+    assert bars[0].n == bars[0].total  # the bar reached its end
