@@ -501,6 +501,25 @@ void bind_simulation(py::module_& module) {
       },
       py::arg("wall"), py::arg("velocity"),
       "From now on the moving wall goes at this constant velocity (zero stops it).");
+  type.def(
+      "set_wall_motion",
+      [](SimulationHandle& self, std::size_t wall, const std::vector<double>& time,
+         const std::vector<std::vector<double>>& displacement,
+         const std::vector<std::vector<double>>& velocity) {
+        on(self, [&](auto& simulation) {
+          constexpr int Dim = dimension_of<decltype(simulation)>;
+          PrescribedMotion<Dim> motion;
+          motion.time = time;
+          for (const auto& d : displacement)
+            motion.displacement.push_back(to_vec<Dim>(d, "motion.displacement"));
+          for (const auto& v : velocity)
+            motion.velocity.push_back(to_vec<Dim>(v, "motion.velocity"));
+          simulation.set_wall_motion(wall, std::move(motion));
+        });
+      },
+      py::arg("wall"), py::arg("time"), py::arg("displacement"), py::arg("velocity"),
+      "Replaces the wall's motion by a table (absolute times; displacement from its scene "
+      "position and velocity at each); the wall goes at once to the table's displacement now.");
 
   type.def(
       "surge_front",

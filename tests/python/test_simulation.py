@@ -168,3 +168,19 @@ def test_progress_true_drives_a_tqdm_bar(monkeypatch):
     simulation.advance_to(0.02, progress=True)
     assert len(bars) == 1 and bars[0].closed
     assert bars[0].n == bars[0].total  # the bar reached its end
+
+
+def test_a_moving_wall_is_driven_and_given_a_table():
+    simulation = mps.Simulation(mps.builtin_scene("uniform_slope_2d", l0=0.04), threads=1)
+    assert simulation.moving_wall_count == 1
+    simulation.set_wall_motion(0, [0.0, 1.0], [[0.0, 0.0], [0.1, 0.0]], [[0.1, 0.0], [0.1, 0.0]])
+    simulation.advance_to(0.05)
+    assert simulation.wall_displacement(0)[0] == pytest.approx(0.1 * simulation.time, rel=1e-9)
+    assert simulation.wall_velocity(0) == pytest.approx([0.1, 0.0])
+    simulation.drive_wall(0, (0.0, 0.0))  # stopped where it is
+    where = simulation.wall_displacement(0)
+    simulation.step()
+    assert simulation.wall_displacement(0) == pytest.approx(where)
+    with pytest.raises(mps.InputError) as error:
+        simulation.set_wall_motion(0, [1.0, 0.0], [[0, 0], [0, 0]], [[0, 0], [0, 0]])
+    assert "motion" in error.value.field
