@@ -305,3 +305,39 @@ TEST_CASE("Scene files name a mesh body's file, and 2D or unread mesh bodies are
                                {}});
   CHECK_THROWS_WITH(mps::Simulation<2>(flat), Catch::Contains("3D scenes only"));
 }
+
+TEST_CASE("Solids that overlap on the lattice are refused, naming both and the point",
+          "[mesh][walls][scene]") {
+  // Two particles on one lattice point would sit at distance zero; solids that only touch are
+  // fine (a box on another, a mesh beside a box).
+  mps::Scene<3> scene = tank_scene();
+  scene.obstacles.push_back({{0.10, 0.0, 0.0}, {0.14, 0.1, 0.04}});
+  scene.obstacles.push_back({{0.10, 0.0, 0.04}, {0.14, 0.1, 0.06}});  // stacked on the first
+  scene.meshes.push_back({"", mps::test::box_mesh({0.14, 0.0, 0.0}, {0.16, 0.1, 0.05})});
+  CHECK_NOTHROW(mps::Simulation<3>(scene));
+
+  mps::Scene<3> boxes = scene;
+  boxes.obstacles[1].lo[2] = 0.03;  // now one layer inside the first
+  try {
+    mps::Simulation<3> refused(boxes);
+    FAIL("no InputError");
+  } catch (const mps::InputError& error) {
+    CHECK(error.field() == "scene.obstacles[1]");
+    CHECK_THAT(error.value(), Catch::StartsWith("overlaps scene.obstacles[0] at ("));
+  }
+  mps::Scene<3> mesh = scene;
+  mesh.meshes[0].mesh = mps::test::box_mesh({0.13, 0.0, 0.0}, {0.16, 0.1, 0.05});
+  try {
+    mps::Simulation<3> refused(mesh);
+    FAIL("no InputError");
+  } catch (const mps::InputError& error) {
+    CHECK(error.field() == "scene.meshes[0]");
+    CHECK_THAT(error.value(), Catch::StartsWith("overlaps scene.obstacles[0] at ("));
+  }
+  mps::Scene<3> body = scene;
+  body.moving_walls.push_back({"paddle", {{0.12, 0.0, 0.06}, {0.14, 0.1, 0.08}}, {}, {}, {}});
+  body.meshes.clear();
+  CHECK_NOTHROW(mps::Simulation<3>(body));
+  body.moving_walls[0].box.lo[2] = 0.05;  // one layer into the stacked box
+  CHECK_THROWS_WITH(mps::Simulation<3>(body), Catch::Contains("overlaps scene.obstacles[1]"));
+}

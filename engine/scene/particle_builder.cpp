@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -17,6 +18,10 @@ namespace mps {
 namespace {
 
 using Index = std::array<long, 3>;
+
+std::string indexed(const char* field, std::size_t index) {
+  return std::string(field) + "[" + std::to_string(index) + "]";
+}
 
 template <int Dim>
 Vec<Dim> centre_of(const Scene<Dim>& scene, const Index& k) {
@@ -42,6 +47,45 @@ void for_each_index(const Index& lo, const Index& hi, const F& f) {
       return;
   }
 }
+
+/// Which solid built a particle on each interior lattice point: a second one on the same point
+/// means two solids overlap, and two particles would sit at distance zero (every kernel divides
+/// by it). The builder refuses that, naming both solids and the point.
+template <int Dim>
+class LatticeClaims {
+ public:
+  explicit LatticeClaims(const Index& cells) : cells_(cells) {}
+  /// `solid` names the claimant ("scene.obstacles[1]"); throws InputError if another took k.
+  void claim(const Index& k, const std::string& solid, const Vec<Dim>& p) {
+    if (owner_.empty()) {  // on the first claim: a scene of a tank alone allocates nothing
+      std::size_t count = 1;
+      for (int d = 0; d < Dim; ++d)
+        count *= std::size_t(cells_[d]);
+      owner_.assign(count, -1);
+    }
+    std::size_t at = 0;
+    for (int d = Dim - 1; d >= 0; --d)
+      at = at * std::size_t(cells_[d]) + std::size_t(k[d]);
+    const auto known = std::find(names_.begin(), names_.end(), solid);
+    const auto me = static_cast<std::int32_t>(known - names_.begin());
+    if (known == names_.end())
+      names_.push_back(solid);
+    if (owner_[at] >= 0 && owner_[at] != me) {
+      std::string where = "(";
+      for (int d = 0; d < Dim; ++d)
+        where += (d ? ", " : "") + std::to_string(p[d]);
+      throw InputError(solid, "overlaps " + names_[std::size_t(owner_[at])] + " at " + where + ")",
+                       "two solids may not build particles on one lattice point: move one, or "
+                       "join them into one solid");
+    }
+    owner_[at] = me;
+  }
+
+ private:
+  Index cells_;
+  std::vector<std::int32_t> owner_;
+  std::vector<std::string> names_;
+};
 
 /// Which interior lattice points of the profile plane (axis 0 by axis up) lie inside a solid
 /// profile, and how far each lattice point is from the nearest one that does not (the fluid
@@ -168,7 +212,8 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
   Index interior_lo{0, 0, 0}, interior_hi{0, 0, 0};
   for (int d = 0; d < Dim; ++d)
     interior_hi[d] = cells[d] - 1;
-  const auto add_box = [&](const Box<Dim>& box, std::int32_t body) {
+  LatticeClaims<Dim> claims(cells);
+  const auto add_box = [&](const Box<Dim>& box, std::int32_t body, const std::string& solid) {
     for_each_index<Dim>(interior_lo, interior_hi, [&](const Index& k) {
       const Vec<Dim> p = centre_of(scene, k);
       if (!inside_box<Dim>(box, p))
@@ -181,12 +226,13 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
       }
       if (depth > layers)
         return;
+      claims.claim(k, solid, p);
       particles.append(p, depth == 1 ? ParticleKind::wall : ParticleKind::dummy, body);
     });
   };
-  for (const auto& obstacle : scene.obstacles) {
+  for (std::size_t b = 0; b < scene.obstacles.size(); ++b) {
     if (particle_walls)
-      add_box(obstacle, ParticleStore<Dim>::no_body);
+      add_box(scene.obstacles[b], ParticleStore<Dim>::no_body, indexed("scene.obstacles", b));
   }
 
   // Solid profiles (slopes): interior lattice points inside a polygon, by their distance to
@@ -199,6 +245,7 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
       const double distance = mask.fluid_distance(k[0], k[up], keep_reach, interior_seen);
       if (distance > keep_reach)
         return;
+      claims.claim(k, "scene.solids", centre_of(scene, k));
       particles.append(centre_of(scene, k),
                        distance <= wall_reach ? ParticleKind::wall : ParticleKind::dummy);
     });
@@ -230,7 +277,8 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
     }
     return false;
   };
-  const auto add_mesh = [&](const MeshDistance& mesh, const Box<Dim>* within, std::int32_t body) {
+  const auto add_mesh = [&](const MeshDistance& mesh, const Box<Dim>* within, std::int32_t body,
+                            const std::string& solid) {
     if constexpr (Dim == 3) {
       Index lo_k{0, 0, 0}, hi_k{0, 0, 0};
       for (int d = 0; d < 3; ++d) {
@@ -247,22 +295,25 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
         if (distance >= 0)
           return;
         const long depth = static_cast<long>(std::floor(-distance / l0)) + 1;
-        if (depth <= layers)
-          particles.append(p, depth == 1 ? ParticleKind::wall : ParticleKind::dummy, body);
+        if (depth > layers)
+          return;
+        claims.claim(k, solid, p);
+        particles.append(p, depth == 1 ? ParticleKind::wall : ParticleKind::dummy, body);
       });
     }
   };
   if (particle_walls) {  // distance-field walls: the meshes carve the fluid only
     for (std::size_t m = 0; m < scene.meshes.size(); ++m)
-      add_mesh(meshes[m], nullptr, ParticleStore<Dim>::no_body);
+      add_mesh(meshes[m], nullptr, ParticleStore<Dim>::no_body, indexed("scene.meshes", m));
   }
 
   for (std::size_t b = 0, mesh_body = scene.meshes.size(); b < scene.moving_walls.size(); ++b) {
     const auto body = static_cast<std::int32_t>(b);
+    const std::string solid = indexed("scene.moving_walls", b);
     if (is_mesh_body(scene.moving_walls[b]))
-      add_mesh(meshes[mesh_body++], &scene.moving_walls[b].box, body);
+      add_mesh(meshes[mesh_body++], &scene.moving_walls[b].box, body, solid);
     else
-      add_box(scene.moving_walls[b].box, body);
+      add_box(scene.moving_walls[b].box, body, solid);
   }
 
   // Fluid: interior lattice points inside a block and outside every solid profile.

@@ -16,7 +16,7 @@ inline constexpr double max_paddle_speed = 2.0;
 /// Adds a paddle to the scene: a moving wall 4 l0 thick standing on the tank bottom, as high
 /// as the tank and as deep as it (3D), its left face at three quarters of the tank's width (on
 /// the lattice), with an empty motion table (it stands until dragged). Scene validation or the
-/// particle builder refuses it where it overlaps a fluid block.
+/// particle builder refuses it where it overlaps a fluid block or a solid.
 template <int Dim>
 void add_paddle(Scene<Dim>& scene) {
   MovingWall<Dim> paddle;
