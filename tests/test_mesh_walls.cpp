@@ -20,21 +20,13 @@ mps::Scene<3> tank_scene() {
   return mps::test::mesh_test_tank();
 }  // l0 = 1 cm
 
-}  // namespace
-
-TEST_CASE("A box mesh builds the particles and the run of the box obstacle it bounds",
-          "[mesh][walls]") {
-  const mps::Box<3> box{{0.12, 0.0, 0.0}, {0.16, 0.1, 0.05}};  // on the floor, wall to wall
-  mps::Scene<3> with_box = tank_scene(), with_mesh = tank_scene();
-  with_box.obstacles.push_back(box);
-  with_mesh.meshes.push_back({"", mps::test::box_mesh(box.lo, box.hi)});
-  mps::Simulation<3> a(with_box), b(with_mesh);
+/// Two simulations built with the same particles in the same order run bit for bit alike.
+void check_same_run(mps::Simulation<3>& a, mps::Simulation<3>& b, double end_time) {
   REQUIRE(a.counts().wall == b.counts().wall);
   REQUIRE(a.counts().dummy == b.counts().dummy);
   REQUIRE(a.counts().fluid == b.counts().fluid);
-  // Built in the same order (tank, the box, fluid), so the runs agree bit for bit.
-  a.advance_to(0.05);
-  b.advance_to(0.05);
+  a.advance_to(end_time);
+  b.advance_to(end_time);
   REQUIRE(a.step_count() == b.step_count());
   const auto pa = a.particles(), pb = b.particles();
   REQUIRE(pa.size() == pb.size());
@@ -43,6 +35,30 @@ TEST_CASE("A box mesh builds the particles and the run of the box obstacle it bo
     CHECK(std::equal(pa.velocity[d].begin(), pa.velocity[d].end(), pb.velocity[d].begin()));
   }
   CHECK(std::equal(pa.pressure.begin(), pa.pressure.end(), pb.pressure.begin()));
+}
+
+/// The InputError a simulation of `scene` is refused with (the test fails when there is none).
+mps::InputError refusal(const mps::Scene<3>& scene, const mps::Options& options = {}) {
+  try {
+    const mps::Simulation<3> refused(scene, options);
+  } catch (const mps::InputError& error) {
+    return error;
+  }
+  FAIL("no InputError");
+  return {"", "", ""};
+}
+
+}  // namespace
+
+TEST_CASE("A box mesh builds the particles and the run of the box obstacle it bounds",
+          "[mesh][walls]") {
+  const mps::Box<3> box{{0.12, 0.0, 0.0}, {0.16, 0.1, 0.05}};  // on the floor, wall to wall
+  mps::Scene<3> with_box = tank_scene(), with_mesh = tank_scene();
+  with_box.obstacles.push_back(box);
+  with_mesh.meshes.push_back({"", mps::test::box_mesh(box.lo, box.hi)});
+  // Built in the same order (tank, the box, fluid), so the runs agree bit for bit.
+  mps::Simulation<3> a(with_box), b(with_mesh);
+  check_same_run(a, b, 0.05);
 }
 
 TEST_CASE("A dam break meets a sphere read from an STL file and stays out of it", "[mesh][walls]") {
@@ -105,10 +121,8 @@ TEST_CASE("Triangle meshes are refused in 2D scenes and when inside-out", "[mesh
   for (auto& t : inside_out.triangles)
     std::swap(t[1], t[2]);
   scene.meshes.push_back({"", inside_out});
-  try {
-    mps::Simulation<3> simulation(scene);
-    FAIL("no InputError");
-  } catch (const mps::InputError& error) {
+  {
+    const mps::InputError error = refusal(scene);
     CHECK(error.field() == "scene.meshes[0].mesh");
     CHECK_THAT(error.what(), Catch::Contains("face inward"));
   }
@@ -131,10 +145,8 @@ TEST_CASE("Scene files name meshes by file, relative to the scene file", "[mesh]
   const auto parsed = std::get<mps::SceneFile<3>>(mps::parse_scene_file(written, "pier"));
   REQUIRE(parsed.scene.meshes.size() == 1);
   CHECK(parsed.scene.meshes[0].mesh.triangles.empty());
-  try {
-    mps::Simulation<3> refused(parsed.scene, parsed.options);
-    FAIL("no InputError");
-  } catch (const mps::InputError& error) {
+  {
+    const mps::InputError error = refusal(parsed.scene, parsed.options);
     CHECK(error.field() == "scene.meshes[0].file");
     CHECK(error.value() == "meshes/pier.stl");
   }
@@ -178,20 +190,8 @@ TEST_CASE("A moving box mesh builds the particles and the run of the moving box 
   with_mesh.moving_walls.push_back(
       {"paddle", box, {"", mps::test::box_mesh(box.lo, box.hi)}, paddle_motion(), {}});
   mps::Simulation<3> a(with_box), b(with_mesh);
-  REQUIRE(a.counts().wall == b.counts().wall);
-  REQUIRE(a.counts().dummy == b.counts().dummy);
-  REQUIRE(a.counts().fluid == b.counts().fluid);
-  a.advance_to(0.05);
-  b.advance_to(0.05);
-  REQUIRE(a.step_count() == b.step_count());
+  check_same_run(a, b, 0.05);
   CHECK(b.wall_displacement(0)[0] == Approx(0.01).margin(0.002));
-  const auto pa = a.particles(), pb = b.particles();
-  REQUIRE(pa.size() == pb.size());
-  for (int d = 0; d < 3; ++d) {
-    CHECK(std::equal(pa.position[d].begin(), pa.position[d].end(), pb.position[d].begin()));
-    CHECK(std::equal(pa.velocity[d].begin(), pa.velocity[d].end(), pb.velocity[d].begin()));
-  }
-  CHECK(std::equal(pa.pressure.begin(), pa.pressure.end(), pb.pressure.begin()));
 }
 
 TEST_CASE("A sphere mesh body moves rigidly through the water and keeps it out",
@@ -289,10 +289,8 @@ TEST_CASE("Scene files name a mesh body's file, and 2D or unread mesh bodies are
 
   // Parsed from text, the mesh is not read: the simulation names the field.
   const auto parsed = std::get<mps::SceneFile<3>>(mps::parse_scene_file(text, "scene"));
-  try {
-    mps::Simulation<3> refused(parsed.scene, parsed.options);
-    FAIL("no InputError");
-  } catch (const mps::InputError& error) {
+  {
+    const mps::InputError error = refusal(parsed.scene, parsed.options);
     CHECK(error.field() == "scene.moving_walls[0].mesh");
     CHECK(error.value() == "paddle.stl");
   }
@@ -318,19 +316,15 @@ TEST_CASE("Solids that overlap on the lattice are refused, naming both and the p
 
   mps::Scene<3> boxes = scene;
   boxes.obstacles[1].lo[2] = 0.03;  // now one layer inside the first
-  try {
-    mps::Simulation<3> refused(boxes);
-    FAIL("no InputError");
-  } catch (const mps::InputError& error) {
+  {
+    const mps::InputError error = refusal(boxes);
     CHECK(error.field() == "scene.obstacles[1]");
     CHECK_THAT(error.value(), Catch::StartsWith("overlaps scene.obstacles[0] at ("));
   }
   mps::Scene<3> mesh = scene;
   mesh.meshes[0].mesh = mps::test::box_mesh({0.13, 0.0, 0.0}, {0.16, 0.1, 0.05});
-  try {
-    mps::Simulation<3> refused(mesh);
-    FAIL("no InputError");
-  } catch (const mps::InputError& error) {
+  {
+    const mps::InputError error = refusal(mesh);
     CHECK(error.field() == "scene.meshes[0]");
     CHECK_THAT(error.value(), Catch::StartsWith("overlaps scene.obstacles[0] at ("));
   }
