@@ -222,6 +222,12 @@ TEST_CASE("input catalogue: a scene over the memory budget is refused before all
     const auto tank = mps::hydrostatic_scene<2>(hydrostatic);
     const mps::Simulation<2> simulation(tank);
     CHECK(mps::estimate_memory(tank, {}).particles == double(simulation.particles().kind.size()));
+    // Distance-field walls build fluid particles only, and the estimate counts only those.
+    mps::Options distance;
+    distance.scheme.wall_model = mps::WallModel::distance_field;
+    const mps::Simulation<2> fluid_only(tank, distance);
+    CHECK(mps::estimate_memory(tank, distance).particles ==
+          double(fluid_only.particles().kind.size()));
   }
   SECTION("per particle: at least the columns twice (state and the guard's saved copy)") {
     const auto scene = coarse_dam_break();

@@ -62,15 +62,19 @@ MemoryEstimate estimate_memory(const Scene<Dim>& scene, const Options& options) 
     interior *= cells[d];
     with_shell *= cells[d] + (d == up ? 1 : 2) * layers;  // the top is open
   }
+  // Distance-field walls build no particles for the tank, the obstacles and the meshes.
+  const bool particle_walls = options.scheme.wall_model == WallModel::particles;
   MemoryEstimate estimate;
-  estimate.particles = with_shell - interior;
+  estimate.particles = particle_walls ? with_shell - interior : 0;
   for (const auto& block : scene.fluid_blocks)
     estimate.particles += points_in_box<Dim>(block, scene, cells);
   for (const auto& obstacle : scene.obstacles)
-    estimate.particles += points_in_box<Dim>(obstacle, scene, cells);
+    estimate.particles += particle_walls ? points_in_box<Dim>(obstacle, scene, cells) : 0;
   for (const auto& wall : scene.moving_walls)
     estimate.particles += points_in_box<Dim>(wall.box, scene, cells);
   for (const SolidMesh& solid : scene.meshes) {  // at most every point of its bounding box
+    if (!particle_walls)
+      break;
     Box<Dim> bounds;
     for (int d = 0; d < Dim; ++d) {
       bounds.lo[d] = bounds.hi[d] = solid.mesh.vertices.empty() ? 0 : solid.mesh.vertices[0][d];
