@@ -13,6 +13,8 @@ folder under --work (default out/validation):
   - the default scheme with distance-field walls (`--wall-model distance_field`) beside it: the
     2D dam break at L/20, 40, 80, the 3D one at L/10, the tank at H/20, 40, the impact at
     H/30, 60;
+  - the 30-degree wedge (samples/scenes/hydrostatic_wedge_30.toml, H/40, 5 s) with both wall
+    models: the pressure in an acute corner;
   - the dam-break impact pressure of Lobovsky et al. (2014), H = 300 mm (the scene file
     samples/scenes/lobovsky_2014_h300.toml), at H/l0 = 30, 60, 120 (l0 = 0.01, 0.005,
     0.0025 m), default and seed, to t = 1.2 s. A scene file fixes l0 (the runner refuses
@@ -117,6 +119,10 @@ SHORT = {
     ("wall-model", "distance_field"): "+dfw",
 }
 DISTANCE_WALLS = (("wall-model", "distance_field"),)
+# Water at rest in a 30-degree wedge under a solid profile (H/40): its p_bottom is the open floor,
+# its p_corner the wedge's corner. Run from its scene file as it is (a file fixes l0).
+WEDGE = "hydrostatic_wedge_30"
+WEDGE_SCENE = ROOT / "samples" / "scenes" / f"{WEDGE}.toml"
 
 
 # The long-run stability tests (tests/test_long_run.cpp, CTest label "validation"): where particle
@@ -220,6 +226,8 @@ class Run:
     def arguments(self, binary, work, threads, runner_args=()):
         if self.scene == IMPACT:
             scene_args = ["--scene", str(self.scene_path(work))]
+        elif self.scene == WEDGE:
+            scene_args = ["--scene", str(WEDGE_SCENE)]
         else:
             scene_args = ["--scene", self.scene, "--resolution", str(self.resolution)]
         args = [str(binary)] + scene_args + [
@@ -289,6 +297,7 @@ def campaign(max_resolution):
     runs += [Run("hydrostatic_2d", r, "default", DISTANCE_WALLS, end_time=HYDRO_END) for r in (20, 40)]
     runs += [Run("dam_break_3d", 10, "default", DISTANCE_WALLS)]
     runs += [Run(IMPACT, r, "default", DISTANCE_WALLS, end_time=IMPACT_END) for r in (30, 60)]
+    runs += [Run(WEDGE, 40, "default", c, end_time=HYDRO_END) for c in ((), DISTANCE_WALLS)]
     return [r for r in runs if r.level <= max_resolution]
 
 
@@ -1030,7 +1039,7 @@ def caption(runs, context, what):
 
 def run_name(run):
     scene = {"dam_break_2d": "2D", "dam_break_3d": "3D", "hydrostatic_2d": "tank 2D",
-             IMPACT: "impact"}.get(run.scene, run.scene)
+             IMPACT: "impact", WEDGE: "wedge 2D"}.get(run.scene, run.scene)
     prefix = "H" if run.scene.startswith("hydro") or run.scene == IMPACT else "L"
     return (f"{scene} {prefix}/{run.resolution} {run.label}"
             + (" (snapshot run)" if run.role == "snapshot" else ""))
@@ -1118,12 +1127,14 @@ def wall_model_table(runs):
     header = ["case", "walls", "particles (fluid/total)", "accuracy", "steps", "wall s / sim s", "CG mean"]
     lines = [table_row(header), table_row(["---"] * len(header))]
     cases = ([("dam_break_2d", r) for r in (20, 40, 80)] + [("dam_break_3d", 10)]
-             + [("hydrostatic_2d", r) for r in (20, 40)] + [(IMPACT, r) for r in (30, 60)])
+             + [("hydrostatic_2d", r) for r in (20, 40)] + [(WEDGE, 40)]
+             + [(IMPACT, r) for r in (30, 60)])
     for scene, resolution in cases:
         for changes, walls in (((), "particles"), (DISTANCE_WALLS, "distance field")):
             run = find(runs, scene, resolution, "default", changes)
             name = {"dam_break_2d": f"dam break 2D L/{resolution}", "dam_break_3d": f"dam break 3D L/{resolution}",
-                    "hydrostatic_2d": f"hydrostatic H/{resolution}"}.get(scene, f"impact H/{resolution}")
+                    "hydrostatic_2d": f"hydrostatic H/{resolution}",
+                    WEDGE: f"30-degree wedge H/{resolution}"}.get(scene, f"impact H/{resolution}")
             if run is None:
                 lines.append(table_row([name, walls, "not run"] + [""] * 4))
                 continue
@@ -1131,6 +1142,9 @@ def wall_model_table(runs):
             if scene.startswith("dam"):
                 accuracy = (f"front RMS raw {fmt(m['front_raw']['rms'])}, shifted {fmt(m['front_shift']['rms'])}; "
                             f"height RMS {fmt(m['height_raw']['rms'])}")
+            elif scene == WEDGE:
+                accuracy = (f"open floor / (rho g H) {fmt(m['p_mean'], 4)}, noise {100 * m['p_noise']:.2f} %; "
+                            f"wedge corner {fmt(m['corner_mean'], 4)}, noise {100 * m['corner_noise']:.2f} %")
             elif scene.startswith("hydro"):
                 accuracy = (f"p_bottom / (rho g H) {fmt(m['p_mean'], 4)}, noise {100 * m['p_noise']:.2f} %; "
                             f"corner {fmt(m['corner_mean'], 4)}, noise {100 * m['corner_noise']:.2f} %")
@@ -1147,7 +1161,8 @@ def wall_model_findings(runs):
     """What the wall-model table shows, from its runs: the step ratio and the noisiest figures."""
     pairs = []
     for scene, resolution in ([("dam_break_2d", r) for r in (20, 40, 80)] + [("dam_break_3d", 10)]
-                              + [("hydrostatic_2d", r) for r in (20, 40)] + [(IMPACT, r) for r in (30, 60)]):
+                              + [("hydrostatic_2d", r) for r in (20, 40)] + [(WEDGE, 40)]
+                              + [(IMPACT, r) for r in (30, 60)]):
         a, b = find(runs, scene, resolution, "default"), find(runs, scene, resolution, "default", DISTANCE_WALLS)
         if a and b:
             pairs.append((scene, resolution, a, b))
@@ -1171,14 +1186,23 @@ def wall_model_findings(runs):
                  f"{100 * (a.metrics['corner_mean'] / a.metrics['p_mean'] - 1):+.2f} % and "
                  f"{100 * (b.metrics['corner_mean'] / b.metrics['p_mean'] - 1):+.2f} % from each model's "
                  "floor centre (both under the 2 % that polygon wall models are known to exceed in acute "
-                 "corners; the 30 degree wedge needs polygon walls, which neither model has yet).")
+                 "corners).")
+    wedge = [(a, b) for sc, _, a, b in pairs if sc == WEDGE]
+    if wedge:
+        a, b = wedge[0]
+        text += (f" In the 30 degree wedge (H/40) the corner reads {fmt(a.metrics['corner_mean'], 4)} rho g H "
+                 f"with particle walls, whose slope is a lattice staircase, and {fmt(b.metrics['corner_mean'], 4)} "
+                 "with distance-field walls, whose slope is the plane through the nearest boundary point "
+                 f"(the open floor {fmt(a.metrics['p_mean'], 4)} and {fmt(b.metrics['p_mean'], 4)}; the corner "
+                 "probe averages within 2.5 l0, as the nearest fluid lies about 1.9 l0 from the corner).")
     fronts = [abs(b.metrics["front_shift"]["rms"] - a.metrics["front_shift"]["rms"])
               for sc, _, a, b in pairs if sc.startswith("dam")]
     if fronts:
         text += (f" The shifted surge-front errors of the two models differ by at most {max(fronts):.3f} in Z "
                  "(either way).")
-    text += (" Particle walls stay the default in every case: the distance-field walls hold fewer "
-             "particles and less memory, and lose on the pressure noise, the impact peaks and the steps.")
+    text += (" Particle walls stay the default: the distance-field walls hold fewer particles and less "
+             "memory, and lose on the pressure noise, the impact peaks and the steps; they win where a wall "
+             "is not on the lattice, in the acute corner of a slope.")
     return text
 
 

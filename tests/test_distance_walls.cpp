@@ -199,14 +199,78 @@ TEST_CASE(
   CHECK(simulation.counts().wall == 0);
   CHECK(simulation.counts().dummy == 0);
   CHECK(simulation.counts().fluid > 0);
+  // The wave flume's piston is a moving wall, which these walls do not model; its slope alone,
+  // a solid profile, builds no particles either.
   mps::SlopeWaveParameters slope;
   slope.l0 = 0.02;
+  mps::Scene<2> flume = mps::uniform_slope_scene(slope);
   try {
-    const mps::Simulation<2> refused(mps::uniform_slope_scene(slope), options);
-    FAIL("a slope of solid profiles was accepted");
+    const mps::Simulation<2> refused(flume, options);
+    FAIL("a moving wall was accepted");
   } catch (const mps::InputError& error) {
-    CHECK(std::string(error.field()) == "scene.solids");
+    CHECK(std::string(error.field()) == "scene.moving_walls");
   }
+  flume.moving_walls.clear();
+  const mps::Simulation<2> slope_only(flume, options);
+  CHECK(slope_only.counts().wall + slope_only.counts().dummy == 0);
+  const mps::Simulation<2> staircase(flume, mps::Options{});
+  CHECK(slope_only.counts().fluid == staircase.counts().fluid);  // both carve the same fluid
+}
+
+namespace {
+
+/// The distance-field sums of a box obstacle and of the same rectangle as a solid profile (in
+/// 3D extruded across the tank's whole depth, as the box then is), in front of the middle of
+/// its top and right faces: the line through the nearest boundary point is the face there.
+template <int Dim>
+double rectangle_profile_against_box() {
+  const double l0 = 0.01;
+  mps::Scene<Dim> with_box;
+  with_box.l0 = l0;
+  for (int d = 0; d < Dim; ++d)
+    with_box.tank.hi[d] = 40 * l0;
+  mps::Box<Dim> box;
+  box.lo[0] = 10 * l0;
+  box.hi[0] = 30 * l0;
+  box.hi[Dim - 1] = 20 * l0;  // on the floor
+  if constexpr (Dim == 3)
+    box.hi[1] = 40 * l0;  // wall to wall
+  with_box.obstacles.push_back(box);
+  mps::Scene<Dim> with_profile = with_box;
+  with_profile.obstacles.clear();
+  with_profile.solids.push_back(
+      {{{10 * l0, 0.0}, {30 * l0, 0.0}, {30 * l0, 20 * l0}, {10 * l0, 20 * l0}}});
+  mps::Options options;
+  options.scheme.wall_model = mps::WallModel::distance_field;
+  const auto constants = mps::lattice_constants<Dim>(l0, 2.1 * l0, 3.1 * l0);
+  const mps::DistanceWalls<Dim> a(with_box, options, 2.1 * l0, 3.1 * l0, constants.lambda,
+                                  constants.n0_laplacian);
+  const mps::DistanceWalls<Dim> b(with_profile, options, 2.1 * l0, 3.1 * l0, constants.lambda,
+                                  constants.n0_laplacian);
+  const double n0 = mps::lattice_number_density<Dim>(l0, 2.1 * l0);
+  double worst = 0;
+  for (const double gap : {0.5, 1.0, 1.7}) {
+    mps::Vec<Dim> right{}, top{};  // the face x = 30 l0 at mid-height; the top's middle
+    right[0] = (30 + gap) * l0;
+    right[Dim - 1] = 10 * l0;
+    top[0] = 20 * l0;
+    top[Dim - 1] = (20 + gap) * l0;
+    if constexpr (Dim == 3)
+      right[1] = top[1] = 20 * l0;
+    for (const auto& p : {right, top}) {
+      REQUIRE(b.near(p));
+      worst = std::max(worst, relative_difference<Dim>(a.sums_at(p), b.sums_at(p), n0, l0));
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("Distance-field walls: a rectangular solid profile gives the box obstacle's sums",
+          "[distance_walls]") {
+  CHECK(rectangle_profile_against_box<2>() < 1e-12);
+  CHECK(rectangle_profile_against_box<3>() < 1e-12);
 }
 
 TEST_CASE("Surface pressure from the fluid: a hydrostatic field extrapolates to the wall exactly",

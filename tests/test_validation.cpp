@@ -4,7 +4,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
+#include <variant>
 #include <vector>
 
 #include "mps/mps.hpp"
@@ -264,4 +266,56 @@ TEST_CASE("Distance-field walls meet the bounds of the particle walls: L/40, H/l
   options.scheme.wall_model = mps::WallModel::distance_field;
   check_dam_break_l40(options, "distance-field walls");
   check_hydrostatic_40(run_hydrostatic(40, options));
+}
+
+namespace {
+
+/// Means over t in [1, 5] s of the wedge scene's floor and corner probes over rho g H, and the
+/// floor's noise (std / mean).
+struct WedgeResult {
+  double floor = 0, corner = 0, floor_noise = 0;
+};
+
+WedgeResult run_wedge(mps::WallModel model) {
+  auto file = std::get<mps::SceneFile<2>>(
+      mps::load_scene_file(std::filesystem::path(MPS_SCENES_DIR) / "hydrostatic_wedge_30.toml"));
+  file.options.scheme.wall_model = model;
+  file.options.threads = 1;
+  mps::Simulation<2> simulation(file.scene, file.options);
+  const double rho_g_h = 1000.0 * gravity * 0.5;
+  std::vector<double> floor, corner;
+  simulation.advance_to(file.scene.end_time, [&](const mps::StepReport& report) {
+    if (report.time < 1.0)
+      return;
+    const auto values = mps::probe_values(file.probes, simulation.particles(), file.scene,
+                                          simulation.constants().n0_number_density);
+    floor.push_back(values[0] / rho_g_h);   // p_bottom, the open floor
+    corner.push_back(values[1] / rho_g_h);  // p_corner, the wedge's corner
+  });
+  WedgeResult result;
+  for (std::size_t k = 0; k < floor.size(); ++k) {
+    result.floor += floor[k] / double(floor.size());
+    result.corner += corner[k] / double(corner.size());
+  }
+  for (const double p : floor)
+    result.floor_noise += (p - result.floor) * (p - result.floor) / double(floor.size());
+  result.floor_noise = std::sqrt(result.floor_noise) / result.floor;
+  return result;
+}
+
+}  // namespace
+
+TEST_CASE("Distance-field walls hold rho g H in a 30-degree corner within 2 %",
+          "[validation][distance_walls]") {
+  // samples/scenes/hydrostatic_wedge_30.toml: water at rest, H/l0 = 40, in a 30-degree wedge
+  // under a solid profile. Polygon wall models are known to err by about 10 % in acute corners;
+  // the distance field's plane through the nearest boundary point holds the wedge's corner to
+  // 2 % (measured 0.9886 rho g H), the open floor to 2 % with at most 5 % noise. The particle
+  // model's lattice staircase reads 0.737 rho g H there (docs/validation.md, "Wall models").
+  const WedgeResult result = run_wedge(mps::WallModel::distance_field);
+  INFO("floor " << result.floor << " (noise " << result.floor_noise << "), corner "
+                << result.corner);
+  CHECK(result.floor == Approx(1.0).epsilon(0.02));
+  CHECK(result.floor_noise <= 0.05);
+  CHECK(result.corner == Approx(1.0).epsilon(0.02));
 }

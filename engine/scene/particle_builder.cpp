@@ -236,8 +236,9 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
   }
 
   // Solid profiles (slopes): interior lattice points inside a polygon, by their distance to
-  // the fluid side (see ProfileMask above).
-  if (!scene.solids.empty()) {
+  // the fluid side (see ProfileMask above). Distance-field walls: the polygons carve the fluid
+  // only.
+  if (!scene.solids.empty() && particle_walls) {
     for_each_index<Dim>(interior_lo, interior_hi, [&](const Index& k) {
       if (!mask.solid(k[0], k[up]))
         return;

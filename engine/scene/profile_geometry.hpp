@@ -2,6 +2,8 @@
 /// permeable regions.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -24,6 +26,51 @@ inline bool inside_profile(const std::vector<ProfilePoint>& polygon, double x, d
     }
   }
   return inside;
+}
+
+/// The nearest point of a polygon's boundary to (x, up): `distance` signed (negative inside),
+/// `normal` the unit outward normal there (from the point to (x, up) outside, away from it
+/// inside; the edge's own normal when (x, up) lies on the boundary).
+struct ProfileClosest {
+  ProfilePoint point{};
+  double distance = 0.0;
+  ProfilePoint normal{};
+};
+
+inline ProfileClosest closest_on_profile(const std::vector<ProfilePoint>& polygon, double x,
+                                         double up) {
+  const std::size_t n = polygon.size();
+  double twice_area = 0;  // > 0 counter-clockwise
+  for (std::size_t a = 0, b = n - 1; a < n; b = a++)
+    twice_area += polygon[b][0] * polygon[a][1] - polygon[a][0] * polygon[b][1];
+  ProfileClosest best;
+  double best_r2 = -1;
+  for (std::size_t a = 0, b = n - 1; a < n; b = a++) {
+    const ProfilePoint& p = polygon[b];
+    const ProfilePoint& q = polygon[a];
+    const double ex = q[0] - p[0], ey = q[1] - p[1];
+    const double length2 = ex * ex + ey * ey;
+    const double t = std::clamp(((x - p[0]) * ex + (up - p[1]) * ey) / length2, 0.0, 1.0);
+    const ProfilePoint foot{p[0] + t * ex, p[1] + t * ey};
+    const double dx = x - foot[0], dy = up - foot[1];
+    const double r2 = dx * dx + dy * dy;
+    if (best_r2 < 0 || r2 < best_r2) {
+      best_r2 = r2;
+      best.point = foot;
+      // The edge's outward normal: to the right of p -> q for a counter-clockwise polygon.
+      const double length = std::sqrt(length2);
+      best.normal = twice_area > 0 ? ProfilePoint{ey / length, -ex / length}
+                                   : ProfilePoint{-ey / length, ex / length};
+    }
+  }
+  const double r = std::sqrt(best_r2);
+  const bool inside = inside_profile(polygon, x, up);
+  best.distance = inside ? -r : r;
+  if (r > 1e-12 * (1 + std::abs(x) + std::abs(up))) {
+    const double sign = inside ? -1 : 1;
+    best.normal = {sign * (x - best.point[0]) / r, sign * (up - best.point[1]) / r};
+  }
+  return best;
 }
 
 /// The profile-plane coordinates (axis 0, axis Dim - 1) of a point.

@@ -189,16 +189,14 @@ void validate(const Scene<Dim>& scene, const Options& options) {
             "must be 0 (the whole operator) or lie in [1.5, re_laplacian]");
   }
   if (options.scheme.wall_model == WallModel::distance_field) {
-    // The distance-field walls are the tank's and the box obstacles' faces (scheme/distance_walls).
-    const auto particle_walls_only = [](const char* field, std::size_t count) {
-      if (count > 0) {
-        throw InputError(field, std::to_string(count),
-                         "the distance_field wall model (options.scheme.wall_model) takes the "
-                         "tank, box obstacles and meshes; these walls need wall_model = particles");
-      }
-    };
-    particle_walls_only("scene.solids", scene.solids.size());
-    particle_walls_only("scene.moving_walls", scene.moving_walls.size());
+    // The distance-field walls are the tank's, the box obstacles', the solid profiles' and the
+    // meshes' surfaces (scheme/distance_walls).
+    if (!scene.moving_walls.empty()) {
+      throw InputError("scene.moving_walls", std::to_string(scene.moving_walls.size()),
+                       "the distance_field wall model (options.scheme.wall_model) takes the "
+                       "tank, box obstacles, solid profiles and meshes; moving walls need "
+                       "wall_model = particles");
+    }
   }
 }
 

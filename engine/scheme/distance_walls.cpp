@@ -87,6 +87,8 @@ DistanceWalls<Dim>::DistanceWalls(const Scene<Dim>& scene, const Options& option
     return;
   for (const SolidMesh& solid : scene.meshes)
     meshes_.emplace_back(solid.mesh);
+  for (const SolidProfile& solid : scene.solids)
+    solids_.emplace_back(solid);
   WallSumRadii radii;
   radii.l0 = scene.l0;
   radii.re_number_density = re_number_density;
@@ -108,6 +110,10 @@ bool DistanceWalls<Dim>::near(const Vec<Dim>& p) const {
     for (int a = 0; a < Dim && inside; ++a)
       inside = p[a] > box.lo[a] - reach && p[a] < box.hi[a] + reach;
     if (inside)
+      return true;
+  }
+  for (const BoundedProfile& solid : solids_) {
+    if (solid.near(profile_of<Dim>(p), reach))
       return true;
   }
   if constexpr (Dim == 3) {
@@ -167,6 +173,29 @@ WallSums<Dim> DistanceWalls<Dim>::sums_at(const Vec<Dim>& p) const {
     }
     if (in_reach)
       add_products<Dim>(choices, 1, table, sums);
+  }
+  // Each solid profile: the half-plane (in 3D the half-space, the profile extruded across axis 1)
+  // behind the line through its nearest boundary point; local axis 0 points into the solid.
+  for (const BoundedProfile& solid : solids_) {
+    const ProfilePoint q = profile_of<Dim>(p);
+    if (!solid.near(q, reach))
+      continue;
+    const ProfileClosest surface = closest_on_profile(solid.vertices, q[0], q[1]);
+    const Real distance = surface.distance + h;
+    if (distance >= reach)
+      continue;
+    std::array<Vec<Dim>, Dim> frame{};
+    frame[0] = from_profile<Dim>({-surface.normal[0], -surface.normal[1]});
+    if constexpr (Dim == 2) {
+      frame[1] = {-frame[0][1], frame[0][0]};
+      sums.add_rotated(table.lookup(1, {distance, 0}), frame);
+    } else {
+      frame[1] = {0, 1, 0};  // the extrusion axis
+      frame[2] = {frame[0][1] * frame[1][2] - frame[0][2] * frame[1][1],
+                  frame[0][2] * frame[1][0] - frame[0][0] * frame[1][2],
+                  frame[0][0] * frame[1][1] - frame[0][1] * frame[1][0]};
+      sums.add_rotated(table.lookup(1, {distance, 0, 0}), frame);
+    }
   }
   // Each mesh: the half-space behind the tangent plane at its nearest surface point, the wall
   // layer half a spacing behind it; local axis 0 points into the solid (-n).

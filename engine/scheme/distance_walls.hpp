@@ -8,6 +8,8 @@
 /// mesh (3D) is the plane through its nearest surface point normal to its pseudo-normal (the
 /// single nearest wall of Harada et al. 2008), added to the other walls' terms without overlap
 /// correction: exact on a flat face, approximate at its edges and where it meets another wall.
+/// A solid profile (a polygon of the profile plane, extruded across axis 1 in 3D) is the same:
+/// the line through its nearest boundary point, normal to the edge or to the vertex's direction.
 #pragma once
 
 #include <algorithm>
@@ -19,9 +21,39 @@
 #include "mps/options.hpp"
 #include "mps/scene.hpp"
 #include "operators/wall_weight_table.hpp"
+#include "scene/profile_geometry.hpp"
 #include "storage/particle_store.hpp"
 
 namespace mps {
+
+/// A solid profile with its bounding box in the profile plane.
+struct BoundedProfile {
+  std::vector<ProfilePoint> vertices;
+  ProfilePoint lo{}, hi{};
+  explicit BoundedProfile(const SolidProfile& solid) : vertices(solid.vertices) {
+    lo = hi = vertices.front();
+    for (const ProfilePoint& v : vertices) {
+      for (int c = 0; c < 2; ++c) {
+        lo[c] = std::min(lo[c], v[c]);
+        hi[c] = std::max(hi[c], v[c]);
+      }
+    }
+  }
+  /// Whether the profile-plane point q lies within `margin` of the bounding box.
+  bool near(const ProfilePoint& q, Real margin) const {
+    return q[0] > lo[0] - margin && q[0] < hi[0] + margin && q[1] > lo[1] - margin &&
+           q[1] < hi[1] + margin;
+  }
+};
+
+/// A vector of Dim components from profile-plane components (axis 0, axis Dim - 1).
+template <int Dim>
+Vec<Dim> from_profile(const ProfilePoint& v) {
+  Vec<Dim> out{};
+  out[0] = v[0];
+  out[Dim - 1] = v[1];
+  return out;
+}
 
 /// Whether p lies within `margin` of the mesh's bounding box.
 inline bool within_bounds(const MeshDistance& mesh, const Vec<3>& p, Real margin) {
@@ -66,7 +98,8 @@ class DistanceWalls {
   static constexpr std::uint32_t no_slot = 0xFFFFFFFFu;
   Box<Dim> tank_;
   std::vector<Box<Dim>> obstacles_;
-  std::vector<MeshDistance> meshes_;  ///< the scene's triangle meshes (3D)
+  std::vector<MeshDistance> meshes_;    ///< the scene's triangle meshes (3D)
+  std::vector<BoundedProfile> solids_;  ///< the scene's solid profiles
   Real half_spacing_ = 0;
   std::optional<WallWeightTable<Dim>> table_;
   std::vector<std::uint32_t> slot_;
@@ -100,6 +133,20 @@ void DistanceWalls<Dim>::for_each_contact(const Vec<Dim>& p, Real distance,
       delta[a] = std::clamp(p[a], lo, hi) - p[a];
       r2 += delta[a] * delta[a];
     }
+    if (r2 > 0 && r2 < distance * distance)
+      contact(delta);
+  }
+  for (const BoundedProfile& solid : solids_) {
+    const ProfilePoint q = profile_of<Dim>(p);
+    if (!solid.near(q, distance + h))
+      continue;
+    const ProfileClosest surface = closest_on_profile(solid.vertices, q[0], q[1]);
+    // To the wall layer, half a spacing inside the boundary.
+    const Vec<Dim> delta = from_profile<Dim>({surface.point[0] - h * surface.normal[0] - q[0],
+                                              surface.point[1] - h * surface.normal[1] - q[1]});
+    Real r2 = 0;
+    for (int a = 0; a < Dim; ++a)
+      r2 += delta[a] * delta[a];
     if (r2 > 0 && r2 < distance * distance)
       contact(delta);
   }
