@@ -52,6 +52,14 @@ void ParticlePainter<Dim>::draw_solids(double scale) const {
   for (const Box<Dim>& box : scene_.obstacles)
     quad(box.lo[0], box.lo[up], box.hi[0], box.hi[up]);
   glEnd();
+  // Solid profiles (slopes) in the (x, up) plane, each as a fan from its first vertex: exact for
+  // the convex ones (and those star-shaped from that vertex), which slopes and wedges are.
+  for (const SolidProfile& solid : scene_.solids) {
+    glBegin(GL_TRIANGLE_FAN);
+    for (const ProfilePoint& vertex : solid.vertices)
+      glVertex2d(vertex[0], vertex[1]);
+    glEnd();
+  }
   // Triangle meshes (3D), each triangle projected on the (x, up) plane.
   glBegin(GL_TRIANGLES);
   for (const SolidMesh& solid : scene_.meshes) {
