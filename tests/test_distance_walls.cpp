@@ -273,6 +273,34 @@ TEST_CASE("Distance-field walls: a rectangular solid profile gives the box obsta
   CHECK(rectangle_profile_against_box<3>() < 1e-12);
 }
 
+TEST_CASE("Distance-field walls: a profile written closed (its first vertex again) is the same",
+          "[distance_walls]") {
+  // The repeated vertex makes an edge of zero length, which has no nearest point to offer.
+  const double l0 = 0.01;
+  mps::Scene<2> open;
+  open.l0 = l0;
+  open.tank.hi = {40 * l0, 40 * l0};
+  open.solids.push_back({{{10 * l0, 0.0}, {30 * l0, 0.0}, {30 * l0, 12 * l0}}});
+  mps::Scene<2> closed = open;
+  closed.solids[0].vertices.push_back(closed.solids[0].vertices.front());
+  mps::Options options;
+  options.scheme.wall_model = mps::WallModel::distance_field;
+  const auto constants = mps::lattice_constants<2>(l0, 2.1 * l0, 3.1 * l0);
+  const mps::DistanceWalls<2> a(open, options, 2.1 * l0, 3.1 * l0, constants.lambda,
+                                constants.n0_laplacian);
+  const mps::DistanceWalls<2> b(closed, options, 2.1 * l0, 3.1 * l0, constants.lambda,
+                                constants.n0_laplacian);
+  const double n0 = mps::lattice_number_density<2>(l0, 2.1 * l0);
+  for (const mps::Vec<2> p : {mps::Vec<2>{20 * l0, 7 * l0}, mps::Vec<2>{9.2 * l0, 0.6 * l0},
+                              mps::Vec<2>{31 * l0, 6 * l0}}) {
+    REQUIRE(b.near(p));
+    const auto sums = b.sums_at(p);
+    CHECK(std::isfinite(sums.number_density));
+    CHECK(sums.number_density > 0);
+    CHECK(relative_difference<2>(a.sums_at(p), sums, n0, l0) < 1e-12);
+  }
+}
+
 TEST_CASE("Surface pressure from the fluid: a hydrostatic field extrapolates to the wall exactly",
           "[distance_walls]") {
   // Fluid on a lattice above a floor at y = 0 with P = rho g (H - y): the hydrostatic mirror

@@ -268,6 +268,21 @@ TEST_CASE("A sphere mesh body moves rigidly through the water and keeps it out",
   CHECK(found == ids.size());
 }
 
+TEST_CASE("A mesh body is built and carves the fluid only within its box",
+          "[mesh][walls][moving_walls]") {
+  // A box mesh reaching 3 cm past the box it is built in: the fluid there stays (nothing would
+  // hold it out of a hole that does not move with the body).
+  mps::Scene<3> clipped = tank_scene(), exact = tank_scene();
+  clipped.fluid_blocks = exact.fluid_blocks = {mps::Box<3>{{0.0, 0.0, 0.0}, {0.2, 0.1, 0.1}}};
+  const mps::Box<3> box{{0.12, 0.0, 0.0}, {0.14, 0.1, 0.05}};
+  clipped.moving_walls.push_back(
+      {"paddle", box, {"", mps::test::box_mesh(box.lo, {0.17, 0.1, 0.05})}, {}, {}});
+  exact.moving_walls.push_back({"paddle", box, {"", mps::test::box_mesh(box.lo, box.hi)}, {}, {}});
+  const mps::Simulation<3> a(clipped), b(exact);
+  CHECK(a.counts().fluid == b.counts().fluid);
+  CHECK(a.counts().wall + a.counts().dummy > 0);
+}
+
 TEST_CASE("Scene files name a mesh body's file, and 2D or unread mesh bodies are refused",
           "[mesh][scene_file][moving_walls]") {
   const auto dir = std::filesystem::temp_directory_path() / "mps_test_mesh_body";

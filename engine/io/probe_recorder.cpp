@@ -44,6 +44,8 @@ std::vector<double> ProbeRecorder<Dim>::sample(const ParticleView<Dim>& particle
 template <int Dim>
 void ProbeRecorder<Dim>::observe_step(const ParticleView<Dim>& particles, double begin,
                                       double end) {
+  if (sensors_.empty())
+    return;
   // Without wall particles (distance-field walls) the face reads the fluid beside it.
   const bool wall_particles = has_wall_particles(particles.kind);
   for (SensorState& sensor : sensors_) {

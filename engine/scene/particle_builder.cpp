@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "geometry/mesh_distance.hpp"
@@ -50,40 +52,37 @@ void for_each_index(const Index& lo, const Index& hi, const F& f) {
 
 /// Which solid built a particle on each interior lattice point: a second one on the same point
 /// means two solids overlap, and two particles would sit at distance zero (every kernel divides
-/// by it). The builder refuses that, naming both solids and the point.
+/// by it). The builder refuses that, naming both solids and the point. Only claimed points are
+/// stored.
 template <int Dim>
 class LatticeClaims {
  public:
   explicit LatticeClaims(const Index& cells) : cells_(cells) {}
-  /// `solid` names the claimant ("scene.obstacles[1]"); throws InputError if another took k.
-  void claim(const Index& k, const std::string& solid, const Vec<Dim>& p) {
-    if (owner_.empty()) {  // on the first claim: a scene of a tank alone allocates nothing
-      std::size_t count = 1;
-      for (int d = 0; d < Dim; ++d)
-        count *= std::size_t(cells_[d]);
-      owner_.assign(count, -1);
-    }
+  /// An id for the solid `name` ("scene.obstacles[1]"), to claim its points with.
+  std::int32_t solid(std::string name) {
+    names_.push_back(std::move(name));
+    return static_cast<std::int32_t>(names_.size() - 1);
+  }
+  /// Throws InputError if another solid took k.
+  void claim(const Index& k, std::int32_t solid, const Vec<Dim>& p) {
     std::size_t at = 0;
     for (int d = Dim - 1; d >= 0; --d)
       at = at * std::size_t(cells_[d]) + std::size_t(k[d]);
-    const auto known = std::find(names_.begin(), names_.end(), solid);
-    const auto me = static_cast<std::int32_t>(known - names_.begin());
-    if (known == names_.end())
-      names_.push_back(solid);
-    if (owner_[at] >= 0 && owner_[at] != me) {
-      std::string where = "(";
-      for (int d = 0; d < Dim; ++d)
-        where += (d ? ", " : "") + std::to_string(p[d]);
-      throw InputError(solid, "overlaps " + names_[std::size_t(owner_[at])] + " at " + where + ")",
-                       "two solids may not build particles on one lattice point: move one, or "
-                       "join them into one solid");
-    }
-    owner_[at] = me;
+    const auto [entry, fresh] = owner_.try_emplace(at, solid);
+    if (fresh || entry->second == solid)
+      return;
+    std::string where = "(";
+    for (int d = 0; d < Dim; ++d)
+      where += (d ? ", " : "") + std::to_string(p[d]);
+    throw InputError(names_[std::size_t(solid)],
+                     "overlaps " + names_[std::size_t(entry->second)] + " at " + where + ")",
+                     "two solids may not build particles on one lattice point: move one, or "
+                     "join them into one solid");
   }
 
  private:
   Index cells_;
-  std::vector<std::int32_t> owner_;
+  std::unordered_map<std::size_t, std::int32_t> owner_;
   std::vector<std::string> names_;
 };
 
@@ -213,7 +212,7 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
   for (int d = 0; d < Dim; ++d)
     interior_hi[d] = cells[d] - 1;
   LatticeClaims<Dim> claims(cells);
-  const auto add_box = [&](const Box<Dim>& box, std::int32_t body, const std::string& solid) {
+  const auto add_box = [&](const Box<Dim>& box, std::int32_t body, std::int32_t solid) {
     for_each_index<Dim>(interior_lo, interior_hi, [&](const Index& k) {
       const Vec<Dim> p = centre_of(scene, k);
       if (!inside_box<Dim>(box, p))
@@ -232,13 +231,15 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
   };
   for (std::size_t b = 0; b < scene.obstacles.size(); ++b) {
     if (particle_walls)
-      add_box(scene.obstacles[b], ParticleStore<Dim>::no_body, indexed("scene.obstacles", b));
+      add_box(scene.obstacles[b], ParticleStore<Dim>::no_body,
+              claims.solid(indexed("scene.obstacles", b)));
   }
 
   // Solid profiles (slopes): interior lattice points inside a polygon, by their distance to
   // the fluid side (see ProfileMask above). Distance-field walls: the polygons carve the fluid
   // only.
   if (!scene.solids.empty() && particle_walls) {
+    const std::int32_t profiles = claims.solid("scene.solids");
     for_each_index<Dim>(interior_lo, interior_hi, [&](const Index& k) {
       if (!mask.solid(k[0], k[up]))
         return;
@@ -246,9 +247,9 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
       const double distance = mask.fluid_distance(k[0], k[up], keep_reach, interior_seen);
       if (distance > keep_reach)
         return;
-      claims.claim(k, "scene.solids", centre_of(scene, k));
-      particles.append(centre_of(scene, k),
-                       distance <= wall_reach ? ParticleKind::wall : ParticleKind::dummy);
+      const Vec<Dim> p = centre_of(scene, k);
+      claims.claim(k, profiles, p);
+      particles.append(p, distance <= wall_reach ? ParticleKind::wall : ParticleKind::dummy);
     });
   }
 
@@ -259,19 +260,28 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
   const auto is_mesh_body = [](const MovingWall<Dim>& wall) {
     return !wall.mesh.mesh.triangles.empty();
   };
-  std::vector<MeshDistance> meshes;  // Scene::meshes, then the mesh bodies
-  for (const SolidMesh& solid : scene.meshes)
+  std::vector<MeshDistance> meshes;           // Scene::meshes, then the mesh bodies
+  std::vector<const Box<Dim>*> built_within;  // a mesh body's box; null for Scene::meshes
+  for (const SolidMesh& solid : scene.meshes) {
     meshes.emplace_back(solid.mesh);
-  for (const MovingWall<Dim>& wall : scene.moving_walls) {
-    if (is_mesh_body(wall))
-      meshes.emplace_back(wall.mesh.mesh);
+    built_within.push_back(nullptr);
   }
+  for (const MovingWall<Dim>& wall : scene.moving_walls) {
+    if (is_mesh_body(wall)) {
+      meshes.emplace_back(wall.mesh.mesh);
+      built_within.push_back(&wall.box);
+    }
+  }
+  // Inside a mesh's solid, as far as it is built (a body's within its box).
   const auto inside_a_mesh = [&](const Vec<Dim>& p) {
     if constexpr (Dim == 3) {
-      for (const MeshDistance& mesh : meshes) {
+      for (std::size_t m = 0; m < meshes.size(); ++m) {
+        const MeshDistance& mesh = meshes[m];
         bool in_bounds = true;  // outside its bounding box a point is outside the mesh
         for (int d = 0; d < 3; ++d)
           in_bounds = in_bounds && p[d] >= mesh.lo()[d] && p[d] <= mesh.hi()[d];
+        if (built_within[m] && !inside_box<3>(*built_within[m], p))
+          continue;
         if (in_bounds && mesh.signed_distance(p) < 0)
           return true;
       }
@@ -279,7 +289,7 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
     return false;
   };
   const auto add_mesh = [&](const MeshDistance& mesh, const Box<Dim>* within, std::int32_t body,
-                            const std::string& solid) {
+                            std::int32_t solid) {
     if constexpr (Dim == 3) {
       Index lo_k{0, 0, 0}, hi_k{0, 0, 0};
       for (int d = 0; d < 3; ++d) {
@@ -305,12 +315,13 @@ void build_particles(const Scene<Dim>& scene, const Options& options,
   };
   if (particle_walls) {  // distance-field walls: the meshes carve the fluid only
     for (std::size_t m = 0; m < scene.meshes.size(); ++m)
-      add_mesh(meshes[m], nullptr, ParticleStore<Dim>::no_body, indexed("scene.meshes", m));
+      add_mesh(meshes[m], nullptr, ParticleStore<Dim>::no_body,
+               claims.solid(indexed("scene.meshes", m)));
   }
 
   for (std::size_t b = 0, mesh_body = scene.meshes.size(); b < scene.moving_walls.size(); ++b) {
     const auto body = static_cast<std::int32_t>(b);
-    const std::string solid = indexed("scene.moving_walls", b);
+    const std::int32_t solid = claims.solid(indexed("scene.moving_walls", b));
     if (is_mesh_body(scene.moving_walls[b]))
       add_mesh(meshes[mesh_body++], &scene.moving_walls[b].box, body, solid);
     else

@@ -30,7 +30,8 @@ inline bool inside_profile(const std::vector<ProfilePoint>& polygon, double x, d
 
 /// The nearest point of a polygon's boundary to (x, up): `distance` signed (negative inside),
 /// `normal` the unit outward normal there (from the point to (x, up) outside, away from it
-/// inside; the edge's own normal when (x, up) lies on the boundary).
+/// inside; the edge's own normal when (x, up) lies on the boundary). Repeated vertices are
+/// skipped; the polygon has a non-zero area (scene validation checks it).
 struct ProfileClosest {
   ProfilePoint point{};
   double distance = 0.0;
@@ -50,6 +51,8 @@ inline ProfileClosest closest_on_profile(const std::vector<ProfilePoint>& polygo
     const ProfilePoint& q = polygon[a];
     const double ex = q[0] - p[0], ey = q[1] - p[1];
     const double length2 = ex * ex + ey * ey;
+    if (!(length2 > 0))
+      continue;  // a repeated vertex (the first written again at the end): no edge
     const double t = std::clamp(((x - p[0]) * ex + (up - p[1]) * ey) / length2, 0.0, 1.0);
     const ProfilePoint foot{p[0] + t * ex, p[1] + t * ey};
     const double dx = x - foot[0], dy = up - foot[1];
