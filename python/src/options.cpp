@@ -39,8 +39,10 @@ std::string to_text(const OptionDeclaration& option, py::handle value) {
     return value.cast<bool>() ? "true" : "false";
   if (py::isinstance<py::str>(value))
     return value.cast<std::string>();
-  if (py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value))
-    return py::repr(value).cast<std::string>();
+  if (py::isinstance<py::float_>(value))  // NumPy's floats too (their repr may name the type)
+    return py::repr(py::float_(value.cast<double>())).cast<std::string>();
+  if (PyIndex_Check(value.ptr()))  // int, and NumPy's integers
+    return py::repr(py::int_(py::reinterpret_borrow<py::object>(value))).cast<std::string>();
   throw InputError(option.field(), py::repr(value).cast<std::string>(),
                    "expected a number, a bool or a name");
 }

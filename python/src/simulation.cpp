@@ -9,11 +9,14 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <span>
+#include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -201,11 +204,13 @@ class SimulationHandle {
 
   template <class Function>
   decltype(auto) visit(Function&& function) {
+    check_access();
     return std::visit(
         [&](auto& state) -> decltype(auto) { return function(*state.simulation, state); }, state_);
   }
   template <class Function>
   decltype(auto) visit(Function&& function) const {
+    check_access();
     return std::visit(
         [&](const auto& state) -> decltype(auto) { return function(*state.simulation, state); },
         state_);
@@ -214,9 +219,51 @@ class SimulationHandle {
   int dimension() const noexcept { return scene_.dimension(); }
   const SceneHandle& scene() const noexcept { return scene_; }
 
+  /// A call that works on the engine without the GIL (stepping, editing, checkpoints): while it
+  /// runs, no other Python thread may use the simulation, and it may not step again from one of
+  /// its own callbacks (`exclusive`); reading from those callbacks is fine. Built and destroyed
+  /// with the GIL held, which orders the threads that try.
+  class BusyScope {
+   public:
+    BusyScope(const SimulationHandle& handle, bool exclusive) : handle_(handle) {
+      const std::thread::id me = std::this_thread::get_id();
+      const std::thread::id busy = handle.busy_.load();
+      if (busy == std::thread::id{}) {
+        handle.busy_.store(me);
+        owner_ = true;
+      } else if (busy != me) {
+        throw std::runtime_error(
+            "mps.Simulation is in use by another thread (one simulation "
+            "per thread at a time; RunControl.cancel() stops it)");
+      } else if (exclusive) {
+        throw std::runtime_error(
+            "mps.Simulation cannot step or change from its own callbacks "
+            "(observers and progress may read it)");
+      }
+    }
+    ~BusyScope() {
+      if (owner_)
+        handle_.busy_.store(std::thread::id{});
+    }
+    BusyScope(const BusyScope&) = delete;
+    BusyScope& operator=(const BusyScope&) = delete;
+
+   private:
+    const SimulationHandle& handle_;
+    bool owner_ = false;
+  };
+
  private:
+  void check_access() const {
+    const std::thread::id busy = busy_.load();
+    if (busy != std::thread::id{} && busy != std::this_thread::get_id())
+      throw std::runtime_error(
+          "mps.Simulation is stepping in another thread: read it from that "
+          "thread's callbacks, or after the call returns");
+  }
   SceneHandle scene_;
   std::variant<State<2>, State<3>> state_;
+  mutable std::atomic<std::thread::id> busy_{};  ///< the thread working without the GIL, if any
 };
 
 template <class Function>
@@ -308,7 +355,7 @@ void bind_simulation(py::module_& module) {
            "Builds the particles of `scene` with `options` (default: the scene's), `threads` "
            "overriding options.threads. Raises InputError naming the first bad field.");
   type.def_property_readonly("dimension", &SimulationHandle::dimension);
-  type.def_property_readonly("scene", &SimulationHandle::scene,
+  type.def_property_readonly("scene", &SimulationHandle::scene, py::return_value_policy::copy,
                              "The scene file the simulation was built from (a copy).");
   type.def_property_readonly("time", [](const SimulationHandle& self) {
     return on(self, [](const auto& simulation) { return simulation.time(); });
@@ -343,6 +390,7 @@ void bind_simulation(py::module_& module) {
   type.def(
       "step",
       [](SimulationHandle& self) {
+        const SimulationHandle::BusyScope busy(self, true);
         py::gil_scoped_release release;
         return on(self, [](auto& simulation) { return simulation.step(); });
       },
@@ -352,6 +400,7 @@ void bind_simulation(py::module_& module) {
       [](SimulationHandle& self, double end_time, const py::object& on_step,
          const py::object& progress, RunControl* control) {
         std::function<void(const StepReport&)> step_callback;
+        const SimulationHandle::BusyScope busy(self, true);
         if (!on_step.is_none())
           step_callback = SharedCallable(on_step);
         RunControl local;
@@ -369,6 +418,7 @@ void bind_simulation(py::module_& module) {
       "advance_for",
       [](SimulationHandle& self, double wall_seconds, const py::object& progress,
          RunControl* control) {
+        const SimulationHandle::BusyScope busy(self, true);
         RunControl local;
         const ProgressScope scope(control, local, progress);
         py::gil_scoped_release release;
@@ -456,6 +506,7 @@ void bind_simulation(py::module_& module) {
           constexpr int Dim = dimension_of<decltype(simulation)>;
           const Box<Dim> region{to_vec<Dim>(lo, "region.lo"), to_vec<Dim>(hi, "region.hi")};
           const Vec<Dim> u = velocity ? to_vec<Dim>(*velocity, "velocity") : Vec<Dim>{};
+          const SimulationHandle::BusyScope busy(self, false);  // an edit between steps
           py::gil_scoped_release release;
           return simulation.add_fluid(region, u);
         });
@@ -633,6 +684,7 @@ void bind_simulation(py::module_& module) {
   type.def(
       "finish_frames",
       [](SimulationHandle& self) {
+        const SimulationHandle::BusyScope busy(self, false);
         py::gil_scoped_release release;
         self.visit([](auto&, auto& state) {
           for (auto& writer : state.frame_writers)
@@ -644,6 +696,7 @@ void bind_simulation(py::module_& module) {
   type.def(
       "save_checkpoint",
       [](const SimulationHandle& self, const std::filesystem::path& file) {
+        const SimulationHandle::BusyScope busy(self, false);
         py::gil_scoped_release release;
         on(self, [&](const auto& simulation) { write_checkpoint(simulation, file); });
       },
@@ -652,6 +705,7 @@ void bind_simulation(py::module_& module) {
   type.def(
       "restore_checkpoint",
       [](SimulationHandle& self, const std::filesystem::path& file, bool same_options) {
+        const SimulationHandle::BusyScope busy(self, true);
         py::gil_scoped_release release;
         on(self, [&](auto& simulation) {
           restore_checkpoint(

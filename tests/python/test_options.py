@@ -96,3 +96,11 @@ def test_describe_gives_the_declaration():
     assert "mixed" in mps.Options.describe("scheme.source")["choices"]
     assert mps.Options.describe("threads")["changes_results"] is False
     assert set(mps.Options.scheme_presets()) == {"default", "koshizuka_oka_1996"}
+
+
+def test_numpy_numbers_are_values_too():
+    import numpy
+    options = mps.Options()
+    options.solver.tolerance = numpy.float64(1e-7)
+    options.threads = numpy.int32(3)
+    assert options.solver.tolerance == 1e-7 and options.threads == 3

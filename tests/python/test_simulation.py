@@ -184,3 +184,10 @@ def test_a_moving_wall_is_driven_and_given_a_table():
     with pytest.raises(mps.InputError) as error:
         simulation.set_wall_motion(0, [1.0, 0.0], [[0, 0], [0, 0]], [[0, 0], [0, 0]])
     assert "motion" in error.value.field
+
+
+def test_the_simulation_scene_is_a_copy():
+    simulation = mps.Simulation(small_dam_break())
+    scene = simulation.scene
+    scene.name = "changed"
+    assert simulation.scene.name == "dam_break_2d"

@@ -47,3 +47,40 @@ def test_two_simulations_in_two_threads_match_their_sequential_runs():
         together = simulation.particles()
         assert numpy.array_equal(together.x, alone.x)
         assert numpy.array_equal(together.pressure, alone.pressure)
+
+
+def test_a_simulation_stepping_in_one_thread_refuses_the_others():
+    simulation = dam_break(40)
+    control = mps.RunControl()
+    started = threading.Event()
+    worker = threading.Thread(target=lambda: simulation.advance_to(
+        20.0, progress=lambda fraction: started.set(), control=control))
+    worker.start()
+    assert started.wait(timeout=60)
+    try:
+        for call in (simulation.step, simulation.particles, simulation.counts,
+                     lambda: simulation.advance_to(30.0)):
+            try:
+                call()
+                raise AssertionError(f"{call} ran while another thread stepped")
+            except RuntimeError as error:
+                assert "another thread" in str(error)
+    finally:
+        control.cancel()
+        worker.join(timeout=120)
+    assert not worker.is_alive()
+    simulation.step()  # free again once the call returned
+
+
+def test_a_callback_reads_but_does_not_step_its_simulation():
+    simulation = dam_break(10)
+    seen = []
+    simulation.add_step_observer(lambda sim, report: seen.append(sim.particles().size))
+    simulation.advance_to(0.005)
+    assert seen and all(size == seen[0] for size in seen)
+    simulation.add_step_observer(lambda sim, report: sim.step())
+    try:
+        simulation.step()
+        raise AssertionError("an observer stepped its own simulation")
+    except RuntimeError as error:
+        assert "own callbacks" in str(error)
