@@ -22,6 +22,17 @@
 
 namespace {
 
+/// The distance-field walls of `scene` at the default radii (2.1 and 3.1 l0).
+template <int Dim>
+mps::DistanceWalls<Dim> distance_walls_of(const mps::Scene<Dim>& scene) {
+  mps::Options options;
+  options.scheme.wall_model = mps::WallModel::distance_field;
+  const double l0 = scene.l0;
+  const auto constants = mps::lattice_constants<Dim>(l0, 2.1 * l0, 3.1 * l0);
+  return mps::DistanceWalls<Dim>(scene, options, 2.1 * l0, 3.1 * l0, constants.lambda,
+                                 constants.n0_laplacian);
+}
+
 template <int Dim>
 mps::WallSumRadii radii_of(double l0, const mps::Options& options = {}) {
   const auto constants =
@@ -240,13 +251,8 @@ double rectangle_profile_against_box() {
   with_profile.obstacles.clear();
   with_profile.solids.push_back(
       {{{10 * l0, 0.0}, {30 * l0, 0.0}, {30 * l0, 20 * l0}, {10 * l0, 20 * l0}}});
-  mps::Options options;
-  options.scheme.wall_model = mps::WallModel::distance_field;
-  const auto constants = mps::lattice_constants<Dim>(l0, 2.1 * l0, 3.1 * l0);
-  const mps::DistanceWalls<Dim> a(with_box, options, 2.1 * l0, 3.1 * l0, constants.lambda,
-                                  constants.n0_laplacian);
-  const mps::DistanceWalls<Dim> b(with_profile, options, 2.1 * l0, 3.1 * l0, constants.lambda,
-                                  constants.n0_laplacian);
+  const auto a = distance_walls_of(with_box);
+  const auto b = distance_walls_of(with_profile);
   const double n0 = mps::lattice_number_density<Dim>(l0, 2.1 * l0);
   double worst = 0;
   for (const double gap : {0.5, 1.0, 1.7}) {
@@ -283,13 +289,8 @@ TEST_CASE("Distance-field walls: a profile written closed (its first vertex agai
   open.solids.push_back({{{10 * l0, 0.0}, {30 * l0, 0.0}, {30 * l0, 12 * l0}}});
   mps::Scene<2> closed = open;
   closed.solids[0].vertices.push_back(closed.solids[0].vertices.front());
-  mps::Options options;
-  options.scheme.wall_model = mps::WallModel::distance_field;
-  const auto constants = mps::lattice_constants<2>(l0, 2.1 * l0, 3.1 * l0);
-  const mps::DistanceWalls<2> a(open, options, 2.1 * l0, 3.1 * l0, constants.lambda,
-                                constants.n0_laplacian);
-  const mps::DistanceWalls<2> b(closed, options, 2.1 * l0, 3.1 * l0, constants.lambda,
-                                constants.n0_laplacian);
+  const auto a = distance_walls_of(open);
+  const auto b = distance_walls_of(closed);
   const double n0 = mps::lattice_number_density<2>(l0, 2.1 * l0);
   for (const mps::Vec<2> p : {mps::Vec<2>{20 * l0, 7 * l0}, mps::Vec<2>{9.2 * l0, 0.6 * l0},
                               mps::Vec<2>{31 * l0, 6 * l0}}) {
@@ -354,13 +355,8 @@ TEST_CASE("Distance-field walls: a box mesh gives the box obstacle's sums in fro
   mps::Scene<3> with_mesh = with_box;
   with_mesh.obstacles.clear();
   with_mesh.meshes.push_back({"", mps::test::box_mesh(box.lo, box.hi)});
-  mps::Options options;
-  options.scheme.wall_model = mps::WallModel::distance_field;
-  const auto constants = mps::lattice_constants<3>(l0, 2.1 * l0, 3.1 * l0);
-  const mps::DistanceWalls<3> a(with_box, options, 2.1 * l0, 3.1 * l0, constants.lambda,
-                                constants.n0_laplacian);
-  const mps::DistanceWalls<3> b(with_mesh, options, 2.1 * l0, 3.1 * l0, constants.lambda,
-                                constants.n0_laplacian);
+  const auto a = distance_walls_of(with_box);
+  const auto b = distance_walls_of(with_mesh);
   const double n0 = mps::lattice_number_density<3>(l0, 2.1 * l0);
   for (const double gap : {0.5, 1.0, 1.7}) {  // in front of the face x = 30 l0, mid-height
     const mps::Vec<3> p{(30 + gap) * l0, 20 * l0, 15 * l0};
