@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 
+#include "geometry/vector3.hpp"
 #include "parallel/parallel.hpp"
 #include "scheme/stage_helpers.hpp"
 
@@ -191,9 +192,7 @@ WallSums<Dim> DistanceWalls<Dim>::sums_at(const Vec<Dim>& p) const {
       sums.add_rotated(table.lookup(1, {distance, 0}), frame);
     } else {
       frame[1] = {0, 1, 0};  // the extrusion axis
-      frame[2] = {frame[0][1] * frame[1][2] - frame[0][2] * frame[1][1],
-                  frame[0][2] * frame[1][0] - frame[0][0] * frame[1][2],
-                  frame[0][0] * frame[1][1] - frame[0][1] * frame[1][0]};
+      frame[2] = geometry::cross(frame[0], frame[1]);
       sums.add_rotated(table.lookup(1, {distance, 0, 0}), frame);
     }
   }
@@ -222,9 +221,7 @@ WallSums<Dim> DistanceWalls<Dim>::sums_at(const Vec<Dim>& p) const {
       }
       for (int d = 0; d < 3; ++d)
         frame[1][d] /= std::sqrt(length);
-      frame[2] = {frame[0][1] * frame[1][2] - frame[0][2] * frame[1][1],
-                  frame[0][2] * frame[1][0] - frame[0][0] * frame[1][2],
-                  frame[0][0] * frame[1][1] - frame[0][1] * frame[1][0]};
+      frame[2] = geometry::cross(frame[0], frame[1]);
       sums.add_rotated(table.lookup(1, {distance, 0, 0}), frame);
     }
   }
