@@ -62,6 +62,21 @@ add_library(mps::engine_internals ALIAS mps_engine_internals)
 target_include_directories(mps_engine_internals INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mps_engine_internals INTERFACE mps TBB::tbb Eigen3::Eigen $<BUILD_INTERFACE:mps_xsimd_headers>)
 
+# The distributed run's parts (MPI): subdomains, migration, halos and the distributed pressure
+# solve, in a library of their own so that the one-process engine neither links nor waits on MPI.
+if(MPS_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  add_library(mps_distributed
+    distributed/communicator.cpp
+    distributed/morton_decomposition.cpp
+    distributed/particle_migration.cpp
+    distributed/halo.cpp
+    distributed/distributed_pressure.cpp)
+  add_library(mps::distributed ALIAS mps_distributed)
+  target_link_libraries(mps_distributed PUBLIC mps mps_engine_internals MPI::MPI_CXX)
+  target_compile_options(mps_distributed PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
+endif()
+
 # Installation: headers, the library and an exported CMake package, so that an outside project
 # does find_package(mps CONFIG REQUIRED) and target_link_libraries(app PRIVATE mps::mps).
 include(GNUInstallDirs)

@@ -13,15 +13,16 @@ esac
 
 # The library and the runner; the test suite also builds the Python module (pybind11, NumPy,
 # pytest), reads the output with VTK's reader (python3-vtk9 with NumPy), plots with matplotlib,
-# runs the viewer under Xvfb and fuzzes the scene-file parser with clang.
+# runs the viewer under Xvfb, fuzzes the scene-file parser with clang and runs the distributed
+# parts under OpenMPI's mpirun.
 packages=(cmake g++ make libtbb-dev libeigen3-dev libxsimd-dev libtomlplusplus-dev libcli11-dev
   libassimp-dev catch2 libbenchmark-dev)
 configure_flags=()
 if [ "$mode" = test ]; then
   packages+=(python3 python3-dev pybind11-dev python3-pytest python3-vtk9 python3-numpy
     python3-matplotlib python3-pil libglfw3-dev libimgui-dev libstb-dev xvfb xauth libgl1-mesa-dri
-    clang)
-  configure_flags+=(-DMPS_BUILD_VIEWER=ON -DMPS_BUILD_PYTHON=ON)
+    clang libopenmpi-dev openmpi-bin)
+  configure_flags+=(-DMPS_BUILD_VIEWER=ON -DMPS_BUILD_PYTHON=ON -DMPS_WITH_MPI=ON)
 fi
 missing=()
 for package in "${packages[@]}"; do
@@ -50,6 +51,12 @@ if [ "$mode" = test ]; then
       exit 1
     fi
   done
+fi
+
+# The distributed tests start their ranks with OpenMPI's launcher.
+if [ "$mode" = test ] && ! command -v mpirun >/dev/null; then
+  echo "setup: mpirun not found: install the Debian package openmpi-bin" >&2
+  exit 1
 fi
 
 build=${MPS_BUILD_DIR:-build}

@@ -141,3 +141,8 @@ if(TARGET mps_python AND TARGET mps_run)
   set_tests_properties("unit: python samples plot the front, the sweep and the wave" PROPERTIES
     LABELS unit TIMEOUT 300)
 endif()
+
+# The distributed parts under mpirun (-DMPS_WITH_MPI=ON).
+if(MPS_WITH_MPI)
+  add_subdirectory(mpi)
+endif()

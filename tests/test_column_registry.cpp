@@ -192,6 +192,38 @@ TEST_CASE("ColumnRegistry: copies are deep and copy_values_from restores a saved
   CHECK_THROWS_AS(filled.registry.copy_values_from(other), std::logic_error);
 }
 
+TEST_CASE("ColumnRegistry: packed rows carry every column to another registry", "[storage]") {
+  Filled source(50);
+  Filled destination(5);
+  const std::vector<std::uint32_t> rows{7, 0, 49, 7, 13};
+  std::vector<std::byte> packed;
+  source.registry.pack_rows(rows, packed);
+  CHECK(packed.size() == rows.size() * source.registry.row_bytes());
+  const std::size_t first = destination.registry.append_rows(packed);
+  REQUIRE(first == 5);
+  REQUIRE(destination.registry.size() == 10);
+  for (std::size_t k = 0; k < 5; ++k)
+    destination.check_row(k, static_cast<std::uint32_t>(k));
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    destination.check_row(first + k, rows[k]);
+  // Bytes that are not whole rows are refused, and the registry is left as it was.
+  const std::vector<std::byte> torn(packed.begin(), packed.end() - 1);
+  CHECK_THROWS_AS(destination.registry.append_rows(torn), std::invalid_argument);
+  CHECK(destination.registry.size() == 10);
+}
+
+TEST_CASE("ColumnRegistry: keep_rows keeps the marked rows in order", "[storage]") {
+  Filled filled(20);
+  std::vector<std::uint8_t> keep(20, 0);
+  for (std::size_t i = 0; i < 20; i += 3)
+    keep[i] = 1;
+  filled.registry.keep_rows(keep);
+  REQUIRE(filled.registry.size() == 7);
+  for (std::size_t k = 0; k < 7; ++k)
+    filled.check_row(k, static_cast<std::uint32_t>(3 * k));
+  CHECK_THROWS_AS(filled.registry.keep_rows(std::vector<std::uint8_t>(3, 1)), std::logic_error);
+}
+
 TEMPLATE_TEST_CASE_SIG("ParticleStore: append and view", "[storage]", ((int Dim), Dim), 2, 3) {
   mps::ParticleStore<Dim> store;
   CHECK(store.size() == 0);

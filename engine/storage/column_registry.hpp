@@ -73,6 +73,17 @@ class ColumnRegistry {
   }
   std::span<std::byte> column_bytes(std::size_t column) { return columns_[column]->bytes(); }
 
+  /// Appends the values of every column at `rows`, row after row, to `out` (row_bytes() each):
+  /// what a particle that leaves one store for another takes with it.
+  void pack_rows(std::span<const std::uint32_t> rows, std::vector<std::byte>& out) const;
+  /// Appends rows packed by pack_rows of a registry with the same columns; returns the index
+  /// of the first new row. Throws std::invalid_argument where the bytes are not whole rows.
+  std::size_t append_rows(std::span<const std::byte> packed);
+  /// Keeps the rows where keep[i] != 0, in order (the others are gone).
+  void keep_rows(std::span<const std::uint8_t> keep);
+  /// Bytes of one packed row: bytes_per_particle().
+  std::size_t row_bytes() const { return bytes_per_particle(); }
+
  private:
   struct Column {
     explicit Column(std::string column_name) : name(std::move(column_name)) {}

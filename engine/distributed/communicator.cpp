@@ -1,0 +1,161 @@
+/// @brief The communicator handle: deterministic reductions (gathered, then added in rank order)
+/// and the all-to-all message exchange.
+#include "distributed/communicator.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace mps::distributed {
+namespace {
+
+void check(int code, const char* call) {
+  if (code != MPI_SUCCESS) {
+    char text[MPI_MAX_ERROR_STRING];
+    int length = 0;
+    MPI_Error_string(code, text, &length);
+    throw std::runtime_error(std::string(call) + " failed: " + std::string(text, length));
+  }
+}
+
+template <class T>
+std::vector<T> gather_by_rank(MPI_Comm comm, int ranks, std::span<const T> local,
+                              MPI_Datatype type) {
+  std::vector<T> all(local.size() * static_cast<std::size_t>(ranks));
+  check(MPI_Allgather(local.data(), static_cast<int>(local.size()), type, all.data(),
+                      static_cast<int>(local.size()), type, comm),
+        "MPI_Allgather");
+  return all;
+}
+
+/// Element k of the result: the ranks' k-th values added in rank order.
+template <class T>
+std::vector<T> add_in_rank_order(const std::vector<T>& gathered, std::size_t length, int ranks) {
+  std::vector<T> total(length, T{0});
+  for (int r = 0; r < ranks; ++r) {
+    for (std::size_t k = 0; k < length; ++k)
+      total[k] += gathered[static_cast<std::size_t>(r) * length + k];
+  }
+  return total;
+}
+
+}  // namespace
+
+MpiSession::MpiSession(int& argc, char**& argv) {
+  int initialised = 0;
+  MPI_Initialized(&initialised);
+  if (initialised)
+    throw std::logic_error("MpiSession: MPI is already initialised in this process");
+  check(MPI_Init(&argc, &argv), "MPI_Init");
+  // Errors come back as codes (check() turns them into exceptions) instead of aborting.
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+}
+
+MpiSession::~MpiSession() {
+  MPI_Finalize();
+}
+
+Communicator::Communicator(MPI_Comm comm) : comm_(comm) {
+  check(MPI_Comm_rank(comm_, &rank_), "MPI_Comm_rank");
+  check(MPI_Comm_size(comm_, &size_), "MPI_Comm_size");
+}
+
+double Communicator::sum(double local) const {
+  return sum(std::span<const double>(&local, 1))[0];
+}
+
+std::uint64_t Communicator::sum(std::uint64_t local) const {
+  return sum(std::span<const std::uint64_t>(&local, 1))[0];
+}
+
+std::vector<double> Communicator::sum(std::span<const double> local) const {
+  return add_in_rank_order(gather_by_rank(comm_, size_, local, MPI_DOUBLE), local.size(), size_);
+}
+
+std::vector<std::uint64_t> Communicator::sum(std::span<const std::uint64_t> local) const {
+  return add_in_rank_order(gather_by_rank(comm_, size_, local, MPI_UINT64_T), local.size(), size_);
+}
+
+double Communicator::max(double local) const {
+  double result = 0;
+  check(MPI_Allreduce(&local, &result, 1, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
+  return result;
+}
+
+double Communicator::min(double local) const {
+  double result = 0;
+  check(MPI_Allreduce(&local, &result, 1, MPI_DOUBLE, MPI_MIN, comm_), "MPI_Allreduce");
+  return result;
+}
+
+std::vector<std::uint64_t> Communicator::all_gather(std::uint64_t local) const {
+  return gather_by_rank(comm_, size_, std::span<const std::uint64_t>(&local, 1), MPI_UINT64_T);
+}
+
+std::vector<double> Communicator::all_gather(double local) const {
+  return gather_by_rank(comm_, size_, std::span<const double>(&local, 1), MPI_DOUBLE);
+}
+
+std::vector<std::uint64_t> Communicator::all_gather_varying(
+    std::span<const std::uint64_t> local) const {
+  const std::vector<std::uint64_t> lengths = all_gather(std::uint64_t{local.size()});
+  std::vector<int> counts(static_cast<std::size_t>(size_)),
+      offsets(static_cast<std::size_t>(size_));
+  std::size_t total = 0;
+  for (int r = 0; r < size_; ++r) {
+    counts[r] = static_cast<int>(lengths[r]);
+    offsets[r] = static_cast<int>(total);
+    total += lengths[r];
+  }
+  std::vector<std::uint64_t> all(total);
+  check(MPI_Allgatherv(local.data(), static_cast<int>(local.size()), MPI_UINT64_T, all.data(),
+                       counts.data(), offsets.data(), MPI_UINT64_T, comm_),
+        "MPI_Allgatherv");
+  return all;
+}
+
+std::vector<std::vector<std::byte>> Communicator::all_to_all(
+    const std::vector<std::vector<std::byte>>& to_each) const {
+  if (to_each.size() != static_cast<std::size_t>(size_))
+    throw std::logic_error("Communicator::all_to_all: one message per rank expected");
+  const auto ranks = static_cast<std::size_t>(size_);
+  std::vector<std::uint64_t> send_counts(ranks), receive_counts(ranks);
+  for (std::size_t r = 0; r < ranks; ++r)
+    send_counts[r] = to_each[r].size();
+  check(MPI_Alltoall(send_counts.data(), 1, MPI_UINT64_T, receive_counts.data(), 1, MPI_UINT64_T,
+                     comm_),
+        "MPI_Alltoall");
+  std::vector<std::vector<std::byte>> received(ranks);
+  std::vector<MPI_Request> requests;
+  requests.reserve(2 * ranks);
+  constexpr int tag = 17;
+  for (std::size_t r = 0; r < ranks; ++r) {
+    if (receive_counts[r] > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
+      throw std::runtime_error("Communicator::all_to_all: a message over 2 GiB");
+    received[r].resize(receive_counts[r]);
+    if (receive_counts[r] > 0) {
+      requests.emplace_back();
+      check(MPI_Irecv(received[r].data(), static_cast<int>(receive_counts[r]), MPI_BYTE,
+                      static_cast<int>(r), tag, comm_, &requests.back()),
+            "MPI_Irecv");
+    }
+  }
+  for (std::size_t r = 0; r < ranks; ++r) {
+    if (send_counts[r] > 0) {
+      requests.emplace_back();
+      check(MPI_Isend(to_each[r].data(), static_cast<int>(send_counts[r]), MPI_BYTE,
+                      static_cast<int>(r), tag, comm_, &requests.back()),
+            "MPI_Isend");
+    }
+  }
+  check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE),
+        "MPI_Waitall");
+  return received;
+}
+
+void Communicator::barrier() const {
+  check(MPI_Barrier(comm_), "MPI_Barrier");
+}
+
+}  // namespace mps::distributed

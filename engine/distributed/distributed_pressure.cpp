@@ -1,0 +1,130 @@
+/// @brief The distributed pressure solve: the local operator over own and ghost unknowns, the
+/// own block for the preconditioner, and distributed PCG.
+#include "distributed/distributed_pressure.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "scheme/pressure_solve.hpp"
+#include "solver/aggregation_multigrid.hpp"
+#include "solver/incomplete_cholesky.hpp"
+#include "solver/pcg.hpp"
+
+namespace mps::distributed {
+namespace {
+
+/// z = M^-1 r on the own entries by a preconditioner of the own block.
+template <class Pre>
+struct OwnBlock {
+  const Pre& preconditioner;
+  void apply(std::span<const Real> r, std::span<Real> z) const { preconditioner.apply(r, z); }
+};
+
+}  // namespace
+
+template <int Dim>
+DistributedPressureResult solve_distributed_pressure(const Communicator& comm,
+                                                     const HaloPattern& halo,
+                                                     const StepContext<Dim>& context,
+                                                     PressureSystem& system) {
+  const SolverOptions& solver = context.options.solver;
+  if (!solver.cache_weights)
+    throw std::invalid_argument("solve_distributed_pressure: needs solver.cache_weights = true");
+  const UnknownNumbering& unknowns = system.unknowns;
+  const std::size_t m = unknowns.size();
+  const std::size_t owned =
+      static_cast<std::size_t>(std::lower_bound(unknowns.particle.begin(), unknowns.particle.end(),
+                                                static_cast<std::uint32_t>(halo.owned)) -
+                               unknowns.particle.begin());
+  DistributedPressureResult result;
+  result.owned_unknowns = owned;
+  result.ghost_unknowns = m - owned;
+  const HaloPattern pattern = restrict_pattern(comm, halo, unknowns.column, owned);
+
+  PreconditionerKind choice = solver.preconditioner;
+  if (choice == PreconditionerKind::automatic)
+    choice = PreconditionerKind::aggregation_multigrid;
+  const Real strong_radius = choice == PreconditionerKind::aggregation_multigrid
+                                 ? solver.multigrid_smoothing_radius * context.l0
+                                 : Real(0);
+  // The local rows over own and ghost unknowns (CG's products), and the own block: the same rows
+  // with the columns of ghost unknowns dropped, the diagonal whole (the preconditioner's).
+  const CachedPressureOperator<Dim, Real> local =
+      gather_pressure_operator<Dim, Real>(context, system, 0);
+  UnknownNumbering own_numbering;
+  own_numbering.particle.assign(unknowns.particle.begin(),
+                                unknowns.particle.begin() + static_cast<std::ptrdiff_t>(owned));
+  own_numbering.column = unknowns.column;
+  for (auto& column : own_numbering.column) {
+    if (column != UnknownNumbering::none && column >= owned)
+      column = UnknownNumbering::none;
+  }
+  std::vector<Real> own_diagonal(owned, 0);
+  const auto kind = std::as_const(context.particles).kind();
+  const CachedPressureOperator<Dim, Real> own_block(
+      context.neighbors, context.positions(), own_numbering, std::span<Real>(own_diagonal),
+      context.re_laplacian(), pressure_pair_weight(context),
+      [kind](std::uint32_t j) { return !is_dummy(kind[j]); }, system.shift,
+      CachedOperatorStorage<Real>{}, strong_radius);
+
+  const std::span<const Real> b(system.unknown_source);
+  const std::span<Real> p(system.unknown_solution);
+  switch (choice) {
+    case PreconditionerKind::incomplete_cholesky: {
+      IncompleteCholeskyOptions ic;
+      ic.single_precision_factor = solver.preconditioner_precision == Precision::single_precision;
+      ic.blocks = static_cast<std::size_t>(solver.preconditioner_blocks);
+      IncompleteCholeskyPreconditioner factor;
+      factor.factorize(own_block, ic);
+      result.solver = distributed_conjugate_gradient(
+          comm, pattern, local, OwnBlock<decltype(factor)>{factor}, b, p, solver, &result.counts);
+      break;
+    }
+    case PreconditionerKind::aggregation_multigrid: {
+      AggregationMultigridOptions multigrid;
+      multigrid.aggregate_size = std::size_t{1} << Dim;
+      multigrid.cycles_per_level =
+          takes_w_cycle(solver.multigrid_cycle,
+                        static_cast<std::size_t>(comm.sum(std::uint64_t{owned})))
+              ? 2
+              : 1;
+      const auto solve_with = [&](const auto& rows) {
+        const AggregationMultigridPreconditioner preconditioner(rows, multigrid);
+        return distributed_conjugate_gradient(comm, pattern, local,
+                                              OwnBlock<decltype(preconditioner)>{preconditioner}, b,
+                                              p, solver, &result.counts);
+      };
+      result.solver =
+          own_block.has_strong_part() ? solve_with(own_block.strong_part()) : solve_with(own_block);
+      break;
+    }
+    default: {
+      const JacobiPreconditioner jacobi{std::span<const Real>(own_diagonal)};
+      result.solver = distributed_conjugate_gradient(comm, pattern, local,
+                                                     OwnBlock<JacobiPreconditioner>{jacobi}, b, p,
+                                                     solver, &result.counts);
+      break;
+    }
+  }
+  // The pressure column: the solution at the unknowns (own and ghost), 0 elsewhere.
+  const bool clamp = context.options.clamp_negative_pressure;
+  auto pressure = context.particles.pressure();
+  for (std::size_t i = 0; i < pressure.size(); ++i) {
+    const std::uint32_t u = unknowns.column[i];
+    pressure[i] = u == UnknownNumbering::none ? Real(0) : (clamp ? std::max(p[u], Real(0)) : p[u]);
+  }
+  return result;
+}
+
+template DistributedPressureResult solve_distributed_pressure<2>(const Communicator&,
+                                                                 const HaloPattern&,
+                                                                 const StepContext<2>&,
+                                                                 PressureSystem&);
+template DistributedPressureResult solve_distributed_pressure<3>(const Communicator&,
+                                                                 const HaloPattern&,
+                                                                 const StepContext<3>&,
+                                                                 PressureSystem&);
+
+}  // namespace mps::distributed

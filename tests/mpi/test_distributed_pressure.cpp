@@ -1,0 +1,127 @@
+/// @brief The pressure Poisson equation (13) of a real scene solved across the ranks: the
+/// engine's stages over each rank's own particles and ghosts (n*, div u*, the free surface,
+/// the assembly), then distributed PCG, give the pressure of one process's solve within the
+/// solver's tolerance, for each preconditioner (Jacobi, and the rank-local multigrid and
+/// incomplete Cholesky blocks).
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "distributed/distributed_pressure.hpp"
+#include "distributed_fixture.hpp"
+#include "scheme/pressure_solve.hpp"
+
+namespace {
+
+using mps::distributed::Communicator;
+using mps::testing::on_every_rank;
+
+/// Column indices by name.
+std::vector<std::size_t> columns_named(const mps::ColumnRegistry& columns,
+                                       std::initializer_list<const char*> names) {
+  std::vector<std::size_t> found;
+  for (const char* name : names) {
+    for (std::size_t c = 0; c < columns.column_count(); ++c) {
+      if (columns.column_name(c) == name)
+        found.push_back(c);
+    }
+  }
+  return found;
+}
+
+template <int Dim>
+void check_distributed_pressure(double resolution, int steps, mps::PreconditionerKind choice) {
+  const Communicator comm;
+  mps::Options options;
+  options.solver.preconditioner = choice;
+  options.solver.tolerance = 1e-10;
+  const mps::testing::SteppedScene<Dim> stepped(resolution, steps, options);
+  const std::size_t total = stepped.particles.size();
+
+  // One process: the stages over the whole store.
+  mps::testing::ListedStore<Dim> whole(stepped, stepped.particles);
+  {
+    const auto context = whole.context();
+    const auto density = mps::compute_number_density(context);
+    mps::set_pressure_conditions(context);
+    mps::assemble_pressure_system(context, density, stepped.dt, whole.workspace.pressure_system);
+  }
+  const mps::SolverReport serial =
+      mps::solve_pressure_system(whole.context(), whole.workspace.pressure_system);
+  REQUIRE(serial.converged);
+  std::vector<double> serial_pressure(total);
+  double largest = 0;
+  for (std::size_t i = 0; i < total; ++i) {
+    serial_pressure[whole.particles.id()[i]] = whole.particles.pressure()[i];
+    largest = std::max(largest, std::abs(whole.particles.pressure()[i]));
+  }
+
+  // Across the ranks: own particles and ghosts, the same stages, conditions refreshed.
+  mps::ParticleStore<Dim> local = stepped.particles;
+  std::vector<std::uint32_t> costs(total, 1);
+  const auto decomposition = mps::distributed::MortonDecomposition<Dim>::balanced(
+      comm, stepped.grid(), local.positions(), costs);
+  mps::distributed::keep_owned_particles(comm, decomposition, local);
+  const auto halo =
+      mps::distributed::append_ghosts(comm, decomposition, stepped.domain.cell_size, local);
+  mps::testing::ListedStore<Dim> mine(stepped, std::move(local));
+  const auto context = mine.context();
+  const auto density = mps::compute_number_density(context);
+  mps::set_pressure_conditions(context);
+  mps::distributed::HaloExchange exchange;
+  exchange.refresh_columns(
+      comm, halo, mine.particles.columns(),
+      columns_named(mine.particles.columns(), {"number_density", "condition"}));
+  auto& system = mine.workspace.pressure_system;
+  mps::assemble_pressure_system(context, density, stepped.dt, system);
+  const auto result = mps::distributed::solve_distributed_pressure(comm, halo, context, system);
+  CHECK(result.solver.converged);
+  CHECK(comm.sum(std::uint64_t{result.owned_unknowns}) ==
+        whole.workspace.pressure_system.unknown_count);
+
+  // Own rows against one process's pressure: the difference of two solves to a relative
+  // residual of 1e-10 (the orders of their sums differ).
+  double difference = 0;
+  for (std::size_t i = 0; i < halo.owned; ++i)
+    difference = std::max(difference, std::abs(mine.particles.pressure()[i] -
+                                               serial_pressure[mine.particles.id()[i]]));
+  difference = comm.max(difference);
+  CHECK(difference <= 1e-6 * largest);
+  // Ghost rows hold their owners' solution.
+  double ghost_difference = 0;
+  for (std::size_t i = halo.owned; i < mine.particles.size(); ++i)
+    ghost_difference =
+        std::max(ghost_difference,
+                 std::abs(mine.particles.pressure()[i] - serial_pressure[mine.particles.id()[i]]));
+  CHECK(comm.max(ghost_difference) <= 1e-6 * largest);
+  // Jacobi's iteration is the same on every rank count (the preconditioner is local to a
+  // row): the iteration counts agree to the rounding of the sums.
+  if (choice == mps::PreconditionerKind::jacobi)
+    CHECK(std::abs(result.solver.iterations - serial.iterations) <= 2 + serial.iterations / 50);
+  if (comm.rank() == 0) {
+    std::printf(
+        "%dD ranks %d preconditioner %d: one process %d iterations, distributed %d; "
+        "max |dP| %.3g of %.3g; halo refreshes %zu, reductions %zu\n",
+        Dim, comm.size(), static_cast<int>(choice), serial.iterations, result.solver.iterations,
+        difference, largest, result.counts.halo_refreshes, result.counts.reductions);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("the 2D dam break's pressure solved across ranks is one process's", "[distributed]") {
+  for (const auto choice :
+       {mps::PreconditionerKind::jacobi, mps::PreconditionerKind::aggregation_multigrid,
+        mps::PreconditionerKind::incomplete_cholesky}) {
+    check_distributed_pressure<2>(40, 100, choice);
+  }
+}
+
+TEST_CASE("the 3D dam break's pressure solved across ranks is one process's", "[distributed]") {
+  for (const auto choice :
+       {mps::PreconditionerKind::jacobi, mps::PreconditionerKind::aggregation_multigrid}) {
+    check_distributed_pressure<3>(10, 40, choice);
+  }
+}
