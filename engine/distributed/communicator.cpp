@@ -154,6 +154,17 @@ std::vector<std::vector<std::byte>> Communicator::all_to_all(
   return received;
 }
 
+void Communicator::broadcast(std::string& value, int root) const {
+  std::uint64_t length = value.size();
+  check(MPI_Bcast(&length, 1, MPI_UINT64_T, root, comm_), "MPI_Bcast");
+  value.resize(length);
+  check(MPI_Bcast(value.data(), static_cast<int>(length), MPI_CHAR, root, comm_), "MPI_Bcast");
+}
+
+void Communicator::broadcast(long long& value, int root) const {
+  check(MPI_Bcast(&value, 1, MPI_LONG_LONG, root, comm_), "MPI_Bcast");
+}
+
 void Communicator::barrier() const {
   check(MPI_Barrier(comm_), "MPI_Barrier");
 }

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <mpi.h>
@@ -51,6 +52,10 @@ class Communicator {
   /// the message from each rank. Counts travel first (MPI_Alltoall), then the bytes.
   std::vector<std::vector<std::byte>> all_to_all(
       const std::vector<std::vector<std::byte>>& to_each) const;
+
+  /// root's value on every rank.
+  void broadcast(std::string& value, int root) const;
+  void broadcast(long long& value, int root) const;
 
   void barrier() const;
 

@@ -43,13 +43,22 @@ class StepGuard {
   template <class Attempt, class Discard>
   StepReport run(const ParticleStore<Dim>& particles, StageTimer& timer, std::size_t step,
                  double time, const Attempt& attempt, const Discard& discard) {
+    return run(particles, timer, step, time, attempt, discard,
+               [](std::optional<StepFailure> failure) { return failure; });
+  }
+  /// The same where the verdict on an attempt is agreed beyond this store: agree(this store's
+  /// failure) returns the failure that holds for the whole run (a distributed run's ranks
+  /// retry or stop together).
+  template <class Attempt, class Discard, class Agree>
+  StepReport run(const ParticleStore<Dim>& particles, StageTimer& timer, std::size_t step,
+                 double time, const Attempt& attempt, const Discard& discard, const Agree& agree) {
     Real dt_cap = std::numeric_limits<Real>::infinity();
     for (int retries = 0;; ++retries) {
       StepReport report;
       report.seconds.checks += timer.lap();
       attempt(report, dt_cap);
       timer.lap();
-      const std::optional<StepFailure> failure = check(particles, report.solver, report.dt);
+      const std::optional<StepFailure> failure = agree(check(particles, report.solver, report.dt));
       report.seconds.checks += timer.lap();
       if (!failure) {
         report.retries = retries;
