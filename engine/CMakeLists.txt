@@ -72,7 +72,8 @@ if(MPS_WITH_MPI)
     distributed/particle_migration.cpp
     distributed/halo.cpp
     distributed/distributed_pressure.cpp
-    distributed/distributed_simulation.cpp)
+    distributed/distributed_simulation.cpp
+    distributed/distributed_output.cpp)
   add_library(mps::distributed ALIAS mps_distributed)
   target_link_libraries(mps_distributed PUBLIC mps mps_engine_internals MPI::MPI_CXX)
   target_compile_options(mps_distributed PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)

@@ -154,6 +154,31 @@ std::vector<std::vector<std::byte>> Communicator::all_to_all(
   return received;
 }
 
+std::vector<std::byte> Communicator::gather_to_root(std::span<const std::byte> local,
+                                                    int root) const {
+  if (local.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw std::runtime_error("Communicator::gather_to_root: a message over 2 GiB");
+  const int length = static_cast<int>(local.size());
+  std::vector<int> lengths(static_cast<std::size_t>(size_)),
+      offsets(static_cast<std::size_t>(size_));
+  check(MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, root, comm_), "MPI_Gather");
+  std::vector<std::byte> all;
+  if (rank_ == root) {
+    std::size_t total = 0;
+    for (int r = 0; r < size_; ++r) {
+      offsets[r] = static_cast<int>(total);
+      total += static_cast<std::size_t>(lengths[r]);
+    }
+    if (total > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+      throw std::runtime_error("Communicator::gather_to_root: over 2 GiB in all");
+    all.resize(total);
+  }
+  check(MPI_Gatherv(local.data(), length, MPI_BYTE, all.data(), lengths.data(), offsets.data(),
+                    MPI_BYTE, root, comm_),
+        "MPI_Gatherv");
+  return all;
+}
+
 void Communicator::broadcast(std::string& value, int root) const {
   std::uint64_t length = value.size();
   check(MPI_Bcast(&length, 1, MPI_UINT64_T, root, comm_), "MPI_Bcast");

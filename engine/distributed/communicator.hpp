@@ -53,6 +53,9 @@ class Communicator {
   std::vector<std::vector<std::byte>> all_to_all(
       const std::vector<std::vector<std::byte>>& to_each) const;
 
+  /// Every rank's bytes, concatenated by rank, on `root` (empty elsewhere).
+  std::vector<std::byte> gather_to_root(std::span<const std::byte> local, int root) const;
+
   /// root's value on every rank.
   void broadcast(std::string& value, int root) const;
   void broadcast(long long& value, int root) const;

@@ -411,6 +411,11 @@ ParticleView<Dim> DistributedSimulation<Dim>::own_particles() const {
 }
 
 template <int Dim>
+const ParticleStore<Dim>& DistributedSimulation<Dim>::store() const noexcept {
+  return impl_->particles;
+}
+
+template <int Dim>
 SubdomainCounts DistributedSimulation<Dim>::counts() const {
   const Impl& state = *impl_;
   SubdomainCounts counts;
@@ -427,6 +432,11 @@ SubdomainCounts DistributedSimulation<Dim>::counts() const {
 template <int Dim>
 const Scene<Dim>& DistributedSimulation<Dim>::scene() const noexcept {
   return impl_->scene;
+}
+
+template <int Dim>
+const LatticeConstants& DistributedSimulation<Dim>::constants() const noexcept {
+  return impl_->constants;
 }
 
 template <int Dim>

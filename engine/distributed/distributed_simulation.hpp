@@ -17,6 +17,12 @@
 #include "mps/particles.hpp"
 #include "mps/report.hpp"
 #include "mps/scene.hpp"
+#include "mps/simulation.hpp"
+
+namespace mps {
+template <int Dim>
+class ParticleStore;
+}  // namespace mps
 
 namespace mps::distributed {
 
@@ -48,8 +54,12 @@ class DistributedSimulation {
   std::size_t step_count() const noexcept;
   /// This rank's own particles (rows [0, owned) of its store: no ghosts).
   ParticleView<Dim> own_particles() const;
+  /// This rank's whole store: own rows [0, counts().owned), then the ghosts.
+  const ParticleStore<Dim>& store() const noexcept;
   SubdomainCounts counts() const;
   const Scene<Dim>& scene() const noexcept;
+  /// The lattice's constants (n0, lambda), as Simulation::constants().
+  const LatticeConstants& constants() const noexcept;
   const Options& options() const noexcept;
   const Communicator& communicator() const noexcept;
 

@@ -120,6 +120,38 @@ void VtkSeriesWriter::write_frame(double time, const ParticleView<Dim>& particle
   write_collection();
 }
 
+void VtkSeriesWriter::record_frame(double time, std::string file) {
+  frames_.emplace_back(time, std::move(file));
+  write_collection();
+}
+
+void write_pvtu(const std::filesystem::path& file, const std::vector<std::string>& pieces) {
+  std::ostringstream xml;
+  auto array = [&](const char* type, const char* name, int components) {
+    xml << "      <PDataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\""
+        << components << "\"/>\n";
+  };
+  xml << "<?xml version=\"1.0\"?>\n"
+      << "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+         "header_type=\"UInt64\">\n"
+      << "  <PUnstructuredGrid GhostLevel=\"0\">\n"
+      << "    <PPointData Scalars=\"pressure\" Vectors=\"velocity\">\n";
+  // The arrays of write_vtu, in its order.
+  array("Float64", "velocity", 3);
+  array("Float64", "pressure", 1);
+  array("Float64", "number_density", 1);
+  array("Int32", "kind", 1);
+  array("Int32", "condition", 1);
+  array("Int32", "id", 1);
+  xml << "    </PPointData>\n    <PPoints>\n";
+  array("Float64", "position", 3);
+  xml << "    </PPoints>\n";
+  for (const std::string& piece : pieces)
+    xml << "    <Piece Source=\"" << piece << "\"/>\n";
+  xml << "  </PUnstructuredGrid>\n</VTKFile>\n";
+  write_file(file, xml.str(), "", "");
+}
+
 void VtkSeriesWriter::write_collection() const {
   std::ostringstream xml;
   xml.precision(10);

@@ -20,6 +20,10 @@ class VtkSeriesWriter {
   template <int Dim>
   void write_frame(double time, const ParticleView<Dim>& particles);
 
+  /// Lists a frame written by someone else (a .pvtu of a distributed run's pieces) in the
+  /// collection, as write_frame does its own.
+  void record_frame(double time, std::string file);
+
   std::size_t frames() const noexcept { return frames_.size(); }
   std::filesystem::path collection_path() const;
 
@@ -33,5 +37,9 @@ class VtkSeriesWriter {
 /// One .vtu file of the particles (positions padded to 3 components in 2D).
 template <int Dim>
 void write_vtu(const std::filesystem::path& file, const ParticleView<Dim>& particles);
+
+/// One .pvtu file that gathers `pieces` (.vtu files of write_vtu, named relative to the .pvtu's
+/// folder) into one data set: ParaView opens a distributed run's frame as one file.
+void write_pvtu(const std::filesystem::path& file, const std::vector<std::string>& pieces);
 
 }  // namespace mps

@@ -14,3 +14,13 @@ foreach(ranks 1 2 4)
   set_tests_properties("${name}" PROPERTIES LABELS unit TIMEOUT 600 PROCESSORS ${ranks}
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 endforeach()
+
+# The runner under mpirun against the runner alone (probes, .pvtu frames read by VTK, bad input).
+if(TARGET mps_run)
+  set(name "unit: mps_run on 2 ranks gives the one-process run")
+  add_test(NAME "${name}"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runner/run_distributed_runner_test.sh
+            $<TARGET_FILE:mps_run> ${MPIEXEC_EXECUTABLE} ${MPS_TEST_PYTHON})
+  set_tests_properties("${name}" PROPERTIES LABELS unit TIMEOUT 300 PROCESSORS 2
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endif()
