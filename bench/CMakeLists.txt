@@ -15,6 +15,13 @@ add_executable(mps_scene_bench scene_benchmark.cpp)
 target_link_libraries(mps_scene_bench PRIVATE mps_command_line mps::engine_internals)
 target_compile_options(mps_scene_bench PRIVATE -Wall -Wextra -Wpedantic)
 
+# mps_distributed_bench: the dam break across the ranks of an MPI launch (docs/scaling.md).
+if(MPS_WITH_MPI)
+  add_executable(mps_distributed_bench distributed_scaling.cpp)
+  target_link_libraries(mps_distributed_bench PRIVATE mps::distributed)
+  target_compile_options(mps_distributed_bench PRIVATE -Wall -Wextra -Wpedantic)
+endif()
+
 if(MPS_NATIVE)
   target_compile_options(bench_kernels PRIVATE -march=native)
   target_compile_options(mps_scene_bench PRIVATE -march=native)

@@ -23,6 +23,7 @@ namespace mps::distributed {
 struct DistributedSolveCounts {
   std::size_t halo_refreshes = 0;
   std::size_t reductions = 0;
+  std::size_t halo_bytes = 0;  ///< sent from this rank by the refreshes
 };
 
 /// Solves A x = b from the start in x. `A.apply(x, y)` computes the local rows (the own rows
@@ -49,6 +50,7 @@ SolverReport distributed_conjugate_gradient(const Communicator& comm, const Halo
   };
   SolverReport report;
   const auto finish = [&] {
+    tally.halo_bytes = exchange.bytes_sent();
     if (counts)
       *counts = tally;
     return report;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -50,24 +51,36 @@ DistributedPressureResult solve_distributed_pressure(const Communicator& comm,
                                  ? solver.multigrid_smoothing_radius * context.l0
                                  : Real(0);
   // The local rows over own and ghost unknowns (CG's products), and the own block: the same rows
-  // with the columns of ghost unknowns dropped, the diagonal whole (the preconditioner's).
-  const CachedPressureOperator<Dim, Real> local =
-      gather_pressure_operator<Dim, Real>(context, system, 0);
+  // with the columns of ghost unknowns dropped, the diagonal whole (the preconditioner's). With
+  // no ghost unknowns (one rank) the two are one operator. Both keep their arrays in the
+  // workspace from one step to the next.
+  auto& workspace = context.workspace;
+  const bool has_ghost_unknowns = comm.sum(std::uint64_t{m - owned}) > 0;
+  CachedPressureOperator<Dim, Real> local = gather_pressure_operator<Dim, Real>(
+      context, system, has_ghost_unknowns ? Real(0) : strong_radius,
+      std::move(workspace.pressure_operator));
   UnknownNumbering own_numbering;
-  own_numbering.particle.assign(unknowns.particle.begin(),
-                                unknowns.particle.begin() + static_cast<std::ptrdiff_t>(owned));
-  own_numbering.column = unknowns.column;
-  for (auto& column : own_numbering.column) {
-    if (column != UnknownNumbering::none && column >= owned)
-      column = UnknownNumbering::none;
+  std::vector<Real> own_diagonal;
+  std::optional<CachedPressureOperator<Dim, Real>> separate_block;
+  if (has_ghost_unknowns) {
+    own_numbering.particle.assign(unknowns.particle.begin(),
+                                  unknowns.particle.begin() + static_cast<std::ptrdiff_t>(owned));
+    own_numbering.column = unknowns.column;
+    for (auto& column : own_numbering.column) {
+      if (column != UnknownNumbering::none && column >= owned)
+        column = UnknownNumbering::none;
+    }
+    own_diagonal.assign(owned, 0);
+    const auto kind = std::as_const(context.particles).kind();
+    separate_block.emplace(
+        context.neighbors, context.positions(), own_numbering, std::span<Real>(own_diagonal),
+        context.re_laplacian(), pressure_pair_weight(context),
+        [kind](std::uint32_t j) { return !is_dummy(kind[j]); }, system.shift,
+        std::move(workspace.pressure_operator_own_block), strong_radius);
   }
-  std::vector<Real> own_diagonal(owned, 0);
-  const auto kind = std::as_const(context.particles).kind();
-  const CachedPressureOperator<Dim, Real> own_block(
-      context.neighbors, context.positions(), own_numbering, std::span<Real>(own_diagonal),
-      context.re_laplacian(), pressure_pair_weight(context),
-      [kind](std::uint32_t j) { return !is_dummy(kind[j]); }, system.shift,
-      CachedOperatorStorage<Real>{}, strong_radius);
+  const CachedPressureOperator<Dim, Real>& own_block = separate_block ? *separate_block : local;
+  const std::span<const Real> block_diagonal =
+      separate_block ? std::span<const Real>(own_diagonal) : system.unknown_diagonal;
 
   const std::span<const Real> b(system.unknown_source);
   const std::span<Real> p(system.unknown_solution);
@@ -101,13 +114,16 @@ DistributedPressureResult solve_distributed_pressure(const Communicator& comm,
       break;
     }
     default: {
-      const JacobiPreconditioner jacobi{std::span<const Real>(own_diagonal)};
+      const JacobiPreconditioner jacobi{block_diagonal};
       result.solver = distributed_conjugate_gradient(comm, pattern, local,
                                                      OwnBlock<JacobiPreconditioner>{jacobi}, b, p,
                                                      solver, &result.counts);
       break;
     }
   }
+  workspace.pressure_operator = local.release_storage();
+  if (separate_block)
+    workspace.pressure_operator_own_block = separate_block->release_storage();
   // The pressure column: the solution at the unknowns (own and ghost), 0 elsewhere.
   const bool clamp = context.options.clamp_negative_pressure;
   auto pressure = context.particles.pressure();

@@ -83,6 +83,7 @@ struct DistributedSimulation<Dim>::Impl {
       : comm(comm_in),
         scene(checked(scene_in, options_in)),
         options(without_resort(options_in)),
+        resort_interval(options_in.resort_interval),
         arena(options_in.threads > 0 ? options_in.threads : tbb::task_arena::automatic),
         constants(lattice_constants<Dim>(scene.l0, options.re_number_density * scene.l0,
                                          options.re_laplacian * scene.l0)),
@@ -182,7 +183,10 @@ struct DistributedSimulation<Dim>::Impl {
       }
     }
     migrate_particles(comm, decomposition, particles);
-    sort_own_rows();
+    // Own rows into Morton order every resort_interval builds, as one process re-sorts.
+    if (resort_interval > 0 && rebuilds % static_cast<std::size_t>(resort_interval) == 0)
+      sort_own_rows();
+    ++rebuilds;
     owned = particles.size();
     halo = append_ghosts(comm, decomposition, halo_width(), particles);
     neighbors.invalidate();
@@ -274,6 +278,10 @@ struct DistributedSimulation<Dim>::Impl {
       extrapolate_dummy_pressure(ctx);
       refresh(pressure_columns);
       report.solver = pressure.solver;
+      cg_totals.iterations += static_cast<std::size_t>(pressure.solver.iterations);
+      cg_totals.halo_refreshes += pressure.counts.halo_refreshes;
+      cg_totals.reductions += pressure.counts.reductions;
+      cg_totals.halo_bytes += pressure.counts.halo_bytes;
       report.pressure_unknowns =
           static_cast<std::size_t>(comm.sum(std::uint64_t{pressure.owned_unknowns}));
       seconds.pressure_solve += timer.lap();
@@ -345,6 +353,8 @@ struct DistributedSimulation<Dim>::Impl {
   const Communicator& comm;
   Scene<Dim> scene;
   Options options;
+  int resort_interval;       ///< the caller's: the own rows' re-sort
+  std::size_t rebuilds = 0;  ///< list builds since the start
   tbb::task_arena arena;
   LatticeConstants constants;
   SceneDomain<Dim> domain;
@@ -366,6 +376,9 @@ struct DistributedSimulation<Dim>::Impl {
   double rebalance_threshold = 0.1;
   double imbalance = 1.0;
   std::size_t rebalances = 0;
+  struct {
+    std::size_t iterations = 0, halo_refreshes = 0, reductions = 0, halo_bytes = 0;
+  } cg_totals;  ///< of the pressure solves since the start
   double time = 0;
   std::size_t clock_step = 0;
 };
@@ -426,6 +439,10 @@ SubdomainCounts DistributedSimulation<Dim>::counts() const {
   counts.rebalances = state.rebalances;
   counts.halo_messages = state.exchange.messages_sent();
   counts.halo_bytes = state.exchange.bytes_sent();
+  counts.cg_iterations = state.cg_totals.iterations;
+  counts.cg_halo_refreshes = state.cg_totals.halo_refreshes;
+  counts.cg_reductions = state.cg_totals.reductions;
+  counts.cg_halo_bytes = state.cg_totals.halo_bytes;
   return counts;
 }
 

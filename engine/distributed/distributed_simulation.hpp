@@ -33,6 +33,9 @@ struct SubdomainCounts {
   double imbalance = 1.0;             ///< the slowest rank's cost over the mean (1: even)
   std::size_t rebalances = 0;         ///< decompositions chosen anew since the start
   std::size_t halo_messages = 0, halo_bytes = 0;  ///< this rank's, sent since the start
+  /// Of the pressure solves since the start: CG iterations, the halo refreshes and the global
+  /// reductions they took, and the bytes their refreshes sent from this rank.
+  std::size_t cg_iterations = 0, cg_halo_refreshes = 0, cg_reductions = 0, cg_halo_bytes = 0;
 };
 
 template <int Dim>

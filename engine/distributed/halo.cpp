@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 namespace mps::distributed {
 namespace {
@@ -42,12 +43,15 @@ HaloPattern append_ghosts(const Communicator& comm, const MortonDecomposition<Di
   const auto ranks = static_cast<std::size_t>(comm.size());
   const std::size_t owned = store.size();
   std::vector<std::vector<std::uint32_t>> to_rank(ranks);
-  std::vector<std::uint8_t> listed(ranks);
-  for (std::size_t i = 0; i < owned; ++i) {
-    const auto cell = grid.cell_of(store.position_of(i));
-    std::fill(listed.begin(), listed.end(), std::uint8_t{0});
-    listed[static_cast<std::size_t>(comm.rank())] = 1;
-    // Every cell within `reach` cells of the particle's (clamped to the grid).
+  // The other ranks that own a cell within `reach` cells of a cell (clamped to the grid),
+  // found once per cell: the particles of a cell share them.
+  std::unordered_map<std::size_t, std::vector<int>> ranks_near_cell;
+  const auto ranks_near =
+      [&](const std::array<std::int32_t, Dim>& cell) -> const std::vector<int>& {
+    const auto [entry, inserted] = ranks_near_cell.try_emplace(grid.linear(cell));
+    if (!inserted)
+      return entry->second;
+    std::vector<int>& near = entry->second;
     std::array<std::int32_t, Dim> offset;
     offset.fill(-reach);
     while (true) {
@@ -58,18 +62,22 @@ HaloPattern append_ghosts(const Communicator& comm, const MortonDecomposition<Di
         inside = inside && other[d] >= 0 && other[d] < grid.dims[d];
       }
       if (inside) {
-        const auto owner =
-            static_cast<std::size_t>(decomposition.owner_of_key(decomposition.key_of_cell(other)));
-        if (!listed[owner]) {
-          listed[owner] = 1;
-          to_rank[owner].push_back(static_cast<std::uint32_t>(i));
-        }
+        const int owner = decomposition.owner_of_key(decomposition.key_of_cell(other));
+        if (owner != comm.rank() && std::find(near.begin(), near.end(), owner) == near.end())
+          near.push_back(owner);
       }
       int d = 0;
       while (d < Dim && ++offset[d] > reach)
         offset[d++] = -reach;
       if (d == Dim)
         break;
+    }
+    return near;
+  };
+  if (comm.size() > 1) {
+    for (std::size_t i = 0; i < owned; ++i) {
+      for (const int owner : ranks_near(grid.cell_of(store.position_of(i))))
+        to_rank[static_cast<std::size_t>(owner)].push_back(static_cast<std::uint32_t>(i));
     }
   }
   std::vector<std::vector<std::byte>> messages(ranks);

@@ -36,7 +36,8 @@ MigrationCounts migrate_particles(const Communicator& comm,
   std::vector<std::vector<std::byte>> messages(ranks);
   for (std::size_t r = 0; r < ranks; ++r)
     store.columns().pack_rows(leaving[r], messages[r]);
-  store.columns().keep_rows(stays);
+  if (counts.sent > 0)
+    store.columns().keep_rows(stays);
   const std::vector<std::vector<std::byte>> arrived = comm.all_to_all(messages);
   const std::size_t before = store.size();
   for (const auto& message : arrived)

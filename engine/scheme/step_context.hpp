@@ -35,6 +35,9 @@ struct PressureSystem {
 struct StepWorkspace {
   CachedOperatorStorage<double> pressure_operator;
   CachedOperatorStorage<float> pressure_operator_single;  ///< SolverOptions::operator_precision
+  /// A distributed run's own block of the operator, for its preconditioner
+  /// (distributed/distributed_pressure.hpp).
+  CachedOperatorStorage<double> pressure_operator_own_block;
   IncompleteCholeskyPreconditioner incomplete_cholesky;
   PressureSystem pressure_system;
   /// The arrays of compute_number_density's result (NumberDensityResult).
