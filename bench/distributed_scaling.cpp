@@ -3,7 +3,8 @@
 /// particles, ghosts per own particle, wall seconds per step (the slowest rank's), CG
 /// iterations, halo messages and bytes per step, reductions per CG iteration, the balance.
 ///   mpirun -np N mps_distributed_bench [--dim 3] [--resolution 20] [--depth-scale 1]
-///       [--steps 100] [--threads 1] [--one-process]
+///       [--steps 100] [--threads 1] [--preconditioner automatic|rank_blocks|boomeramg]
+///       [--one-process]
 /// --depth-scale k makes the 3D tank and column k times deeper (k times the particles, the same
 /// flow): the weak-scaling case. --one-process also times mps::Simulation on the same scene
 /// (one rank only): the distributed path's own cost.
@@ -27,6 +28,7 @@ struct BenchArguments {
   int steps = 100;
   int threads = 1;
   bool one_process = false;
+  std::string preconditioner = "automatic";
 };
 
 BenchArguments parse(int argc, char** argv) {
@@ -48,6 +50,8 @@ BenchArguments parse(int argc, char** argv) {
       arguments.steps = std::stoi(value());
     else if (flag == "--threads")
       arguments.threads = std::stoi(value());
+    else if (flag == "--preconditioner")
+      arguments.preconditioner = value();
     else if (flag == "--one-process")
       arguments.one_process = true;
     else
@@ -66,6 +70,7 @@ void run(const mps::distributed::Communicator& comm, const BenchArguments& argum
   const auto scene = mps::dam_break_scene<Dim>(parameters);
   mps::Options options;
   options.threads = arguments.threads;
+  mps::set_option(options, "distributed.preconditioner", arguments.preconditioner);
   double one_process_seconds = 0;
   mps::StageTimes one_process_stages;
   const auto add = [](mps::StageTimes& sum, const mps::StageTimes& step) {

@@ -73,9 +73,14 @@ if(MPS_WITH_MPI)
     distributed/halo.cpp
     distributed/distributed_pressure.cpp
     distributed/distributed_simulation.cpp
-    distributed/distributed_output.cpp)
+    distributed/distributed_output.cpp
+    distributed/boomeramg_preconditioner.cpp)
   add_library(mps::distributed ALIAS mps_distributed)
   target_link_libraries(mps_distributed PUBLIC mps mps_engine_internals MPI::MPI_CXX)
+  find_path(MPS_HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre REQUIRED)
+  find_library(MPS_HYPRE_LIBRARY HYPRE REQUIRED)
+  target_include_directories(mps_distributed SYSTEM PRIVATE ${MPS_HYPRE_INCLUDE_DIR})
+  target_link_libraries(mps_distributed PRIVATE ${MPS_HYPRE_LIBRARY})
   target_compile_options(mps_distributed PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
 endif()
 

@@ -18,11 +18,16 @@ struct DistributedPressureResult {
   std::size_t ghost_unknowns = 0;  ///< copies of other ranks' unknowns this rank's rows read
 };
 
+/// Whether a run on `ranks` ranks preconditions with BoomerAMG (DistributedOptions::preconditioner;
+/// automatic: from 8 ranks).
+bool uses_boomeramg(DistributedPreconditioner choice, int ranks);
+
 /// Solves the system assemble_pressure_system left in `system` (cached weights: its unknowns
 /// are numbered in row order, so the own rows [0, halo.owned) come first) and writes the
 /// pressure column of own and ghost rows. `halo` is the particles' pattern; the ghost rows'
-/// conditions must be their owners'. The preconditioner is SolverOptions::preconditioner
-/// (automatic: aggregation multigrid) on this rank's block. Collective.
+/// conditions must be their owners'. The preconditioner: DistributedOptions::preconditioner,
+/// BoomerAMG across the ranks or SolverOptions::preconditioner (automatic: aggregation
+/// multigrid) on this rank's block. Collective.
 template <int Dim>
 DistributedPressureResult solve_distributed_pressure(const Communicator& comm,
                                                      const HaloPattern& halo,

@@ -176,7 +176,7 @@ struct DistributedSimulation<Dim>::Impl {
     if (measured) {
       const double cost = std::accumulate(costs.begin(), costs.end(), 0.0);
       imbalance = cost_imbalance(comm, cost);
-      if (imbalance > 1 + rebalance_threshold) {
+      if (imbalance > 1 + options.distributed.rebalance_threshold) {
         decomposition =
             MortonDecomposition<Dim>::balanced(comm, grid, particles.positions(), costs);
         ++rebalances;
@@ -373,7 +373,6 @@ struct DistributedSimulation<Dim>::Impl {
   std::size_t owned = 0;
   std::size_t total_particles = 0;
   bool rebuild_due = true;
-  double rebalance_threshold = 0.1;
   double imbalance = 1.0;
   std::size_t rebalances = 0;
   struct {

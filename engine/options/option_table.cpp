@@ -14,11 +14,13 @@ namespace mps {
 namespace {
 
 // A member added to one of these structs must be declared in the table below.
-static_assert(sizeof(Options) == 256, "Options changed: declare the new member in option_table");
+static_assert(sizeof(Options) == 272, "Options changed: declare the new member in option_table");
 static_assert(sizeof(SolverOptions) == 48, "SolverOptions changed: declare it in option_table");
 static_assert(sizeof(TimeStepOptions) == 24, "TimeStepOptions changed: declare it in option_table");
 static_assert(sizeof(SchemeOptions) == 72, "SchemeOptions changed: declare it in option_table");
 static_assert(sizeof(GuardOptions) == 24, "GuardOptions changed: declare it in option_table");
+static_assert(sizeof(DistributedOptions) == 16,
+              "DistributedOptions changed: declare it in option_table");
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
@@ -35,6 +37,8 @@ constexpr std::array<std::string_view, 3> surface_names{"number_density", "neigh
                                                         "distribution"};
 constexpr std::array<std::string_view, 2> guard_policy_names{"retry_half_dt", "stop"};
 constexpr std::array<std::string_view, 2> preset_names{"default", "koshizuka_oka_1996"};
+constexpr std::array<std::string_view, 3> distributed_preconditioner_names{
+    "automatic", "rank_blocks", "boomeramg"};
 
 /// The member reached from Options through `Members` (a fold of .*: o.solver.tolerance).
 template <auto... Members>
@@ -112,9 +116,10 @@ using So = SolverOptions;
 using T = TimeStepOptions;
 using S = SchemeOptions;
 using G = GuardOptions;
+using D = DistributedOptions;
 
-const std::array<OptionDeclaration, 40>& table() {
-  static const std::array<OptionDeclaration, 40> declarations{
+const std::array<OptionDeclaration, 42>& table() {
+  static const std::array<OptionDeclaration, 42> declarations{
       declare<&O::re_number_density>("re_number_density", "l0", above_one,
                                      "effective radius of number density eq. (4) and gradient "
                                      "eq. (6)"),
@@ -237,6 +242,17 @@ const std::array<OptionDeclaration, 40>& table() {
           "a fluid particle may move at most this many l0 per step"),
       declare<&O::guard, &G::check_solver>("guard.check_solver", "", any,
                                            "a pressure solve that did not converge fails the step"),
+
+      declare<&O::distributed, &D::preconditioner>(
+          "distributed.preconditioner", "", any,
+          "preconditioner of a distributed run's pressure PCG (automatic: rank_blocks below 8 "
+          "ranks, boomeramg from 8)",
+          {.choices = distributed_preconditioner_names, .fingerprinted = false}),
+      declare<&O::distributed, &D::rebalance_threshold>(
+          "distributed.rebalance_threshold", "", positive,
+          "a distributed run chooses its subdomains anew once the slowest rank's cost exceeds "
+          "the mean by this fraction",
+          {.fingerprinted = false}),
   };
   return declarations;
 }

@@ -222,6 +222,28 @@ struct GuardOptions {
   bool check_solver = true;
 };
 
+/// Preconditioner of a distributed run's pressure PCG (docs/scaling.md has the measured table).
+enum class DistributedPreconditioner {
+  /// rank_blocks below 8 ranks, boomeramg from 8: the blocks' iterations grow with the ranks
+  /// (3D dam break: 14, 26, 32, 39 on 1, 2, 4, 8 ranks), BoomerAMG's do not (12), and it costs
+  /// 1.3x the blocks' time on 2 ranks.
+  automatic,
+  /// solver.preconditioner on each rank's own block of A (nothing couples the ranks).
+  rank_blocks,
+  /// hypre's BoomerAMG over the whole operator's short-range pairs (solver.
+  /// multigrid_smoothing_radius), one V-cycle: its coarse levels couple the ranks.
+  boomeramg
+};
+
+/// How a distributed run (mpirun -np N, docs/scaling.md) splits and solves; a run on one process
+/// does not read these.
+struct DistributedOptions {
+  DistributedPreconditioner preconditioner = DistributedPreconditioner::automatic;
+  /// The subdomains are chosen anew at a list rebuild once the slowest rank's cost exceeds the
+  /// mean by this fraction (cost: a particle's list length plus one).
+  double rebalance_threshold = 0.1;
+};
+
 /// Everything numerical about the step. Ratios are in units of the particle spacing l0.
 struct Options {
   /// Effective radius of number density eq. (4) and gradient eq. (6): seed section 2.2.
@@ -263,6 +285,7 @@ struct Options {
   TimeStepOptions time_step;
   SchemeOptions scheme;
   GuardOptions guard;
+  DistributedOptions distributed;
 };
 
 }  // namespace mps

@@ -32,10 +32,13 @@ std::vector<std::size_t> columns_named(const mps::ColumnRegistry& columns,
 }
 
 template <int Dim>
-void check_distributed_pressure(double resolution, int steps, mps::PreconditionerKind choice) {
+void check_distributed_pressure(
+    double resolution, int steps, mps::PreconditionerKind choice,
+    mps::DistributedPreconditioner across = mps::DistributedPreconditioner::rank_blocks) {
   const Communicator comm;
   mps::Options options;
   options.solver.preconditioner = choice;
+  options.distributed.preconditioner = across;
   options.solver.tolerance = 1e-10;
   const mps::testing::SteppedScene<Dim> stepped(resolution, steps, options);
   const std::size_t total = stepped.particles.size();
@@ -98,7 +101,8 @@ void check_distributed_pressure(double resolution, int steps, mps::Preconditione
   CHECK(comm.max(ghost_difference) <= 1e-6 * largest);
   // Jacobi's iteration is the same on every rank count (the preconditioner is local to a
   // row): the iteration counts agree to the rounding of the sums.
-  if (choice == mps::PreconditionerKind::jacobi)
+  if (choice == mps::PreconditionerKind::jacobi &&
+      across == mps::DistributedPreconditioner::rank_blocks)
     CHECK(std::abs(result.solver.iterations - serial.iterations) <= 2 + serial.iterations / 50);
   if (comm.rank() == 0) {
     std::printf(
@@ -124,4 +128,12 @@ TEST_CASE("the 3D dam break's pressure solved across ranks is one process's", "[
        {mps::PreconditionerKind::jacobi, mps::PreconditionerKind::aggregation_multigrid}) {
     check_distributed_pressure<3>(10, 40, choice);
   }
+}
+
+TEST_CASE("the dam break's pressure solved with BoomerAMG across ranks is one process's",
+          "[distributed]") {
+  check_distributed_pressure<2>(40, 100, mps::PreconditionerKind::aggregation_multigrid,
+                                mps::DistributedPreconditioner::boomeramg);
+  check_distributed_pressure<3>(10, 40, mps::PreconditionerKind::aggregation_multigrid,
+                                mps::DistributedPreconditioner::boomeramg);
 }
