@@ -10,11 +10,13 @@
 
 #include <tbb/task_arena.h>
 
+#include "distributed/distributed_output.hpp"
 #include "distributed/distributed_pressure.hpp"
 #include "distributed/halo.hpp"
 #include "distributed/morton_decomposition.hpp"
 #include "distributed/particle_migration.hpp"
 #include "editing/fluid_edits.hpp"
+#include "io/checkpoint_state.hpp"
 #include "mps/error.hpp"
 #include "mps/probes.hpp"
 #include "neighbors/neighbor_cache.hpp"
@@ -82,6 +84,7 @@ struct DistributedSimulation<Dim>::Impl {
   Impl(const Communicator& comm_in, const Scene<Dim>& scene_in, const Options& options_in)
       : comm(comm_in),
         scene(checked(scene_in, options_in)),
+        caller_options(options_in),
         options(without_resort(options_in)),
         resort_interval(options_in.resort_interval),
         arena(options_in.threads > 0 ? options_in.threads : tbb::task_arena::automatic),
@@ -104,17 +107,24 @@ struct DistributedSimulation<Dim>::Impl {
       // Every rank builds the scene and keeps its share, balanced by particle count at the start
       // (the first rebuild measures the rows' cost).
       build_particles(scene, options, particles);
-      total_particles = particles.size();
-      const std::vector<std::uint32_t> unit_costs(particles.size(), 1);
-      decomposition =
-          MortonDecomposition<Dim>::balanced(comm, grid, particles.positions(), unit_costs);
-      keep_owned_particles(comm, decomposition, particles);
-      owned = particles.size();
-      StepReport report;
-      rebuild(report);
+      scene_fingerprint_as_built = mps::scene_fingerprint(scene);
+      take_share_of_whole_store();
       record_dry_surface_walls();
     });
     saved = particles.columns();  // the same columns, for the state before each step
+  }
+
+  /// Of a store that holds every particle (every rank the same): this rank's share, balanced by
+  /// particle count (the first rebuild measures the rows' cost), and its halo and lists.
+  void take_share_of_whole_store() {
+    total_particles = particles.size();
+    const std::vector<std::uint32_t> unit_costs(particles.size(), 1);
+    decomposition =
+        MortonDecomposition<Dim>::balanced(comm, grid, particles.positions(), unit_costs);
+    keep_owned_particles(comm, decomposition, particles);
+    owned = particles.size();
+    StepReport report;
+    rebuild(report);
   }
 
   StepContext<Dim> context() {
@@ -352,6 +362,7 @@ struct DistributedSimulation<Dim>::Impl {
 
   const Communicator& comm;
   Scene<Dim> scene;
+  Options caller_options;  ///< as given: what a checkpoint's options fingerprint is of
   Options options;
   int resort_interval;       ///< the caller's: the own rows' re-sort
   std::size_t rebuilds = 0;  ///< list builds since the start
@@ -372,6 +383,7 @@ struct DistributedSimulation<Dim>::Impl {
   std::array<std::vector<Real>, Dim> built_at;  ///< own rows' positions at the last build
   std::size_t owned = 0;
   std::size_t total_particles = 0;
+  std::uint64_t scene_fingerprint_as_built = 0;
   bool rebuild_due = true;
   double imbalance = 1.0;
   std::size_t rebalances = 0;
@@ -393,6 +405,49 @@ DistributedSimulation<Dim>::~DistributedSimulation() = default;
 template <int Dim>
 StepReport DistributedSimulation<Dim>::step() {
   return impl_->step();
+}
+
+template <int Dim>
+void DistributedSimulation<Dim>::write_checkpoint(const std::filesystem::path& file) const {
+  const Impl& state = *impl_;
+  const ParticleStore<Dim> gathered = gather_particles(*this);
+  // The file is rank 0's to write; every rank learns whether it could.
+  std::string failure;
+  if (state.comm.rank() == 0) {
+    try {
+      write_checkpoint_state(CheckpointState<Dim>{gathered.columns(),
+                                                  SimulationClock{state.time, state.clock_step},
+                                                  state.scene_fingerprint_as_built,
+                                                  options_fingerprint(state.caller_options),
+                                                  {},
+                                                  {state.scene.gravity, {}}},
+                             file);
+    } catch (const CheckpointError& error) {
+      failure = error.what();
+    }
+  }
+  state.comm.broadcast(failure, 0);
+  if (!failure.empty())
+    throw CheckpointError("checkpoint file", file.string(), failure);
+}
+
+template <int Dim>
+void DistributedSimulation<Dim>::restore_checkpoint(const std::filesystem::path& file,
+                                                    CheckpointMatch match) {
+  Impl& state = *impl_;
+  ColumnRegistry layout = state.particles.columns();
+  layout.resize(0);
+  CheckpointRead<Dim> read = read_checkpoint_state<Dim>(
+      file, CheckpointExpectation{layout, state.scene_fingerprint_as_built,
+                                  options_fingerprint(state.caller_options), match, 0});
+  state.arena.execute([&] {
+    state.particles.columns() = std::move(read.columns);
+    state.scene.gravity = read.run.gravity;
+    state.take_share_of_whole_store();
+  });
+  state.saved = state.particles.columns();
+  state.time = read.clock.time;
+  state.clock_step = read.clock.step;
 }
 
 template <int Dim>

@@ -8,10 +8,12 @@
 #pragma once
 
 #include <cstddef>
+#include <filesystem>
 #include <memory>
 #include <vector>
 
 #include "distributed/communicator.hpp"
+#include "mps/checkpoint.hpp"
 #include "mps/field_probes.hpp"
 #include "mps/options.hpp"
 #include "mps/particles.hpp"
@@ -52,6 +54,16 @@ class DistributedSimulation {
 
   /// One step of the whole run (collective): the report's counts are global.
   StepReport step();
+
+  /// Writes the whole run's state to `file` in the one-process checkpoint format
+  /// (mps/checkpoint.hpp): the particles gathered on rank 0 in id order, which writes the file.
+  /// A Simulation or a distributed run on any rank count restores it. Collective.
+  void write_checkpoint(const std::filesystem::path& file) const;
+  /// Puts back a checkpoint of this scene written by a run on any rank count (or by one
+  /// process): every rank reads the file and keeps its share; the lists are rebuilt. Throws
+  /// CheckpointError as restore_checkpoint does, on every rank. Collective.
+  void restore_checkpoint(const std::filesystem::path& file,
+                          CheckpointMatch match = CheckpointMatch::scene_and_options);
 
   double time() const noexcept;
   std::size_t step_count() const noexcept;

@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "io/checkpoint_state.hpp"
 #include "io/fnv1a.hpp"
 #include "simulation_impl.hpp"
 
@@ -235,10 +236,9 @@ CheckpointHeader read_checkpoint_header(const std::filesystem::path& file) {
 }
 
 template <int Dim>
-void write_checkpoint(const Simulation<Dim>& simulation, const std::filesystem::path& file) {
-  const ColumnRegistry& columns = SimulationAccess::columns(simulation);
-  const typename NeighborCache<Dim>::SavedState lists =
-      SimulationAccess::neighbor_state(simulation);
+void write_checkpoint_state(const CheckpointState<Dim>& state, const std::filesystem::path& file) {
+  const ColumnRegistry& columns = state.columns;
+  const typename NeighborCache<Dim>::SavedState& lists = state.lists;
   ByteWriter out;
   out.put(magic);
   out.put(checkpoint_format_version);
@@ -247,10 +247,10 @@ void write_checkpoint(const Simulation<Dim>& simulation, const std::filesystem::
   out.put(static_cast<std::uint32_t>(sizeof(Real)));
   out.put(std::uint64_t{0});  // file_bytes, patched below
   out.put(static_cast<std::uint64_t>(columns.size()));
-  out.put(simulation.time());
-  out.put(static_cast<std::uint64_t>(simulation.step_count()));
-  out.put(SimulationAccess::built_scene_fingerprint(simulation));
-  out.put(options_fingerprint(simulation.options()));
+  out.put(state.clock.time);
+  out.put(static_cast<std::uint64_t>(state.clock.step));
+  out.put(state.scene_fingerprint);
+  out.put(state.options_fingerprint);
   out.put(static_cast<std::uint32_t>(columns.column_count()));
   out.put(std::uint32_t{0});  // reserved
   // Every column of the registry, by name and value type, so that columns added later are
@@ -271,7 +271,7 @@ void write_checkpoint(const Simulation<Dim>& simulation, const std::filesystem::
     out.put_bytes(std::as_bytes(std::span(lists.list_positions[d])));
   // The run-time state: gravity and every moving wall's motion as the run left them, so that a
   // restart continues a run that set_gravity, drive_wall or set_wall_motion changed.
-  const auto run = SimulationAccess::run_time_state(simulation);
+  const auto& run = state.run;
   out.put(run.gravity);
   out.put(static_cast<std::uint64_t>(run.wall_motions.size()));
   for (const WallMotion<Dim>& motion : run.wall_motions) {
@@ -293,8 +293,21 @@ void write_checkpoint(const Simulation<Dim>& simulation, const std::filesystem::
 }
 
 template <int Dim>
-void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path& file,
-                        CheckpointMatch match) {
+void write_checkpoint(const Simulation<Dim>& simulation, const std::filesystem::path& file) {
+  write_checkpoint_state(
+      CheckpointState<Dim>{SimulationAccess::columns(simulation),
+                           SimulationClock{simulation.time(), simulation.step_count()},
+                           SimulationAccess::built_scene_fingerprint(simulation),
+                           options_fingerprint(simulation.options()),
+                           SimulationAccess::neighbor_state(simulation),
+                           SimulationAccess::run_time_state(simulation)},
+      file);
+}
+
+template <int Dim>
+CheckpointRead<Dim> read_checkpoint_state(const std::filesystem::path& file,
+                                          const CheckpointExpectation& expected) {
+  const CheckpointMatch match = expected.match;
   const VerifiedFile verified = read_verified(file);
   const CheckpointHeader& h = verified.header;
   if (h.dimension != Dim) {
@@ -305,12 +318,12 @@ void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path
     refuse("checkpoint.scalar_bytes", std::to_string(h.scalar_bytes),
            "this build's scalar has " + std::to_string(sizeof(Real)) + " bytes");
   }
-  const std::uint64_t scene = SimulationAccess::built_scene_fingerprint(simulation);
+  const std::uint64_t scene = expected.scene_fingerprint;
   if (h.scene_fingerprint != scene) {
     refuse("checkpoint.scene_fingerprint", hex(h.scene_fingerprint),
            "written for another scene (this simulation's: " + hex(scene) + ")");
   }
-  const std::uint64_t options = options_fingerprint(simulation.options());
+  const std::uint64_t options = expected.options_fingerprint;
   if (match == CheckpointMatch::scene_and_options && h.options_fingerprint != options) {
     refuse("checkpoint.options_fingerprint", hex(h.options_fingerprint),
            "written with other options (this simulation's: " + hex(options) +
@@ -324,7 +337,7 @@ void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path
   ByteReader in(data, header_bytes - 8);
   const auto column_count = in.get<std::uint32_t>("column_count");
   in.get<std::uint32_t>("reserved");
-  ColumnRegistry columns = SimulationAccess::columns(simulation);
+  ColumnRegistry columns = expected.layout;
   if (column_count != columns.column_count()) {
     refuse("checkpoint.column_count", std::to_string(column_count),
            "the simulation has " + std::to_string(columns.column_count()) + " columns");
@@ -363,10 +376,9 @@ void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path
   SimulationAccess::RunTimeState<Dim> run;
   run.gravity = in.get<Vec<Dim>>("gravity");
   const auto wall_count = in.get<std::uint64_t>("moving wall count");
-  if (wall_count != simulation.moving_wall_count()) {
-    refuse(
-        "checkpoint.wall_motions", std::to_string(wall_count),
-        "the simulation has " + std::to_string(simulation.moving_wall_count()) + " moving walls");
+  if (wall_count != expected.moving_walls) {
+    refuse("checkpoint.wall_motions", std::to_string(wall_count),
+           "the simulation has " + std::to_string(expected.moving_walls) + " moving walls");
   }
   run.wall_motions.resize(wall_count);
   for (WallMotion<Dim>& motion : run.wall_motions) {
@@ -390,14 +402,33 @@ void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path
            "left over after the stepping state");
   }
 
-  SimulationAccess::restore(simulation, std::move(columns),
-                            SimulationClock{h.time, static_cast<std::size_t>(h.step)},
-                            std::move(lists), std::move(run));
+  return CheckpointRead<Dim>{std::move(columns),
+                             SimulationClock{h.time, static_cast<std::size_t>(h.step)},
+                             std::move(lists), std::move(run)};
+}
+
+template <int Dim>
+void restore_checkpoint(Simulation<Dim>& simulation, const std::filesystem::path& file,
+                        CheckpointMatch match) {
+  ColumnRegistry layout = SimulationAccess::columns(simulation);
+  layout.resize(0);
+  CheckpointRead<Dim> read = read_checkpoint_state<Dim>(
+      file, CheckpointExpectation{layout, SimulationAccess::built_scene_fingerprint(simulation),
+                                  options_fingerprint(simulation.options()), match,
+                                  simulation.moving_wall_count()});
+  SimulationAccess::restore(simulation, std::move(read.columns), read.clock, std::move(read.lists),
+                            std::move(read.run));
 }
 
 template void write_checkpoint<2>(const Simulation<2>&, const std::filesystem::path&);
 template void write_checkpoint<3>(const Simulation<3>&, const std::filesystem::path&);
 template void restore_checkpoint<2>(Simulation<2>&, const std::filesystem::path&, CheckpointMatch);
 template void restore_checkpoint<3>(Simulation<3>&, const std::filesystem::path&, CheckpointMatch);
+template void write_checkpoint_state<2>(const CheckpointState<2>&, const std::filesystem::path&);
+template void write_checkpoint_state<3>(const CheckpointState<3>&, const std::filesystem::path&);
+template CheckpointRead<2> read_checkpoint_state<2>(const std::filesystem::path&,
+                                                    const CheckpointExpectation&);
+template CheckpointRead<3> read_checkpoint_state<3>(const std::filesystem::path&,
+                                                    const CheckpointExpectation&);
 
 }  // namespace mps

@@ -31,16 +31,12 @@ ParticleCounts global_counts(const distributed::DistributedSimulation<Dim>& simu
 template <int Dim>
 int run(const distributed::Communicator& comm, const SceneFile<Dim>& file,
         const RunOptions& run_options, const cli::OptionFlags& flags) {
-  if (!run_options.restart.empty())
-    throw InputError("--restart", run_options.restart, "a distributed run does not restart yet");
-  if (run_options.checkpoint_interval > 0) {
-    throw InputError("--checkpoint-interval", std::to_string(run_options.checkpoint_interval),
-                     "a distributed run does not write checkpoints yet");
-  }
   const Scene<Dim>& scene = file.scene;
   Options options = file.options;
   flags.apply(options);
   distributed::DistributedSimulation<Dim> simulation(comm, scene, options);
+  if (!run_options.restart.empty())
+    simulation.restore_checkpoint(run_options.restart);
   const bool root = comm.rank() == 0;
   const double end_time =
       run_options.is_given("--end-time") ? run_options.end_time : scene.end_time;
@@ -90,6 +86,8 @@ int run(const distributed::Communicator& comm, const SceneFile<Dim>& file,
   const double start_time = simulation.time();
   PeriodicSchedule frames(frame_interval, start_time);
   PeriodicSchedule rows(file.output.probe_interval, start_time);
+  PeriodicSchedule checkpoints(run_options.checkpoint_interval, start_time);
+  const auto checkpoint_path = folder / "checkpoint.mpsckpt";
   if (frame_interval > 0)
     vtk.write_frame(start_time, simulation);
   record(nullptr, distributed::gather_particles(simulation));
@@ -109,6 +107,8 @@ int run(const distributed::Communicator& comm, const SceneFile<Dim>& file,
     }
     if (frames.due(report.time))
       vtk.write_frame(report.time, simulation);
+    if (checkpoints.due(report.time))
+      simulation.write_checkpoint(checkpoint_path);
   }
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   const std::size_t steps = simulation.step_count();
@@ -136,6 +136,8 @@ int run(const distributed::Communicator& comm, const SceneFile<Dim>& file,
   }
   std::cout << "  output         " << vtk.frames() << " frames in "
             << vtk.collection_path().string() << ", probes in " << csv_path.string() << "\n";
+  if (run_options.checkpoint_interval > 0)
+    std::cout << "  checkpoint     " << checkpoint_path.string() << "\n";
   return 0;
 }
 

@@ -11,8 +11,8 @@ namespace mps::runner {
 
 /// Runs `file` across `comm`'s ranks: VTK pieces per rank collected into a .pvtu per frame and
 /// one .pvd; probes.csv, summary.csv and the printed summary from rank 0 (the probes read the
-/// particles gathered on rank 0). Checkpoints and restarts are refused (InputError): a
-/// distributed run does not write them yet. Collective; returns the exit code.
+/// particles gathered on rank 0); checkpoints in the one-process format (written from rank 0,
+/// restored on any rank count). Collective; returns the exit code.
 int run_scene_distributed(const distributed::Communicator& comm, const AnySceneFile& file,
                           const RunOptions& run_options, const cli::OptionFlags& flags);
 

@@ -1,7 +1,7 @@
 # The distributed tests: one Catch2 program run under mpirun on 1, 2 and 4 ranks
 # (--oversubscribe: more ranks than this machine's cores, for correctness, not speed).
 add_executable(mps_mpi_tests mpi_main.cpp test_subdomains.cpp test_distributed_pressure.cpp
-  test_distributed_run.cpp)
+  test_distributed_run.cpp test_distributed_checkpoint.cpp)
 target_include_directories(mps_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(mps_mpi_tests PRIVATE mps::distributed Catch2::Catch2 TBB::tbb Eigen3::Eigen)
 target_compile_options(mps_mpi_tests PRIVATE -Wall -Wextra -Wpedantic)
