@@ -17,15 +17,15 @@ using mps::testing::on_every_rank;
 
 struct SeriesGap {
   double front = 0, height = 0, kinetic = 0, potential = 0;
+  std::size_t rebalances = 0;
 };
 
 template <int Dim>
-SeriesGap compare_runs(double resolution, int steps) {
+SeriesGap compare_runs(double resolution, int steps, mps::Options options = {}) {
   const Communicator comm;
   mps::DamBreakParameters parameters;
   parameters.resolution = resolution;
   const auto scene = mps::dam_break_scene<Dim>(parameters);
-  mps::Options options;
   options.threads = 1;
   mps::Simulation<Dim> one(scene, options);
   mps::distributed::DistributedSimulation<Dim> split(comm, scene, options);
@@ -56,10 +56,11 @@ SeriesGap compare_runs(double resolution, int steps) {
     std::printf(
         "%dD dam break L/%g, %d steps, %d ranks: front gap %.3g m, height gap %.3g m, "
         "kinetic %.3g, potential %.3g (relative); rank 0 owns %zu, %zu ghosts, "
-        "imbalance %.3f\n",
+        "imbalance %.3f, %zu rebalances\n",
         Dim, resolution, steps, comm.size(), gap.front, gap.height, gap.kinetic, gap.potential,
-        counts.owned, counts.ghosts, counts.imbalance);
+        counts.owned, counts.ghosts, counts.imbalance, counts.rebalances);
   }
+  gap.rebalances = counts.rebalances;
   return gap;
 }
 
@@ -83,4 +84,15 @@ TEST_CASE("the 2D dam break across ranks follows the one-process run", "[distrib
 
 TEST_CASE("the 3D dam break across ranks follows the one-process run", "[distributed]") {
   check_gap(compare_runs<3>(8, 80));
+}
+
+TEST_CASE("the 2D dam break rebalanced as it runs follows the one-process run", "[distributed]") {
+  // Subdomains chosen anew whenever the slowest rank's cost is 1 % above the mean: migrations
+  // of whole regions between the ranks, mid-run.
+  mps::Options options;
+  options.distributed.rebalance_threshold = 0.01;
+  const SeriesGap gap = compare_runs<2>(20, 200, options);
+  check_gap(gap);
+  if (Communicator().size() > 1)
+    CHECK(gap.rebalances > 0);
 }
