@@ -21,6 +21,7 @@
 #include "scene/scene_domain.hpp"
 #include "scene/validation.hpp"
 #include "scheme/distance_walls.hpp"
+#include "scheme/dry_surface_walls.hpp"
 #include "scheme/moving_walls.hpp"
 #include "scheme/permeable_drag.hpp"
 #include "scheme/stage_timer.hpp"
@@ -79,17 +80,7 @@ struct Simulation<Dim>::Impl {
   void record_dry_surface_walls() {
     if (!wall_motions.empty() || walls.enabled())
       return;
-    const std::vector<Real> number_density(particles.number_density().begin(),
-                                           particles.number_density().end());
-    const std::vector<PressureCondition> conditions(particles.condition().begin(),
-                                                    particles.condition().end());
-    neighbors.record_dry_surface_walls(particles, [&] {
-      const auto ctx = context();
-      compute_number_density(ctx);
-      set_pressure_conditions(ctx);
-    });
-    std::copy(number_density.begin(), number_density.end(), particles.number_density().begin());
-    std::copy(conditions.begin(), conditions.end(), particles.condition().begin());
+    mps::record_dry_surface_walls(neighbors, particles, [&] { return context(); });
   }
 
   /// One attempt at a step with dt at most dt_cap; fills `report`.

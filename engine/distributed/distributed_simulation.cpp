@@ -25,6 +25,7 @@
 #include "scene/particle_builder.hpp"
 #include "scene/scene_domain.hpp"
 #include "scene/validation.hpp"
+#include "scheme/dry_surface_walls.hpp"
 #include "scheme/pressure_solve.hpp"
 #include "scheme/stage_timer.hpp"
 #include "scheme/stages.hpp"
@@ -132,19 +133,10 @@ struct DistributedSimulation<Dim>::Impl {
                             constants, scene.l0,          workspace, nullptr};
   }
 
-  /// As the one-process simulation: the dry walls, recorded by id, get no list while dry.
+  /// As the one-process simulation: the dry walls, recorded by id, get no list while dry; the
+  /// next refresh rebuilds the lists.
   void record_dry_surface_walls() {
-    const std::vector<Real> number_density(particles.number_density().begin(),
-                                           particles.number_density().end());
-    const std::vector<PressureCondition> conditions(particles.condition().begin(),
-                                                    particles.condition().end());
-    neighbors.record_dry_surface_walls(particles, [&] {
-      const auto ctx = context();
-      compute_number_density(ctx);
-      set_pressure_conditions(ctx);
-    });
-    std::copy(number_density.begin(), number_density.end(), particles.number_density().begin());
-    std::copy(conditions.begin(), conditions.end(), particles.condition().begin());
+    mps::record_dry_surface_walls(neighbors, particles, [&] { return context(); });
     rebuild_due = true;
   }
 

@@ -11,6 +11,7 @@
 #include "distributed/distributed_simulation.hpp"
 #include "mps/mps.hpp"
 #include "periodic_schedule.hpp"
+#include "run_summary.hpp"
 #include "step_tally.hpp"
 
 namespace mps::runner {
@@ -118,26 +119,21 @@ int run(const distributed::Communicator& comm, const SceneFile<Dim>& file,
     return 0;
   std::ofstream summary(folder / "summary.csv");
   summary.precision(10);
-  summary << "key,value\nscene," << scene.name << "\nranks," << comm.size() << "\nl0," << scene.l0
-          << "\nfluid," << counts.fluid << "\nwall," << counts.wall << "\ndummy," << counts.dummy
-          << "\nsteps," << steps << "\nend_time," << simulation.time() << "\nwall_seconds," << wall
-          << "\nghosts," << ghosts << "\nimbalance," << subdomains.imbalance << '\n';
-  std::cout << "summary: " << scene.name << " on " << comm.size() << " ranks\n"
-            << "  particles      " << counts.fluid << " fluid, " << counts.wall << " wall, "
-            << counts.dummy << " dummy (" << counts.total() << "), " << ghosts << " ghost copies\n"
-            << "  steps          " << steps << " to t = " << simulation.time() << " s\n"
-            << "  wall time      " << wall << " s\n"
-            << "  particle-steps " << double(steps * counts.total()) / std::max(wall, 1e-9)
-            << " per s\n";
+  begin_summary(summary, std::cout,
+                RunSummary{scene.name,
+                           " on " + std::to_string(comm.size()) + " ranks",
+                           scene.l0,
+                           counts,
+                           ", " + std::to_string(ghosts) + " ghost copies",
+                           steps,
+                           simulation.time(),
+                           wall,
+                           {{"ranks", std::to_string(comm.size())},
+                            {"ghosts", std::to_string(ghosts)},
+                            {"imbalance", std::to_string(subdomains.imbalance)}}});
   tally.write_summary(std::cout, steps);
-  for (const auto& [key, value] : probes.summary()) {
-    summary << key << ',' << value << '\n';
-    std::cout << "  " << key << ' ' << value << '\n';
-  }
-  std::cout << "  output         " << vtk.frames() << " frames in "
-            << vtk.collection_path().string() << ", probes in " << csv_path.string() << "\n";
-  if (run_options.checkpoint_interval > 0)
-    std::cout << "  checkpoint     " << checkpoint_path.string() << "\n";
+  end_summary(summary, std::cout, probes, folder, vtk.frames(), vtk.collection_path(), csv_path,
+              run_options.checkpoint_interval > 0 ? checkpoint_path : std::filesystem::path());
   return 0;
 }
 

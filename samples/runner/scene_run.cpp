@@ -13,6 +13,7 @@
 
 #include "mps/mps.hpp"
 #include "periodic_schedule.hpp"
+#include "run_summary.hpp"
 #include "step_tally.hpp"
 
 namespace mps::runner {
@@ -92,38 +93,17 @@ int run(const SceneFile<Dim>& file, const RunOptions& run_options, const cli::Op
 
   std::ofstream summary(folder / "summary.csv");
   summary.precision(10);
-  summary << "key,value\nscene," << scene.name << "\nl0," << scene.l0 << "\nfluid," << counts.fluid
-          << "\nwall," << counts.wall << "\ndummy," << counts.dummy << "\nsteps," << steps
-          << "\nend_time," << simulation.time() << "\nwall_seconds," << wall << '\n';
-  std::cout << "summary: " << scene.name << "\n"
-            << "  particles      " << counts.fluid << " fluid, " << counts.wall << " wall, "
-            << counts.dummy << " dummy (" << counts.total() << ")\n"
-            << "  steps          " << steps << " to t = " << simulation.time() << " s\n"
-            << "  wall time      " << wall << " s\n"
-            << "  particle-steps " << double(steps * counts.total()) / std::max(wall, 1e-9)
-            << " per s\n";
+  begin_summary(
+      summary, std::cout,
+      RunSummary{scene.name, "", scene.l0, counts, "", steps, simulation.time(), wall, {}});
   tally.write_summary(std::cout, steps);
   for (const auto& wall : scene.moving_walls) {
     if (wall.wave)
       summary << wall.name << "_wave_height," << wall.wave->height << '\n';  // the target
   }
-  for (const auto& [key, value] : probes.summary()) {
-    summary << key << ',' << value << '\n';
-    std::cout << "  " << key << ' ' << value << '\n';
-  }
-  const auto sensors = probes.sensor_samples();
-  if (!sensors.empty()) {
-    std::ofstream sensor_csv(folder / "sensors.csv");
-    sensor_csv.precision(10);
-    sensor_csv << "sensor,begin,end,pressure\n";
-    for (const auto& [name, samples] : sensors)
-      for (const SensorSample& s : samples)
-        sensor_csv << name << ',' << s.begin << ',' << s.end << ',' << s.pressure << '\n';
-  }
-  std::cout << "  output         " << vtk.frames_written() << " frames in "
-            << vtk.collection_path().string() << ", probes in " << csv_path.string() << "\n";
-  if (run_options.checkpoint_interval > 0)
-    std::cout << "  checkpoint     " << checkpoint_path.string() << "\n";
+  end_summary(summary, std::cout, probes, folder, vtk.frames_written(), vtk.collection_path(),
+              csv_path,
+              run_options.checkpoint_interval > 0 ? checkpoint_path : std::filesystem::path());
   return 0;
 }
 
