@@ -94,14 +94,7 @@ struct Simulation<Dim>::Impl {
       neighbors.refresh(particles, report);
       seconds.neighbors += timer.lap();
       const auto ctx = context();
-      TimeStepChoice choice = choose_time_step(ctx);
-      if (choice.dt > dt_cap) {
-        choice.dt = dt_cap;
-        choice.limit = TimeStepLimit::guard;
-      }
-      report.dt = choice.dt;
-      report.dt_limit = choice.limit;
-      report.max_speed = choice.max_speed;
+      const TimeStepChoice choice = capped_choice(choose_time_step(ctx), dt_cap, report);
       explicit_forces_and_move(ctx, choice.dt);  // eqs. (9)-(10)
       apply_permeable_drag<Dim>(ctx, scene.permeable_regions, choice.dt);
       move_walls<Dim>(ctx, wall_motions, clock.time, clock.time + choice.dt);  // walls at t + dt

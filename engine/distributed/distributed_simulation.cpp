@@ -247,13 +247,7 @@ struct DistributedSimulation<Dim>::Impl {
       choice.limit = static_cast<TimeStepLimit>(limit);
       choice.dt = dt;
       choice.max_speed = comm.max(choice.max_speed);
-      if (choice.dt > dt_cap) {
-        choice.dt = dt_cap;
-        choice.limit = TimeStepLimit::guard;
-      }
-      report.dt = choice.dt;
-      report.dt_limit = choice.limit;
-      report.max_speed = choice.max_speed;
+      choice = capped_choice(choice, dt_cap, report);
       explicit_forces_and_move(context(), choice.dt);  // eqs. (9)-(10)
       refresh(motion_columns);
       seconds.explicit_forces += timer.lap();

@@ -20,6 +20,19 @@ struct TimeStepChoice {
 template <int Dim>
 TimeStepChoice choose_time_step(const StepContext<Dim>& context);
 
+/// The choice at most dt_cap (the stability guard's retry after a failed attempt), and written
+/// into the step's report.
+inline TimeStepChoice capped_choice(TimeStepChoice choice, Real dt_cap, StepReport& report) {
+  if (choice.dt > dt_cap) {
+    choice.dt = dt_cap;
+    choice.limit = TimeStepLimit::guard;
+  }
+  report.dt = choice.dt;
+  report.dt_limit = choice.limit;
+  report.max_speed = choice.max_speed;
+  return choice;
+}
+
 /// Eqs. (9)-(10): u* = u + dt (nu lap u + g), r* = r + dt u*, fluid particles only. Returns
 /// the largest displacement.
 template <int Dim>

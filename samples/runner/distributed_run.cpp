@@ -39,13 +39,7 @@ int run(const distributed::Communicator& comm, const SceneFile<Dim>& file,
   if (!run_options.restart.empty())
     simulation.restore_checkpoint(run_options.restart);
   const bool root = comm.rank() == 0;
-  const double end_time =
-      run_options.is_given("--end-time") ? run_options.end_time : scene.end_time;
-  const std::filesystem::path folder =
-      run_options.is_given("--output") ? run_options.output : file.output.folder;
-  const double frame_interval = run_options.is_given("--output-interval")
-                                    ? run_options.output_interval
-                                    : file.output.frame_interval;
+  const auto [end_time, folder, frame_interval] = run_targets(file, run_options);
   if (root)
     std::filesystem::create_directories(folder);
   distributed::DistributedFrameWriter vtk(comm, folder, "particles");

@@ -2,6 +2,7 @@
 /// options come from the option table through mps::cli::OptionFlags.
 #pragma once
 
+#include <filesystem>
 #include <set>
 #include <string>
 
@@ -38,6 +39,21 @@ void add_run_flags(CLI::App& app, RunOptions& run);
 /// After parsing: records which flags were given and checks the values (InputError naming the
 /// flag and the value).
 void finish_run_flags(const CLI::App& app, RunOptions& run);
+
+/// What the flags make of a scene file's end time, output folder and frame interval: the flag
+/// where it was given, else the file's own.
+struct RunTargets {
+  double end_time = 0;
+  std::filesystem::path folder;
+  double frame_interval = 0;
+};
+template <int Dim>
+RunTargets run_targets(const SceneFile<Dim>& file, const RunOptions& run) {
+  return RunTargets{
+      run.is_given("--end-time") ? run.end_time : file.scene.end_time,
+      std::filesystem::path(run.is_given("--output") ? run.output : file.output.folder),
+      run.is_given("--output-interval") ? run.output_interval : file.output.frame_interval};
+}
 
 /// The scene file to run: FILE.toml read (--resolution, --l0 and --solid-layer are refused: the
 /// file fixes the lattice), or the built-in scene of that name at the size the flags give.

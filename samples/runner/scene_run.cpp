@@ -30,13 +30,7 @@ int run(const SceneFile<Dim>& file, const RunOptions& run_options, const cli::Op
   if (!run_options.restart.empty())
     restore_checkpoint(simulation, run_options.restart);
   const double start_time = simulation.time();
-  const double end_time =
-      run_options.is_given("--end-time") ? run_options.end_time : scene.end_time;
-  const std::filesystem::path folder =
-      run_options.is_given("--output") ? run_options.output : file.output.folder;
-  const double frame_interval = run_options.is_given("--output-interval")
-                                    ? run_options.output_interval
-                                    : file.output.frame_interval;
+  const auto [end_time, folder, frame_interval] = run_targets(file, run_options);
 
   std::filesystem::create_directories(folder);
   AsyncFrameWriter<Dim> vtk(folder, "particles");
