@@ -4,7 +4,7 @@
 /// iterations, halo messages and bytes per step, reductions per CG iteration, the balance.
 ///   mpirun -np N mps_distributed_bench [--dim 3] [--resolution 20] [--depth-scale 1]
 ///       [--steps 100] [--threads 1] [--preconditioner automatic|rank_blocks|boomeramg]
-///       [--one-process]
+///       [--set KEY=VALUE]... [--one-process]
 /// --depth-scale k makes the 3D tank and column k times deeper (k times the particles, the same
 /// flow): the weak-scaling case. --one-process also times mps::Simulation on the same scene
 /// (one rank only): the distributed path's own cost.
@@ -13,6 +13,8 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "distributed/distributed_simulation.hpp"
 #include "mps/mps.hpp"
@@ -29,6 +31,7 @@ struct BenchArguments {
   int threads = 1;
   bool one_process = false;
   std::string preconditioner = "automatic";
+  std::vector<std::pair<std::string, std::string>> settings;  ///< --set KEY=VALUE
 };
 
 BenchArguments parse(int argc, char** argv) {
@@ -50,7 +53,13 @@ BenchArguments parse(int argc, char** argv) {
       arguments.steps = std::stoi(value());
     else if (flag == "--threads")
       arguments.threads = std::stoi(value());
-    else if (flag == "--preconditioner")
+    else if (flag == "--set") {
+      const std::string setting = value();
+      const auto equals = setting.find('=');
+      if (equals == std::string::npos)
+        throw std::invalid_argument("--set " + setting + ": expected KEY=VALUE");
+      arguments.settings.emplace_back(setting.substr(0, equals), setting.substr(equals + 1));
+    } else if (flag == "--preconditioner")
       arguments.preconditioner = value();
     else if (flag == "--one-process")
       arguments.one_process = true;
@@ -71,6 +80,8 @@ void run(const mps::distributed::Communicator& comm, const BenchArguments& argum
   mps::Options options;
   options.threads = arguments.threads;
   mps::set_option(options, "distributed.preconditioner", arguments.preconditioner);
+  for (const auto& [key, value] : arguments.settings)
+    mps::set_option(options, key, value);
   double one_process_seconds = 0;
   mps::StageTimes one_process_stages;
   const auto add = [](mps::StageTimes& sum, const mps::StageTimes& step) {

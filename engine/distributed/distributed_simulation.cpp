@@ -109,8 +109,10 @@ struct DistributedSimulation<Dim>::Impl {
       // (the first rebuild measures the rows' cost).
       build_particles(scene, options, particles);
       scene_fingerprint_as_built = mps::scene_fingerprint(scene);
-      take_share_of_whole_store();
+      // Every rank marks every dry wall on the whole store, as one process does (by id), then
+      // keeps its share.
       record_dry_surface_walls();
+      take_share_of_whole_store();
     });
     saved = particles.columns();  // the same columns, for the state before each step
   }
@@ -133,8 +135,7 @@ struct DistributedSimulation<Dim>::Impl {
                             constants, scene.l0,          workspace, nullptr};
   }
 
-  /// As the one-process simulation: the dry walls, recorded by id, get no list while dry; the
-  /// next refresh rebuilds the lists.
+  /// As the one-process simulation: the dry walls, recorded by id, get no list while dry.
   void record_dry_surface_walls() {
     mps::record_dry_surface_walls(neighbors, particles, [&] { return context(); });
     rebuild_due = true;
@@ -191,6 +192,9 @@ struct DistributedSimulation<Dim>::Impl {
     ++rebuilds;
     owned = particles.size();
     halo = append_ghosts(comm, decomposition, halo_width(), particles);
+    // Only own rows need lists: every stage's result at a ghost row is overwritten by the
+    // refresh that follows it.
+    neighbors.limit_lists_to(owned);
     neighbors.invalidate();
     neighbors.refresh(particles, report);
     for (int d = 0; d < Dim; ++d) {

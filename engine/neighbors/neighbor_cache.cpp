@@ -103,6 +103,8 @@ void NeighborCache<Dim>::build_lists(const ParticleStore<Dim>& particles,
   lists_.build_with_radii(
       cells_, x, cell_size_,
       [&](std::size_t i) {
+        if (i >= listed_rows_)
+          return Real(0);
         switch (kind[i]) {
           case ParticleKind::fluid:
             return cell_size_;

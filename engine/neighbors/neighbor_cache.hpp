@@ -35,6 +35,9 @@ class NeighborCache {
   /// The lists no longer describe the particles (added, removed, restored, jumped): the next
   /// refresh rebuilds them, and re-sorts storage.
   void invalidate() noexcept;
+  /// Rows from `rows` on get no list at the next builds (a distributed rank's ghost copies,
+  /// whose values come from their owners); all rows get theirs by default.
+  void limit_lists_to(std::size_t rows) noexcept { listed_rows_ = rows; }
   /// Rows gathered at the last build (radius: the cell size, the largest radius plus the skin).
   const NeighborList<Dim>& lists() const noexcept { return lists_; }
 
@@ -78,7 +81,8 @@ class NeighborCache {
   std::array<std::vector<Real>, Dim> list_positions_;
   /// By particle id: walls seen dry and free surface at the start; empty with moving walls.
   std::vector<std::uint8_t> dry_surface_wall_by_id_;
-  std::vector<std::uint8_t> fluid_cells_;  ///< scratch of build_lists
+  std::vector<std::uint8_t> fluid_cells_;                   ///< scratch of build_lists
+  std::size_t listed_rows_ = static_cast<std::size_t>(-1);  ///< limit_lists_to
 };
 
 extern template class NeighborCache<2>;
