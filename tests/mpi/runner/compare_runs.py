@@ -1,5 +1,5 @@
 """Compares a run of mps_run on one process with the same run under mpirun: the same probe rows
-(times, particle-probe values within 1e-6 of the column width, energies within 1e-6 relative:
+(times, steps and energies within 1e-6 relative, particle-probe values within 1e-6 of the column width:
 what the order of the sums leaves, docs/scaling.md), and the frames, each a .pvtu of one piece
 per rank read by VTK's own reader, holding every particle of the one-process frame. Particle by
 particle the two runs part as the flow amplifies rounding (a hundredfold every 0.05 s once the
@@ -56,11 +56,10 @@ def main(one_folder, split_folder, ranks):
             if key.startswith("cg_") or key in ("volume_drift",):
                 continue  # the solver's own figures differ by design; the drift is a mean of 1e-3
             x, y = float(a[key]), float(b[key])
-            if key.startswith("energies_"):
-                gap = abs(x - y) / max(abs(x), 1e-3)
+            if key.startswith("energies_") or key in ("t", "dt"):
+                # relative: the step follows the fastest particle (CFL), the time adds the steps
+                gap = abs(x - y) / max(abs(x), 1e-3 if key.startswith("energies_") else 1e-6)
                 bound = 1e-6
-            elif key in ("t", "dt"):
-                gap, bound = abs(x - y), 1e-9
             else:
                 gap, bound = abs(x - y), 1e-6 * COLUMN_WIDTH
             gaps[key] = max(gaps.get(key, 0.0), gap)
