@@ -96,3 +96,29 @@ TEST_CASE("the 2D dam break rebalanced as it runs follows the one-process run", 
   if (Communicator().size() > 1)
     CHECK(gap.rebalances > 0);
 }
+
+TEST_CASE("a distributed run repeats bit for bit on the same ranks", "[distributed]") {
+  const Communicator comm;
+  mps::DamBreakParameters parameters;
+  parameters.resolution = 20;
+  const auto scene = mps::dam_break_scene<2>(parameters);
+  mps::Options options;
+  options.threads = 1;
+  options.distributed.rebalance_threshold = 0.01;  // migrations too
+  mps::distributed::DistributedSimulation<2> first(comm, scene, options);
+  mps::distributed::DistributedSimulation<2> second(comm, scene, options);
+  for (int s = 0; s < 120; ++s) {
+    first.step();
+    second.step();
+  }
+  const auto a = first.own_particles();
+  const auto b = second.own_particles();
+  bool same = a.size() == b.size();
+  for (std::size_t i = 0; same && i < a.size(); ++i) {
+    same = a.id[i] == b.id[i] && a.pressure[i] == b.pressure[i];
+    for (int d = 0; d < 2; ++d)
+      same = same && a.position[d][i] == b.position[d][i] && a.velocity[d][i] == b.velocity[d][i];
+  }
+  CHECK(on_every_rank(comm, same));
+  CHECK(first.time() == second.time());
+}
