@@ -97,17 +97,20 @@ TEST_CASE("the 2D dam break rebalanced as it runs follows the one-process run", 
     CHECK(gap.rebalances > 0);
 }
 
-TEST_CASE("a distributed run repeats bit for bit on the same ranks", "[distributed]") {
+TEST_CASE("a distributed run repeats bit for bit on the same ranks, on any thread count",
+          "[distributed]") {
   const Communicator comm;
   mps::DamBreakParameters parameters;
-  parameters.resolution = 20;
+  parameters.resolution = 60;  // 11,000 particles: every rank's loops run on both threads
   const auto scene = mps::dam_break_scene<2>(parameters);
   mps::Options options;
   options.threads = 1;
   options.distributed.rebalance_threshold = 0.01;  // migrations too
+  mps::Options two_threads = options;
+  two_threads.threads = 2;
   mps::distributed::DistributedSimulation<2> first(comm, scene, options);
-  mps::distributed::DistributedSimulation<2> second(comm, scene, options);
-  for (int s = 0; s < 120; ++s) {
+  mps::distributed::DistributedSimulation<2> second(comm, scene, two_threads);
+  for (int s = 0; s < 60; ++s) {
     first.step();
     second.step();
   }
