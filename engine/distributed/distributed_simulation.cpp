@@ -121,6 +121,7 @@ struct DistributedSimulation<Dim>::Impl {
   /// particle count (the first rebuild measures the rows' cost), and its halo and lists.
   void take_share_of_whole_store() {
     total_particles = particles.size();
+    lists_describe_rows = false;
     const std::vector<std::uint32_t> unit_costs(particles.size(), 1);
     decomposition =
         MortonDecomposition<Dim>::balanced(comm, grid, particles.positions(), unit_costs);
@@ -170,7 +171,9 @@ struct DistributedSimulation<Dim>::Impl {
   void rebuild(StepReport& report) {
     // The cost of a row is its list's length (the pair loops' work) plus one.
     std::vector<std::uint32_t> costs(owned, 1);
-    const bool measured = neighbors.lists().size() == particles.size();
+    // Every rank's lists must describe its rows (not so before the first build, nor after a
+    // restore): decided together, since the balance is collective.
+    const bool measured = comm.min(lists_describe_rows ? 1.0 : 0.0) > 0;
     if (measured) {
       for (std::size_t i = 0; i < owned; ++i)
         costs[i] += static_cast<std::uint32_t>(neighbors.lists().neighbors(i).size());
@@ -202,6 +205,7 @@ struct DistributedSimulation<Dim>::Impl {
       built_at[d].assign(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(owned));
     }
     rebuild_due = false;
+    lists_describe_rows = true;
   }
 
   /// Own rows in Morton order of their cells, ties by id: the same order whatever the order
@@ -326,6 +330,7 @@ struct DistributedSimulation<Dim>::Impl {
           particles.columns().copy_values_from(saved);
           owned = saved_owned;
           rebuild_due = true;  // a rebuild inside the attempt changed the rows
+          lists_describe_rows = false;
         },
         [&](std::optional<StepFailure> failure) { return agree(failure); });
     // Splash over a wall's top: own rows removed (their ghosts go at the next rebuild).
@@ -340,6 +345,7 @@ struct DistributedSimulation<Dim>::Impl {
       remove_particles<Dim>(particles, escaped);
       owned = particles.size();
       rebuild_due = true;
+      lists_describe_rows = false;
       report.escaped_particles = static_cast<std::size_t>(escaped_total);
       total_particles -= static_cast<std::size_t>(escaped_total);
     }
@@ -375,6 +381,7 @@ struct DistributedSimulation<Dim>::Impl {
   std::size_t total_particles = 0;
   std::uint64_t scene_fingerprint_as_built = 0;
   bool rebuild_due = true;
+  bool lists_describe_rows = false;  ///< the lists were built over the store's current rows
   double imbalance = 1.0;
   std::size_t rebalances = 0;
   struct {
