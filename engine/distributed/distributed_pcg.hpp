@@ -65,8 +65,7 @@ SolverReport distributed_conjugate_gradient(const Communicator& comm, const Halo
   std::vector<Real> r(local, 0), z(local, 0), p(local, 0), q(local, 0);
   refresh(x);
   A.apply(std::span<const Real>(x), std::span<Real>(r));
-  for (std::size_t i = 0; i < owned; ++i)
-    r[i] = b[i] - r[i];
+  parallel::for_each_index(owned, [&](std::size_t i) { r[i] = b[i] - r[i]; });
   Real r_norm = std::sqrt(dot(r, r));
   const Real target = options.tolerance * b_norm;
   if (r_norm <= target) {
@@ -85,10 +84,10 @@ SolverReport distributed_conjugate_gradient(const Communicator& comm, const Halo
     if (!(pq > 0))
       break;  // not positive definite along p (or NaN): give up, report
     const Real alpha = rz / pq;
-    for (std::size_t i = 0; i < owned; ++i) {
+    parallel::for_each_index(owned, [&](std::size_t i) {
       x[i] += alpha * p[i];
       r[i] -= alpha * q[i];
-    }
+    });
     r_norm = std::sqrt(dot(r, r));
     report.iterations = iteration;
     if (r_norm <= target) {
@@ -99,8 +98,7 @@ SolverReport distributed_conjugate_gradient(const Communicator& comm, const Halo
     const Real rz_next = dot(r, z);
     const Real beta = rz_next / rz;
     rz = rz_next;
-    for (std::size_t i = 0; i < owned; ++i)
-      p[i] = z[i] + beta * p[i];
+    parallel::for_each_index(owned, [&](std::size_t i) { p[i] = z[i] + beta * p[i]; });
   }
   report.relative_residual = r_norm / b_norm;
   refresh(x);  // the ghosts' pressures are their owners' solution
