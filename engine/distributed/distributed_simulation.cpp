@@ -509,7 +509,7 @@ const LatticeConstants& DistributedSimulation<Dim>::constants() const noexcept {
 
 template <int Dim>
 const Options& DistributedSimulation<Dim>::options() const noexcept {
-  return impl_->options;
+  return impl_->caller_options;  // as given (the stages' copy never re-sorts storage)
 }
 
 template <int Dim>
