@@ -76,6 +76,9 @@ TEST_CASE("ColumnRegistry: add, names, sizes and initial values", "[storage]") {
   CHECK(registry.column_name(0) == "a");
   CHECK(registry.column_name(1) == "b");
   CHECK(registry.column_name(2) == "c");
+  CHECK(registry.column_index("a") == a.index);
+  CHECK(registry.column_index("c") == c.index);
+  CHECK_THROWS_WITH(registry.column_index("d"), Catch::Contains("no column named 'd'"));
   REQUIRE(registry.get(a).size() == 4);
   REQUIRE(registry.get(b).size() == 4);
   REQUIRE(registry.get(c).size() == 4);

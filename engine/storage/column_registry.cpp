@@ -28,6 +28,14 @@ void ColumnRegistry::copy_values_from(const ColumnRegistry& other) {
   size_ = other.size_;
 }
 
+std::size_t ColumnRegistry::column_index(std::string_view name) const {
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    if (columns_[c]->name == name)
+      return c;
+  }
+  throw std::out_of_range("ColumnRegistry: no column named '" + std::string(name) + "'");
+}
+
 std::size_t ColumnRegistry::bytes_per_particle() const {
   std::size_t bytes = 0;
   for (const auto& column : columns_)

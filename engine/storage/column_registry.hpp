@@ -8,6 +8,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -47,6 +48,8 @@ class ColumnRegistry {
   std::size_t size() const noexcept { return size_; }
   std::size_t column_count() const noexcept { return columns_.size(); }
   const std::string& column_name(std::size_t column) const { return columns_[column]->name; }
+  /// The index of the column registered as `name`; std::out_of_range naming it if there is none.
+  std::size_t column_index(std::string_view name) const;
   /// Bytes held per particle by all columns.
   std::size_t bytes_per_particle() const;
 

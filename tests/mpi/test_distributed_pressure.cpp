@@ -18,19 +18,6 @@ namespace {
 using mps::distributed::Communicator;
 using mps::testing::on_every_rank;
 
-/// Column indices by name.
-std::vector<std::size_t> columns_named(const mps::ColumnRegistry& columns,
-                                       std::initializer_list<const char*> names) {
-  std::vector<std::size_t> found;
-  for (const char* name : names) {
-    for (std::size_t c = 0; c < columns.column_count(); ++c) {
-      if (columns.column_name(c) == name)
-        found.push_back(c);
-    }
-  }
-  return found;
-}
-
 template <int Dim>
 void check_distributed_pressure(
     double resolution, int steps, mps::PreconditionerKind choice,
@@ -76,7 +63,8 @@ void check_distributed_pressure(
   mps::distributed::HaloExchange exchange;
   exchange.refresh_columns(
       comm, halo, mine.particles.columns(),
-      columns_named(mine.particles.columns(), {"number_density", "condition"}));
+      std::vector<std::size_t>{mine.particles.columns().column_index("number_density"),
+                               mine.particles.columns().column_index("condition")});
   auto& system = mine.workspace.pressure_system;
   mps::assemble_pressure_system(context, density, stepped.dt, system);
   const auto result = mps::distributed::solve_distributed_pressure(comm, halo, context, system);

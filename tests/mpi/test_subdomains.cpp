@@ -175,11 +175,8 @@ void check_halo(double resolution) {
   CHECK(on_every_rank(comm, refreshed));
   // Several columns in one message: positions moved on the owners arrive at the ghosts.
   std::vector<std::size_t> columns;
-  for (std::size_t c = 0; c < local.columns().column_count(); ++c) {
-    if (local.columns().column_name(c).rfind("position_", 0) == 0)
-      columns.push_back(c);
-  }
-  REQUIRE(columns.size() == static_cast<std::size_t>(Dim));
+  for (int d = 0; d < Dim; ++d)
+    columns.push_back(local.columns().column_index(std::string("position_") + "xyz"[d]));
   for (std::size_t i = 0; i < owned; ++i)
     local.position(Dim - 1)[i] += 1e-3 * local.id()[i];
   exchange.refresh_columns(comm, halo, local.columns(), columns);
