@@ -113,7 +113,7 @@ struct Lattice {
     side = side_for<Dim>(target, layers);
     scene = tank_scene<Dim>(side);
     constants = mps::lattice_constants<Dim>(spacing, options.re_number_density * spacing,
-                                            options.re_laplacian * spacing);
+                                            mps::laplacian_radius(options, Dim) * spacing);
     mps::build_particles(scene, options, store);
     n = store.size();
     for (int d = 0; d < Dim; ++d) {
@@ -150,7 +150,7 @@ struct Lattice {
     const Real compressibility = options.compressibility * scene.fluid.density / (dt * dt);
     diagonal.assign(n, 0);
     const auto x = positions();
-    const Real re_lap = options.re_laplacian * spacing;
+    const Real re_lap = mps::laplacian_radius(options, Dim) * spacing;
     for (std::size_t i = 0; i < n; ++i) {
       if (!is_unknown[i])
         continue;
@@ -209,7 +209,7 @@ struct Lattice {
     return mps::StepContext<Dim>{store,         neighbors, options, scene.fluid,
                                  scene.gravity, constants, spacing, workspace};
   }
-  Real re_laplacian() const { return options.re_laplacian * spacing; }
+  Real re_laplacian() const { return mps::laplacian_radius(options, Dim) * spacing; }
   /// The pair weight a w_ij of eq. (7) as the engine's solve_pressure uses it.
   mps::LaplacianPairWeight weight() const {
     return mps::LaplacianPairWeight{mps::LaplacianModel::standard, Dim, re_laplacian(),

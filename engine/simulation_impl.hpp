@@ -45,13 +45,13 @@ struct Simulation<Dim>::Impl {
         options(options_in),
         arena(options_in.threads > 0 ? options_in.threads : tbb::task_arena::automatic),
         constants(lattice_constants<Dim>(scene.l0, options.re_number_density * scene.l0,
-                                         options.re_laplacian * scene.l0)),
+                                         laplacian_radius(options, Dim) * scene.l0)),
         domain(scene_domain(scene, options)),
         neighbors(cell_grid(domain), domain.cell_size, scene.l0, options),
         guard(scene, domain, options.guard),
         containment(scene, domain, options.restitution),
-        walls(scene, options, options.re_number_density * scene.l0, options.re_laplacian * scene.l0,
-              constants.lambda, constants.n0_laplacian),
+        walls(scene, options, options.re_number_density * scene.l0,
+              laplacian_radius(options, Dim) * scene.l0, constants.lambda, constants.n0_laplacian),
         built_scene_fingerprint(scene_fingerprint(scene)) {
     arena.execute([&] { build_particles(scene, options, particles); });
     wall_motions = resolve_wall_motions(scene);

@@ -1520,14 +1520,15 @@ def discussion(runs):
             f"noise.")
     lines.append(
         "- **No constant was tuned to the experiment.** All runs use the library's defaults "
-        "(re = 2.1 l0 and 3.1 l0, beta = 0.97, relaxation 0.2, compressibility 0.45e-9 /Pa, collision "
-        "distance 0.5 l0 and restitution 0.2, CFL 0.2, dt_max 1 ms), which come from the seed, "
-        "Koshizuka & Oka (1996) and Koshizuka's textbook code; the scheme variants use the "
+        "(re = 2.1 l0; the Laplacian's 3.1 l0 in 2D and 2.4 l0 in 3D; beta = 0.97, relaxation 0.2, "
+        "compressibility 0.45e-9 /Pa, collision distance 0.5 l0 and restitution 0.2, CFL 0.2, dt_max "
+        "1 ms), which come from the seed, Koshizuka & Oka (1996), Koshizuka's textbook code and, for "
+        "the 3D Laplacian radius, the radius study of performance.md; the scheme variants use the "
         "coefficients of their papers (mixed density weight 0.01 from Tanaka & Masunaga's range). "
         "The default *combination* of variants was chosen among published options by measurements "
         "like these (hydrostatic noise and column height); the `seed` runs keep the K&O 1996 scheme "
-        "choices with the same common parameters (so they use the textbook 3.1 l0 Laplacian radius, "
-        "not the 4.0 l0 of Koshizuka & Oka 1996).")
+        "choices with the same common parameters (so in 2D they use the textbook 3.1 l0 Laplacian "
+        "radius, not the 4.0 l0 of Koshizuka & Oka 1996).")
     return lines
 
 

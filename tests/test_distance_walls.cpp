@@ -35,12 +35,12 @@ mps::DistanceWalls<Dim> distance_walls_of(const mps::Scene<Dim>& scene) {
 
 template <int Dim>
 mps::WallSumRadii radii_of(double l0, const mps::Options& options = {}) {
-  const auto constants =
-      mps::lattice_constants<Dim>(l0, options.re_number_density * l0, options.re_laplacian * l0);
+  const auto constants = mps::lattice_constants<Dim>(l0, options.re_number_density * l0,
+                                                     mps::laplacian_radius(options, Dim) * l0);
   mps::WallSumRadii radii;
   radii.l0 = l0;
   radii.re_number_density = options.re_number_density * l0;
-  radii.re_laplacian = options.re_laplacian * l0;
+  radii.re_laplacian = mps::laplacian_radius(options, Dim) * l0;
   radii.pressure_weight = mps::LaplacianPairWeight{
       options.scheme.laplacian, Dim, radii.re_laplacian, constants.lambda, constants.n0_laplacian};
   return radii;

@@ -38,7 +38,8 @@ TEST_CASE("Dry free-surface walls hold no list, wet walls and moving-wall scenes
     simulation.advance_to(0.1, [](const mps::StepReport&) {});
     const auto& lists = mps::SimulationAccess::neighbor_lists(simulation);
     const auto view = simulation.particles();
-    const double reach = simulation.options().re_laplacian * scene.l0;  // the widest stage radius
+    const double reach =
+        mps::laplacian_radius(simulation.options(), 3) * scene.l0;  // the widest stage radius
     std::size_t walls = 0, without_list = 0, wet_without_list = 0, unknown_without_list = 0;
     for (std::size_t i = 0; i < view.size(); ++i) {
       if (view.kind[i] != mps::ParticleKind::wall)

@@ -90,7 +90,7 @@ std::vector<BadInput> catalogue() {
   // Options: effective radii must exceed l0.
   add("options.re_number_density", {1.0, 0.5, -2.1, nan, inf},
       [](auto&, auto& o, double v) { o.re_number_density = v; });
-  add("options.re_laplacian", {1.0, 0.0, nan, inf},
+  add("options.re_laplacian", {1.0, 0.5, -3.1, nan, inf},  // 0 is automatic
       [](auto&, auto& o, double v) { o.re_laplacian = v; });
   add("options.beta", {0.0, 1.0, -0.5, 1.5, nan, inf},
       [](auto&, auto& o, double v) { o.beta = v; });

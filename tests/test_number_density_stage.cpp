@@ -44,8 +44,8 @@ struct StirredTank {
     options.scheme.source = source;
     mps::build_particles(scene, options, store);
     const double l0 = scene.l0;
-    constants =
-        mps::lattice_constants<Dim>(l0, options.re_number_density * l0, options.re_laplacian * l0);
+    constants = mps::lattice_constants<Dim>(l0, options.re_number_density * l0,
+                                            mps::laplacian_radius(options, Dim) * l0);
     std::mt19937 random(11);
     std::uniform_real_distribution<double> speed(-0.5, 0.5);
     const auto kind = std::as_const(store).kind();
@@ -58,7 +58,7 @@ struct StirredTank {
       lo[d] -= 5 * l0;
       hi[d] += 5 * l0;
     }
-    const double radius = options.re_laplacian * l0;
+    const double radius = mps::laplacian_radius(options, Dim) * l0;
     cells.build(positions(), mps::CellGrid<Dim>::covering(lo, hi, radius));
     neighbors.build(cells, positions(), radius, [](std::size_t) { return true; });
   }

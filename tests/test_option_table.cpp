@@ -51,7 +51,7 @@ mps::OptionValue other_value(const mps::OptionDeclaration& option, const mps::Op
     }
     case mps::OptionType::real: {
       const double number = std::get<double>(value);
-      for (const double candidate : {number * 0.9, number * 1.1, number + 0.5, 0.5}) {
+      for (const double candidate : {number * 0.9, number * 1.1, number + 0.5, 0.5, number + 2.0}) {
         if (candidate != number && option.range.contains(candidate))
           return candidate;
       }

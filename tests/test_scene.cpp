@@ -186,7 +186,7 @@ TEMPLATE_TEST_CASE_SIG("wall particles with full support have number density n0"
     mps::ParticleStore<Dim> store;
     mps::build_particles(scene, options, store);
     const mps::LatticeConstants constants =
-        mps::lattice_constants<Dim>(l0, re, options.re_laplacian * l0);
+        mps::lattice_constants<Dim>(l0, re, mps::laplacian_radius(options, Dim) * l0);
     // The engine's own number-density stage, on a cell list built here.
     mps::Vec<Dim> lo = scene.tank.lo, hi = scene.tank.hi;
     for (int d = 0; d < Dim; ++d) {

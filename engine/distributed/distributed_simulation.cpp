@@ -65,19 +65,6 @@ Options without_resort(Options options) {
   return options;
 }
 
-template <int Dim>
-std::vector<std::size_t> column_indices(const ParticleStore<Dim>& particles,
-                                        std::initializer_list<std::string> names) {
-  std::vector<std::size_t> found;
-  for (const std::string& name : names) {
-    for (std::size_t c = 0; c < particles.columns().column_count(); ++c) {
-      if (particles.columns().column_name(c) == name)
-        found.push_back(c);
-    }
-  }
-  return found;
-}
-
 }  // namespace
 
 template <int Dim>
@@ -90,7 +77,7 @@ struct DistributedSimulation<Dim>::Impl {
         resort_interval(options_in.resort_interval),
         arena(options_in.threads > 0 ? options_in.threads : tbb::task_arena::automatic),
         constants(lattice_constants<Dim>(scene.l0, options.re_number_density * scene.l0,
-                                         options.re_laplacian * scene.l0)),
+                                         laplacian_radius(options, Dim) * scene.l0)),
         domain(scene_domain(scene, options)),
         grid(cell_grid(domain)),
         neighbors(grid, domain.cell_size, scene.l0, options),
@@ -99,11 +86,14 @@ struct DistributedSimulation<Dim>::Impl {
         decomposition(grid, {}) {
     static constexpr const char* axis[] = {"x", "y", "z"};
     for (int d = 0; d < Dim; ++d) {
-      motion_columns.push_back(column_indices(particles, {std::string("position_") + axis[d]})[0]);
-      motion_columns.push_back(column_indices(particles, {std::string("velocity_") + axis[d]})[0]);
+      motion_columns.push_back(
+          particles.columns().column_index(std::string("position_") + axis[d]));
+      motion_columns.push_back(
+          particles.columns().column_index(std::string("velocity_") + axis[d]));
     }
-    density_columns = column_indices(particles, {"number_density", "condition"});
-    pressure_columns = column_indices(particles, {"pressure"});
+    density_columns = {particles.columns().column_index("number_density"),
+                       particles.columns().column_index("condition")};
+    pressure_columns = {particles.columns().column_index("pressure")};
     arena.execute([&] {
       // Every rank builds the scene and keeps its share, balanced by particle count at the start
       // (the first rebuild measures the rows' cost).

@@ -110,6 +110,7 @@ constexpr OptionRange non_negative{0, inf, false, false};
 constexpr OptionRange unit_open{0, 1, true, true};
 constexpr OptionRange unit_closed{0, 1, false, false};
 constexpr OptionRange above_one{1, inf, true, false};
+constexpr OptionRange automatic_or_above_one{1, inf, true, false, true};
 
 using O = Options;
 using So = SolverOptions;
@@ -123,8 +124,9 @@ const std::array<OptionDeclaration, 42>& table() {
       declare<&O::re_number_density>("re_number_density", "l0", above_one,
                                      "effective radius of number density eq. (4) and gradient "
                                      "eq. (6)"),
-      declare<&O::re_laplacian>("re_laplacian", "l0", above_one,
-                                "effective radius of the Laplacian eq. (7)"),
+      declare<&O::re_laplacian>("re_laplacian", "l0", automatic_or_above_one,
+                                "effective radius of the Laplacian eq. (7) (0: automatic, 3.1 in "
+                                "2D, 2.4 in 3D)"),
       declare<&O::beta>("beta", "", unit_open, "free surface where n* < beta n0 (seed section 4)"),
       declare<&O::relaxation>("relaxation", "", {0, 1, true, false},
                               "relaxation factor gamma of the number-density source term eq. (13) "
@@ -285,7 +287,7 @@ T parse_number(const std::string& field, std::string_view text, const char* why)
 
 /// "must lie in [0, 1]" or "must be > 0".
 std::string range_rule(const OptionRange& range) {
-  const bool interval = std::isfinite(range.lo) && std::isfinite(range.hi);
+  const bool interval = std::isfinite(range.lo) && std::isfinite(range.hi) && !range.or_zero;
   return (interval ? "must lie in " : "must be ") + range.text();
 }
 
@@ -307,6 +309,11 @@ void check_range(const OptionDeclaration& option, const OptionValue& value) {
 }  // namespace
 
 std::string OptionRange::text() const {
+  if (or_zero) {
+    OptionRange interval = *this;
+    interval.or_zero = false;
+    return "0 or " + interval.text();
+  }
   const bool bounded_below = std::isfinite(lo), bounded_above = std::isfinite(hi);
   if (bounded_below && bounded_above) {
     return std::string(lo_open ? "(" : "[") + number_text(lo) + ", " + number_text(hi) +

@@ -87,8 +87,8 @@ MemoryEstimate estimate_memory(const Scene<Dim>& scene, const Options& options) 
   }
 
   const double list_neighbors = lattice_neighbors<Dim>(
-      std::max(options.re_number_density, options.re_laplacian) + options.neighbor_skin);
-  const double laplacian_neighbors = lattice_neighbors<Dim>(options.re_laplacian);
+      std::max(options.re_number_density, laplacian_radius(options, Dim)) + options.neighbor_skin);
+  const double laplacian_neighbors = lattice_neighbors<Dim>(laplacian_radius(options, Dim));
   const double column_bytes = double(ParticleStore<Dim>().columns().bytes_per_particle());
   const double real = sizeof(Real);
   estimate.bytes_per_particle = 2 * column_bytes                // state and the guard's saved copy

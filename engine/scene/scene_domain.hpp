@@ -37,9 +37,9 @@ SceneDomain<Dim> scene_domain(const Scene<Dim>& scene, const Options& options) {
     domain.hi[d] = scene.tank.hi[d] + margin;
   }
   domain.hi[Dim - 1] += scene.tank.hi[Dim - 1] - scene.tank.lo[Dim - 1];
-  domain.cell_size =
-      (std::max(options.re_number_density, options.re_laplacian) + options.neighbor_skin) *
-      scene.l0;
+  domain.cell_size = (std::max(options.re_number_density, laplacian_radius(options, Dim)) +
+                      options.neighbor_skin) *
+                     scene.l0;
   return domain;
 }
 

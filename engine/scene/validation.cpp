@@ -184,7 +184,7 @@ void validate(const Scene<Dim>& scene, const Options& options) {
     // Below 1.5 l0 the stencil loses the lattice's diagonal neighbours and the aggregation
     // stalls (singletons); beyond re_laplacian it is the whole operator.
     const double radius = options.solver.multigrid_smoothing_radius;
-    require(radius == 0 || (radius >= 1.5 && radius <= options.re_laplacian),
+    require(radius == 0 || (radius >= 1.5 && radius <= laplacian_radius(options, Dim)),
             "options.solver.multigrid_smoothing_radius", radius,
             "must be 0 (the whole operator) or lie in [1.5, re_laplacian]");
   }

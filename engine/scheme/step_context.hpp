@@ -77,7 +77,7 @@ struct StepContext {
   }
   PositionColumns<Dim> positions() const { return std::as_const(particles).positions(); }
   Real re_number_density() const { return options.re_number_density * l0; }
-  Real re_laplacian() const { return options.re_laplacian * l0; }
+  Real re_laplacian() const { return laplacian_radius(options, Dim) * l0; }
 };
 
 }  // namespace mps

@@ -27,17 +27,20 @@ enum class OptionType {
 /// names), bool (boolean).
 using OptionValue = std::variant<double, std::int64_t, bool>;
 
-/// The values a number may take: an interval with open or closed ends.
+/// The values a number may take: an interval with open or closed ends, and 0 besides where 0
+/// means "automatic".
 struct OptionRange {
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
   bool lo_open = false;
   bool hi_open = false;
+  bool or_zero = false;  ///< 0 is allowed outside the interval
 
   bool contains(double value) const noexcept {
-    return (lo_open ? value > lo : value >= lo) && (hi_open ? value < hi : value <= hi);
+    return (or_zero && value == 0) ||
+           ((lo_open ? value > lo : value >= lo) && (hi_open ? value < hi : value <= hi));
   }
-  /// "(0, 1]", "> 1", ">= 0", "any".
+  /// "(0, 1]", "> 1", ">= 0", "any", "0 or > 1".
   std::string text() const;
 };
 

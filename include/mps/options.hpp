@@ -248,10 +248,9 @@ struct DistributedOptions {
 struct Options {
   /// Effective radius of number density eq. (4) and gradient eq. (6): seed section 2.2.
   double re_number_density = 2.1;
-  /// Effective radius of the Laplacian eq. (7). The seed quotes 4.0 l0 (Koshizuka & Oka 1996);
-  /// we default to 3.1 l0, the value of Koshizuka's textbook code: in 3D the neighbour count
-  /// grows with re^3, and 3.1 l0 already gives a smooth pressure field (see docs/design.md).
-  double re_laplacian = 3.1;
+  /// Effective radius of the Laplacian eq. (7); 0 = automatic, the dimension's radius
+  /// (automatic_re_laplacian: 3.1 l0 in 2D, 2.4 l0 in 3D). laplacian_radius() resolves it.
+  double re_laplacian = 0.0;
   /// Free surface where n* < beta n0 (seed section 4, Koshizuka & Oka 1996: beta = 0.97).
   double beta = 0.97;
   /// Relaxation factor gamma on the source term of eq. (13): b = gamma rho/dt^2 (n0 - n*)/n0.
@@ -287,5 +286,19 @@ struct Options {
   GuardOptions guard;
   DistributedOptions distributed;
 };
+
+/// The radius [x l0] that Options::re_laplacian = 0 (automatic) takes in `dimension` dimensions.
+/// 2D: 3.1 l0, the value of Koshizuka's textbook code (the seed quotes 4.0 l0, Koshizuka & Oka
+/// 1996); the shorter radii gain at most 9 % on the 2D reference case. 3D: 2.4 l0, where the
+/// dam-break front and height, the tank's bottom pressure and its noise are those of 3.1 l0 or
+/// better and the 3D reference case runs 1.30x faster (docs/performance.md, "Laplacian radius").
+constexpr double automatic_re_laplacian(int dimension) noexcept {
+  return dimension == 3 ? 2.4 : 3.1;
+}
+
+/// The Laplacian radius [x l0] a `dimension`-dimensional scene runs with under `options`.
+constexpr double laplacian_radius(const Options& options, int dimension) noexcept {
+  return options.re_laplacian > 0 ? options.re_laplacian : automatic_re_laplacian(dimension);
+}
 
 }  // namespace mps
