@@ -291,7 +291,7 @@ struct Options {
 /// 2D: 3.1 l0, the value of Koshizuka's textbook code (the seed quotes 4.0 l0, Koshizuka & Oka
 /// 1996); the shorter radii gain at most 9 % on the 2D reference case. 3D: 2.4 l0, where the
 /// dam-break front and height, the tank's bottom pressure and its noise are those of 3.1 l0 or
-/// better and the 3D reference case runs 1.30x faster (docs/performance.md, "Laplacian radius").
+/// better and the 3D reference case runs 1.24x faster (docs/performance.md, "Laplacian radius").
 constexpr double automatic_re_laplacian(int dimension) noexcept {
   return dimension == 3 ? 2.4 : 3.1;
 }
