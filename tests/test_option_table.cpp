@@ -13,7 +13,10 @@
 #include "mps/checkpoint.hpp"
 #include "mps/error.hpp"
 #include "mps/option_table.hpp"
+#include "mps/scene.hpp"
 #include "mps/scene_file.hpp"
+#include "mps/simulation.hpp"
+#include "operators/lattice_constants.hpp"
 
 namespace {
 
@@ -177,4 +180,31 @@ TEST_CASE("The fuzz dictionary and the all-keys sample name every option", "[uni
     for (const auto name : option.choices)
       CHECK(dictionary.find(quoted("\\\"", name, "\\\"")) != std::string::npos);
   }
+}
+
+TEST_CASE("re_laplacian = 0 takes the dimension's radius, an explicit radius wins",
+          "[unit][options]") {
+  mps::Options options;
+  CHECK(options.re_laplacian == 0);
+  CHECK(mps::laplacian_radius(options, 2) == 3.1);
+  CHECK(mps::laplacian_radius(options, 3) == 2.4);
+  // The simulations' lattice constants are those of the resolved radius.
+  mps::DamBreakParameters parameters;
+  parameters.resolution = 6;
+  const mps::Simulation<2> planar(mps::dam_break_scene<2>(parameters), options);
+  const mps::Simulation<3> spatial(mps::dam_break_scene<3>(parameters), options);
+  const double l0_2d = planar.scene().l0, l0_3d = spatial.scene().l0;
+  CHECK(planar.constants().lambda ==
+        mps::lattice_constants<2>(l0_2d, 2.1 * l0_2d, 3.1 * l0_2d).lambda);
+  CHECK(spatial.constants().lambda ==
+        mps::lattice_constants<3>(l0_3d, 2.1 * l0_3d, 2.4 * l0_3d).lambda);
+  options.re_laplacian = 3.1;
+  CHECK(mps::laplacian_radius(options, 3) == 3.1);
+  const mps::Simulation<3> explicit_radius(mps::dam_break_scene<3>(parameters), options);
+  CHECK(explicit_radius.constants().lambda ==
+        mps::lattice_constants<3>(l0_3d, 2.1 * l0_3d, 3.1 * l0_3d).lambda);
+  // Below or at one spacing (other than 0) is refused, naming the field.
+  options.re_laplacian = 0.5;
+  CHECK_THROWS_WITH(mps::check_option_ranges(options),
+                    Catch::Contains("options.re_laplacian") && Catch::Contains("0 or > 1"));
 }
