@@ -141,6 +141,12 @@ STABILITY_CASES = [
      "into a wall, splash over the walls at most 1 % of the water",
      "2,025 / 3,636 / 7,847 steps; deepest reach 0.06 / 0.10 / 0.10 l0; 0 / 4 / 14 particles flew over "
      "a wall"),
+    ("3D dam break to 2 s at L/10 (open top; the 3D default's 2.4 l0 Laplacian)",
+     "as the 2D dam break, but the wall containment may act: a droplet in free flight can pass a dry "
+     "3D wall layer through the middle of a lattice square (reliability.md, \"Known limits\"); every "
+     "centre stays within the wall layer",
+     "2,108 steps (at fc235f5); deepest reach 0.499 l0; 22 centres put back on a wall face (32 with "
+     "re_laplacian = 3.1 l0); 18 particles flew over a wall"),
     ("Jet: a block thrown at a wall at 3, 6 and 10 m/s, the jet up the wall hitting a lid",
      "no particle lost or non-finite, no centre half a spacing into the wall, the floor or the lid",
      "deepest reach 0.10 / 0.10 / 0.11 l0"),

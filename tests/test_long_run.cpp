@@ -47,24 +47,32 @@ struct Containment {
   std::size_t wall_crossings = 0;
   /// `over_wall_top` (open tank): the engine's mark of splash that went over a wall; such a
   /// particle falling outside the tank has not passed through the wall.
-  void add(const mps::ParticleView<2>& view, const mps::Box<2>& tank, double l0,
+  template <int Dim>
+  void add(const mps::ParticleView<Dim>& view, const mps::Box<Dim>& tank, double l0,
            double lid = std::numeric_limits<double>::infinity(),
            std::span<const std::uint8_t> over_wall_top = {}) {
-    const double wall_top = std::isfinite(lid) ? lid : tank.hi[1];
+    constexpr int up = Dim - 1;
+    const double wall_top = std::isfinite(lid) ? lid : tank.hi[up];
     for (std::size_t i = 0; i < view.size(); ++i) {
       if (view.kind[i] != mps::ParticleKind::fluid)
         continue;
       if (!over_wall_top.empty() && over_wall_top[i])
         continue;
-      const double x = view.position[0][i], y = view.position[1][i];
-      if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(view.velocity[0][i]) ||
-          !std::isfinite(view.velocity[1][i])) {
+      bool finite = true;
+      for (int d = 0; d < Dim; ++d)
+        finite = finite && std::isfinite(view.position[d][i]) && std::isfinite(view.velocity[d][i]);
+      if (!finite) {
         ++non_finite;
         continue;
       }
-      deepest = std::max({deepest, (tank.lo[1] - y) / l0, (y - lid) / l0});
-      if (y <= wall_top)
-        deepest = std::max({deepest, (tank.lo[0] - x) / l0, (x - tank.hi[0]) / l0});
+      const double height = view.position[up][i];
+      deepest = std::max({deepest, (tank.lo[up] - height) / l0, (height - lid) / l0});
+      if (height > wall_top)
+        continue;
+      for (int d = 0; d < up; ++d) {
+        const double x = view.position[d][i];
+        deepest = std::max({deepest, (tank.lo[d] - x) / l0, (x - tank.hi[d]) / l0});
+      }
     }
   }
 };
@@ -124,19 +132,23 @@ TEST_CASE("long run: hydrostatic tank, H/l0 = 20, 10 s: nothing lost, finite, en
 
 namespace {
 
-/// The built-in 2D dam break (open top) at L/resolution run to 2 s with the guard set to stop
-/// at its first failed check.
-void run_dam_break_to_two_seconds(double resolution) {
+/// The built-in dam break (open top) at L/resolution run to 2 s with the guard set to stop at
+/// its first failed check. `walls_hold_alone`: the particle walls hold every fluid centre without
+/// the wall containment stage (2D); in 3D a droplet in free flight can pass a dry wall layer
+/// through the middle of a lattice square (docs/reliability.md, "Known limits"), and the
+/// containment's count is printed while the test holds every centre within the wall layer.
+template <int Dim>
+void run_dam_break_to_two_seconds(double resolution, bool walls_hold_alone) {
   const Stopwatch clock;
   mps::DamBreakParameters parameters;
   parameters.resolution = resolution;
   parameters.end_time = 2.0;
-  const auto scene = mps::dam_break_scene<2>(parameters);
+  const auto scene = mps::dam_break_scene<Dim>(parameters);
   const double lid = std::numeric_limits<double>::infinity();  // no lid: splash flies free
   mps::Options options;
   // Stop at the first failed check instead of retrying: any firing of the guard fails the test.
   options.guard.policy = mps::GuardPolicy::stop;
-  mps::Simulation<2> simulation(scene, options);
+  mps::Simulation<Dim> simulation(scene, options);
   const std::size_t fluid = simulation.counts().fluid;
   std::size_t retries = 0, unconverged = 0, escaped = 0;
   Containment contained;
@@ -150,16 +162,19 @@ void run_dam_break_to_two_seconds(double resolution) {
                     std::as_const(mps::SimulationAccess::particles(simulation)).over_wall_top());
     });
   } catch (const mps::SimulationError& error) {
-    FAIL("L/" << resolution << ": the guard fired: " << error.what());
+    FAIL(Dim << "D, L/" << resolution << ": the guard fired: " << error.what());
   }
-  std::cout << "long run dam break L/" << resolution << " to 2 s: " << simulation.step_count()
-            << " steps, deepest reach past a wall face " << contained.deepest << " l0, " << escaped
-            << " splash particles flew over a wall, " << clock.seconds() << " s wall\n";
+  std::cout << "long run " << Dim << "D dam break L/" << resolution
+            << " to 2 s: " << simulation.step_count() << " steps, deepest reach past a wall face "
+            << contained.deepest << " l0, " << escaped << " splash particles flew over a wall, "
+            << contained.wall_crossings << " centres put back on a wall face, " << clock.seconds()
+            << " s wall\n";
   CHECK(retries == 0);
   CHECK(unconverged == 0);
   CHECK(contained.non_finite == 0);
   CHECK(contained.deepest < 0.5);
-  CHECK(contained.wall_crossings == 0);
+  if (walls_hold_alone)
+    CHECK(contained.wall_crossings == 0);
   // Splash thrown over the 3L walls of the open tank leaves the scene (the jet up the right
   // wall reaches about twice its height): counted, and a small part of the water.
   CHECK(simulation.counts().fluid + escaped == fluid);
@@ -174,7 +189,16 @@ void run_dam_break_to_two_seconds(double resolution) {
 // open top (it once had, and stopped these runs at t = 0.50 s with a `domain` failure).
 TEST_CASE("long run: 2D dam break to 2 s at L/10 L/20 and L/40 without the guard firing",
           "[validation][long_run]") {
-  run_dam_break_to_two_seconds(GENERATE(10.0, 20.0, 40.0));
+  run_dam_break_to_two_seconds<2>(GENERATE(10.0, 20.0, 40.0), true);
+}
+
+// The 3D dam break at the 3D default (the 2.4 l0 Laplacian, docs/performance.md "Laplacian
+// radius"): the surge, its impact on the far wall and the splash along the side walls. Measured
+// (fc235f5): 2,108 steps, 22 centres put back on a wall face by the containment stage (32 at
+// re_laplacian = 3.1 l0, 20 at 2.7 l0), deepest reach 0.499 l0.
+TEST_CASE("long run: 3D dam break to 2 s at L/10 without the guard firing",
+          "[validation][long_run]") {
+  run_dam_break_to_two_seconds<3>(10.0, false);
 }
 
 TEST_CASE("long run: a block of water thrown at a wall at several m/s does not pass into it",
