@@ -391,3 +391,29 @@ TEST_CASE("gradient eq. (6) ignores a coincident particle, as w(0) = 0 does", "[
         Approx(mps::number_density_at<2>(cells, columns, 0, re,
                                          [](std::uint32_t j) { return j != 5; })));
 }
+
+TEST_CASE("corrective matrix: blended in continuously across the eigenvalue threshold",
+          "[operators]") {
+  // A moment d/n0 M = diag(lambda, 1): the correction's share rises linearly from 0 at
+  // lambda = E - 0.05 to 1 at E + 0.05, so the corrected gradient has no jump at E (a hard
+  // switch made runs on 1 and 2 ranks part where a particle's eigenvalue crossed E).
+  constexpr double n0 = 2.0;  // d/n0 = 1 in 2D
+  const double threshold = 0.8;
+  const auto corrected = [&](double lambda) {
+    Eigen::Matrix<mps::Real, 2, 2> moment;
+    moment << mps::Real(lambda), 0, 0, 1;
+    return mps::corrective_matrix_from_moment<2>(moment, mps::Real(n0), mps::Real(threshold));
+  };
+  CHECK(corrected(0.70)(0, 0) == Approx(1.0));         // below the band: uncorrected
+  CHECK(corrected(0.90)(0, 0) == Approx(1.0 / 0.90));  // above it: the whole inverse
+  CHECK(corrected(0.80)(0, 0) == Approx(1.0 + 0.5 * (1.0 / 0.80 - 1.0)));
+  for (const double lambda : {0.75, 0.8, 0.85}) {
+    const double below = corrected(lambda - 1e-6)(0, 0), above = corrected(lambda + 1e-6)(0, 0);
+    INFO("lambda " << lambda);
+    CHECK(std::abs(above - below) < 1e-4);
+  }
+  // E = 0 keeps the whole correction wherever det >= 0.25.
+  Eigen::Matrix<mps::Real, 2, 2> one_sided;
+  one_sided << mps::Real(0.5), 0, 0, 1;
+  CHECK(mps::corrective_matrix_from_moment<2>(one_sided, mps::Real(n0))(0, 0) == Approx(2.0));
+}
