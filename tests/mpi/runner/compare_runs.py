@@ -71,7 +71,9 @@ def main(one_folder, split_folder, ranks):
     later = []
     for (time, one_path), (split_time, pvtu) in zip(one_frames, split_frames):
         pieces = sorted(Path(split_folder).glob(pvtu.stem + "_*.vtu"))
-        if pvtu.suffix != ".pvtu" or len(pieces) != ranks or abs(time - split_time) > 1e-9:
+        # The frames pair up where their times agree as the probe rows' times must (1e-6
+        # relative): the last frame sits at the end step, whose time adds every step's dt.
+        if pvtu.suffix != ".pvtu" or len(pieces) != ranks or abs(time - split_time) > 1e-6 * max(time, 1e-6):
             failures.append(f"frame {pvtu.name} at t = {split_time}: {len(pieces)} pieces")
             continue
         one_ids, one_points = read(one_path)
