@@ -233,6 +233,38 @@ TEST_CASE("2D dam break, L/40, default scheme, against Martin & Moyce (1952)",
   check_dam_break_l40(mps::Options{}, "default options: float operator weights");
 }
 
+TEST_CASE("2D dam break, L/20 and L/40: the front within 0.05 of the converged VOF answer",
+          "[validation][dam_break]") {
+  // The converged answer of the incompressible equations for this column: OpenFOAM's interFoam
+  // at 80 cells per L (tests/data/vof_interfoam_dam_break_2d.csv, scripts/vof_dam_break.py), which
+  // runs ahead of Martin & Moyce's gate-delayed front (docs/validation.md, "The converged
+  // answer"). Compared at the experiment's 13 abscissae T <= 3, as the report does. Measured:
+  // 0.036 at L/20 and 0.042 at L/40 with gradient_correction_min_eigenvalue 0.8, 0.035 and
+  // 0.081 with 0 (the corrected gradient at one-sided neighbourhoods drives the front).
+  const auto table = mps::testing::read_reference(mps::testing::martin_moyce_file(), "front");
+  const auto vof = mps::testing::read_finest_vof(mps::testing::vof_dam_break_file(), "front");
+  for (const double resolution : {20.0, 40.0}) {
+    const auto curves = run_dam_break<2>(resolution, 3.2);
+    double sum = 0;
+    int count = 0;
+    for (const auto& point : table) {
+      const double T = point.first;
+      if (T > 3.0)
+        continue;
+      const double gap =
+          mps::testing::interpolate(curves.front, T) - mps::testing::interpolate(vof, T);
+      sum += gap * gap;
+      ++count;
+    }
+    const double rms = std::sqrt(sum / count);
+    std::cout << "dam break L/" << resolution << ": front RMS to the converged VOF answer " << rms
+              << "\n";
+    INFO("L/" << resolution);
+    CHECK(curves.unconverged == 0);
+    CHECK(rms <= 0.05);
+  }
+}
+
 TEST_CASE("3D dam break, L/10, default scheme: front against Martin & Moyce (1952)",
           "[validation][dam_break][3d]") {
   const auto front = mps::testing::read_reference(mps::testing::martin_moyce_file(), "front");

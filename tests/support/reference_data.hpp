@@ -1,5 +1,6 @@
-/// @brief Published reference data for the tests: the Martin & Moyce (1952) table, Lobovsky et
-/// al. (2014)'s impact pressures, and linear interpolation.
+/// @brief Reference data for the tests: the Martin & Moyce (1952) table, Lobovsky et al.
+/// (2014)'s impact pressures, the converged VOF answer of the dam break, and linear
+/// interpolation.
 #pragma once
 
 #include <catch2/catch.hpp>
@@ -57,6 +58,44 @@ inline std::string martin_moyce_file() {
 /// Lobovsky et al. (2014)'s impact pressures, H = 300 mm (rows kind, z_mm, value).
 inline std::string lobovsky_file() {
   return std::string(MPS_REFERENCE_DIR) + "/lobovsky_2014_h300.csv";
+}
+
+/// The dam break's converged answer: OpenFOAM interFoam (VOF) fronts and heights at several cell
+/// counts per L (scripts/vof_dam_break.py; columns cells_per_L,t,T,Z,tau,H).
+inline std::string vof_dam_break_file() {
+  return std::string(MPS_REFERENCE_DIR) + "/vof_interfoam_dam_break_2d.csv";
+}
+
+/// The finest case of the VOF file: (T, Z) for `front`, (tau, H) for `height`.
+inline std::vector<std::pair<double, double>> read_finest_vof(const std::string& file,
+                                                              const std::string& kind) {
+  std::ifstream in(file);
+  REQUIRE(in);
+  std::vector<std::pair<int, std::pair<double, double>>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line.rfind("cells_per_L,", 0) == 0)
+      continue;
+    std::istringstream fields(line);
+    std::string value[6];
+    for (auto& v : value)
+      std::getline(fields, v, ',');
+    const int cells = std::stoi(value[0]);
+    rows.emplace_back(cells, kind == "front"
+                                 ? std::make_pair(std::stod(value[2]), std::stod(value[3]))
+                                 : std::make_pair(std::stod(value[4]), std::stod(value[5])));
+  }
+  REQUIRE(!rows.empty());
+  int finest = 0;
+  for (const auto& row : rows)
+    finest = std::max(finest, row.first);
+  std::vector<std::pair<double, double>> curve;
+  for (const auto& row : rows) {
+    if (row.first == finest)
+      curve.push_back(row.second);
+  }
+  std::sort(curve.begin(), curve.end());
+  return curve;
 }
 
 }  // namespace mps::testing
