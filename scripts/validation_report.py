@@ -5,8 +5,9 @@ Every (resolution, scheme) combination below is one `mps_run` process with its o
 folder under --work (default out/validation):
 
   - dam break 2D (Martin & Moyce 1952, n^2 = 2) at L/l0 = 10, 20, 40, 80 for the default and the
-    seed scheme, single-change ablations from the seed at L/20 and L/40 and from the default at
-    L/40, each to t = 0.3 s with --output-interval 0;
+    seed scheme and at 160 for the default, single-change ablations from the seed at L/20 and L/40
+    and from the default at L/40, each to t = 0.3 s with --output-interval 0, also compared with
+    the converged VOF answer of tests/data/vof_interfoam_dam_break_2d.csv (scripts/vof_dam_break.py);
   - two snapshot runs (default and seed at L/40, frames every 0.1 s) for the particle pictures;
   - the hydrostatic tank 2D at H/l0 = 20 and 40, 5 s, default and seed;
   - the 3D dam break at L/l0 = 10, default scheme, to t = 0.3 s;
@@ -33,9 +34,9 @@ start nothing; --only TEXT: run only the runs whose folder name contains TEXT, e
 lobovsky, and report the others from their finished records). A watchdog stops a run whose time step has collapsed (a particle blown up to more
 than --blowup-speed) and keeps what it wrote, marked "stopped" in the report. Output:
 docs/validation.md and PNG figures in docs/img/validation/. Needs numpy and matplotlib (Debian
-python3-numpy, python3-matplotlib). The full campaign (46 runs, with the distance-field wall
-runs) took 18 minutes on a quiet 2-core instance and 45-60 minutes on a loaded one, half of it
-the two H/120 impact runs side by side; build the runner first:
+python3-numpy, python3-matplotlib). The full campaign (49 runs, with the distance-field wall
+runs and the L/160 run) takes about 30 minutes on a quiet 2-core instance, the L/160 run and the
+two H/120 impact runs the longest; build the runner first:
 
     cmake -S . -B build-val -DCMAKE_BUILD_TYPE=Release -DMPS_BUILD_BENCHMARKS=OFF -DMPS_BUILD_TESTS=OFF
     cmake --build build-val -j2 --target mps_run
@@ -82,12 +83,17 @@ GATE_SHIFT = 0.175  # published gate-release shift in T (experiment at T vs simu
 T_MAX = 3.0  # table points compared: T <= 3.0 (front), sqrt(2) tau <= 3.0 (height)
 TAU_MAX = T_MAX / math.sqrt(2.0)
 DAM_END = 0.3
+DAM_RESOLUTIONS = (10, 20, 40, 80, 160)  # L / l0 of the 2D dam break (160: the default only)
 HYDRO_END = 5.0
 HYDRO_WINDOW = (1.0, 5.0)
 SNAPSHOT_TIMES = (0.1, 0.2, 0.3)
 BLOWUP_SPEED = 50.0  # m/s: 20x the fastest water of the dam break; dt below 0.2 l0 / this = blown up
 DPI = 90
 REFERENCE = ROOT / "tests" / "data" / "martin_moyce_1952_n2_2.csv"
+# The converged answer of the incompressible equations for the same column: OpenFOAM's interFoam
+# (VOF) at 20, 40 and 80 cells per L (scripts/vof_dam_break.py).
+VOF_REFERENCE = ROOT / "tests" / "data" / "vof_interfoam_dam_break_2d.csv"
+CONVERGED_BOUND = 0.05  # front RMS to the converged answer that the default is held to
 # Dam-break impact pressure: Lobovsky et al. (2014), H = 300 mm.
 IMPACT = "lobovsky_2014_h300"
 IMPACT_SCENE = ROOT / "samples" / "scenes" / f"{IMPACT}.toml"
@@ -290,6 +296,8 @@ def campaign(max_resolution):
     runs += [Run(dam, 40, s, output_interval=0.1, role="snapshot") for s in ("default", "seed")]
     runs += [Run("hydrostatic_2d", 40, s, end_time=HYDRO_END) for s in ("default", "seed")]
     runs += [Run(dam, 80, "default"), Run(dam, 80, "seed")]
+    # The default refined once more (the costliest run: 13 minutes on 2 threads).
+    runs += [Run(dam, 160, "default")]
     # The impact runs: H/30 with the cheap runs, H/60 with the L/40 ones, H/120 last (the
     # costliest runs of the campaign).
     impact = {r: [Run(IMPACT, r, s, end_time=IMPACT_END) for s in ("default", "seed")] for r in IMPACT_RESOLUTIONS}
@@ -475,13 +483,35 @@ def run_all(runs, context):
 
 
 def read_reference():
+    """(front table, height table, VOF curves by cells per L)."""
     front, height = [], []
     for line in REFERENCE.read_text().splitlines():
         if not line or line.startswith("#") or line.startswith("kind"):
             continue
         kind, x, y = line.split(",")
         (front if kind == "front" else height).append((float(x), float(y)))
-    return np.array(front), np.array(height)
+    return np.array(front), np.array(height), read_vof()
+
+
+def read_vof():
+    """{cells per L: array with T, Z, tau, H} of the VOF reference."""
+    lines = [line for line in VOF_REFERENCE.read_text().splitlines() if not line.startswith("#")]
+    data = np.genfromtxt(lines, delimiter=",", names=True)
+    return {int(n): data[data["cells_per_L"] == n] for n in np.unique(data["cells_per_L"])}
+
+
+def finest_vof(reference):
+    """(cells per L, curve) of the finest VOF case."""
+    vof = reference[2]
+    n = max(vof)
+    return n, vof[n]
+
+
+def vof_errors(T, Z, tau, H, reference, fr, hr):
+    """Front and height of a curve against the finest VOF curve at the table's abscissae."""
+    _, v = finest_vof(reference)
+    return (error_stats(interp_or_nan(fr[:, 0], T, Z), np.interp(fr[:, 0], v["T"], v["Z"])),
+            error_stats(interp_or_nan(hr[:, 0], tau, H), np.interp(hr[:, 0], v["tau"], v["H"])))
 
 
 def read_csv(path):
@@ -544,7 +574,7 @@ def health_metrics(data, l0):
 
 def dam_metrics(run, reference):
     data = read_csv(run.folder / "probes.csv")
-    front_ref, height_ref = reference
+    front_ref, height_ref = reference[0], reference[1]
     fr = front_ref[front_ref[:, 0] <= T_MAX + 1e-9]
     hr = height_ref[height_ref[:, 0] <= TAU_MAX + 1e-9]
     T, Z, tau, H = data["T"], data["Z"], data["tau"], data["H"]
@@ -555,6 +585,7 @@ def dam_metrics(run, reference):
         "height_shift": error_stats(interp_or_nan(hr[:, 0] - GATE_SHIFT / math.sqrt(2), tau, H), hr[:, 1]),
         "front_points": len(fr), "height_points": len(hr),
     }
+    m["front_vof"], m["height_vof"] = vof_errors(T, Z, tau, H, reference, fr, hr)
     m.update(health_metrics(data, L / run.resolution))
     steps = data[1:]
     m["cg_unconverged_csv"] = int(np.sum(steps["cg_converged"] == 0))
@@ -689,7 +720,7 @@ def escaped_particles(arrays, resolution):
 # --------------------------------------------------------------------------------------------
 # Figures
 
-RES_COLOURS = {10: "tab:orange", 20: "tab:green", 40: "tab:blue", 80: "tab:purple"}
+RES_COLOURS = {10: "tab:orange", 20: "tab:green", 40: "tab:blue", 80: "tab:purple", 160: "tab:red"}
 SCHEME_COLOURS = {}
 
 
@@ -1067,11 +1098,12 @@ def table_row(cells):
 def dam_table(runs):
     lines = [table_row(["L/l0", "scheme", "particles (fluid/total)", "front RMS raw", "front max raw",
                         "front RMS shifted", "front max shifted", "height RMS", "height max",
-                        "height RMS shifted", "wall s / sim s", "CG mean", "CG max"]),
-             table_row(["---"] * 13)]
+                        "height RMS shifted", "front RMS to VOF", "wall s / sim s", "CG mean",
+                        "CG max"]),
+             table_row(["---"] * 14)]
     for run in runs:
         if not run.ok:
-            lines.append(table_row([run.resolution, run.label, status_text(run)] + [""] * 10))
+            lines.append(table_row([run.resolution, run.label, status_text(run)] + [""] * 11))
             continue
         s, m = run.result["summary"], run.metrics
         lines.append(table_row([
@@ -1081,7 +1113,8 @@ def dam_table(runs):
             fmt(m["front_raw"]["rms"]), fmt(m["front_raw"]["max"]),
             fmt(m["front_shift"]["rms"]), fmt(m["front_shift"]["max"]),
             fmt(m["height_raw"]["rms"]), fmt(m["height_raw"]["max"]), fmt(m["height_shift"]["rms"]),
-            fmt(s["wall_s"] / s["sim_time"], 1), fmt(s["cg_mean"], 1), s["cg_max"]]))
+            fmt(m["front_vof"]["rms"]), fmt(s["wall_s"] / s["sim_time"], 1), fmt(s["cg_mean"], 1),
+            s["cg_max"]]))
     return "\n".join(lines)
 
 
@@ -1369,6 +1402,97 @@ def find(runs, scene, resolution, base, changes=(), role="metric"):
     return None
 
 
+def converged_section(runs, reference, figure, rel, context):
+    """The VOF solution against the experiment, its convergence, and the particle runs against it."""
+    front_ref, height_ref, vof = reference
+    fr = front_ref[front_ref[:, 0] <= T_MAX + 1e-9]
+    hr = height_ref[height_ref[:, 0] <= TAU_MAX + 1e-9]
+    levels = sorted(vof)
+    finest, v = finest_vof(reference)
+    out = ["## The converged answer\n"]
+    out.append(
+        "The same column (L = 0.146 m, 2L high, 4L x 3L tank, instant release, no-slip walls) solved "
+        "with a volume-of-fluid code that shares nothing with mps: OpenFOAM v1912's interFoam "
+        "(Debian package `openfoam`; incompressible two-phase Navier-Stokes, algebraic VOF with MULES "
+        "interface compression, air above the water, surface tension 0.07 N/m) on uniform square "
+        f"cells, {', '.join(str(n) for n in levels)} per L (`/usr/bin/python3 scripts/vof_dam_break.py "
+        f"--cells-per-L {' '.join(str(n) for n in levels)} --data tests/data/vof_interfoam_dam_break_2d.csv`). "
+        "Its front is where the water of the floor's cell row ends (alpha = 0.5), its height the same "
+        "up the left wall.\n")
+    out.append(table_row(["cells per L", "front RMS raw", "front mean signed raw", "front RMS shifted",
+                          "height RMS raw", "front RMS to the next finer level"]))
+    out.append(table_row(["---"] * 6))
+    for k, n in enumerate(levels):
+        c = vof[n]
+        raw = error_stats(np.interp(fr[:, 0], c["T"], c["Z"]), fr[:, 1])
+        shifted = error_stats(np.interp(fr[:, 0] - GATE_SHIFT, c["T"], c["Z"]), fr[:, 1])
+        height = error_stats(np.interp(hr[:, 0], c["tau"], c["H"]), hr[:, 1])
+        if k + 1 < len(levels):
+            f = vof[levels[k + 1]]
+            step = fmt(error_stats(np.interp(fr[:, 0], c["T"], c["Z"]),
+                                   np.interp(fr[:, 0], f["T"], f["Z"]))["rms"])
+        else:
+            step = "-"
+        out.append(table_row([n, fmt(raw["rms"]), f"{raw['bias']:+.3f}", fmt(shifted["rms"]),
+                              fmt(height["rms"]), step]))
+    out.append("")
+    rows = [r for r in (find(runs, "dam_break_2d", res, base) for res in DAM_RESOLUTIONS
+                        for base in ("default", "seed")) if r]
+    if rows:
+        out.append(f"The particle runs against the finest VOF case ({finest} cells per L), at the table's "
+                   "abscissae (front: the 13 points with T <= 3; height: the 9 with tau <= 2.12):\n")
+        out.append(table_row(["L/l0", "scheme", "front RMS to VOF", "front mean signed to VOF",
+                              "height RMS to VOF", "front RMS raw to the experiment"]))
+        out.append(table_row(["---"] * 6))
+        for r in rows:
+            m = r.metrics
+            out.append(table_row([r.resolution, r.label, fmt(m["front_vof"]["rms"]),
+                                  f"{m['front_vof']['bias']:+.3f}", fmt(m["height_vof"]["rms"]),
+                                  fmt(m["front_raw"]["rms"])]))
+        out.append("")
+    if figure:
+        out.append(f"![converged]({rel(figure)})\n")
+        out.append(caption(rows, context,
+                           f"Figure: front Z(T) and height H(tau): Martin & Moyce (dots), the VOF cases "
+                           f"(grey, the finest black), the default at each resolution and the K&O 1996 "
+                           f"scheme at its finest.") + "\n")
+    return out
+
+
+def plot_converged(runs, reference, path):
+    front_ref, height_ref, vof = reference
+    finest = max(vof)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for ax, (xcol, ycol, ref) in zip(axes, (("T", "Z", front_ref), ("tau", "H", height_ref))):
+        ax.plot(ref[:, 0], ref[:, 1], "ko", ms=5, label="Martin & Moyce (1952)")
+        for n in sorted(vof):
+            c = vof[n]
+            ax.plot(c[xcol], c[ycol], color="k" if n == finest else "0.6", lw=1.6 if n == finest else 1.0,
+                    ls="-" if n == finest else "--", label=f"VOF, {n} cells per L")
+        for res in DAM_RESOLUTIONS:
+            run = find(runs, "dam_break_2d", res, "default")
+            if run:
+                data = read_csv(run.folder / "probes.csv")
+                ax.plot(data[xcol], data[ycol], color=RES_COLOURS[res], lw=1.2, label=f"default L/{res}")
+        seeds = [r for r in (find(runs, "dam_break_2d", res, "seed") for res in DAM_RESOLUTIONS) if r]
+        if seeds:
+            data = read_csv(seeds[-1].folder / "probes.csv")
+            ax.plot(data[xcol], data[ycol], color=RES_COLOURS[seeds[-1].resolution], lw=1.2, ls=":",
+                    label=f"K&O 1996 L/{seeds[-1].resolution}")
+        ax.axvline(T_MAX if xcol == "T" else TAU_MAX, color="0.7", lw=0.8, ls=":")
+        ax.grid(alpha=0.3)
+        ax.set_xlabel("T = t sqrt(2g/L)" if xcol == "T" else "tau = t sqrt(g/L)")
+        ax.set_ylabel("Z = front / L" if ycol == "Z" else "H = height / 2L")
+        ax.legend(fontsize=7, loc="upper left" if ycol == "Z" else "lower left")
+    axes[0].set_xlim(0, 3.4)
+    axes[0].set_ylim(0.9, 4.2)
+    axes[1].set_xlim(0, 2.6)
+    axes[1].set_ylim(0.3, 1.05)
+    fig.suptitle("Dam break 2D: the particle runs against the converged VOF answer and the experiment")
+    fig.tight_layout()
+    return save(fig, path)
+
+
 def targets(runs):
     """[(target, default value text, seed value text, PASS/MISS)] at L/40 (H/40)."""
     out = []
@@ -1398,6 +1522,10 @@ def targets(runs):
         vd = d.metrics[key][sub] if d else None
         vs = s.metrics[key][sub] if s else None
         out.append((text, fmt(vd), fmt(vs), verdict(vd <= bound if vd is not None and math.isfinite(vd) else None)))
+    vd = d.metrics["front_vof"]["rms"] if d else None
+    vs = s.metrics["front_vof"]["rms"] if s else None
+    out.append((f"dam break L/40: surge front RMS to the converged answer (VOF) at most {CONVERGED_BOUND}",
+                fmt(vd), fmt(vs), verdict(vd <= CONVERGED_BOUND if vd is not None and math.isfinite(vd) else None)))
     return out
 
 
@@ -1475,16 +1603,16 @@ def discussion(runs):
             "momentum or energy exactly; the runs show that the uncorrected form errs on the "
             "dissipative side (the energy only falls) and the corrected one on the other, so part of "
             "its extra front speed may be energy the scheme adds.")
-    conv = [find(runs, "dam_break_2d", r, "default") for r in (10, 20, 40, 80)]
-    conv_s = [find(runs, "dam_break_2d", r, "seed") for r in (10, 20, 40, 80)]
+    conv = [find(runs, "dam_break_2d", r, "default") for r in DAM_RESOLUTIONS]
+    conv_s = [find(runs, "dam_break_2d", r, "seed") for r in DAM_RESOLUTIONS]
     if any(conv):
         def series(items, key):
-            return ", ".join(f"L/{r}: {fmt(x.metrics[key]['rms'])}" for r, x in zip((10, 20, 40, 80), items) if x)
+            return ", ".join(f"L/{r}: {fmt(x.metrics[key]['rms'])}" for r, x in zip(DAM_RESOLUTIONS, items) if x)
         def trend(items, key, tol=0.003):
             values = [x.metrics[key]["rms"] for x in items if x]
             return trend_text([b - a for a, b in zip(values, values[1:])], tol)
         biases = [x.metrics["front_raw"]["bias"] for x in conv if x]
-        bias_text = ", ".join(f"L/{r}: {x.metrics['front_raw']['bias']:+.3f}" for r, x in zip((10, 20, 40, 80), conv) if x)
+        bias_text = ", ".join(f"L/{r}: {x.metrics['front_raw']['bias']:+.3f}" for r, x in zip(DAM_RESOLUTIONS, conv) if x)
         steps = [b - a for a, b in zip(biases, biases[1:])]
         if len(biases) >= 2 and all(d > -0.003 for d in steps) and biases[-1] - biases[0] > 0.03:
             speed_sentence = (
@@ -1624,6 +1752,7 @@ def write_report(runs, context, reference):
     figures["front"] = plot_front_height(main2d, run3d, reference, "front", img / "front.png")
     figures["height"] = plot_front_height(main2d, run3d, reference, "height", img / "height.png")
     figures["hydro"] = plot_hydrostatic(hydro, img / "hydrostatic.png")
+    figures["converged"] = plot_converged(runs, reference, img / "converged.png")
     figures["speed"] = plot_speed_accuracy(dam2d, run3d, hydro, img / "speed_accuracy.png")
     if any(r.ok for r in snaps):
         figures["snap"] = plot_snapshots(snaps, img / "snapshots.png")
@@ -1638,7 +1767,7 @@ def write_report(runs, context, reference):
         return os.path.relpath(path, docs)
 
     n_dam = len([r for r in dam2d if r.ok])
-    order = {10: 0, 20: 1, 40: 2, 80: 3}
+    order = {10: 0, 20: 1, 40: 2, 80: 3, 160: 4}
     dam_sorted = sorted(dam2d, key=lambda r: (order[r.resolution], r.base != "default", len(r.changes), r.label))
     out = []
     out.append("# Validation\n")
@@ -1657,7 +1786,8 @@ def write_report(runs, context, reference):
     out.append("## Cases and metrics\n")
     out.append(
         "- **Dam break 2D** (`--scene dam_break_2d`): a water column L = 0.146 m wide and 2L high in a "
-        "4L x 3L tank, released at t = 0, run to t = 0.3 s at L/l0 = 10, 20, 40, 80. Reference: Martin & "
+        "4L x 3L tank, released at t = 0, run to t = 0.3 s at L/l0 = 10, 20, 40, 80 (and the default at "
+        "160). Reference: Martin & "
         "Moyce (1952), n^2 = 2 (`tests/data/martin_moyce_1952_n2_2.csv`): surge front Z = x/L against "
         "T = t sqrt(2g/L) and residual height H = eta/(2L) against tau = t sqrt(g/L). Front errors use "
         f"the table points with T <= {T_MAX} ({len([1 for p in reference[0] if p[0] <= T_MAX])} points), "
@@ -1666,7 +1796,9 @@ def write_report(runs, context, reference):
         "interpolated at the table's abscissae. *Raw*: experiment at T against simulation at T. "
         f"*Shifted*: experiment at T against simulation at T - {GATE_SHIFT} (the gate-release shift, "
         "see the discussion); for the height the same shift in time, tau - 0.175/sqrt(2). Errors are "
-        "absolute, in units of Z and H.\n"
+        "absolute, in units of Z and H. *To VOF*: the simulated curve against the converged answer of "
+        "the incompressible equations for the same column at the same table abscissae (OpenFOAM's "
+        "interFoam, `tests/data/vof_interfoam_dam_break_2d.csv`; its section).\n"
         "- **Hydrostatic tank 2D** (`--scene hydrostatic_2d`): water of depth H = 0.5 m at rest in a 2H "
         "wide tank, 5 s, H/l0 = 20 and 40. The bottom-centre sensor (runner column "
         "`p_bottom_over_rho_g_H`) and the sensor in the 90 degree corner of the floor and the left "
@@ -1715,6 +1847,8 @@ def write_report(runs, context, reference):
     out.append(caption(main2d + ([run3d] if run3d else []), context,
                        "Figure 2: residual column height H(tau) at the wall, as Figure 1; right: shifted "
                        "by +0.175/sqrt(2) in tau. The dotted line marks tau = 2.12 (T = 3).") + "\n")
+
+    out.extend(converged_section(runs, reference, figures["converged"], rel, context))
 
     out.append("## Dam break 3D\n")
     out.append(dam_table([run3d] if run3d else []) + "\n")
@@ -1897,7 +2031,7 @@ def main():
     parser.add_argument("--binary", default="build-val/samples/mps_run", help="the runner (default build-val/samples/mps_run)")
     parser.add_argument("--jobs", type=int, default=2, help="runner processes at a time (1 or 2; default 2)")
     parser.add_argument("--threads", type=int, default=None, help="--threads of every run (default: 1 with --jobs 2, else 2)")
-    parser.add_argument("--max-resolution", type=int, default=80, help="skip runs above this resolution (default 80; e.g. 40 for a quicker report)")
+    parser.add_argument("--max-resolution", type=int, default=160, help="skip runs above this resolution (default 160; e.g. 80 without the costliest run, 40 for a quicker report)")
     parser.add_argument("--build", action="store_true",
                         help="first build the runner (cmake --build <its build folder> --target mps_run) and "
                              "record the commit it was built from in <work>/build.json")

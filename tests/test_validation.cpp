@@ -239,8 +239,8 @@ TEST_CASE("2D dam break, L/20 and L/40: the front within 0.05 of the converged V
   // at 80 cells per L (tests/data/vof_interfoam_dam_break_2d.csv, scripts/vof_dam_break.py), which
   // runs ahead of Martin & Moyce's gate-delayed front (docs/validation.md, "The converged
   // answer"). Compared at the experiment's 13 abscissae T <= 3, as the report does. Measured:
-  // 0.036 at L/20 and 0.042 at L/40 with gradient_correction_min_eigenvalue 0.8, 0.035 and
-  // 0.081 with 0 (the corrected gradient at one-sided neighbourhoods drives the front).
+  // 0.034 at L/20 and 0.039 at L/40 with gradient_correction_min_eigenvalue 0.8 (the default),
+  // 0.032 and 0.078 with 0 (the corrected gradient at one-sided neighbourhoods drives the front).
   const auto table = mps::testing::read_reference(mps::testing::martin_moyce_file(), "front");
   const auto vof = mps::testing::read_finest_vof(mps::testing::vof_dam_break_file(), "front");
   for (const double resolution : {20.0, 40.0}) {
