@@ -134,43 +134,44 @@ WEDGE_SCENE = ROOT / "samples" / "scenes" / f"{WEDGE}.toml"
 # The long-run stability tests (tests/test_long_run.cpp, CTest label "validation"): where particle
 # methods are known to fail, what each checks, and the figures its printed line gave at the commit
 # named in the section (`ctest -L validation -R "long run" -V` prints them).
-STABILITY_COMMIT = "435a64a"
+STABILITY_COMMIT = "3cc72eb"
 STABILITY_CASES = [
     ("Water at rest, hydrostatic tank H/20, 10 s",
      "no particle lost or non-finite, no centre half a spacing into a wall, no guard retry, spurious "
      "kinetic energy below 1 % of rho g W H^2 / 2 and not growing (the last window at most 1.5 times "
      "the one before)",
-     "10,000 steps; largest kinetic energy 0.105 % (2.5-6.25 s: 0.079 %, 6.25-10 s: 0.105 %); deepest "
-     "reach -0.20 l0"),
+     "10,000 steps; largest kinetic energy 0.053 % (2.5-6.25 s: 0.049 %, 6.25-10 s: 0.053 %); deepest "
+     "reach -0.18 l0"),
     ("Dam break to 2 s at L/10, L/20, L/40 (open top)",
      "the stability guard never fires (policy stop), every solve converges, no centre half a spacing "
      "into a wall, splash over the walls at most 1 % of the water",
-     "2,025 / 3,636 / 7,847 steps; deepest reach 0.06 / 0.10 / 0.10 l0; 0 / 4 / 14 particles flew over "
+     "2,003 / 2,883 / 6,483 steps; deepest reach 0.09 / 0.12 / 0.12 l0; 0 / 1 / 4 particles flew over "
      "a wall"),
     ("3D dam break to 2 s at L/10 (open top; the 3D default's 2.4 l0 Laplacian)",
      "as the 2D dam break, but the wall containment may act: a droplet in free flight can pass a dry "
      "3D wall layer through the middle of a lattice square (reliability.md, \"Known limits\"); every "
      "centre stays within the wall layer",
-     "2,108 steps (at fc235f5); deepest reach 0.499 l0; 22 centres put back on a wall face (32 with "
-     "re_laplacian = 3.1 l0); 18 particles flew over a wall"),
+     "2,011 steps; deepest reach 0.500 l0; 19 centres put back on a wall face (22 with "
+     "gradient_correction_min_eigenvalue = 0, 32 with that and re_laplacian = 3.1 l0); 4 particles "
+     "flew over a wall"),
     ("Jet: a block thrown at a wall at 3, 6 and 10 m/s, the jet up the wall hitting a lid",
      "no particle lost or non-finite, no centre half a spacing into the wall, the floor or the lid",
-     "deepest reach 0.10 / 0.10 / 0.11 l0"),
+     "deepest reach 0.12 / 0.11 / 0.12 l0"),
     ("A column sloshing in a closed box for 20 s (l0 = 2 cm)",
      "containment as above; energy bounded: at most 10 % of the releasable energy above its start, "
      "and most of it dissipated in the last 5 s; the volume drift's magnitude below 3 %",
-     "20,036 steps; the energy rises above its start once, by 5.6 % of the releasable energy at "
-     "t = 0.16 s, during the collapse (work of the corrected pressure gradient at the surface: "
-     "schemes.md, gradient_correction_min_eigenvalue); "
-     "15-20 s: -98.9 %; largest volume drift 1.1 % in magnitude; deepest reach 0.07 l0"),
+     "20,001 steps; the energy rises above its start once, by 0.43 % of the releasable energy at "
+     "t = 0.11 s, during the collapse (5.6 % with the whole correction at the surface, "
+     "gradient_correction_min_eigenvalue = 0: schemes.md); "
+     "15-20 s: -99.97 %; largest volume drift 1.4 % in magnitude; deepest reach 0.10 l0"),
     ("Particles trapped in the corners of a slot 2 l0 wide and 10 l0 deep",
      "the slot fills (at least 10 particles), no centre half a spacing into the block or the walls",
-     "up to 21 particles in the slot's 20 lattice cells; deepest reach 0.06 l0, into the block 0.12 l0"),
+     "up to 21 particles in the slot's 20 lattice cells; deepest reach 0.10 l0, into the block 0.18 l0"),
     ("Thin film: run-up and backwash on the 1:10 slope (uniform-slope scene, l0 = 2 cm, 6 s)",
      "a film (fluid over the slope above the still water within 2 l0 of the bed) runs up, no centre "
      "more than 1.5 l0 below the bed line (half a spacing into the staircase's wall layer), no "
      "particle lost but over a wall",
-     "215,808 film particle-steps; deepest centre 0.38 l0 below the bed line; run-up 0.106 m above the "
+     "198,170 film particle-steps; deepest centre 0.27 l0 below the bed line; run-up 0.088 m above the "
      "still water; none escaped"),
 ]
 
@@ -1548,7 +1549,7 @@ def trend_text(changes, tol):
     return "not monotonic in the resolution"
 
 
-def discussion(runs):
+def discussion(runs, reference):
     """Data-driven sentences for the discussion."""
     lines = []
     d40 = find(runs, "dam_break_2d", 40, "default")
@@ -1569,6 +1570,26 @@ def discussion(runs):
                f"{s40.metrics['height_shift']['rms']:.3f}), so a single time shift does not reconcile both "
                f"measurements; we report both and do not model the gate."
                if d40.metrics["height_raw"]["rms"] < d40.metrics["height_shift"]["rms"] else ""))
+    if d40 and s40:
+        finest, v = finest_vof(reference)
+        fr = reference[0][reference[0][:, 0] <= T_MAX + 1e-9]
+        hr = reference[1][reference[1][:, 0] <= TAU_MAX + 1e-9]
+        raw = error_stats(np.interp(fr[:, 0], v["T"], v["Z"]), fr[:, 1])
+        height = error_stats(np.interp(hr[:, 0], v["tau"], v["H"]), hr[:, 1])
+        lines.append(
+            f"- **The converged answer runs ahead of the experiment too.** The VOF solution of the same "
+            f"column ({finest} cells per L, converged: see its section) has a raw front RMS of "
+            f"{raw['rms']:.3f} against Martin & Moyce (mean signed {raw['bias']:+.3f}), while its "
+            f"residual height follows the experiment (RMS {height['rms']:.3f}): the incompressible "
+            f"equations with an instant release put the front where the particle runs put it, and the "
+            f"experiment's front is late by about that much, as its gate's lift delays it, while the "
+            f"height at the back wall is not. The front's measure of accuracy is therefore the "
+            f"distance to the converged answer: at L/40 {d40.metrics['front_vof']['rms']:.3f} "
+            f"(default, mean signed {d40.metrics['front_vof']['bias']:+.3f}) and "
+            f"{s40.metrics['front_vof']['rms']:.3f} (seed). A particle solver whose front is close to "
+            f"the experiment's raw table at this column (a raw RMS of 0.06-0.08, as DFSPH's was) is "
+            f"slower than the incompressible equations by about the experiment's lag; the cause lies "
+            f"in that solver and was not measured here.")
     comparisons = []
     for res in (20, 40):
         a, b = find(runs, "dam_break_2d", res, "seed"), find(runs, "dam_break_2d", res, "seed", (("gradient-correction", "on"),))
@@ -1656,9 +1677,12 @@ def discussion(runs):
         "- **No constant was tuned to the experiment.** All runs use the library's defaults "
         "(re = 2.1 l0; the Laplacian's 3.1 l0 in 2D and 2.4 l0 in 3D; beta = 0.97, relaxation 0.2, "
         "compressibility 0.45e-9 /Pa, collision distance 0.5 l0 and restitution 0.2, CFL 0.2, dt_max "
-        "1 ms), which come from the seed, Koshizuka & Oka (1996), Koshizuka's textbook code and, for "
-        "the 3D Laplacian radius, the radius study of performance.md; the scheme variants use the "
-        "coefficients of their papers (mixed density weight 0.01 from Tanaka & Masunaga's range). "
+        "1 ms; the gradient correction blended in between moment eigenvalues 0.75 and 0.85), which "
+        "come from the seed, Koshizuka & Oka (1996), Koshizuka's textbook code and, for the 3D "
+        "Laplacian radius, dt_max and the correction's eigenvalue band, the studies of "
+        "performance.md and schemes.md (against the tank and the converged VOF answer, not the "
+        "experiment); the scheme variants use the coefficients of their papers (mixed density weight "
+        "0.01 from Tanaka & Masunaga's range). "
         "The default *combination* of variants was chosen among published options by measurements "
         "like these (hydrostatic noise and column height); the `seed` runs keep the K&O 1996 scheme "
         "choices with the same common parameters (so in 2D they use the textbook 3.1 l0 Laplacian "
@@ -1977,7 +2001,7 @@ def write_report(runs, context, reference):
                                "1 %, no escaped particle)." if not notes else "\n\n" + "\n".join(notes)) + "\n")
 
     out.append("## Discussion\n")
-    out.extend(discussion(runs))
+    out.extend(discussion(runs, reference))
     out.append("")
     out.append("## References\n")
     out.append(

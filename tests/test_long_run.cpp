@@ -194,8 +194,9 @@ TEST_CASE("long run: 2D dam break to 2 s at L/10 L/20 and L/40 without the guard
 
 // The 3D dam break at the 3D default (the 2.4 l0 Laplacian, docs/performance.md "Laplacian
 // radius"): the surge, its impact on the far wall and the splash along the side walls. Measured
-// (fc235f5): 2,108 steps, 22 centres put back on a wall face by the containment stage (32 at
-// re_laplacian = 3.1 l0, 20 at 2.7 l0), deepest reach 0.499 l0.
+// (3cc72eb): 2,011 steps, 19 centres put back on a wall face by the containment stage (22 with
+// gradient_correction_min_eigenvalue = 0, and then 32 at re_laplacian = 3.1 l0, 20 at 2.7 l0),
+// deepest reach 0.500 l0.
 TEST_CASE("long run: 3D dam break to 2 s at L/10 without the guard firing",
           "[validation][long_run]") {
   run_dam_break_to_two_seconds<3>(10.0, false);
