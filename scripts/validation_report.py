@@ -123,7 +123,11 @@ SHORT = {
     ("surface", "distribution"): "+dist",
     ("dummy-pressure", "on"): "+dummyP",
     ("wall-model", "distance_field"): "+dfw",
+    ("set", "scheme.gradient_correction_min_eigenvalue=0"): "eig 0",
 }
+# The default before the corrective matrix was blended in from moment eigenvalue 0.75 to 0.85:
+# the whole correction wherever det >= 0.25 (schemes.md, gradient_correction_min_eigenvalue).
+OLD_DEFAULT = (("set", "scheme.gradient_correction_min_eigenvalue=0"),)
 DISTANCE_WALLS = (("wall-model", "distance_field"),)
 # Water at rest in a 30-degree wedge under a solid profile (H/40): its p_bottom is the open floor,
 # its p_corner the wedge's corner. Run from its scene file as it is (a file fixes l0).
@@ -297,6 +301,9 @@ def campaign(max_resolution):
     runs += [Run(dam, 40, s, output_interval=0.1, role="snapshot") for s in ("default", "seed")]
     runs += [Run("hydrostatic_2d", 40, s, end_time=HYDRO_END) for s in ("default", "seed")]
     runs += [Run(dam, 80, "default"), Run(dam, 80, "seed")]
+    # The earlier default beside the current one (the speed-against-accuracy chart shows both).
+    runs += [Run(dam, r, "default", OLD_DEFAULT) for r in (20, 40, 80)]
+    runs += [Run("hydrostatic_2d", 40, "default", OLD_DEFAULT, end_time=HYDRO_END)]
     # The default refined once more (the costliest run: 13 minutes on 2 threads).
     runs += [Run(dam, 160, "default")]
     # The impact runs: H/30 with the cheap runs, H/60 with the L/40 ones, H/120 last (the
@@ -830,11 +837,13 @@ def log_axis(ax):
 
 
 def plot_speed_accuracy(runs2d, run3d, hydro_runs, path):
-    fig, axes = plt.subplots(1, 3, figsize=(16, 6))
-    markers = {10: "v", 20: "s", 40: "o", 80: "D"}
-    panels = [("front_shift", "surge front RMS error in Z (shifted by +0.175 in T)"),
+    fig, axes = plt.subplots(2, 2, figsize=(14, 11))
+    axes = axes.ravel()
+    markers = {10: "v", 20: "s", 40: "o", 80: "D", 160: "^"}
+    panels = [("front_vof", "surge front RMS in Z to the converged VOF answer"),
+              ("front_shift", "surge front RMS error in Z (shifted by +0.175 in T)"),
               ("height_raw", "residual height RMS error in H")]
-    for ax, (metric, title) in zip(axes[:2], panels):
+    for ax, (metric, title) in zip(axes[:3], panels):
         for run in runs2d + ([run3d] if run3d is not None else []):
             if not run.ok or run.blew_up:  # a blown-up run's errors measure no accuracy
                 continue
@@ -851,7 +860,7 @@ def plot_speed_accuracy(runs2d, run3d, hydro_runs, path):
         ax.set_xlabel("wall seconds per simulated second")
         ax.set_ylabel("RMS error")
         ax.grid(alpha=0.3, which="both")
-    ax = axes[2]
+    ax = axes[3]
     for run in hydro_runs:
         if not run.ok:
             continue
@@ -1437,11 +1446,15 @@ def converged_section(runs, reference, figure, rel, context):
         out.append(table_row([n, fmt(raw["rms"]), f"{raw['bias']:+.3f}", fmt(shifted["rms"]),
                               fmt(height["rms"]), step]))
     out.append("")
-    rows = [r for r in (find(runs, "dam_break_2d", res, base) for res in DAM_RESOLUTIONS
-                        for base in ("default", "seed")) if r]
+    rows = [r for r in (find(runs, "dam_break_2d", res, base, changes) for res in DAM_RESOLUTIONS
+                        for base, changes in (("default", ()), ("default", OLD_DEFAULT), ("seed", ())))
+            if r]
     if rows:
         out.append(f"The particle runs against the finest VOF case ({finest} cells per L), at the table's "
-                   "abscissae (front: the 13 points with T <= 3; height: the 9 with tau <= 2.12):\n")
+                   "abscissae (front: the 13 points with T <= 3; height: the 9 with tau <= 2.12); "
+                   "`default eig 0` is the default before the gradient correction was blended in "
+                   "between moment eigenvalues 0.75 and 0.85 (the whole correction wherever det >= 0.25; "
+                   "schemes.md):\n")
         out.append(table_row(["L/l0", "scheme", "front RMS to VOF", "front mean signed to VOF",
                               "height RMS to VOF", "front RMS raw to the experiment"]))
         out.append(table_row(["---"] * 6))
@@ -1775,7 +1788,7 @@ def write_report(runs, context, reference):
     figures = {}
     figures["front"] = plot_front_height(main2d, run3d, reference, "front", img / "front.png")
     figures["height"] = plot_front_height(main2d, run3d, reference, "height", img / "height.png")
-    figures["hydro"] = plot_hydrostatic(hydro, img / "hydrostatic.png")
+    figures["hydro"] = plot_hydrostatic([r for r in hydro if not r.changes], img / "hydrostatic.png")
     figures["converged"] = plot_converged(runs, reference, img / "converged.png")
     figures["speed"] = plot_speed_accuracy(dam2d, run3d, hydro, img / "speed_accuracy.png")
     if any(r.ok for r in snaps):
