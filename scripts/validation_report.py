@@ -1599,10 +1599,9 @@ def discussion(runs, reference):
             f"height at the back wall is not. The front's measure of accuracy is therefore the "
             f"distance to the converged answer: at L/40 {d40.metrics['front_vof']['rms']:.3f} "
             f"(default, mean signed {d40.metrics['front_vof']['bias']:+.3f}) and "
-            f"{s40.metrics['front_vof']['rms']:.3f} (seed). A particle solver whose front is close to "
-            f"the experiment's raw table at this column (a raw RMS of 0.06-0.08, as DFSPH's was) is "
-            f"slower than the incompressible equations by about the experiment's lag; the cause lies "
-            f"in that solver and was not measured here.")
+            f"{s40.metrics['front_vof']['rms']:.3f} (seed). A solver whose front lies on the "
+            f"experiment's raw table at this column with an instant release is slower than the "
+            f"incompressible equations by about the experiment's lag.")
     comparisons = []
     for res in (20, 40):
         a, b = find(runs, "dam_break_2d", res, "seed"), find(runs, "dam_break_2d", res, "seed", (("gradient-correction", "on"),))
