@@ -184,8 +184,9 @@ struct SchemeOptions {
   /// elsewhere (near the free surface, on splash) the gradient stays uncorrected. 0: wherever
   /// the matrix has a determinant of at least 0.25. 0.8: at 0 the inverse of a one-sided
   /// neighbourhood's moment (eigenvalue about 1/2) doubles the surface's gradient and the dam
-  /// break's front runs 0.08 in Z ahead of the converged VOF answer at L/40, at 0.8 within 0.05,
-  /// with the tank as calm; from 0.9 the tank turns noisy (docs/schemes.md).
+  /// break's front runs 0.08 in Z ahead of the converged VOF answer at L/40, at 0.8 within 0.05;
+  /// the tank's noise 0.64 % at H/40 (0.44 % at 0), 3.7 % at H/20 (0.9 %); from 0.9 the tank
+  /// turns noisy (docs/schemes.md).
   double gradient_correction_min_eigenvalue = 0.8;
   /// Give dummy particles the pressure of their wall neighbours extrapolated hydrostatically,
   /// P_d = mean_j (P_j + rho g . (r_d - r_j)), and let them complete the support of the
