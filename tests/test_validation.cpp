@@ -243,20 +243,13 @@ TEST_CASE("2D dam break, L/20 and L/40: the front within 0.05 of the converged V
   // 0.032 and 0.078 with 0 (the corrected gradient at one-sided neighbourhoods drives the front).
   const auto table = mps::testing::read_reference(mps::testing::martin_moyce_file(), "front");
   const auto vof = mps::testing::read_finest_vof(mps::testing::vof_dam_break_file(), "front");
+  // The converged answer at the table's abscissae, compared as the experiment is (rms_error).
+  std::vector<std::pair<double, double>> converged;
+  for (const auto& point : table)
+    converged.emplace_back(point.first, mps::testing::interpolate(vof, point.first));
   for (const double resolution : {20.0, 40.0}) {
     const auto curves = run_dam_break<2>(resolution, 3.2);
-    double sum = 0;
-    int count = 0;
-    for (const auto& point : table) {
-      const double T = point.first;
-      if (T > 3.0)
-        continue;
-      const double gap =
-          mps::testing::interpolate(curves.front, T) - mps::testing::interpolate(vof, T);
-      sum += gap * gap;
-      ++count;
-    }
-    const double rms = std::sqrt(sum / count);
+    const double rms = rms_error(converged, curves.front, 3.0, 0.0);
     std::cout << "dam break L/" << resolution << ": front RMS to the converged VOF answer " << rms
               << "\n";
     INFO("L/" << resolution);
