@@ -515,6 +515,19 @@ def finest_vof(reference):
     return n, vof[n]
 
 
+def compared_points(reference):
+    """The table rows the errors use: front with T <= T_MAX, height with tau <= TAU_MAX."""
+    front_ref, height_ref = reference[0], reference[1]
+    return (front_ref[front_ref[:, 0] <= T_MAX + 1e-9], height_ref[height_ref[:, 0] <= TAU_MAX + 1e-9])
+
+
+def vof_against_experiment(curve, fr, hr):
+    """A VOF curve's front (raw and shifted) and height errors against the experiment's table."""
+    return {"raw": error_stats(np.interp(fr[:, 0], curve["T"], curve["Z"]), fr[:, 1]),
+            "shifted": error_stats(np.interp(fr[:, 0] - GATE_SHIFT, curve["T"], curve["Z"]), fr[:, 1]),
+            "height": error_stats(np.interp(hr[:, 0], curve["tau"], curve["H"]), hr[:, 1])}
+
+
 def vof_errors(T, Z, tau, H, reference, fr, hr):
     """Front and height of a curve against the finest VOF curve at the table's abscissae."""
     _, v = finest_vof(reference)
@@ -582,9 +595,7 @@ def health_metrics(data, l0):
 
 def dam_metrics(run, reference):
     data = read_csv(run.folder / "probes.csv")
-    front_ref, height_ref = reference[0], reference[1]
-    fr = front_ref[front_ref[:, 0] <= T_MAX + 1e-9]
-    hr = height_ref[height_ref[:, 0] <= TAU_MAX + 1e-9]
+    fr, hr = compared_points(reference)
     T, Z, tau, H = data["T"], data["Z"], data["tau"], data["H"]
     m = {
         "front_raw": error_stats(interp_or_nan(fr[:, 0], T, Z), fr[:, 1]),
@@ -1414,9 +1425,8 @@ def find(runs, scene, resolution, base, changes=(), role="metric"):
 
 def converged_section(runs, reference, figure, rel, context):
     """The VOF solution against the experiment, its convergence, and the particle runs against it."""
-    front_ref, height_ref, vof = reference
-    fr = front_ref[front_ref[:, 0] <= T_MAX + 1e-9]
-    hr = height_ref[height_ref[:, 0] <= TAU_MAX + 1e-9]
+    vof = reference[2]
+    fr, hr = compared_points(reference)
     levels = sorted(vof)
     finest, v = finest_vof(reference)
     out = ["## The converged answer\n"]
@@ -1434,9 +1444,8 @@ def converged_section(runs, reference, figure, rel, context):
     out.append(table_row(["---"] * 6))
     for k, n in enumerate(levels):
         c = vof[n]
-        raw = error_stats(np.interp(fr[:, 0], c["T"], c["Z"]), fr[:, 1])
-        shifted = error_stats(np.interp(fr[:, 0] - GATE_SHIFT, c["T"], c["Z"]), fr[:, 1])
-        height = error_stats(np.interp(hr[:, 0], c["tau"], c["H"]), hr[:, 1])
+        e = vof_against_experiment(c, fr, hr)
+        raw, shifted, height = e["raw"], e["shifted"], e["height"]
         if k + 1 < len(levels):
             f = vof[levels[k + 1]]
             step = fmt(error_stats(np.interp(fr[:, 0], c["T"], c["Z"]),
@@ -1585,10 +1594,8 @@ def discussion(runs, reference):
                if d40.metrics["height_raw"]["rms"] < d40.metrics["height_shift"]["rms"] else ""))
     if d40 and s40:
         finest, v = finest_vof(reference)
-        fr = reference[0][reference[0][:, 0] <= T_MAX + 1e-9]
-        hr = reference[1][reference[1][:, 0] <= TAU_MAX + 1e-9]
-        raw = error_stats(np.interp(fr[:, 0], v["T"], v["Z"]), fr[:, 1])
-        height = error_stats(np.interp(hr[:, 0], v["tau"], v["H"]), hr[:, 1])
+        e = vof_against_experiment(v, *compared_points(reference))
+        raw, height = e["raw"], e["height"]
         lines.append(
             f"- **The converged answer runs ahead of the experiment too.** The VOF solution of the same "
             f"column ({finest} cells per L, converged: see its section) has a raw front RMS of "
