@@ -18,6 +18,7 @@ add_executable(mps_tests
   test_field_probes.cpp
   test_operator_convergence.cpp
   test_scheme_variants.cpp
+  test_density_weight.cpp
   test_stability_guard.cpp
   test_wall_containment.cpp
   test_distance_walls.cpp

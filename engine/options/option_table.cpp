@@ -14,10 +14,10 @@ namespace mps {
 namespace {
 
 // A member added to one of these structs must be declared in the table below.
-static_assert(sizeof(Options) == 272, "Options changed: declare the new member in option_table");
+static_assert(sizeof(Options) == 280, "Options changed: declare the new member in option_table");
 static_assert(sizeof(SolverOptions) == 48, "SolverOptions changed: declare it in option_table");
 static_assert(sizeof(TimeStepOptions) == 24, "TimeStepOptions changed: declare it in option_table");
-static_assert(sizeof(SchemeOptions) == 72, "SchemeOptions changed: declare it in option_table");
+static_assert(sizeof(SchemeOptions) == 80, "SchemeOptions changed: declare it in option_table");
 static_assert(sizeof(GuardOptions) == 24, "GuardOptions changed: declare it in option_table");
 static_assert(sizeof(DistributedOptions) == 16,
               "DistributedOptions changed: declare it in option_table");
@@ -119,8 +119,8 @@ using S = SchemeOptions;
 using G = GuardOptions;
 using D = DistributedOptions;
 
-const std::array<OptionDeclaration, 42>& table() {
-  static const std::array<OptionDeclaration, 42> declarations{
+const std::array<OptionDeclaration, 43>& table() {
+  static const std::array<OptionDeclaration, 43> declarations{
       declare<&O::re_number_density>("re_number_density", "l0", above_one,
                                      "effective radius of number density eq. (4) and gradient "
                                      "eq. (6)"),
@@ -204,6 +204,9 @@ const std::array<OptionDeclaration, 42>& table() {
       declare<&O::scheme, &S::mixed_density_weight>(
           "scheme.mixed_density_weight", "", non_negative,
           "weight of the density-deviation part of the mixed source term"),
+      declare<&O::scheme, &S::mixed_density_reference_step>(
+          "scheme.mixed_density_reference_step", "s", non_negative,
+          "the density weight holds up to this step, then grows as (dt / this)^2 (0: fixed)"),
       declare<&O::scheme, &S::laplacian>("scheme.laplacian", "", any,
                                          "Laplacian model of the pressure equation",
                                          {.choices = laplacian_names, .flag = "laplacian"}),

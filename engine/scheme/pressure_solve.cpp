@@ -132,6 +132,7 @@ void assemble_pressure_system(const StepContext<Dim>& context, const NumberDensi
   }
   // The mixed source term's div u*, summed in compute_number_density's pass over the rows.
   const std::span<const Real> divergence = density.velocity_divergence;
+  const Real mixed_weight = mixed_density_weight(scheme, dt);
   parallel::for_each_index(n, [&](std::size_t i) {
     if (!is_unknown[i])
       return;
@@ -142,8 +143,7 @@ void assemble_pressure_system(const StepContext<Dim>& context, const NumberDensi
         source[i] = context.options.relaxation * rho / (dt * dt) * density_error;
         break;
       case SourceTerm::mixed:
-        source[i] = -rho / dt * divergence[i] +
-                    scheme.mixed_density_weight * rho / (dt * dt) * density_error;
+        source[i] = -rho / dt * divergence[i] + mixed_weight * rho / (dt * dt) * density_error;
         break;
       case SourceTerm::higher_order: {
         const Real rate = number_density_rate<Dim>(context, x, i);

@@ -34,6 +34,17 @@ SolverReport solve_pressure_system(const StepContext<Dim>& context, PressureSyst
 template <int Dim>
 void extrapolate_dummy_pressure(const StepContext<Dim>& context);
 
+/// Weight of the mixed source term's density part at step dt: mixed_density_weight up to
+/// mixed_density_reference_step, times (dt / that step)^2 beyond it.
+inline Real mixed_density_weight(const SchemeOptions& scheme, Real dt) {
+  const Real weight = Real(scheme.mixed_density_weight);
+  const Real reference = Real(scheme.mixed_density_reference_step);
+  if (!(reference > 0) || dt <= reference)
+    return weight;
+  const Real ratio = dt / reference;
+  return weight * ratio * ratio;
+}
+
 /// The pair weight a w_ij of eq. (7), or the variant of SchemeOptions::laplacian.
 template <int Dim>
 LaplacianPairWeight pressure_pair_weight(const StepContext<Dim>& context) {

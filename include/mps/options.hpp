@@ -173,6 +173,14 @@ struct SchemeOptions {
   /// Weight of the density-deviation part of the mixed source term (Tanaka & Masunaga 2010
   /// recommend 0.01 to 0.05).
   double mixed_density_weight = 0.01;
+  /// The step [s] up to which mixed_density_weight holds; at a longer step dt the weight grows as
+  /// (dt / this)^2, so that the density part's coefficient, weight rho / dt^2, stays what it is at
+  /// this step (a relaxation time of this / sqrt(weight), 10 ms). The number-density error a
+  /// step leaves grows as dt^2 and the weight removes that share of it each step: with the weight
+  /// fixed, the tank at rest drifts 3.6x as much at 2 ms as at 1 ms and the 30-degree wedge's
+  /// floor noise with distance-field walls rises from 0.7 % to 17 %; scaled, both stay as at 1 ms
+  /// (docs/schemes.md). 0: the weight stays fixed at every step.
+  double mixed_density_reference_step = 1e-3;
   LaplacianModel laplacian = LaplacianModel::higher_order;
   GradientModel gradient = GradientModel::minimum_pressure;
   /// Multiply the gradient by the corrective matrix C_i = (d/n0 sum w r_ij r_ij^T / r^2)^-1
