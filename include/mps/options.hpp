@@ -92,10 +92,10 @@ struct SolverOptions {
 /// How the time step is chosen.
 struct TimeStepOptions {
   /// Largest time step [s]. With cfl = 0 this is the fixed step. 1e-3 s: a tank at rest steps at
-  /// dt_max; at 2e-3 s its corner stays within 2 % of rho g H, but the dam break's front leaves
-  /// 0.05 of the converged answer, the wedge's floor noise with distance-field walls reaches 17 %
-  /// and the long tank's spurious kinetic energy grows (docs/performance.md, "Courant number 0.2
-  /// and dt_max").
+  /// dt_max; at 2e-3 s (with the density weight grown, SchemeOptions::mixed_density_reference_step)
+  /// its pressure and volume hold, but the 10 s tank takes a kick in its last window and the
+  /// distance-field tank's floor sensor reads zero for some steps (docs/performance.md, "Courant
+  /// number 0.2 and dt_max").
   double dt_max = 1e-3;
   /// Courant number C in u_max dt / l0 <= C; 0 turns the CFL control off (fixed dt = dt_max).
   /// 0.2: at 0.3 the 2 s dam break at L/40 can throw a particle more than l0 in one step (the
