@@ -9,6 +9,7 @@ option(MPS_BUILD_FUZZERS "Build the libFuzzer targets (clang only; scripts/fuzz.
 option(MPS_BUILD_VIEWER "Build the interactive viewer sample (GLFW, OpenGL, Dear ImGui)" OFF)
 option(MPS_BUILD_PYTHON "Build the Python module mps (pybind11, NumPy)" OFF)
 option(MPS_WITH_MPI "Build the distributed (MPI) subdomains, halos and pressure solve (OpenMPI)" OFF)
+option(MPS_WITH_OPENVDB "Build mps_distance_bench: the exact mesh distance against OpenVDB's level set" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

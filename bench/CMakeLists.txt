@@ -22,6 +22,17 @@ if(MPS_WITH_MPI)
   target_compile_options(mps_distributed_bench PRIVATE -Wall -Wextra -Wpedantic)
 endif()
 
+# mps_distance_bench: the exact signed distance to a mesh against OpenVDB's level set of it
+# (docs/performance.md, "Signed distance to meshes"); with -DMPS_WITH_OPENVDB=ON.
+if(MPS_WITH_OPENVDB)
+  list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB /usr/lib/cmake/OpenVDB)
+  find_package(OpenVDB REQUIRED)
+  add_executable(mps_distance_bench signed_distance_compare.cpp)
+  target_link_libraries(mps_distance_bench PRIVATE mps::mps mps::engine_internals OpenVDB::openvdb)
+  target_include_directories(mps_distance_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_options(mps_distance_bench PRIVATE -Wall -Wextra -Wpedantic)
+endif()
+
 if(MPS_NATIVE)
   target_compile_options(bench_kernels PRIVATE -march=native)
   target_compile_options(mps_scene_bench PRIVATE -march=native)
@@ -46,6 +57,13 @@ if(MPS_BUILD_TESTS)
            COMMAND mps_scene_bench --case 2d --threads 1 --end-time 0.001 --trace-particle 1400)
   set_tests_properties(scene_bench_traces_a_particle PROPERTIES LABELS unit TIMEOUT 120
                        PASS_REGULAR_EXPRESSION "trace step 5 t 0.001 x 0.0625[0-9]* 0.0074[0-9]* u .* nearest_wall_l0 1.99")
+  if(MPS_WITH_OPENVDB)
+    # The mesh-distance comparison on a few queries: every mesh and method gives its row.
+    add_test(NAME distance_bench_smoke
+             COMMAND mps_distance_bench --queries 2000 --voxels-per-l0 2)
+    set_tests_properties(distance_bench_smoke PROPERTIES LABELS unit TIMEOUT 120
+                         PASS_REGULAR_EXPRESSION "plate 40 x 40 x 0.4 l0 +OpenVDB h = l0/2")
+  endif()
   add_test(NAME scene_bench_refuses_bad_flag COMMAND mps_scene_bench --resort-interval -1)
   set_tests_properties(scene_bench_refuses_bad_flag PROPERTIES LABELS unit
                        PASS_REGULAR_EXPRESSION "--resort-interval = -1: .*resort_interval = -1: must be >= 0")

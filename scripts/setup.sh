@@ -13,16 +13,18 @@ esac
 
 # The library and the runner; the test suite also builds the Python module (pybind11, NumPy,
 # pytest), reads the output with VTK's reader (python3-vtk9 with NumPy), plots with matplotlib,
-# runs the viewer under Xvfb, fuzzes the scene-file parser with clang and runs the distributed
-# parts under OpenMPI's mpirun (their pressure solve can use hypre's BoomerAMG).
+# runs the viewer under Xvfb, fuzzes the scene-file parser with clang, runs the distributed
+# parts under OpenMPI's mpirun (their pressure solve can use hypre's BoomerAMG) and builds the
+# mesh-distance comparison against OpenVDB (its CMake module needs Boost.Iostreams).
 packages=(cmake g++ make libtbb-dev libeigen3-dev libxsimd-dev libtomlplusplus-dev libcli11-dev
   libassimp-dev catch2 libbenchmark-dev)
 configure_flags=()
 if [ "$mode" = test ]; then
   packages+=(python3 python3-dev pybind11-dev python3-pytest python3-vtk9 python3-numpy
     python3-matplotlib python3-pil libglfw3-dev libimgui-dev libstb-dev xvfb xauth libgl1-mesa-dri
-    clang libopenmpi-dev openmpi-bin libhypre-dev)
-  configure_flags+=(-DMPS_BUILD_VIEWER=ON -DMPS_BUILD_PYTHON=ON -DMPS_WITH_MPI=ON)
+    clang libopenmpi-dev openmpi-bin libhypre-dev libopenvdb-dev libboost-iostreams-dev)
+  configure_flags+=(-DMPS_BUILD_VIEWER=ON -DMPS_BUILD_PYTHON=ON -DMPS_WITH_MPI=ON
+    -DMPS_WITH_OPENVDB=ON)
 fi
 missing=()
 for package in "${packages[@]}"; do

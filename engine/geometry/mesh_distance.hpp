@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -32,6 +33,14 @@ class MeshDistance {
   /// The mesh's bounding box.
   Vec<3> lo() const noexcept { return nodes_.front().lo; }
   Vec<3> hi() const noexcept { return nodes_.front().hi; }
+  /// Bytes held: the mesh, the hierarchy and the normals.
+  std::size_t memory_bytes() const noexcept {
+    return mesh_.vertices.size() * sizeof(Vec<3>) +
+           mesh_.triangles.size() * sizeof(mesh_.triangles[0]) +
+           order_.size() * sizeof(std::uint32_t) + nodes_.size() * sizeof(Node) +
+           face_normals_.size() * sizeof(Vec<3>) + edge_normals_.size() * sizeof(edge_normals_[0]) +
+           vertex_normals_.size() * sizeof(Vec<3>);
+  }
 
  private:
   /// A box around triangles order_[first, first + count) (a leaf) or around its two children.
