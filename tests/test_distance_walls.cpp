@@ -399,3 +399,41 @@ TEST_CASE(
   CHECK(deepest > -1.0);  // the water did reach the sphere
   CHECK(deepest < 0.5);
 }
+
+TEST_CASE(
+    "Distance-field walls: the fluid row on a floor at rest keeps the lattice's number density",
+    "[validation][distance_walls]") {
+  // The Neumann condition P_w = P_i + rho g . r_iw holds the water up against gravity; were the
+  // step's gravity increment of u* also counted as flow into the wall (the wall's share of the
+  // mixed source term's divergence), the first row would be pushed off the floor and rest at
+  // 0.978 n0 on average and 0.957 n0 under the tank's centre, below beta n0 = 0.97, flipping to
+  // free surface now and then (H/40, 1 ms, 0.6 s). Measured without that count: 1.002 n0 on
+  // average, 0.9965 n0 at the lowest.
+  mps::HydrostaticParameters parameters;
+  parameters.resolution = 40;
+  const auto scene = mps::hydrostatic_scene<2>(parameters);
+  mps::Options options;
+  options.threads = 1;
+  options.scheme.wall_model = mps::WallModel::distance_field;
+  mps::Simulation<2> simulation(scene, options);
+  simulation.advance_to(0.6);
+  const auto view = simulation.particles();
+  const double n0 = simulation.constants().n0_number_density;
+  const double l0 = scene.l0;
+  // The first row, away from the side walls' corners (more than 3 l0 from either).
+  double sum = 0, lowest = 2;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < view.size(); ++i) {
+    const double x = view.position[0][i], z = view.position[1][i];
+    if (z > l0 || x < scene.tank.lo[0] + 3 * l0 || x > scene.tank.hi[0] - 3 * l0)
+      continue;
+    sum += view.number_density[i] / n0;
+    lowest = std::min(lowest, view.number_density[i] / n0);
+    ++count;
+  }
+  REQUIRE(count > 30);
+  INFO("first row: " << count << " particles, mean n / n0 " << sum / double(count) << ", lowest "
+                     << lowest);
+  CHECK(sum / double(count) >= 0.98);
+  CHECK(lowest >= options.beta);
+}
