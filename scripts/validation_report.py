@@ -1237,10 +1237,10 @@ def wall_model_findings(runs):
     hydro = [(r, a, b) for sc, r, a, b in pairs if sc == "hydrostatic_2d"]
     if hydro:
         r, a, b = hydro[-1]
-        text += (f" The pressure noise at the floor at H/{r} is {100 * b.metrics['p_noise']:.2f} % with "
-                 f"distance-field walls against {100 * a.metrics['p_noise']:.2f} % with particle walls (the "
-                 "floor row of the distance-field model rests at n0: the wall's share of the divergence leaves "
-                 "out the gravity that its Neumann pressure carries, schemes.md). In the 90 degree corner of the floor and the wall the mean pressure "
+        text += (f" The same shows in the pressure at the floor: noise {100 * b.metrics['p_noise']:.2f} % against "
+                 f"{100 * a.metrics['p_noise']:.2f} % at H/{r} (the floor row, free to slide along a smooth wall, "
+                 "sits at the free-surface threshold n* = beta n0 and is flagged now and then), and in the "
+                 "impact sensors' spikes. In the 90 degree corner of the floor and the wall the mean pressure "
                  f"at H/{r} is {fmt(a.metrics['corner_mean'], 4)} rho g H with particle walls and "
                  f"{fmt(b.metrics['corner_mean'], 4)} with distance-field walls, "
                  f"{100 * (a.metrics['corner_mean'] / a.metrics['p_mean'] - 1):+.2f} % and "
@@ -1260,13 +1260,9 @@ def wall_model_findings(runs):
     if fronts:
         text += (f" The shifted surge-front errors of the two models differ by at most {max(fronts):.3f} in Z "
                  "(either way).")
-    losses = ["the steps"] if max(ratios) > 1 else []
-    if hydro and hydro[-1][2].metrics["p_noise"] > hydro[-1][1].metrics["p_noise"]:
-        losses.insert(0, "the floor's pressure noise")
     text += (" Particle walls stay the default: the distance-field walls hold fewer particles and less "
-             "memory" + (f", and lose on {' and '.join(losses)}" if losses else "") +
-             " (the impact sensors below); they win where a wall is not on the lattice, in the acute "
-             "corner of a slope.")
+             "memory, and lose on the pressure noise, the impact peaks and the steps; they win where a wall "
+             "is not on the lattice, in the acute corner of a slope.")
     return text
 
 

@@ -157,18 +157,9 @@ void assemble_pressure_system(const StepContext<Dim>& context, const NumberDensi
     // Distance-field walls: the virtual wall particles carry P_w = P_i + rho g . (r_w - r_i),
     // so the wall's share of the Laplacian, sum_w c (P_w - P_i) = rho g . sum_w c r_iw, is
     // known and moves to the right-hand side (the Neumann condition dP/dn = rho g . n).
-    // That condition already holds the fluid up against gravity, so the wall's share of the
-    // mixed term's div u*, -d/n0 u* . G (G = sum_w r_iw / r^2 w), leaves out the step's
-    // gravity increment dt g: counted, it reads water at rest as flowing into the wall, pushes
-    // the first row off it and leaves that row at 0.95 n0 (0.992 n0 without it; H/40, 2 ms).
     if (const WallSums<Dim>* wall = context.wall_sums(i)) {
-      Real gravity_into_wall = 0;
-      for (int d = 0; d < Dim; ++d) {
+      for (int d = 0; d < Dim; ++d)
         source[i] += rho * context.gravity[d] * wall->pressure_offset[d];
-        gravity_into_wall += context.gravity[d] * wall->gradient[d];
-      }
-      if (scheme.source == SourceTerm::mixed)
-        source[i] -= rho * Real(Dim) / n0 * gravity_into_wall;
     }
     solution[i] = context.options.solver.warm_start ? pressure[i] : Real(0);
   });

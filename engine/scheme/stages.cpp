@@ -215,8 +215,7 @@ NumberDensityResult compute_number_density(const StepContext<Dim>& context) {
       number_density[i] = row_sums(i, std::false_type{}).number_density;
     }
     // Distance-field walls: the wall's share of eq. (4), and of the divergence with the wall
-    // at rest, sum_w (0 - u_i) . r_iw / r^2 w (whose gravity part the pressure equation takes
-    // back out: assemble_pressure_system).
+    // at rest, sum_w (0 - u_i) . r_iw / r^2 w.
     if (const WallSums<Dim>* wall = context.wall_sums(i)) {
       number_density[i] += wall->number_density;
       if (mixed) {

@@ -93,9 +93,9 @@ struct SolverOptions {
 struct TimeStepOptions {
   /// Largest time step [s]. With cfl = 0 this is the fixed step. 1e-3 s: a tank at rest steps at
   /// dt_max; at 2e-3 s (with the density weight grown, SchemeOptions::mixed_density_reference_step)
-  /// its pressure and volume hold and every tank test passes, but the permeable-slope test's
-  /// solid breaker at l0 = 2 cm no longer breaks (docs/performance.md, "Courant number 0.2 and
-  /// dt_max").
+  /// its pressure and volume hold, but the distance-field tank's floor row turns free surface now
+  /// and then (6.6 % floor noise) and the permeable-slope test's solid breaker at l0 = 2 cm may not
+  /// break (docs/performance.md, "Courant number 0.2 and dt_max").
   double dt_max = 1e-3;
   /// Courant number C in u_max dt / l0 <= C; 0 turns the CFL control off (fixed dt = dt_max).
   /// 0.2: at 0.3 the 2 s dam break at L/40 can throw a particle more than l0 in one step (the
