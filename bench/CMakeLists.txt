@@ -27,8 +27,10 @@ endif()
 if(MPS_WITH_OPENVDB)
   list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB /usr/lib/cmake/OpenVDB)
   find_package(OpenVDB REQUIRED)
+  find_package(CLI11 CONFIG REQUIRED)
   add_executable(mps_distance_bench signed_distance_compare.cpp)
-  target_link_libraries(mps_distance_bench PRIVATE mps::mps mps::engine_internals OpenVDB::openvdb)
+  target_link_libraries(mps_distance_bench PRIVATE mps::mps mps::engine_internals OpenVDB::openvdb
+                                                   CLI11::CLI11)
   target_include_directories(mps_distance_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_options(mps_distance_bench PRIVATE -Wall -Wextra -Wpedantic)
 endif()
@@ -63,6 +65,9 @@ if(MPS_BUILD_TESTS)
              COMMAND mps_distance_bench --queries 2000 --voxels-per-l0 2)
     set_tests_properties(distance_bench_smoke PROPERTIES LABELS unit TIMEOUT 120
                          PASS_REGULAR_EXPRESSION "plate 40 x 40 x 0.4 l0 +OpenVDB h = l0/2")
+    add_test(NAME distance_bench_refuses_bad_flag COMMAND mps_distance_bench --queries 0)
+    set_tests_properties(distance_bench_refuses_bad_flag PROPERTIES LABELS unit
+                         PASS_REGULAR_EXPRESSION "--queries: Value 0 not in range 1 to 100000000")
   endif()
   add_test(NAME scene_bench_refuses_bad_flag COMMAND mps_scene_bench --resort-interval -1)
   set_tests_properties(scene_bench_refuses_bad_flag PROPERTIES LABELS unit

@@ -14,13 +14,13 @@
 #include <openvdb/tools/GridOperators.h>
 #include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/MeshToVolume.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -135,32 +135,20 @@ struct Arguments {
   std::vector<int> voxels_per_l0{2, 4};
 };
 
-Arguments parse(int argc, char** argv) {
-  Arguments a;
-  for (int k = 1; k + 1 < argc; k += 2) {
-    const std::string key = argv[k], value = argv[k + 1];
-    if (key == "--l0")
-      a.l0 = std::stod(value);
-    else if (key == "--queries")
-      a.queries = std::stoul(value);
-    else if (key == "--voxels-per-l0") {
-      a.voxels_per_l0.clear();
-      std::stringstream list(value);
-      for (std::string item; std::getline(list, item, ',');)
-        a.voxels_per_l0.push_back(std::stoi(item));
-    } else
-      throw std::invalid_argument("unknown flag " + key + " (--l0, --queries, --voxels-per-l0)");
-  }
-  if (!(a.l0 > 0) || a.queries == 0 || a.voxels_per_l0.empty() ||
-      *std::min_element(a.voxels_per_l0.begin(), a.voxels_per_l0.end()) < 1)
-    throw std::invalid_argument("--l0 > 0, --queries >= 1 and --voxels-per-l0 >= 1 are required");
-  return a;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) try {
-  const Arguments args = parse(argc, argv);
+  Arguments args;
+  CLI::App app{"mps_distance_bench: the exact mesh distance against OpenVDB's level set of it",
+               "mps_distance_bench"};
+  app.add_option("--l0", args.l0, "particle spacing [m] the meshes and errors are scaled by")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--queries", args.queries, "query points per mesh")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}));
+  app.add_option("--voxels-per-l0", args.voxels_per_l0, "OpenVDB voxels per l0, one row each")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 64));
+  CLI11_PARSE(app, argc, argv);
   openvdb::initialize();
   // The reach of the wall model: the list radius, 2.4 l0 + the 0.35 l0 skin, rounded up.
   const double reach = 3 * args.l0;
