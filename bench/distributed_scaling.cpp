@@ -3,7 +3,7 @@
 /// particles, ghosts per own particle, wall seconds per step (the slowest rank's), CG
 /// iterations, halo messages and bytes per step, reductions per CG iteration, the balance.
 ///   mpirun -np N mps_distributed_bench [--dim 3] [--resolution 20] [--depth-scale 1]
-///       [--steps 100] [--threads 1] [--preconditioner automatic|rank_blocks|boomeramg]
+///       [--steps 100] [--threads 1] [--preconditioner automatic|rank_blocks|boomeramg|multigrid]
 ///       [--set KEY=VALUE]... [--one-process]
 /// --depth-scale k makes the 3D tank and column k times deeper (k times the particles, the same
 /// flow): the weak-scaling case. --one-process also times mps::Simulation on the same scene

@@ -72,6 +72,7 @@ if(MPS_WITH_MPI)
     distributed/particle_migration.cpp
     distributed/halo.cpp
     distributed/distributed_pressure.cpp
+    distributed/distributed_multigrid.cpp
     distributed/distributed_simulation.cpp
     distributed/distributed_output.cpp
     distributed/boomeramg_preconditioner.cpp)

@@ -97,22 +97,37 @@ std::vector<double> Communicator::all_gather(double local) const {
   return gather_by_rank(comm_, size_, std::span<const double>(&local, 1), MPI_DOUBLE);
 }
 
-std::vector<std::uint64_t> Communicator::all_gather_varying(
-    std::span<const std::uint64_t> local) const {
-  const std::vector<std::uint64_t> lengths = all_gather(std::uint64_t{local.size()});
-  std::vector<int> counts(static_cast<std::size_t>(size_)),
-      offsets(static_cast<std::size_t>(size_));
+namespace {
+
+/// MPI_Allgatherv of a varying number of T per rank (T: std::uint64_t or double).
+template <class T>
+std::vector<T> gather_varying_on_all(const Communicator& comm, std::span<const T> local,
+                                     MPI_Datatype type) {
+  const std::vector<std::uint64_t> lengths = comm.all_gather(std::uint64_t{local.size()});
+  const auto ranks = static_cast<std::size_t>(comm.size());
+  std::vector<int> counts(ranks), offsets(ranks);
   std::size_t total = 0;
-  for (int r = 0; r < size_; ++r) {
+  for (std::size_t r = 0; r < ranks; ++r) {
     counts[r] = static_cast<int>(lengths[r]);
     offsets[r] = static_cast<int>(total);
     total += lengths[r];
   }
-  std::vector<std::uint64_t> all(total);
-  check(MPI_Allgatherv(local.data(), static_cast<int>(local.size()), MPI_UINT64_T, all.data(),
-                       counts.data(), offsets.data(), MPI_UINT64_T, comm_),
+  std::vector<T> all(total);
+  check(MPI_Allgatherv(local.data(), static_cast<int>(local.size()), type, all.data(),
+                       counts.data(), offsets.data(), type, comm.handle()),
         "MPI_Allgatherv");
   return all;
+}
+
+}  // namespace
+
+std::vector<std::uint64_t> Communicator::all_gather_varying(
+    std::span<const std::uint64_t> local) const {
+  return gather_varying_on_all(*this, local, MPI_UINT64_T);
+}
+
+std::vector<double> Communicator::all_gather_varying(std::span<const double> local) const {
+  return gather_varying_on_all(*this, local, MPI_DOUBLE);
 }
 
 std::vector<std::vector<std::byte>> Communicator::all_to_all(

@@ -47,6 +47,7 @@ class Communicator {
   std::vector<double> all_gather(double local) const;
   /// Every rank's values concatenated by rank (the lengths may differ).
   std::vector<std::uint64_t> all_gather_varying(std::span<const std::uint64_t> local) const;
+  std::vector<double> all_gather_varying(std::span<const double> local) const;
 
   /// One message to each rank (to_each[r], possibly empty; to_each.size() == size()); returns
   /// the message from each rank. Counts travel first (MPI_Alltoall), then the bytes.

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "distributed/boomeramg_preconditioner.hpp"
+#include "distributed/distributed_multigrid.hpp"
 #include "scheme/pressure_solve.hpp"
 #include "solver/aggregation_multigrid.hpp"
 #include "solver/incomplete_cholesky.hpp"
@@ -26,15 +27,11 @@ struct OwnBlock {
 
 }  // namespace
 
-bool uses_boomeramg(DistributedPreconditioner choice, int ranks) {
-  switch (choice) {
-    case DistributedPreconditioner::rank_blocks:
-      return false;
-    case DistributedPreconditioner::boomeramg:
-      return true;
-    default:
-      return ranks >= 8;
-  }
+DistributedPreconditioner resolved_preconditioner(DistributedPreconditioner choice, int ranks) {
+  if (choice != DistributedPreconditioner::automatic)
+    return choice;
+  return ranks >= boomeramg_from_ranks ? DistributedPreconditioner::boomeramg
+                                       : DistributedPreconditioner::multigrid;
 }
 
 template <int Dim>
@@ -70,18 +67,22 @@ DistributedPressureResult solve_distributed_pressure(const Communicator& comm,
   const bool has_ghost_unknowns = comm.sum(std::uint64_t{m - owned}) > 0;
   // BoomerAMG coarsens the short-range pairs as the multigrid does (multigrid_smoothing_radius:
   // 2.4x faster setup than the whole rows in 3D, at 12 iterations instead of 6).
-  const bool amg = uses_boomeramg(context.options.distributed.preconditioner, comm.size());
+  const DistributedPreconditioner across_ranks =
+      resolved_preconditioner(context.options.distributed.preconditioner, comm.size());
+  const bool amg = across_ranks == DistributedPreconditioner::boomeramg;
+  // The multigrid across the ranks likewise, on the whole local rows' short-range pairs.
+  const bool across = across_ranks == DistributedPreconditioner::multigrid;
   const Real amg_radius = solver.multigrid_smoothing_radius * context.l0;
   CachedPressureOperator<Dim, Real> local =
       gather_pressure_operator<Dim, Real>(context, system,
-                                          amg                  ? amg_radius
+                                          amg || across        ? amg_radius
                                           : has_ghost_unknowns ? Real(0)
                                                                : strong_radius,
                                           std::move(workspace.pressure_operator));
   UnknownNumbering own_numbering;
   std::vector<Real> own_diagonal;
   std::optional<CachedPressureOperator<Dim, Real>> separate_block;
-  if (has_ghost_unknowns && !amg) {
+  if (has_ghost_unknowns && !amg && !across) {
     own_numbering.particle.assign(unknowns.particle.begin(),
                                   unknowns.particle.begin() + static_cast<std::ptrdiff_t>(owned));
     own_numbering.column = unknowns.column;
@@ -103,7 +104,32 @@ DistributedPressureResult solve_distributed_pressure(const Communicator& comm,
 
   const std::span<const Real> b(system.unknown_source);
   const std::span<Real> p(system.unknown_solution);
-  if (amg) {
+  const auto multigrid_options = [&] {
+    AggregationMultigridOptions multigrid;
+    multigrid.aggregate_size = std::size_t{1} << Dim;
+    multigrid.cycles_per_level =
+        takes_w_cycle(solver.multigrid_cycle,
+                      static_cast<std::size_t>(comm.sum(std::uint64_t{owned})))
+            ? 2
+            : 1;
+    return multigrid;
+  };
+  if (across) {
+    const auto go = [&](const auto& rows) {
+      const DistributedMultigridPreconditioner preconditioner(comm, pattern, rows,
+                                                              multigrid_options());
+      result.solver = distributed_conjugate_gradient(comm, pattern, local, preconditioner, b, p,
+                                                     solver, &result.counts);
+      const DistributedSolveCounts cycles = preconditioner.counts();
+      result.counts.halo_refreshes += cycles.halo_refreshes;
+      result.counts.reductions += cycles.reductions;
+      result.counts.halo_bytes += cycles.halo_bytes;
+    };
+    if (local.has_strong_part())
+      go(local.strong_part());
+    else
+      go(local);
+  } else if (amg) {
     const auto go = [&](const auto& rows) {
       const BoomerAmgPreconditioner preconditioner(comm, pattern, rows);
       result.solver = distributed_conjugate_gradient(comm, pattern, local, preconditioner, b, p,
@@ -126,13 +152,7 @@ DistributedPressureResult solve_distributed_pressure(const Communicator& comm,
         break;
       }
       case PreconditionerKind::aggregation_multigrid: {
-        AggregationMultigridOptions multigrid;
-        multigrid.aggregate_size = std::size_t{1} << Dim;
-        multigrid.cycles_per_level =
-            takes_w_cycle(solver.multigrid_cycle,
-                          static_cast<std::size_t>(comm.sum(std::uint64_t{owned})))
-                ? 2
-                : 1;
+        const AggregationMultigridOptions multigrid = multigrid_options();
         const auto solve_with = [&](const auto& rows) {
           const AggregationMultigridPreconditioner preconditioner(rows, multigrid);
           return distributed_conjugate_gradient(comm, pattern, local,

@@ -18,9 +18,14 @@ struct DistributedPressureResult {
   std::size_t ghost_unknowns = 0;  ///< copies of other ranks' unknowns this rank's rows read
 };
 
-/// Whether a run on `ranks` ranks preconditions with BoomerAMG (DistributedOptions::preconditioner;
-/// automatic: from 8 ranks).
-bool uses_boomeramg(DistributedPreconditioner choice, int ranks);
+/// The preconditioner a run on `ranks` ranks takes (DistributedOptions::preconditioner; automatic:
+/// the multigrid across the ranks below boomeramg_from_ranks, BoomerAMG from there).
+DistributedPreconditioner resolved_preconditioner(DistributedPreconditioner choice, int ranks);
+
+/// From this many ranks `automatic` takes BoomerAMG: the multigrid's coarsest level holds at least
+/// one node per rank and is factorised densely on every rank (ranks^3 / 3 flops a step: 4.5e7 at
+/// 512, twice the modelled compute of a step there; docs/scaling.md, "A model of 10^8 particles").
+inline constexpr int boomeramg_from_ranks = 512;
 
 /// Solves the system assemble_pressure_system left in `system` (cached weights: its unknowns
 /// are numbered in row order, so the own rows [0, halo.owned) come first) and writes the

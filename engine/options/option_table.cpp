@@ -37,8 +37,8 @@ constexpr std::array<std::string_view, 3> surface_names{"number_density", "neigh
                                                         "distribution"};
 constexpr std::array<std::string_view, 2> guard_policy_names{"retry_half_dt", "stop"};
 constexpr std::array<std::string_view, 2> preset_names{"default", "koshizuka_oka_1996"};
-constexpr std::array<std::string_view, 3> distributed_preconditioner_names{
-    "automatic", "rank_blocks", "boomeramg"};
+constexpr std::array<std::string_view, 4> distributed_preconditioner_names{
+    "automatic", "rank_blocks", "boomeramg", "multigrid"};
 
 /// The member reached from Options through `Members` (a fold of .*: o.solver.tolerance).
 template <auto... Members>
@@ -251,8 +251,8 @@ const std::array<OptionDeclaration, 43>& table() {
 
       declare<&O::distributed, &D::preconditioner>(
           "distributed.preconditioner", "", any,
-          "preconditioner of a distributed run's pressure PCG (automatic: rank_blocks below 8 "
-          "ranks, boomeramg from 8)",
+          "preconditioner of a distributed run's pressure PCG (automatic: multigrid below 512 "
+          "ranks, boomeramg from 512)",
           {.choices = distributed_preconditioner_names, .fingerprinted = false}),
       declare<&O::distributed, &D::rebalance_threshold>(
           "distributed.rebalance_threshold", "", positive,

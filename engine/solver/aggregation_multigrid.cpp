@@ -87,7 +87,9 @@ void for_each_row(const Level& level, Loops& loops, const Body& body) {
   loops.for_each_index(level.size(), coarse_parallel_from, coarse_grain, body);
 }
 
-/// level.r = level.b - A level.x (the off-diagonal sum in SIMD batches).
+}  // namespace
+
+// The off-diagonal sum in SIMD batches.
 template <class Loops>
 void residual(const Level& level, Loops& loops) {
   for_each_row(level, loops, [&](std::size_t i) {
@@ -99,13 +101,14 @@ void residual(const Level& level, Loops& loops) {
   });
 }
 
-/// level.x += omega D^-1 (level.b - A level.x).
 template <class Loops>
 void sweep(const Level& level, Loops& loops) {
   residual(level, loops);
   for_each_row(level, loops,
                [&](std::size_t i) { level.x[i] += level.damped_inverse_diagonal[i] * level.r[i]; });
 }
+
+namespace {
 
 /// One cycle on level `at` (not the coarsest): level.x ~ A^-1 level.b from x = 0.
 template <class Loops>
@@ -161,5 +164,9 @@ template void prolong_and_add(const Level&, Real, std::span<const Real>, std::sp
                               parallel::TbbLoops&);
 template void prolong_and_add(const Level&, Real, std::span<const Real>, std::span<Real>,
                               parallel::LoopTeam&);
+template void residual(const Level&, parallel::TbbLoops&);
+template void residual(const Level&, parallel::LoopTeam&);
+template void sweep(const Level&, parallel::TbbLoops&);
+template void sweep(const Level&, parallel::LoopTeam&);
 
 }  // namespace mps::multigrid_detail

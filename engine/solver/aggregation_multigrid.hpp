@@ -211,10 +211,12 @@ inline constexpr std::size_t galerkin_chunk = 512;
 /// j in J. Off-diagonal entries stay non-positive, so the coarse matrix is again an M-matrix
 /// given as weights. Rows in member order, columns in first-seen order; chunks of
 /// galerkin_chunk coarse rows are gathered in parallel into their own buffers, then copied in
-/// order: the same bits for any thread count.
+/// order: the same bits for any thread count. The coarse rows are [0, coarse_count); the
+/// columns [0, column_count), column_count >= coarse_count (a distributed level's columns go
+/// on to the ghost copies of other ranks' coarse nodes, which get no row).
 template <class Row, class Diagonal>
 void galerkin_product(const Row& row, const Diagonal& diagonal, const Level& fine,
-                      std::size_t coarse_count, Level& coarse) {
+                      std::size_t coarse_count, std::size_t column_count, Level& coarse) {
   constexpr std::uint32_t unseen = std::numeric_limits<std::uint32_t>::max();
   struct Chunk {
     std::vector<std::uint32_t> row_lengths, columns;
@@ -228,8 +230,8 @@ void galerkin_product(const Row& row, const Diagonal& diagonal, const Level& fin
   // them unseen again. (One per chunk was coarse_count x chunks fills, quadratic in N.)
   std::vector<std::vector<std::uint32_t>> where_per_thread;
   const auto gather = [&](std::size_t chunk_index, std::vector<std::uint32_t>& where) {
-    if (where.size() != coarse_count)
-      where.assign(coarse_count, unseen);
+    if (where.size() != column_count)
+      where.assign(column_count, unseen);
     Chunk& chunk = gathered[chunk_index];
     const std::size_t first = chunk_index * galerkin_chunk;
     const std::size_t last = std::min(coarse_count, first + galerkin_chunk);
@@ -292,6 +294,13 @@ void galerkin_product(const Row& row, const Diagonal& diagonal, const Level& fin
   });
 }
 
+/// galerkin_product with as many columns as rows (one process).
+template <class Row, class Diagonal>
+void galerkin_product(const Row& row, const Diagonal& diagonal, const Level& fine,
+                      std::size_t coarse_count, Level& coarse) {
+  galerkin_product(row, diagonal, fine, coarse_count, coarse_count, coarse);
+}
+
 /// The coarsest matrix factorised densely (Eigen's LDL^T with pivoting): x = A^-1 b.
 class DenseSolver {
  public:
@@ -335,6 +344,15 @@ void restrict_to_coarse(const Level& fine, std::span<const Real> residual, std::
 template <class Loops>
 void prolong_and_add(const Level& fine, Real scale, std::span<const Real> coarse_x,
                      std::span<Real> x, Loops& loops);
+
+/// level.r = level.b - A level.x over the level's rows (level.x may hold more entries than the
+/// level has rows: a distributed level's ghost copies, which its columns reach).
+template <class Loops>
+void residual(const Level& level, Loops& loops);
+
+/// level.x += omega D^-1 (level.b - A level.x) over the level's rows.
+template <class Loops>
+void sweep(const Level& level, Loops& loops);
 
 }  // namespace multigrid_detail
 

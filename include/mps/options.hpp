@@ -238,15 +238,21 @@ struct GuardOptions {
 
 /// Preconditioner of a distributed run's pressure PCG (docs/scaling.md has the measured table).
 enum class DistributedPreconditioner {
-  /// rank_blocks below 8 ranks, boomeramg from 8: the blocks' iterations grow with the ranks
-  /// (3D dam break: 14, 26, 32, 39 on 1, 2, 4, 8 ranks), BoomerAMG's do not (12), and it costs
-  /// 1.3x the blocks' time on 2 ranks.
+  /// multigrid below 512 ranks, boomeramg from 512. The blocks' iterations grow with the ranks
+  /// (3D dam break: 11.6, 16.0, 25.8, 39.4 on 1, 2, 4, 8 ranks), the multigrid's hardly (11.6,
+  /// 11.6, 12.2, 13.6) and BoomerAMG's not (11.8-12.4), but BoomerAMG's set-up every step makes
+  /// its step 1.8x the multigrid's on 2 ranks; the multigrid's coarsest level, dense on every
+  /// rank, holds a node per rank (docs/scaling.md).
   automatic,
   /// solver.preconditioner on each rank's own block of A (nothing couples the ranks).
   rank_blocks,
   /// hypre's BoomerAMG over the whole operator's short-range pairs (solver.
   /// multigrid_smoothing_radius), one V-cycle: its coarse levels couple the ranks.
-  boomeramg
+  boomeramg,
+  /// The engine's aggregation multigrid over the whole operator's short-range pairs: each rank
+  /// aggregates its own unknowns, the Galerkin levels keep the couplings between ranks, the
+  /// coarsest level is gathered onto every rank.
+  multigrid
 };
 
 /// How a distributed run (mpirun -np N, docs/scaling.md) splits and solves; a run on one process

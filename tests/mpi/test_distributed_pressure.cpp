@@ -92,12 +92,18 @@ void check_distributed_pressure(
   if (choice == mps::PreconditionerKind::jacobi &&
       across == mps::DistributedPreconditioner::rank_blocks)
     CHECK(std::abs(result.solver.iterations - serial.iterations) <= 2 + serial.iterations / 50);
+  // The multigrid across the ranks keeps the coupling the blocks cut: its iterations stay near
+  // one process's multigrid (3D L/10: 13 on 1, 2 and 4 ranks, where the blocks take 17 and 27);
+  // only the aggregates, which stop at the subdomain boundaries, differ.
+  if (across == mps::DistributedPreconditioner::multigrid)
+    CHECK(result.solver.iterations <= serial.iterations + 2 + serial.iterations / 10);
   if (comm.rank() == 0) {
     std::printf(
-        "%dD ranks %d preconditioner %d: one process %d iterations, distributed %d; "
+        "%dD ranks %d preconditioner %d across %d: one process %d iterations, distributed %d; "
         "max |dP| %.3g of %.3g; halo refreshes %zu, reductions %zu\n",
-        Dim, comm.size(), static_cast<int>(choice), serial.iterations, result.solver.iterations,
-        difference, largest, result.counts.halo_refreshes, result.counts.reductions);
+        Dim, comm.size(), static_cast<int>(choice), static_cast<int>(across), serial.iterations,
+        result.solver.iterations, difference, largest, result.counts.halo_refreshes,
+        result.counts.reductions);
   }
 }
 
@@ -124,4 +130,26 @@ TEST_CASE("the dam break's pressure solved with BoomerAMG across ranks is one pr
                                 mps::DistributedPreconditioner::boomeramg);
   check_distributed_pressure<3>(10, 40, mps::PreconditionerKind::aggregation_multigrid,
                                 mps::DistributedPreconditioner::boomeramg);
+}
+
+TEST_CASE("the dam break's pressure solved with the multigrid across ranks is one process's",
+          "[distributed]") {
+  check_distributed_pressure<2>(40, 100, mps::PreconditionerKind::aggregation_multigrid,
+                                mps::DistributedPreconditioner::multigrid);
+  check_distributed_pressure<3>(10, 40, mps::PreconditionerKind::aggregation_multigrid,
+                                mps::DistributedPreconditioner::multigrid);
+}
+
+TEST_CASE("automatic takes the multigrid across the ranks below 512 ranks, BoomerAMG from 512",
+          "[distributed]") {
+  using mps::DistributedPreconditioner;
+  using mps::distributed::resolved_preconditioner;
+  CHECK(resolved_preconditioner(DistributedPreconditioner::automatic, 1) ==
+        DistributedPreconditioner::multigrid);
+  CHECK(resolved_preconditioner(DistributedPreconditioner::automatic, 511) ==
+        DistributedPreconditioner::multigrid);
+  CHECK(resolved_preconditioner(DistributedPreconditioner::automatic, 512) ==
+        DistributedPreconditioner::boomeramg);
+  CHECK(resolved_preconditioner(DistributedPreconditioner::rank_blocks, 4096) ==
+        DistributedPreconditioner::rank_blocks);
 }
