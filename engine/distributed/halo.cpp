@@ -43,41 +43,86 @@ HaloPattern append_ghosts(const Communicator& comm, const MortonDecomposition<Di
   const auto ranks = static_cast<std::size_t>(comm.size());
   const std::size_t owned = store.size();
   std::vector<std::vector<std::uint32_t>> to_rank(ranks);
-  // The other ranks that own a cell within `reach` cells of a cell (clamped to the grid),
-  // found once per cell: the particles of a cell share them.
-  std::unordered_map<std::size_t, std::vector<int>> ranks_near_cell;
-  const auto ranks_near =
-      [&](const std::array<std::int32_t, Dim>& cell) -> const std::vector<int>& {
-    const auto [entry, inserted] = ranks_near_cell.try_emplace(grid.linear(cell));
-    if (!inserted)
-      return entry->second;
-    std::vector<int>& near = entry->second;
-    std::array<std::int32_t, Dim> offset;
-    offset.fill(-reach);
-    while (true) {
-      std::array<std::int32_t, Dim> other = cell;
-      bool inside = true;
-      for (int d = 0; d < Dim; ++d) {
-        other[d] += offset[d];
-        inside = inside && other[d] >= 0 && other[d] < grid.dims[d];
-      }
-      if (inside) {
-        const int owner = decomposition.owner_of_key(decomposition.key_of_cell(other));
-        if (owner != comm.rank() && std::find(near.begin(), near.end(), owner) == near.end())
-          near.push_back(owner);
-      }
-      int d = 0;
-      while (d < Dim && ++offset[d] > reach)
-        offset[d++] = -reach;
-      if (d == Dim)
-        break;
-    }
-    return near;
-  };
-  if (comm.size() > 1) {
+  if (comm.size() > 1 && owned > 0) {
+    // The owner of every cell of the box that holds the own particles' cells and `reach` cells
+    // around them, looked up once (a Morton code and a search each): the neighbourhoods of the
+    // own cells read it (up to (2 reach + 1)^Dim cells each).
+    std::array<std::int32_t, Dim> low, high;
+    low.fill(std::numeric_limits<std::int32_t>::max());
+    high.fill(std::numeric_limits<std::int32_t>::min());
+    std::vector<std::array<std::int32_t, Dim>> cell_of_row(owned);
     for (std::size_t i = 0; i < owned; ++i) {
-      for (const int owner : ranks_near(grid.cell_of(store.position_of(i))))
-        to_rank[static_cast<std::size_t>(owner)].push_back(static_cast<std::uint32_t>(i));
+      cell_of_row[i] = grid.cell_of(store.position_of(i));
+      for (int d = 0; d < Dim; ++d) {
+        low[d] = std::min(low[d], cell_of_row[i][d]);
+        high[d] = std::max(high[d], cell_of_row[i][d]);
+      }
+    }
+    std::array<std::size_t, Dim> extent;
+    std::size_t box_cells = 1;
+    for (int d = 0; d < Dim; ++d) {
+      low[d] = std::max(low[d] - reach, 0);
+      high[d] = std::min(high[d] + reach, grid.dims[d] - 1);
+      extent[d] = static_cast<std::size_t>(high[d] - low[d] + 1);
+      box_cells *= extent[d];
+    }
+    const auto box_index = [&](const std::array<std::int32_t, Dim>& cell) {
+      std::size_t index = 0;
+      for (int d = 0; d < Dim; ++d)
+        index = index * extent[d] + static_cast<std::size_t>(cell[d] - low[d]);
+      return index;
+    };
+    std::vector<std::int32_t> owner(box_cells);
+    std::array<std::int32_t, Dim> cell = low;
+    for (std::size_t k = 0; k < box_cells; ++k) {
+      owner[box_index(cell)] = decomposition.owner_of_key(decomposition.key_of_cell(cell));
+      int d = Dim - 1;
+      while (d >= 0 && ++cell[d] > high[d]) {
+        cell[d] = low[d];
+        --d;
+      }
+    }
+    // The other ranks that own a cell within `reach` cells of a cell (clamped to the grid),
+    // found once per cell: the particles of a cell share them.
+    std::unordered_map<std::size_t, std::vector<int>> ranks_near_cell;
+    const auto ranks_near =
+        [&](const std::array<std::int32_t, Dim>& centre) -> const std::vector<int>& {
+      const auto [entry, inserted] = ranks_near_cell.try_emplace(box_index(centre));
+      if (!inserted)
+        return entry->second;
+      std::vector<int>& near = entry->second;
+      std::array<std::int32_t, Dim> first, last;
+      for (int d = 0; d < Dim; ++d) {
+        first[d] = std::max(centre[d] - reach, low[d]);
+        last[d] = std::min(centre[d] + reach, high[d]);
+      }
+      std::array<std::int32_t, Dim> other = first;
+      while (true) {
+        const int rank_of_cell = owner[box_index(other)];
+        if (rank_of_cell != comm.rank() &&
+            std::find(near.begin(), near.end(), rank_of_cell) == near.end())
+          near.push_back(rank_of_cell);
+        int d = Dim - 1;
+        while (d >= 0 && ++other[d] > last[d]) {
+          other[d] = first[d];
+          --d;
+        }
+        if (d < 0)
+          break;
+      }
+      return near;
+    };
+    // Rows in Morton order come cell by cell: the last cell's ranks serve the next row mostly.
+    std::array<std::int32_t, Dim> last_cell;
+    last_cell.fill(-1);
+    const std::vector<int>* last_ranks = nullptr;
+    for (std::size_t i = 0; i < owned; ++i) {
+      if (cell_of_row[i] != last_cell) {
+        last_ranks = &ranks_near(cell_of_row[i]);
+        last_cell = cell_of_row[i];
+      }
+      for (const int rank_of_cell : *last_ranks)
+        to_rank[static_cast<std::size_t>(rank_of_cell)].push_back(static_cast<std::uint32_t>(i));
     }
   }
   std::vector<std::vector<std::byte>> messages(ranks);
@@ -128,23 +173,30 @@ void HaloExchange::post_and_wait(const Communicator& comm, const HaloPattern& pa
 
 void HaloExchange::refresh_columns(const Communicator& comm, const HaloPattern& pattern,
                                    ColumnRegistry& columns, std::span<const std::size_t> which) {
+  // Each column's bytes and width, looked up once (per row they cost 1.5 % of a step).
+  struct Column {
+    std::byte* data;
+    std::size_t bytes;
+  };
+  std::vector<Column> listed;
+  listed.reserve(which.size());
   std::size_t row_bytes = 0;
-  for (const std::size_t c : which)
-    row_bytes += columns.value_type(c).bytes;
+  for (const std::size_t c : which) {
+    listed.push_back({columns.column_bytes(c).data(), columns.value_type(c).bytes});
+    row_bytes += listed.back().bytes;
+  }
   exchange(
       comm, pattern, row_bytes,
       [&](std::uint32_t row, std::byte* out) {
-        for (const std::size_t c : which) {
-          const std::size_t bytes = columns.value_type(c).bytes;
-          std::memcpy(out, columns.column_bytes(c).data() + row * bytes, bytes);
-          out += bytes;
+        for (const Column& column : listed) {
+          std::memcpy(out, column.data + row * column.bytes, column.bytes);
+          out += column.bytes;
         }
       },
       [&](std::uint32_t row, const std::byte* in) {
-        for (const std::size_t c : which) {
-          const std::size_t bytes = columns.value_type(c).bytes;
-          std::memcpy(columns.column_bytes(c).data() + row * bytes, in, bytes);
-          in += bytes;
+        for (const Column& column : listed) {
+          std::memcpy(column.data + row * column.bytes, in, column.bytes);
+          in += column.bytes;
         }
       });
 }
