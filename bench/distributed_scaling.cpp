@@ -1,7 +1,8 @@
 /// @brief mps_distributed_bench: the dam break stepped across the ranks of an MPI launch, for the
 /// scaling tables of docs/scaling.md. Prints one row: ranks, particles, the largest rank's own
 /// particles, ghosts per own particle, wall seconds per step (the slowest rank's), CG
-/// iterations, halo messages and bytes per step, reductions per CG iteration, the balance.
+/// iterations, halo messages and bytes per step, reductions per CG iteration, the balance; and
+/// each rank's stage times and its busy time against its time in MPI (waits included).
 ///   mpirun -np N mps_distributed_bench [--dim 3] [--resolution 20] [--depth-scale 1]
 ///       [--steps 100] [--threads 1] [--preconditioner automatic|rank_blocks|boomeramg|multigrid]
 ///       [--set KEY=VALUE]... [--one-process]
@@ -103,6 +104,7 @@ void run(const mps::distributed::Communicator& comm, const BenchArguments& argum
   mps::distributed::DistributedSimulation<Dim> simulation(comm, scene, options);
   const auto before = simulation.counts();
   comm.barrier();
+  const double mpi_before = comm.seconds_in_mpi();
   const auto start = Clock::now();
   double iterations = 0;
   mps::StageTimes stages;
@@ -111,7 +113,9 @@ void run(const mps::distributed::Communicator& comm, const BenchArguments& argum
     iterations += report.solver.iterations;
     add(stages, report.seconds);
   }
-  const double seconds = comm.max(std::chrono::duration<double>(Clock::now() - start).count());
+  const double own_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  const double mpi_seconds = comm.seconds_in_mpi() - mpi_before;
+  const double seconds = comm.max(own_seconds);
   const auto after = simulation.counts();
   const double steps = arguments.steps;
   const std::uint64_t total = after.total;
@@ -138,6 +142,9 @@ void run(const mps::distributed::Communicator& comm, const BenchArguments& argum
     if (r == comm.rank()) {
       print_stages("rank " + std::to_string(r) + " (" + std::to_string(after.owned) + " own)",
                    stages);
+      std::printf("  rank %d ms per step: busy %.2f in MPI %.2f (waits included)\n", r,
+                  1e3 * (own_seconds - mpi_seconds) / arguments.steps,
+                  1e3 * mpi_seconds / arguments.steps);
       std::fflush(stdout);
     }
   }

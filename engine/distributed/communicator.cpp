@@ -56,6 +56,16 @@ MpiSession::~MpiSession() {
   MPI_Finalize();
 }
 
+Communicator::MpiScope::MpiScope(const Communicator& comm) : comm_(comm) {
+  if (comm_.mpi_depth_++ == 0)
+    start_ = MPI_Wtime();
+}
+
+Communicator::MpiScope::~MpiScope() {
+  if (--comm_.mpi_depth_ == 0)
+    comm_.mpi_seconds_ += MPI_Wtime() - start_;
+}
+
 Communicator::Communicator(MPI_Comm comm) : comm_(comm) {
   check(MPI_Comm_rank(comm_, &rank_), "MPI_Comm_rank");
   check(MPI_Comm_size(comm_, &size_), "MPI_Comm_size");
@@ -70,30 +80,36 @@ std::uint64_t Communicator::sum(std::uint64_t local) const {
 }
 
 std::vector<double> Communicator::sum(std::span<const double> local) const {
+  const MpiScope timed(*this);
   return add_in_rank_order(gather_by_rank(comm_, size_, local, MPI_DOUBLE), local.size(), size_);
 }
 
 std::vector<std::uint64_t> Communicator::sum(std::span<const std::uint64_t> local) const {
+  const MpiScope timed(*this);
   return add_in_rank_order(gather_by_rank(comm_, size_, local, MPI_UINT64_T), local.size(), size_);
 }
 
 double Communicator::max(double local) const {
+  const MpiScope timed(*this);
   double result = 0;
   check(MPI_Allreduce(&local, &result, 1, MPI_DOUBLE, MPI_MAX, comm_), "MPI_Allreduce");
   return result;
 }
 
 double Communicator::min(double local) const {
+  const MpiScope timed(*this);
   double result = 0;
   check(MPI_Allreduce(&local, &result, 1, MPI_DOUBLE, MPI_MIN, comm_), "MPI_Allreduce");
   return result;
 }
 
 std::vector<std::uint64_t> Communicator::all_gather(std::uint64_t local) const {
+  const MpiScope timed(*this);
   return gather_by_rank(comm_, size_, std::span<const std::uint64_t>(&local, 1), MPI_UINT64_T);
 }
 
 std::vector<double> Communicator::all_gather(double local) const {
+  const MpiScope timed(*this);
   return gather_by_rank(comm_, size_, std::span<const double>(&local, 1), MPI_DOUBLE);
 }
 
@@ -123,15 +139,18 @@ std::vector<T> gather_varying_on_all(const Communicator& comm, std::span<const T
 
 std::vector<std::uint64_t> Communicator::all_gather_varying(
     std::span<const std::uint64_t> local) const {
+  const MpiScope timed(*this);
   return gather_varying_on_all(*this, local, MPI_UINT64_T);
 }
 
 std::vector<double> Communicator::all_gather_varying(std::span<const double> local) const {
+  const MpiScope timed(*this);
   return gather_varying_on_all(*this, local, MPI_DOUBLE);
 }
 
 std::vector<std::vector<std::byte>> Communicator::all_to_all(
     const std::vector<std::vector<std::byte>>& to_each) const {
+  const MpiScope timed(*this);
   if (to_each.size() != static_cast<std::size_t>(size_))
     throw std::logic_error("Communicator::all_to_all: one message per rank expected");
   const auto ranks = static_cast<std::size_t>(size_);
@@ -171,6 +190,7 @@ std::vector<std::vector<std::byte>> Communicator::all_to_all(
 
 std::vector<std::byte> Communicator::gather_to_root(std::span<const std::byte> local,
                                                     int root) const {
+  const MpiScope timed(*this);
   if (local.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
     throw std::runtime_error("Communicator::gather_to_root: a message over 2 GiB");
   const int length = static_cast<int>(local.size());
@@ -195,6 +215,7 @@ std::vector<std::byte> Communicator::gather_to_root(std::span<const std::byte> l
 }
 
 void Communicator::broadcast(std::string& value, int root) const {
+  const MpiScope timed(*this);
   std::uint64_t length = value.size();
   check(MPI_Bcast(&length, 1, MPI_UINT64_T, root, comm_), "MPI_Bcast");
   value.resize(length);
@@ -202,10 +223,12 @@ void Communicator::broadcast(std::string& value, int root) const {
 }
 
 void Communicator::broadcast(long long& value, int root) const {
+  const MpiScope timed(*this);
   check(MPI_Bcast(&value, 1, MPI_LONG_LONG, root, comm_), "MPI_Bcast");
 }
 
 void Communicator::barrier() const {
+  const MpiScope timed(*this);
   check(MPI_Barrier(comm_), "MPI_Barrier");
 }
 

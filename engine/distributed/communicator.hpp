@@ -63,10 +63,30 @@ class Communicator {
 
   void barrier() const;
 
+  /// Seconds this handle's operations, and the halo exchanges timed on it (MpiScope), spent in
+  /// MPI since its construction, the waits for other ranks included: the rank's time not spent
+  /// computing (docs/scaling.md reads the ranks' busy time from it).
+  double seconds_in_mpi() const noexcept { return mpi_seconds_; }
+
+  /// Counts the scope's wall time into seconds_in_mpi() (a scope within a scope counts once).
+  class MpiScope {
+   public:
+    explicit MpiScope(const Communicator& comm);
+    ~MpiScope();
+    MpiScope(const MpiScope&) = delete;
+    MpiScope& operator=(const MpiScope&) = delete;
+
+   private:
+    const Communicator& comm_;
+    double start_ = 0;
+  };
+
  private:
   MPI_Comm comm_;
   int rank_ = 0;
   int size_ = 1;
+  mutable double mpi_seconds_ = 0;
+  mutable int mpi_depth_ = 0;
 };
 
 }  // namespace mps::distributed

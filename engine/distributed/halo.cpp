@@ -146,6 +146,7 @@ HaloPattern append_ghosts(const Communicator& comm, const MortonDecomposition<Di
 }
 
 void HaloExchange::post_and_wait(const Communicator& comm, const HaloPattern& pattern) {
+  const Communicator::MpiScope timed(comm);
   const std::size_t peers = pattern.peers.size();
   std::vector<MPI_Request> requests;
   requests.reserve(2 * peers);
