@@ -145,6 +145,12 @@ void run(const mps::distributed::Communicator& comm, const BenchArguments& argum
       std::printf("  rank %d ms per step: busy %.2f in MPI %.2f (waits included)\n", r,
                   1e3 * (own_seconds - mpi_seconds) / arguments.steps,
                   1e3 * mpi_seconds / arguments.steps);
+      mps::StageTimes busy = after.busy;
+      for (const auto stage : {&mps::StageTimes::neighbors, &mps::StageTimes::explicit_forces,
+                               &mps::StageTimes::collision, &mps::StageTimes::number_density,
+                               &mps::StageTimes::pressure_solve, &mps::StageTimes::correction})
+        busy.*stage -= before.busy.*stage;
+      print_stages("rank " + std::to_string(r) + " busy", busy);
       std::fflush(stdout);
     }
   }

@@ -233,9 +233,18 @@ struct DistributedSimulation<Dim>::Impl {
   void attempt(StepReport& report, Real dt_cap) {
     auto& seconds = report.seconds;
     StageTimer timer;
+    // Each stage's lap, and the same less its time in MPI into `busy`.
+    double in_mpi = comm.seconds_in_mpi();
+    const auto lap = [&](double StageTimes::*stage) {
+      const double seconds_of_stage = timer.lap();
+      const double now_in_mpi = comm.seconds_in_mpi();
+      busy.*stage += seconds_of_stage - (now_in_mpi - in_mpi);
+      in_mpi = now_in_mpi;
+      return seconds_of_stage;
+    };
     arena.execute([&] {
       refresh_lists(report);
-      seconds.neighbors += timer.lap();
+      seconds.neighbors += lap(&StageTimes::neighbors);
       TimeStepChoice choice = choose_time_step(context());
       // The whole run's step: the smallest rank's, with that rank's reason.
       const Real dt = comm.min(choice.dt);
@@ -248,15 +257,15 @@ struct DistributedSimulation<Dim>::Impl {
       choice = capped_choice(choice, dt_cap, report);
       explicit_forces_and_move(context(), choice.dt);  // eqs. (9)-(10)
       refresh(motion_columns);
-      seconds.explicit_forces += timer.lap();
+      seconds.explicit_forces += lap(&StageTimes::explicit_forces);
       refresh_lists(report);  // neighbours at r*
-      seconds.neighbors += timer.lap();
+      seconds.neighbors += lap(&StageTimes::neighbors);
       collide(context(), choice.dt);
       refresh(motion_columns);
       report.collisions = own_sum([&](std::size_t i) { return workspace.counts[i]; });
-      seconds.collision += timer.lap();
+      seconds.collision += lap(&StageTimes::collision);
       refresh_lists(report);
-      seconds.neighbors += timer.lap();
+      seconds.neighbors += lap(&StageTimes::neighbors);
       const auto ctx = context();
       const NumberDensityResult density = compute_number_density(ctx);  // n*, eq. (4)
       set_pressure_conditions(ctx);
@@ -264,7 +273,7 @@ struct DistributedSimulation<Dim>::Impl {
       report.free_surface_particles = own_sum([&](std::size_t i) {
         return particles.condition()[i] == PressureCondition::free_surface ? 1u : 0u;
       });
-      seconds.number_density += timer.lap();
+      seconds.number_density += lap(&StageTimes::number_density);
       PressureSystem& system = workspace.pressure_system;
       assemble_pressure_system(ctx, density, choice.dt, system);  // eq. (13)
       const DistributedPressureResult pressure =
@@ -278,7 +287,7 @@ struct DistributedSimulation<Dim>::Impl {
       cg_totals.halo_bytes += pressure.counts.halo_bytes;
       report.pressure_unknowns =
           static_cast<std::size_t>(comm.sum(std::uint64_t{pressure.owned_unknowns}));
-      seconds.pressure_solve += timer.lap();
+      seconds.pressure_solve += lap(&StageTimes::pressure_solve);
       correct_with_pressure_gradient(ctx, choice.dt, &density.listed_pairs);  // eq. (12)
       // Containment: the own rows it put back are counted, the ghosts take their owners'.
       std::array<std::vector<Real>, Dim> before;
@@ -293,7 +302,7 @@ struct DistributedSimulation<Dim>::Impl {
         return moved ? 1u : 0u;
       });
       refresh(motion_columns);
-      seconds.correction += timer.lap();
+      seconds.correction += lap(&StageTimes::correction);
     });
   }
 
@@ -376,7 +385,8 @@ struct DistributedSimulation<Dim>::Impl {
   std::size_t rebalances = 0;
   struct {
     std::size_t iterations = 0, halo_refreshes = 0, reductions = 0, halo_bytes = 0;
-  } cg_totals;  ///< of the pressure solves since the start
+  } cg_totals;      ///< of the pressure solves since the start
+  StageTimes busy;  ///< the stages' times less their time in MPI, since the start
   double time = 0;
   std::size_t clock_step = 0;
 };
@@ -484,6 +494,7 @@ SubdomainCounts DistributedSimulation<Dim>::counts() const {
   counts.cg_halo_refreshes = state.cg_totals.halo_refreshes;
   counts.cg_reductions = state.cg_totals.reductions;
   counts.cg_halo_bytes = state.cg_totals.halo_bytes;
+  counts.busy = state.busy;
   return counts;
 }
 

@@ -38,6 +38,9 @@ struct SubdomainCounts {
   /// Of the pressure solves since the start: CG iterations, the halo refreshes and the global
   /// reductions they took, and the bytes their refreshes sent from this rank.
   std::size_t cg_iterations = 0, cg_halo_refreshes = 0, cg_reductions = 0, cg_halo_bytes = 0;
+  /// This rank's stage times since the start less the time it spent in MPI within each
+  /// (Communicator::seconds_in_mpi: messages and waits): the work the split gave it.
+  StageTimes busy;
 };
 
 template <int Dim>
