@@ -113,8 +113,7 @@ struct DistributedSimulation<Dim>::Impl {
     total_particles = particles.size();
     lists_describe_rows = false;
     const std::vector<std::uint32_t> unit_costs(particles.size(), 1);
-    decomposition =
-        MortonDecomposition<Dim>::balanced(comm, grid, particles.positions(), unit_costs);
+    decomposition = balanced_split(unit_costs);
     keep_owned_particles(comm, decomposition, particles);
     owned = particles.size();
     StepReport report;
@@ -173,8 +172,7 @@ struct DistributedSimulation<Dim>::Impl {
       const double cost = std::accumulate(costs.begin(), costs.end(), 0.0);
       imbalance = cost_imbalance(comm, cost);
       if (imbalance > 1 + options.distributed.rebalance_threshold) {
-        decomposition =
-            MortonDecomposition<Dim>::balanced(comm, grid, particles.positions(), costs);
+        decomposition = balanced_split(costs);
         ++rebalances;
       }
     }
@@ -198,13 +196,25 @@ struct DistributedSimulation<Dim>::Impl {
     lists_describe_rows = true;
   }
 
+  /// The subdomains that balance `costs` (one per own row) in options.distributed.decomposition's
+  /// order. Collective.
+  MortonDecomposition<Dim> balanced_split(std::span<const std::uint32_t> costs) const {
+    const DistributedDecomposition order = options.distributed.decomposition;
+    if (order == DistributedDecomposition::automatic)
+      return MortonDecomposition<Dim>::least_interface(comm, grid, particles.positions(), costs,
+                                                       halo_width());
+    // morton, x_slabs, ... follow automatic in the order of CellOrder.
+    const auto cell_order = static_cast<CellOrder>(static_cast<int>(order) - 1);
+    return MortonDecomposition<Dim>::balanced(comm, grid, particles.positions(), costs, cell_order);
+  }
+
   /// Own rows in Morton order of their cells, ties by id: the same order whatever the order
   /// the particles arrived in.
   void sort_own_rows() {
     const std::size_t n = particles.size();
     std::vector<std::uint64_t> keys(n);
     for (std::size_t i = 0; i < n; ++i)
-      keys[i] = decomposition.key_of(particles.position_of(i));
+      keys[i] = morton_code<Dim>(grid.cell_of(particles.position_of(i)));
     std::vector<std::uint32_t> order(n);
     std::iota(order.begin(), order.end(), 0u);
     const auto id = std::as_const(particles).id();

@@ -39,6 +39,8 @@ constexpr std::array<std::string_view, 2> guard_policy_names{"retry_half_dt", "s
 constexpr std::array<std::string_view, 2> preset_names{"default", "koshizuka_oka_1996"};
 constexpr std::array<std::string_view, 4> distributed_preconditioner_names{
     "automatic", "rank_blocks", "boomeramg", "multigrid"};
+constexpr std::array<std::string_view, 5> distributed_decomposition_names{
+    "automatic", "morton", "x_slabs", "y_slabs", "z_slabs"};
 
 /// The member reached from Options through `Members` (a fold of .*: o.solver.tolerance).
 template <auto... Members>
@@ -119,8 +121,8 @@ using S = SchemeOptions;
 using G = GuardOptions;
 using D = DistributedOptions;
 
-const std::array<OptionDeclaration, 43>& table() {
-  static const std::array<OptionDeclaration, 43> declarations{
+const std::array<OptionDeclaration, 44>& table() {
+  static const std::array<OptionDeclaration, 44> declarations{
       declare<&O::re_number_density>("re_number_density", "l0", above_one,
                                      "effective radius of number density eq. (4) and gradient "
                                      "eq. (6)"),
@@ -254,6 +256,12 @@ const std::array<OptionDeclaration, 43>& table() {
           "preconditioner of a distributed run's pressure PCG (automatic: multigrid below 512 "
           "ranks, boomeramg from 512)",
           {.choices = distributed_preconditioner_names, .fingerprinted = false}),
+      declare<&O::distributed, &D::decomposition>(
+          "distributed.decomposition", "", any,
+          "the cell order whose balanced ranges are a distributed run's subdomains (automatic: "
+          "of the Morton order and the slabs along each axis, the split with the fewest "
+          "particles at a boundary)",
+          {.choices = distributed_decomposition_names, .fingerprinted = false}),
       declare<&O::distributed, &D::rebalance_threshold>(
           "distributed.rebalance_threshold", "", positive,
           "a distributed run chooses its subdomains anew once the slowest rank's cost exceeds "

@@ -239,10 +239,10 @@ struct GuardOptions {
 /// Preconditioner of a distributed run's pressure PCG (docs/scaling.md has the measured table).
 enum class DistributedPreconditioner {
   /// multigrid below 512 ranks, boomeramg from 512. The blocks' iterations grow with the ranks
-  /// (3D dam break: 11.6, 16.0, 25.8, 39.4 on 1, 2, 4, 8 ranks), the multigrid's hardly (11.6,
-  /// 11.6, 12.2, 13.6) and BoomerAMG's not (11.8-12.4), but BoomerAMG's set-up every step makes
-  /// its step 1.8x the multigrid's on 2 ranks; the multigrid's coarsest level, dense on every
-  /// rank, holds a node per rank (docs/scaling.md).
+  /// (3D dam break, 30 steps: 11.2, 20.2, 33.5, 43.2 on 1, 2, 4, 8 ranks), the multigrid's less
+  /// (11.2, 12.3, 14.5, 13.6) and BoomerAMG's hardly (11.4-11.9), but BoomerAMG's set-up
+  /// every step makes its step 1.8x the multigrid's on 2 ranks; the multigrid's coarsest level,
+  /// dense on every rank, holds a node per rank (docs/scaling.md).
   automatic,
   /// solver.preconditioner on each rank's own block of A (nothing couples the ranks).
   rank_blocks,
@@ -255,10 +255,23 @@ enum class DistributedPreconditioner {
   multigrid
 };
 
+/// The order of the neighbour grid's cells whose cost-balanced ranges are a distributed run's
+/// subdomains (docs/scaling.md).
+enum class DistributedDecomposition {
+  /// Of the four below, the one whose balanced split leaves the fewest particles within the
+  /// halo width of another rank's cell, chosen anew at every rebalance.
+  automatic,
+  morton,   ///< the Morton order (a range's boundary is a staircase of cells)
+  x_slabs,  ///< slabs along x: the cells by their x coordinate, Morton within a slab
+  y_slabs,
+  z_slabs
+};
+
 /// How a distributed run (mpirun -np N, docs/scaling.md) splits and solves; a run on one process
 /// does not read these.
 struct DistributedOptions {
   DistributedPreconditioner preconditioner = DistributedPreconditioner::automatic;
+  DistributedDecomposition decomposition = DistributedDecomposition::automatic;
   /// The subdomains are chosen anew at a list rebuild once the slowest rank's cost exceeds the
   /// mean by this fraction (cost: a particle's list length plus one).
   double rebalance_threshold = 0.1;

@@ -208,3 +208,63 @@ TEST_CASE("the 2D dam break's halo holds every neighbour of the own particles", 
 TEST_CASE("the 3D dam break's halo holds every neighbour of the own particles", "[distributed]") {
   check_halo<3>(8);
 }
+
+TEST_CASE("the split takes the cell order that leaves the fewest particles at a boundary",
+          "[distributed]") {
+  const Communicator comm;
+  // The 3D dam break at L/20 in a tank twice as wide (docs/scaling.md, weak scaling): its two
+  // halves across the width mirror each other, and on 2 ranks the slabs along y, which cut it
+  // between them, leave the fewest particles at the boundary (at L/10 the slabs along x do:
+  // the choice is the counts', not the axis's).
+  mps::DamBreakParameters parameters;
+  parameters.resolution = 20;
+  parameters.depth *= 2;
+  const auto scene = mps::dam_break_scene<3>(parameters);
+  const mps::Options options;
+  const mps::Simulation<3> simulation(scene, options);
+  const mps::ParticleStore<3>& particles = mps::SimulationAccess::particles(simulation);
+  const auto domain = mps::scene_domain(scene, options);
+  const auto grid = mps::cell_grid(domain);
+  const std::size_t total = particles.size();
+  // Each rank passes an interleaved share, unit costs.
+  mps::ParticleStore<3> share = particles;
+  std::vector<std::uint8_t> mine(total);
+  for (std::size_t i = 0; i < total; ++i)
+    mine[i] = static_cast<int>(i % static_cast<std::size_t>(comm.size())) == comm.rank();
+  share.columns().keep_rows(mine);
+  const std::vector<std::uint32_t> costs(share.size(), 1);
+  const auto chosen = MortonDecomposition<3>::least_interface(comm, grid, share.positions(), costs,
+                                                              domain.cell_size);
+  const std::uint64_t at_boundary =
+      chosen.particles_at_boundary(comm, share.positions(), share.size(), domain.cell_size);
+  for (const auto order :
+       {mps::distributed::CellOrder::morton, mps::distributed::CellOrder::slabs_along_x,
+        mps::distributed::CellOrder::slabs_along_y, mps::distributed::CellOrder::slabs_along_z}) {
+    const auto candidate =
+        MortonDecomposition<3>::balanced(comm, grid, share.positions(), costs, order);
+    CHECK(at_boundary <=
+          candidate.particles_at_boundary(comm, share.positions(), share.size(), domain.cell_size));
+  }
+  if (comm.size() == 1) {
+    CHECK(at_boundary == 0);
+    CHECK(chosen.order() == mps::distributed::CellOrder::morton);  // ties go to the first
+  } else {
+    CHECK(at_boundary > 0);
+    if (comm.size() == 2)
+      CHECK(chosen.order() == mps::distributed::CellOrder::slabs_along_y);
+  }
+  // Balanced as the Morton ranges are: every rank within one cell's particles of its share.
+  std::size_t owned = 0;
+  std::map<std::uint64_t, std::size_t> per_cell;
+  for (std::size_t i = 0; i < total; ++i) {
+    const std::uint64_t key = chosen.key_of(particles.position_of(i));
+    ++per_cell[key];
+    owned += chosen.owner_of_key(key) == comm.rank() ? 1 : 0;
+  }
+  std::size_t fullest = 0;
+  for (const auto& [key, count] : per_cell)
+    fullest = std::max(fullest, count);
+  const double share_of_rank = static_cast<double>(total) / comm.size();
+  CHECK(on_every_rank(
+      comm, std::abs(static_cast<double>(owned) - share_of_rank) <= static_cast<double>(fullest)));
+}
