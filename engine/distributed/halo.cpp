@@ -2,6 +2,8 @@
 /// exchanging ghost values with the peers.
 #include "distributed/halo.hpp"
 
+#include "neighbors/cell_box.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -45,7 +47,7 @@ HaloPattern append_ghosts(const Communicator& comm, const MortonDecomposition<Di
   std::vector<std::vector<std::uint32_t>> to_rank(ranks);
   if (comm.size() > 1 && owned > 0) {
     // The owner of every cell of the box that holds the own particles' cells and `reach` cells
-    // around them, looked up once (a Morton code and a search each): the neighbourhoods of the
+    // around them, looked up once (a key and a search each): the neighbourhoods of the
     // own cells read it (up to (2 reach + 1)^Dim cells each).
     std::array<std::int32_t, Dim> low, high;
     low.fill(std::numeric_limits<std::int32_t>::max());
@@ -73,15 +75,10 @@ HaloPattern append_ghosts(const Communicator& comm, const MortonDecomposition<Di
       return index;
     };
     std::vector<std::int32_t> owner(box_cells);
-    std::array<std::int32_t, Dim> cell = low;
-    for (std::size_t k = 0; k < box_cells; ++k) {
+    visit_cell_box<Dim>(low, high, [&](const std::array<std::int32_t, Dim>& cell) {
       owner[box_index(cell)] = decomposition.owner_of_key(decomposition.key_of_cell(cell));
-      int d = Dim - 1;
-      while (d >= 0 && ++cell[d] > high[d]) {
-        cell[d] = low[d];
-        --d;
-      }
-    }
+      return true;
+    });
     // The other ranks that own a cell within `reach` cells of a cell (clamped to the grid),
     // found once per cell: the particles of a cell share them.
     std::unordered_map<std::size_t, std::vector<int>> ranks_near_cell;
@@ -96,20 +93,13 @@ HaloPattern append_ghosts(const Communicator& comm, const MortonDecomposition<Di
         first[d] = std::max(centre[d] - reach, low[d]);
         last[d] = std::min(centre[d] + reach, high[d]);
       }
-      std::array<std::int32_t, Dim> other = first;
-      while (true) {
+      visit_cell_box<Dim>(first, last, [&](const std::array<std::int32_t, Dim>& other) {
         const int rank_of_cell = owner[box_index(other)];
         if (rank_of_cell != comm.rank() &&
             std::find(near.begin(), near.end(), rank_of_cell) == near.end())
           near.push_back(rank_of_cell);
-        int d = Dim - 1;
-        while (d >= 0 && ++other[d] > last[d]) {
-          other[d] = first[d];
-          --d;
-        }
-        if (d < 0)
-          break;
-      }
+        return true;
+      });
       return near;
     };
     // Rows in Morton order come cell by cell: the last cell's ranks serve the next row mostly.

@@ -1,6 +1,8 @@
 /// @brief The Morton-range decomposition and its cost-balancing bisection.
 #include "distributed/morton_decomposition.hpp"
 
+#include "neighbors/cell_box.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -132,17 +134,10 @@ std::uint64_t MortonDecomposition<Dim>::particles_at_boundary(const Communicator
       first[d] = std::max(cell[d] - reach, 0);
       last[d] = std::min(cell[d] + reach, grid_.dims[d] - 1);
     }
-    std::array<std::int32_t, Dim> other = first;
-    while (!entry->second) {
-      entry->second = owner_of_key(key_of_cell(other)) != owner;
-      int d = Dim - 1;
-      while (d >= 0 && ++other[d] > last[d]) {
-        other[d] = first[d];
-        --d;
-      }
-      if (d < 0)
-        break;
-    }
+    entry->second =
+        !visit_cell_box<Dim>(first, last, [&](const std::array<std::int32_t, Dim>& other) {
+          return owner_of_key(key_of_cell(other)) == owner;
+        });
     return entry->second;
   };
   std::uint64_t count = 0;
