@@ -124,20 +124,15 @@ TEST_CASE("the 3D dam break's pressure solved across ranks is one process's", "[
   }
 }
 
-TEST_CASE("the dam break's pressure solved with BoomerAMG across ranks is one process's",
-          "[distributed]") {
-  check_distributed_pressure<2>(40, 100, mps::PreconditionerKind::aggregation_multigrid,
-                                mps::DistributedPreconditioner::boomeramg);
-  check_distributed_pressure<3>(10, 40, mps::PreconditionerKind::aggregation_multigrid,
-                                mps::DistributedPreconditioner::boomeramg);
-}
-
-TEST_CASE("the dam break's pressure solved with the multigrid across ranks is one process's",
-          "[distributed]") {
-  check_distributed_pressure<2>(40, 100, mps::PreconditionerKind::aggregation_multigrid,
-                                mps::DistributedPreconditioner::multigrid);
-  check_distributed_pressure<3>(10, 40, mps::PreconditionerKind::aggregation_multigrid,
-                                mps::DistributedPreconditioner::multigrid);
+TEST_CASE(
+    "the dam break's pressure solved with BoomerAMG, or the multigrid across the ranks, "
+    "is one process's",
+    "[distributed]") {
+  for (const auto across :
+       {mps::DistributedPreconditioner::boomeramg, mps::DistributedPreconditioner::multigrid}) {
+    check_distributed_pressure<2>(40, 100, mps::PreconditionerKind::aggregation_multigrid, across);
+    check_distributed_pressure<3>(10, 40, mps::PreconditionerKind::aggregation_multigrid, across);
+  }
 }
 
 TEST_CASE("automatic takes the multigrid across the ranks below 512 ranks, BoomerAMG from 512",
