@@ -114,8 +114,15 @@ DistributedPressureResult solve_distributed_pressure(const Communicator& comm,
             : 1;
     return multigrid;
   };
+  // The preconditioners that couple the ranks read the local rows' short-range part.
+  const auto on_short_range_rows = [&](const auto& solve) {
+    if (local.has_strong_part())
+      solve(local.strong_part());
+    else
+      solve(local);
+  };
   if (across) {
-    const auto go = [&](const auto& rows) {
+    on_short_range_rows([&](const auto& rows) {
       const DistributedMultigridPreconditioner preconditioner(comm, pattern, rows,
                                                               multigrid_options());
       result.solver = distributed_conjugate_gradient(comm, pattern, local, preconditioner, b, p,
@@ -124,21 +131,13 @@ DistributedPressureResult solve_distributed_pressure(const Communicator& comm,
       result.counts.halo_refreshes += cycles.halo_refreshes;
       result.counts.reductions += cycles.reductions;
       result.counts.halo_bytes += cycles.halo_bytes;
-    };
-    if (local.has_strong_part())
-      go(local.strong_part());
-    else
-      go(local);
+    });
   } else if (amg) {
-    const auto go = [&](const auto& rows) {
+    on_short_range_rows([&](const auto& rows) {
       const BoomerAmgPreconditioner preconditioner(comm, pattern, rows);
       result.solver = distributed_conjugate_gradient(comm, pattern, local, preconditioner, b, p,
                                                      solver, &result.counts);
-    };
-    if (local.has_strong_part())
-      go(local.strong_part());
-    else
-      go(local);
+    });
   } else
     switch (choice) {
       case PreconditionerKind::incomplete_cholesky: {
