@@ -195,9 +195,12 @@ TEST_CASE("Verlet lists: rebuilt only past half the skin, the same flow as lists
   // r*, after the collision); with the default skin they are reused while 2 max |x - x_build| <=
   // skin l0 (Verlet 1967), so the stages visit the same pairs and the flow may differ only by
   // the order of the sums (rounding). A list kept too long would miss pairs and move particles
-  // by far more than that.
+  // by far more than that. Both solves stop at a relative residual of 1e-8: a solve that ends
+  // an iteration earlier in one run than in the other (its residual rounded to the other side
+  // of the tolerance) then moves the flow by less than the bound below, as rounding does.
   const auto scene = dam_break<2>(20);
   mps::Options always, reuse;
+  always.solver.tolerance = reuse.solver.tolerance = 1e-8;
   always.neighbor_skin = 0;
   REQUIRE(reuse.neighbor_skin > 0);
   mps::Simulation<2> a(scene, always), b(scene, reuse);

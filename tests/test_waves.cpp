@@ -241,10 +241,11 @@ TEST_CASE("Permeable slope: run-up and secondary jet and bore front smaller than
           "[validation][waves]") {
   // Seed section 5.3: on the permeable slope the secondary jet is weaker and the wave front
   // smaller than on the impermeable one; the entrained water in the layer takes the bore's
-  // energy. Compared with the same slope surface made solid (same wave, same depth), at
-  // l0 = 2 cm to keep the test short (docs/waves.md has the full-resolution figures).
+  // energy. Compared with the same slope surface made solid (same wave, same depth), at the
+  // seed's l0 = 1 cm (docs/waves.md, section 7). At 2 cm (4.5 spacings of wave height) the solid
+  // slope's crest is on the edge of overturning: it breaks with the solver stopped at 1e-8 and
+  // not at 1e-5, while at 1 cm both tolerances break it within 0.05 s and 9 cm.
   mps::PermeableSlopeParameters permeable;
-  permeable.wave.l0 = 0.02;
   mps::PermeableSlopeParameters solid = permeable;
   solid.layer.solid = true;
   const double end = 3.6;

@@ -49,8 +49,11 @@ enum class Precision {
 /// Options of the pressure solver (matrix-free preconditioned conjugate gradient).
 struct SolverOptions {
   PreconditionerKind preconditioner = PreconditionerKind::automatic;
-  /// Stop when ||b - A x|| <= tolerance * ||b|| (relative residual).
-  double tolerance = 1e-8;
+  /// Stop when ||b - A x|| <= tolerance * ||b|| (relative residual). 1e-5: the dam break's front
+  /// and height and the tank's pressure move by no more than their run-to-run scatter down to
+  /// 1e-4 and depart at 1e-3, and a step takes 0.64x the CG iterations of 1e-8
+  /// (docs/performance.md, "CG tolerance").
+  double tolerance = 1e-5;
   /// Iteration cap; a solve that reaches it reports converged = false.
   int max_iterations = 2000;
   /// Start CG from the previous step's pressure instead of zero.

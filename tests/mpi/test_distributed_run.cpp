@@ -23,6 +23,9 @@ struct SeriesGap {
 template <int Dim>
 SeriesGap compare_runs(double resolution, int steps, mps::Options options = {}) {
   const Communicator comm;
+  // The bounds of check_gap hold for solves stopped at 1e-8: the preconditioner across the
+  // ranks is not one process's, so the two solutions differ by what the tolerance leaves.
+  options.solver.tolerance = 1e-8;
   mps::DamBreakParameters parameters;
   parameters.resolution = resolution;
   const auto scene = mps::dam_break_scene<Dim>(parameters);

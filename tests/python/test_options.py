@@ -59,7 +59,7 @@ def test_out_of_range_value_names_the_field_and_value():
     assert isinstance(error.value, ValueError)
     assert error.value.field == "options.solver.tolerance"
     assert float(error.value.value) == -1.0
-    assert options.solver.tolerance == 1e-8  # unchanged
+    assert options.solver.tolerance == mps.Options().solver.tolerance  # unchanged
 
 
 def test_bad_choice_and_bad_type_name_the_field():

@@ -87,8 +87,9 @@ def test_field_errors_name_the_field():
 def test_scene_options_are_a_copy_to_assign_back():
     scene = mps.builtin_scene("dam_break_2d")
     options = scene.options
-    options.solver.tolerance = 1e-6
-    assert scene.options.solver.tolerance == 1e-8
+    default = mps.Options().solver.tolerance
+    options.solver.tolerance = default / 10
+    assert scene.options.solver.tolerance == default
     scene.options = options
-    assert scene.options.solver.tolerance == 1e-6
-    assert mps.Simulation(scene).options.solver.tolerance == 1e-6
+    assert scene.options.solver.tolerance == default / 10
+    assert mps.Simulation(scene).options.solver.tolerance == default / 10

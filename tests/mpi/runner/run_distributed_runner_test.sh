@@ -12,9 +12,12 @@ trap 'rm -rf "$work"' EXIT
 run_both() {  # name, then the runner's flags
   local name=$1
   shift
-  "$mps_run" "$@" --output "$work/$name-1" --threads 1 --quiet > "$work/$name-1.txt"
-  "$mpiexec" -np 2 --oversubscribe "$mps_run" "$@" --output "$work/$name-2" --threads 1 --quiet \
-    > "$work/$name-2.txt"
+  # Solves stopped at 1e-8: the preconditioner across the ranks is not one process's, and
+  # compare_runs.py's bounds are for what that tolerance leaves.
+  "$mps_run" "$@" --set solver.tolerance=1e-8 --output "$work/$name-1" --threads 1 --quiet \
+    > "$work/$name-1.txt"
+  "$mpiexec" -np 2 --oversubscribe "$mps_run" "$@" --set solver.tolerance=1e-8 \
+    --output "$work/$name-2" --threads 1 --quiet > "$work/$name-2.txt"
   "$python" "$here/compare_runs.py" "$work/$name-1" "$work/$name-2" 2
 }
 run_both dam_break_2d --scene dam_break_2d --resolution 20 --end-time 0.2 --output-interval 0.05
