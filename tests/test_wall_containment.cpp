@@ -3,7 +3,7 @@
 /// collision step (pairs closer than 0.5 l0) can hold it; in 3D the middle of a square of the
 /// wall layer is l0 / sqrt(2) from its corners, so a droplet aimed there passes the layer. The
 /// 3D reference case of mps_scene_bench lost a droplet that way at dt_max = 2e-3 s
-/// (docs/performance.md, "Courant number 0.2 and dt_max").
+/// (docs/performance.md, "Courant number 0.2 and dt_max 2e-3 s").
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>

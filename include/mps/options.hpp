@@ -94,12 +94,12 @@ struct SolverOptions {
 
 /// How the time step is chosen.
 struct TimeStepOptions {
-  /// Largest time step [s]. With cfl = 0 this is the fixed step. 1e-3 s: a tank at rest steps at
-  /// dt_max; at 2e-3 s (with the density weight grown, SchemeOptions::mixed_density_reference_step)
-  /// its pressure and volume hold, but the distance-field tank's floor row turns free surface now
-  /// and then (6.6 % floor noise) and the permeable-slope test's solid breaker at l0 = 2 cm may not
-  /// break (docs/performance.md, "Courant number 0.2 and dt_max").
-  double dt_max = 1e-3;
+  /// Largest time step [s]. With cfl = 0 this is the fixed step. 2e-3 s: a tank at rest and the
+  /// first 0.3 s of a dam break step at dt_max; at 2e-3 s (with the density weight grown,
+  /// SchemeOptions::mixed_density_reference_step) the tank's pressure and volume and the dam
+  /// break's front and height stay within their scatter at 1e-3 s, at 3e-3 s the 2D front
+  /// departs (docs/performance.md, "Courant number 0.2 and dt_max 2e-3 s").
+  double dt_max = 2e-3;
   /// Courant number C in u_max dt / l0 <= C; 0 turns the CFL control off (fixed dt = dt_max).
   /// 0.2: at 0.3 the 2 s dam break at L/40 can throw a particle more than l0 in one step (the
   /// long-run test fails at 1.5e-3 s / 0.3), at 0.4 it does.

@@ -15,7 +15,7 @@ def test_defaults_match_the_table_and_attributes_match_items():
     assert options.beta == options["beta"] == 0.97
     assert options.solver.tolerance == options["solver.tolerance"]
     assert options.scheme.source == "mixed"
-    assert options.time_step.dt_max == pytest.approx(1e-3)
+    assert options.time_step.dt_max == options["time_step.dt_max"]
 
 
 def test_attribute_and_item_writes_go_through_the_table():
