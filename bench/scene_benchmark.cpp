@@ -185,7 +185,6 @@ mps::Options options_2d() {
   mps::Options options;
   options.re_number_density = 2.1;
   options.re_laplacian = 3.1;
-  options.solver.tolerance = 1e-8;
   options.time_step.cfl = 0;  // fixed dt = dt_max
   options.time_step.dt_max = 2e-4;
   return options;

@@ -286,9 +286,13 @@ TEST_CASE("Distance-field walls meet the bounds of the particle walls: L/40, H/l
   // The wall model of Harada et al. (2008) (SchemeOptions::wall_model, docs/schemes.md): no
   // wall or dummy particles. The claims of the two default tests above, against Martin & Moyce
   // (1952) and rho g H, the sensor reading the wall's surface pressure from the fluid beside it
-  // (docs/validation.md, "Wall models", has the figures of both models).
+  // (docs/validation.md, "Wall models", has the figures of both models). At a step of 1 ms: at
+  // the default 2 ms the distance-field floor row turns free surface now and then and the floor
+  // noise is a matter of chance (1.5-8.4 % in the wedge of the test below, 6.6 % in this tank;
+  // docs/performance.md, "Courant number 0.2 and dt_max 2e-3 s").
   mps::Options options;
   options.scheme.wall_model = mps::WallModel::distance_field;
+  options.time_step.dt_max = 1e-3;
   check_dam_break_l40(options, "distance-field walls");
   check_hydrostatic_40(run_hydrostatic(40, options));
 }

@@ -304,9 +304,11 @@ struct Options {
   double restitution = 0.2;
   /// Extra cell size beyond the largest radius (x l0) so that a cell list built at one set of
   /// positions stays valid while particles move less than half of it: the lists are rebuilt
-  /// only then. 0.35 measured fastest of 0.2 / 0.35 / 0.5 on the 2D reference case (637 / 368 /
-  /// 257 builds in 1,000 steps; docs/performance.md, "Verlet lists").
-  double neighbor_skin = 0.35;
+  /// only then. 0.5: a step at the Courant bound moves a particle up to cfl l0 = 0.2 l0, so a
+  /// skin below 2 cfl = 0.4 rebuilds the lists at every such step and one above lets each serve
+  /// two (3D reference case 434 -> 230 builds, 1.16x faster than 0.35; 0.7 builds 220 and is
+  /// slower; docs/performance.md, "Verlet lists and the skin"). Above cfl = 0.25 raise it too.
+  double neighbor_skin = 0.5;
   /// Re-sort particle storage into Morton order every this many cell-list builds (0: never).
   int resort_interval = 10;
   /// Worker threads for this simulation (0: all available).
