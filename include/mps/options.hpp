@@ -98,7 +98,9 @@ struct TimeStepOptions {
   /// first 0.3 s of a dam break step at dt_max; at 2e-3 s (with the density weight grown,
   /// SchemeOptions::mixed_density_reference_step) the tank's pressure and volume and the dam
   /// break's front and height stay within their scatter at 1e-3 s, at 3e-3 s the 2D front
-  /// departs (docs/performance.md, "Courant number 0.2 and dt_max 2e-3 s").
+  /// departs. With distance-field walls a tank at rest wants 1e-3 s (its floor noise 1.5-8.4 %
+  /// at 2e-3 s), and a piston's wave loses 4 % of its height at 2e-3 s against 5e-4 s
+  /// (docs/performance.md, "Courant number 0.2 and dt_max 2e-3 s").
   double dt_max = 2e-3;
   /// Courant number C in u_max dt / l0 <= C; 0 turns the CFL control off (fixed dt = dt_max).
   /// 0.2: at 0.3 the 2 s dam break at L/40 can throw a particle more than l0 in one step (the
